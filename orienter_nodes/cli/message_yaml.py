@@ -1,0 +1,158 @@
+"""Convert ROS messages to and from plain data, the way ``rosidl_runtime_py`` does.
+
+``rosidl_runtime_py`` (behind ``ros2 service call`` and ``ros2 topic echo``) is not on PyPI, so
+the two conversions the CLI needs live here: ``set_message_fields`` fills a message from the dict
+that ``yaml.safe_load`` makes of a request string, and ``message_to_ordered_dict`` /
+``message_to_yaml`` print a message as block YAML.
+"""
+
+from __future__ import annotations
+
+import array
+from collections import OrderedDict
+import importlib
+from typing import Any
+
+import numpy as np
+import yaml
+
+_PRIMITIVE = {
+    'bool': bool, 'byte': bytes, 'char': int, 'float': float, 'double': float,
+    'float32': float, 'float64': float, 'int8': int, 'uint8': int, 'int16': int, 'uint16': int,
+    'int32': int, 'uint32': int, 'int64': int, 'uint64': int, 'octet': bytes,
+    'string': str, 'wstring': str,
+}
+
+
+class FieldError(ValueError):
+    """A value in the YAML does not fit the message."""
+
+
+def import_type(type_name: str, kind: str):
+    """Import ``pkg/kind/Name`` (also accepts ``pkg/Name``); ``kind`` is msg, srv or action."""
+    parts = type_name.strip('/').split('/')
+    if len(parts) == 2:
+        parts = [parts[0], kind, parts[1]]
+    if len(parts) != 3 or parts[1] != kind:
+        raise FieldError(f"'{type_name}' is not a {kind} type; expected pkg/{kind}/Name")
+    try:
+        module = importlib.import_module(f'{parts[0]}.{parts[1]}')
+        return getattr(module, parts[2])
+    except (ImportError, AttributeError) as exc:
+        raise FieldError(f"unknown {kind} type '{type_name}': {exc}") from None
+
+
+def _base_type(ros_type: str) -> tuple[str, bool]:
+    """Strip array / bound decorations: 'sequence<float64, 8>' -> ('float64', True)."""
+    t = ros_type
+    is_seq = False
+    if t.startswith('sequence<'):
+        t = t[len('sequence<'):-1].split(',')[0].strip()
+        is_seq = True
+    if '[' in t:
+        t = t[:t.index('[')]
+        is_seq = True
+    if t.startswith('string<') or t.startswith('wstring<'):
+        t = t.split('<')[0]
+    return t, is_seq
+
+
+def _convert(value: Any, base: str, prototype: Any, path: str):
+    if base in _PRIMITIVE:
+        py = _PRIMITIVE[base]
+        if py is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+        if py is int and isinstance(value, int) and not isinstance(value, bool):
+            return value
+        if py is bool and isinstance(value, bool):
+            return value
+        if py is str and isinstance(value, str):
+            return value
+        if py is bytes:
+            return bytes([value]) if isinstance(value, int) else bytes(value)
+        raise FieldError(f"field '{path}' expects {base}, got {value!r}")
+    # Nested message: instantiate the field's type from the prototype value.
+    if not isinstance(value, dict):
+        raise FieldError(f"field '{path}' is a message ({base}); give a mapping, got {value!r}")
+    msg = type(prototype)()
+    set_message_fields(msg, value, path)
+    return msg
+
+
+def _nested_class(msg, field: str, base: str):
+    """The Python class of a nested field type like 'geometry_msgs/Point32'."""
+    pkg, name = base.split('/')
+    module = importlib.import_module(f'{pkg}.msg')
+    return getattr(module, name)
+
+
+def set_message_fields(msg, values: dict | None, path: str = '') -> None:
+    """Fill ``msg`` from a dict (the YAML request); unknown fields raise ``FieldError``."""
+    if values is None:
+        return
+    if not isinstance(values, dict):
+        raise FieldError(f"expected a mapping for '{path or type(msg).__name__}', got {values!r}")
+    types = msg.get_fields_and_field_types()
+    for key, value in values.items():
+        where = f'{path}.{key}' if path else key
+        if key not in types:
+            raise FieldError(f"'{type(msg).__name__}' has no field '{where}'; fields: "
+                             + ', '.join(types))
+        base, is_seq = _base_type(types[key])
+        current = getattr(msg, key)
+        if is_seq:
+            if not isinstance(value, (list, tuple)):
+                raise FieldError(f"field '{where}' is a sequence; give a list, got {value!r}")
+            if base in _PRIMITIVE:
+                items = [_convert(v, base, None, f'{where}[{i}]') for i, v in enumerate(value)]
+            else:
+                cls = _nested_class(msg, key, base)
+                items = [_convert(v, base, cls(), f'{where}[{i}]') for i, v in enumerate(value)]
+            try:
+                setattr(msg, key, items)
+            except (TypeError, ValueError, AssertionError) as exc:
+                raise FieldError(f"field '{where}': {exc}") from None
+        else:
+            converted = _convert(value, base, current, where)
+            try:
+                setattr(msg, key, converted)
+            except (TypeError, ValueError, AssertionError) as exc:
+                raise FieldError(f"field '{where}': {exc}") from None
+
+
+def message_to_ordered_dict(msg, truncate: int | None = 128) -> OrderedDict:
+    """Plain nested data of a message, arrays cut to ``truncate`` items (None = full)."""
+    out = OrderedDict()
+    for field in msg.get_fields_and_field_types():
+        out[field] = _to_plain(getattr(msg, field), truncate)
+    return out
+
+
+def _to_plain(value, truncate):
+    if hasattr(value, 'get_fields_and_field_types'):
+        return message_to_ordered_dict(value, truncate)
+    if isinstance(value, (list, tuple, array.array, np.ndarray)):
+        items = [_to_plain(v, truncate) for v in list(value)]
+        if truncate is not None and len(items) > truncate:
+            return items[:truncate] + ['...']
+        return items
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, bytes):
+        return list(value)
+    return value
+
+
+class _Dumper(yaml.SafeDumper):
+    pass
+
+
+_Dumper.add_representer(
+    OrderedDict, lambda dumper, data: dumper.represent_mapping(
+        'tag:yaml.org,2002:map', data.items()))
+
+
+def message_to_yaml(msg, truncate: int | None = 128, flow_style: bool = False) -> str:
+    """Block YAML of a message, as ``ros2 topic echo`` prints it."""
+    return yaml.dump(message_to_ordered_dict(msg, truncate), Dumper=_Dumper,
+                     default_flow_style=flow_style, allow_unicode=True, sort_keys=False)

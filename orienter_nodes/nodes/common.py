@@ -1,0 +1,143 @@
+"""Glue shared by every node: parameter declaration, guarded service callbacks, main().
+
+Nodes stay thin: they declare parameters (with descriptors), convert messages to core types, call
+the ROS-free core and convert back. The pieces every node needs live here once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import functools
+import math
+import sys
+import traceback
+from typing import Any, Callable, Iterable, Sequence
+
+import numpy as np
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from orienter_nodes.errors import InputError
+
+
+@dataclass(frozen=True)
+class Param:
+    """One declared parameter: name, default (its type fixes the parameter type), description."""
+
+    name: str
+    default: Any
+    description: str
+    low: float | None = None
+    high: float | None = None
+    read_only: bool = False
+
+    def descriptor(self) -> ParameterDescriptor:
+        desc = ParameterDescriptor(description=self.description, read_only=self.read_only)
+        if self.low is not None and self.high is not None:
+            if isinstance(self.default, bool):
+                pass
+            elif isinstance(self.default, int):
+                desc.integer_range = [IntegerRange(
+                    from_value=int(self.low), to_value=int(self.high), step=1)]
+            elif isinstance(self.default, float):
+                desc.floating_point_range = [FloatingPointRange(
+                    from_value=float(self.low), to_value=float(self.high), step=0.0)]
+        return desc
+
+
+def declare_parameters(node: Node, params: Iterable[Param]) -> dict[str, Any]:
+    """Declare every parameter with its descriptor and return {name: current value}."""
+    values = {}
+    for p in params:
+        values[p.name] = node.declare_parameter(p.name, p.default, p.descriptor()).value
+    return values
+
+
+def guarded(fill_failure: Callable[[Any, str], Any]):
+    """Wrap a service callback so that no request can crash the node.
+
+    ``InputError`` (a request the core cannot act on) becomes ``success: false`` with its
+    message; any other exception is logged with its traceback and reported as an internal error,
+    and the node keeps serving.
+    """
+    def wrap(callback):
+        @functools.wraps(callback)
+        def inner(self, request, response):
+            try:
+                return callback(self, request, response)
+            except InputError as exc:
+                self.get_logger().warning(f'refused request: {exc}')
+                return fill_failure(response, str(exc))
+            except Exception as exc:  # noqa: B902 - a node must never die on one request
+                self.get_logger().error(
+                    f'internal error on request: {exc}\n{traceback.format_exc()}')
+                return fill_failure(response, f'internal error: {type(exc).__name__}: {exc}')
+        return inner
+    return wrap
+
+
+def fail(response, message: str):
+    """Fill the common ``success`` / ``message`` fields of a refused response."""
+    response.success = False
+    response.message = message
+    return response
+
+
+def polygon_to_array(polygon, what: str = 'outline', max_points: int | None = None) -> np.ndarray:
+    """Convert a ``geometry_msgs/Polygon`` to an (n, 2) float64 array, bounding its size first."""
+    n = len(polygon.points)
+    if max_points is not None and n > max_points:
+        raise InputError(f'the {what} has {n} points; at most {max_points} are accepted '
+                         '(parameter max_outline_points)')
+    return np.array([(p.x, p.y) for p in polygon.points], dtype=np.float64).reshape(n, 2)
+
+
+def check_finite(value: float, name: str, low: float = -math.inf, high: float = math.inf) -> float:
+    """Raise InputError unless ``low <= value <= high`` and finite."""
+    if not math.isfinite(value):
+        raise InputError(f'{name} must be a finite number, got {value}')
+    if not low <= value <= high:
+        raise InputError(f'{name} must lie in [{low:g}, {high:g}], got {value:g}')
+    return value
+
+
+def check_angles(values: Sequence[float], name: str, max_len: int) -> list[float]:
+    """Validate a list of angles in rad: finite, not too many."""
+    if len(values) > max_len:
+        raise InputError(f'{name} has {len(values)} entries; at most {max_len} are accepted')
+    out = []
+    for i, v in enumerate(values):
+        if not math.isfinite(v):
+            raise InputError(f'{name}[{i}] must be a finite angle in rad, got {v}')
+        out.append(float(v))
+    return out
+
+
+def spin_node(node_factory: Callable[[], Node], args=None) -> int:
+    """Create a node, spin it until Ctrl-C / SIGTERM, then shut down cleanly. Returns an exit code."""
+    rclpy.init(args=args if args is not None else sys.argv)
+    node = None
+    try:
+        node = node_factory()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def polygon_msg(points):
+    """``geometry_msgs/Polygon`` from an (n, 2) array of metres."""
+    from geometry_msgs.msg import Point32, Polygon
+    return Polygon(points=[Point32(x=float(x), y=float(y), z=0.0) for x, y in points])
+
+
+def part_msg(name: str, points):
+    """``orienter_interfaces/PartShape`` from a name and an outline (metres, part frame)."""
+    from orienter_interfaces.msg import PartShape
+    return PartShape(name=name, outline=polygon_msg(points))

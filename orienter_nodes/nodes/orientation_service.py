@@ -1,0 +1,69 @@
+"""The ``plan_orientation`` service: a thin wrapper around ``planning.orient.plan_orientation``."""
+
+from __future__ import annotations
+
+import math
+
+from orienter_interfaces.srv import PlanOrientation
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.hull import convex_hull
+from orienter_nodes.nodes.common import (
+    check_finite, fail, guarded, Param, polygon_to_array)
+from orienter_nodes.planning.orient import plan_orientation
+from orienter_nodes.planning.squeeze import SqueezeFunction
+
+PARAMS = (
+    Param('max_outline_points', 100_000,
+          'Largest number of outline points accepted in one request.', 3, 10_000_000),
+    Param('max_hull_vertices', 1024,
+          'Largest convex hull (vertices) the planner accepts.', 3, 100_000),
+    Param('max_angular_tolerance', 0.5,
+          'Largest angular_tolerance (rad) a request may ask for.', 0.0, math.pi / 2),
+)
+
+SUPPORTED_ACTIONS = (PlanOrientation.Request.ACTION_SQUEEZE,)
+
+
+def register(node, params):
+    """Create the service on ``node``; returns it."""
+    handler = _OrientationHandler(node, params)
+    return node.create_service(PlanOrientation, 'plan_orientation', handler.handle)
+
+
+class _OrientationHandler:
+    def __init__(self, node, params) -> None:
+        self.node = node
+        self.params = params
+
+    def get_logger(self):
+        return self.node.get_logger()
+
+    @guarded(fail)
+    def handle(self, request, response):
+        action = request.action or PlanOrientation.Request.ACTION_SQUEEZE
+        if action == PlanOrientation.Request.ACTION_PUSH_GRASP:
+            raise InputError("action 'push_grasp' is not supported yet; use 'squeeze'")
+        if action not in SUPPORTED_ACTIONS:
+            raise InputError(f"unknown action '{action}'; supported: "
+                             + ', '.join(repr(a) for a in SUPPORTED_ACTIONS))
+        tol = check_finite(request.angular_tolerance, 'angular_tolerance',
+                           0.0, self.params['max_angular_tolerance'])
+        points = polygon_to_array(request.part.outline, f"outline of part '{request.part.name}'",
+                                  self.params['max_outline_points'])
+        hull = convex_hull(points, max_points=self.params['max_outline_points'],
+                           max_vertices=self.params['max_hull_vertices'])
+        plan = plan_orientation(SqueezeFunction(hull), angle_tolerance=tol)
+        response.success = True
+        response.gripper_angles = [float(a) for a in plan.gripper_angles]
+        response.final_orientations = [float(a) for a in plan.final_orientations]
+        response.period = float(plan.period)
+        response.final_width = float(plan.final_width)
+        response.plan_length = len(plan.gripper_angles)
+        response.step_margins = [float(m) for m in plan.margins]
+        response.hull_vertices = len(hull)
+        response.message = (
+            f"part '{request.part.name}': {response.plan_length} squeeze(s), period "
+            f'{math.degrees(plan.period):.2f} deg, final width {plan.final_width:.6g} m')
+        self.get_logger().info(response.message)
+        return response

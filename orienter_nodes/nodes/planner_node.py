@@ -1,0 +1,41 @@
+"""Node ``planner``: the cell's plan services.
+
+Services (relative names, so a namespace or remap moves them):
+
+* ``plan_orientation`` (orienter_interfaces/srv/PlanOrientation): sensorless orienting plan.
+
+Each service lives in its own module (``orientation_service`` ...) exposing
+``PARAMS`` (its parameters) and ``register(node, params)``; this node only declares the parameters
+and registers the services, so adding a service is one line in ``SERVICE_MODULES``.
+"""
+
+from __future__ import annotations
+
+from rclpy.node import Node
+
+from orienter_nodes.nodes import orientation_service
+from orienter_nodes.nodes.common import declare_parameters, spin_node
+
+SERVICE_MODULES = (orientation_service,)
+
+
+class PlannerNode(Node):
+    """Hosts the plan services; all planning happens in the ROS-free core."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__('planner', **kwargs)
+        self.services = []
+        for module in SERVICE_MODULES:
+            params = declare_parameters(self, module.PARAMS)
+            self.services.append(module.register(self, params))
+        names = ', '.join(s.srv_name for s in self.services)
+        self.get_logger().info(f'planner ready: {names}')
+
+
+def main(args=None) -> int:
+    """Entry point of the ``planner`` executable."""
+    return spin_node(PlannerNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,141 @@
+"""``orienter_cell``: run the whole cell from one command (no launch files).
+
+Starts every node process listed in the cell configuration on one ROS domain, waits until their
+services are up, runs the scenarios through the real interfaces, prints a report and stops
+everything. Ctrl-C stops the cell cleanly at any point. With ``--keep-running`` the cell stays up
+after the scenarios so that other software can call its services, until Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import pathlib
+import signal
+import sys
+import time
+
+import numpy as np
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.orchestrator import config as cell_config
+from orienter_nodes.orchestrator import scenarios as scenario_registry
+from orienter_nodes.orchestrator.supervisor import Cell, ChildDied, wait_until_ready
+
+REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog='orienter_cell', description=__doc__.split('\n\n')[0],
+                                     epilog=__doc__.split('\n\n', 1)[1])
+    parser.add_argument('--config', default=str(REPO_ROOT / 'config' / 'cell.yaml'),
+                        help='cell configuration (default: config/cell.yaml)')
+    parser.add_argument('--scenario', action='append', metavar='NAME',
+                        help='run only this scenario (repeatable; default: those in the config)')
+    parser.add_argument('--list-scenarios', action='store_true', help='list scenarios and exit')
+    parser.add_argument('--domain-id', type=int, default=None,
+                        help='ROS_DOMAIN_ID for the cell (default: $ROS_DOMAIN_ID or 0)')
+    parser.add_argument('--output-dir', default=None,
+                        help='where logs and plots go (default: the config\'s output_dir)')
+    parser.add_argument('--seed', type=int, default=None, help='override the config\'s seed')
+    parser.add_argument('--no-plots', action='store_true', help='do not write plots')
+    parser.add_argument('--keep-running', action='store_true',
+                        help='keep the cell up after the scenarios until Ctrl-C')
+    return parser
+
+
+def _raise_keyboard_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.list_scenarios:
+        for name in scenario_registry.SCENARIOS:
+            print(f'{name:<14} {scenario_registry.load(name).DESCRIPTION}')
+        return 0
+    try:
+        cfg = cell_config.load(args.config)
+        names = args.scenario or cfg.scenarios
+        modules = [scenario_registry.load(n) for n in names]
+    except (InputError, KeyError) as exc:
+        print(f'orienter_cell: {exc}', file=sys.stderr)
+        return 2
+    domain_id = args.domain_id if args.domain_id is not None else \
+        int(os.environ.get('ROS_DOMAIN_ID', '0'))
+    if not 0 <= domain_id <= 232:
+        print(f'orienter_cell: domain id {domain_id} is outside 0..232', file=sys.stderr)
+        return 2
+    out_dir = pathlib.Path(args.output_dir or (REPO_ROOT / cfg.output_dir))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    seed = cfg.seed if args.seed is None else args.seed
+    signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+
+    os.environ['ROS_DOMAIN_ID'] = str(domain_id)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+
+    print(f'orienter cell: {len(cfg.nodes)} node process(es) on ROS_DOMAIN_ID={domain_id}; '
+          f'logs in {out_dir / "logs"}')
+    t0 = time.monotonic()
+    cell = Cell(REPO_ROOT, domain_id, out_dir / 'logs')
+    results = []
+    code = 0
+    rclpy.init(args=[], domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node('orienter_cell')
+    try:
+        for spec in cfg.nodes:
+            proc = cell.start(spec)
+            print(f'  started {spec.name:<14} pid {proc.pid}')
+        wait_until_ready(node, cell, cfg.nodes, cfg.ready_timeout,
+                         progress=lambda m: print(f'  {m} after {time.monotonic() - t0:.1f} s'))
+        ctx = scenario_registry.ScenarioContext(
+            node=node, cell=cell, config=cfg, rng=np.random.default_rng(seed), out_dir=out_dir,
+            log=lambda m: print(f'    {m}', flush=True), plots=not args.no_plots)
+        for name, module in zip(names, modules):
+            print(f'\n== scenario {name}: {module.DESCRIPTION}', flush=True)
+            started = time.monotonic()
+            result = module.run(ctx)
+            cell.check()
+            results.append(result)
+            for line in result.lines:
+                print(f'  {line}')
+            print(f"  -> {'PASS' if result.ok else 'FAIL'} in {time.monotonic() - started:.1f} s:"
+                  f' {result.summary}', flush=True)
+        if args.keep_running:
+            print('\ncell running; call its services from another shell with '
+                  f'ROS_DOMAIN_ID={domain_id} ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; '
+                  'Ctrl-C stops it')
+            while True:
+                cell.check()
+                rclpy.spin_once(node, timeout_sec=0.5)
+    except KeyboardInterrupt:
+        print('\ninterrupted: stopping the cell')
+        code = 130
+    except ChildDied as exc:
+        print(f'\nerror: {exc}', file=sys.stderr)
+        code = 1
+    except TimeoutError as exc:
+        print(f'\nerror: {exc}', file=sys.stderr)
+        for died in cell.died:
+            print(f'error: {died}', file=sys.stderr)
+        code = 1
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        exit_codes = cell.shutdown()
+    bad = {n: c for n, c in exit_codes.items() if c not in (0, None, -signal.SIGINT)}
+    print(f'\nstopped {len(exit_codes)} node process(es)'
+          + (f'; unclean exits: {bad}' if bad else ' cleanly'))
+    if results:
+        passed = sum(r.ok for r in results)
+        print(f'report: {passed}/{len(results)} scenario(s) passed in '
+              f'{time.monotonic() - t0:.1f} s')
+        if passed < len(results) and code == 0:
+            code = 1
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,43 @@
+"""The orchestrator's own ROS client: bounded service calls and action goals."""
+
+from __future__ import annotations
+
+import time
+
+import rclpy
+
+
+class CallTimeout(TimeoutError):
+    """A service or action did not answer in time."""
+
+
+def call_service(node, client, request, timeout: float = 10.0):
+    """Call a service and wait at most ``timeout`` s for its response (never forever)."""
+    if not client.wait_for_service(timeout_sec=timeout):
+        raise CallTimeout(f"service '{client.srv_name}' is not available")
+    future = client.call_async(request)
+    rclpy.spin_until_future_complete(node, future, timeout_sec=timeout)
+    if not future.done():
+        client.remove_pending_request(future)
+        raise CallTimeout(f"service '{client.srv_name}' did not answer within {timeout:g} s")
+    return future.result()
+
+
+def run_action(node, client, goal, timeout: float = 60.0, on_feedback=None):
+    """Send an action goal, wait for its result; returns (accepted, result or None)."""
+    if not client.wait_for_server(timeout_sec=timeout):
+        raise CallTimeout(f"action server '{client._action_name}' is not available")
+    send = client.send_goal_async(goal, feedback_callback=on_feedback)
+    rclpy.spin_until_future_complete(node, send, timeout_sec=timeout)
+    if not send.done():
+        raise CallTimeout('the action server did not answer the goal request')
+    handle = send.result()
+    if not handle.accepted:
+        return False, None
+    result_future = handle.get_result_async()
+    deadline = time.monotonic() + timeout
+    while not result_future.done() and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.1)
+    if not result_future.done():
+        raise CallTimeout(f'the action did not finish within {timeout:g} s')
+    return True, result_future.result().result

@@ -1,0 +1,48 @@
+"""Scenarios the orchestrator can run; ``cell.yaml``'s ``scenarios:`` list names them.
+
+A scenario module exposes ``DESCRIPTION`` and ``run(ctx: ScenarioContext) -> ScenarioResult``;
+it talks to the cell only through ROS interfaces (``ctx.node`` is the orchestrator's client node).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import importlib
+import pathlib
+from typing import Callable
+
+import numpy as np
+
+SCENARIOS = {
+    'orientation': 'orienter_nodes.orchestrator.scenarios.orientation',
+}
+
+
+@dataclass
+class ScenarioContext:
+    """What a scenario gets: the client node, the running cell, the config, a seeded RNG."""
+
+    node: object
+    cell: object
+    config: object
+    rng: np.random.Generator
+    out_dir: pathlib.Path
+    log: Callable[[str], None]
+    plots: bool = True
+
+
+@dataclass
+class ScenarioResult:
+    """Outcome of one scenario: ok or not, and the report lines."""
+
+    name: str
+    ok: bool
+    lines: list[str] = field(default_factory=list)
+    summary: str = ''
+
+
+def load(name: str):
+    """Import a scenario module by its registered name."""
+    if name not in SCENARIOS:
+        raise KeyError(f"unknown scenario '{name}'; known: {', '.join(SCENARIOS)}")
+    return importlib.import_module(SCENARIOS[name])

@@ -1,0 +1,28 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>orienter_nodes</name>
+  <version>0.1.0</version>
+  <description>
+    Parts-feeding cell: sensorless orienting and part-recognition planners (Rao 1993, Goldberg),
+    a pymunk-simulated instrumented parallel-jaw gripper, a registration-mark camera and a
+    distributed hexagonal metamorphic-robot swarm (Walter, Welch and Amato), as ROS 2 nodes.
+  </description>
+  <maintainer email="maintainers@orienter.dev">orienter maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>orienter_interfaces</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,33 @@
+"""ament_python package orienter_nodes: the nodes, core algorithms, CLI and orchestrator."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'orienter_nodes'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(include=[package_name, package_name + '.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=False,
+    maintainer='orienter maintainers',
+    maintainer_email='maintainers@orienter.dev',
+    description='Parts-feeding cell: orienting and recognition planners, simulated gripper, '
+                'camera and hex-module swarm as ROS 2 nodes.',
+    license='Apache-2.0',
+    extras_require={'test': ['pytest', 'hypothesis']},
+    entry_points={
+        'console_scripts': [
+            'orienter = orienter_nodes.cli.main:main',
+            'orienter_cell = orienter_nodes.orchestrator.main:main',
+            'planner = orienter_nodes.nodes.planner_node:main',
+        ],
+    },
+)

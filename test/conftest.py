@@ -1,0 +1,65 @@
+"""Shared pytest configuration.
+
+* Hypothesis runs derandomized so that CI is repeatable; a failing example is still shrunk and
+  printed.
+* Every test run gets its own ROS domain (``ROS_DOMAIN_ID``, chosen from the process id unless
+  ``ORIENTER_TEST_DOMAIN_ID`` is set) and discovery stays on this host
+  (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), so parallel runs never see each other's nodes.
+  Both are set here, before anything imports rclpy, and inherited by every node process a test
+  starts.
+* Fixtures ``ros_node`` (this process's client node) and ``start_nodes`` (node processes started
+  and supervised by the orchestrator's own ``Cell``) serve the integration tests.
+"""
+
+import os
+import pathlib
+
+from hypothesis import HealthCheck, settings
+import pytest
+
+settings.register_profile(
+    'ci', deadline=None, derandomize=True, print_blob=True,
+    suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile('dev', deadline=None, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get('HYPOTHESIS_PROFILE', 'ci'))
+
+TEST_DOMAIN_ID = int(os.environ.get('ORIENTER_TEST_DOMAIN_ID', 10 + os.getpid() % 90))
+os.environ['ROS_DOMAIN_ID'] = str(TEST_DOMAIN_ID)
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ.pop('ROS_LOCALHOST_ONLY', None)
+
+REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope='session')
+def ros_node():
+    """This test process's rclpy node, on the run's private domain."""
+    rclpy = pytest.importorskip('rclpy')
+    rclpy.init(args=[], domain_id=TEST_DOMAIN_ID)
+    node = rclpy.create_node(f'test_client_{os.getpid()}')
+    yield node
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+@pytest.fixture(scope='module')
+def start_nodes(ros_node, tmp_path_factory):
+    """Start node processes (``NodeSpec``s) and wait until they are ready.
+
+    Returns ``start(*specs, timeout=30) -> Cell``; every process is stopped at the end of the test
+    module, so a module shares its nodes between its tests.
+    """
+    from orienter_nodes.orchestrator.supervisor import Cell, wait_until_ready
+    cells = []
+
+    def start(*specs, timeout=30.0):
+        cell = Cell(REPO_ROOT, TEST_DOMAIN_ID, tmp_path_factory.mktemp('logs'))
+        cells.append(cell)
+        for spec in specs:
+            cell.start(spec)
+        wait_until_ready(ros_node, cell, specs, timeout, progress=lambda m: None)
+        return cell
+
+    yield start
+    for cell in cells:
+        cell.shutdown()

@@ -1,0 +1,109 @@
+"""The ``orienter`` client: YAML request parsing (unit) and both verbs against real nodes."""
+
+import math
+import os
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+from orienter_nodes.cli.message_yaml import (
+    FieldError, import_type, message_to_ordered_dict, message_to_yaml, set_message_fields)
+from orienter_nodes.orchestrator.supervisor import NodeSpec
+
+
+def test_yaml_request_fills_nested_messages_like_ros2_service_call():
+    srv = import_type('orienter_interfaces/srv/PlanOrientation', 'srv')
+    request = srv.Request()
+    set_message_fields(request, {'part': {'name': 'sq', 'outline': {'points': [
+        {'x': 0, 'y': 0}, {'x': 0.02, 'y': 0.0}, {'x': 0.02, 'y': 0.02}]}},
+        'angular_tolerance': 1})
+    assert request.part.name == 'sq'
+    assert [(p.x, p.y) for p in request.part.outline.points] == pytest.approx(
+        [(0, 0), (0.02, 0), (0.02, 0.02)])
+    assert request.angular_tolerance == 1.0
+    assert import_type('orienter_interfaces/PlanOrientation', 'srv') is srv
+
+
+@pytest.mark.parametrize('values, needle', [
+    ({'nope': 1}, "no field 'nope'"),
+    ({'part': 3}, 'give a mapping'),
+    ({'part': {'outline': {'points': 5}}}, 'give a list'),
+    ({'angular_tolerance': 'wide'}, 'expects float64'),
+])
+def test_bad_yaml_fields_are_named(values, needle):
+    request = import_type('orienter_interfaces/srv/PlanOrientation', 'srv').Request()
+    with pytest.raises(FieldError, match=needle):
+        set_message_fields(request, values)
+
+
+def test_message_to_yaml_prints_block_yaml():
+    from std_msgs.msg import Float64
+    assert message_to_yaml(Float64(data=0.25)) == 'data: 0.25\n'
+    msg = import_type('orienter_interfaces/srv/PlanOrientation', 'srv').Response(
+        gripper_angles=[0.5, 1.0])
+    assert message_to_ordered_dict(msg)['gripper_angles'] == [0.5, 1.0]
+
+
+def _cli(*args, timeout=60):
+    return subprocess.run([sys.executable, '-m', 'orienter_nodes.cli.main', *args],
+                          capture_output=True, text=True, timeout=timeout, env=dict(os.environ))
+
+
+@pytest.mark.parametrize('verb', [[], ['service'], ['service', 'call'], ['topic', 'echo'],
+                                  ['service', 'list'], ['topic', 'list']])
+def test_every_verb_has_help(verb):
+    result = _cli(*verb, '--help')
+    assert result.returncode == 0 and 'usage: orienter' in result.stdout
+
+
+@pytest.mark.ros
+def test_service_call_against_the_planner_node(start_nodes):
+    start_nodes(NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
+                         ready_services=('/plan_orientation',)))
+    result = _cli('service', 'call', '/plan_orientation',
+                  'orienter_interfaces/srv/PlanOrientation',
+                  '{part: {name: square, outline: {points: [{x: 0.0, y: 0.0}, {x: 0.02, y: 0.0},'
+                  ' {x: 0.02, y: 0.02}, {x: 0.0, y: 0.02}]}}}')
+    assert result.returncode == 0, result.stderr
+    assert 'requester: making request: orienter_interfaces.srv.PlanOrientation_Request(' \
+        in result.stdout
+    assert 'response:\norienter_interfaces.srv.PlanOrientation_Response(success=True' \
+        in result.stdout
+    assert 'plan_length=1' in result.stdout
+    bad = _cli('service', 'call', '/plan_orientation', 'orienter_interfaces/srv/PlanOrientation',
+               '{part: {name: x}}', '--yaml')
+    assert bad.returncode == 0 and 'success: false' in bad.stdout
+    missing = _cli('service', 'call', '/no_such_service', 'std_srvs/srv/Trigger', '--timeout', '1')
+    assert missing.returncode == 2 and 'not available' in missing.stderr
+
+
+@pytest.mark.ros
+def test_topic_echo_prints_yaml_messages(ros_node):
+    import rclpy
+    from std_msgs.msg import Float64
+    publisher = ros_node.create_publisher(Float64, '/cli_echo_probe', 10)
+    stop = threading.Event()
+
+    def publish():
+        while not stop.is_set():
+            publisher.publish(Float64(data=math.pi))
+            time.sleep(0.05)
+
+    thread = threading.Thread(target=publish, daemon=True)
+    thread.start()
+    try:
+        result = _cli('topic', 'echo', '/cli_echo_probe', 'std_msgs/msg/Float64', '--count', '2',
+                      '--timeout-total', '20')
+        typed = _cli('topic', 'echo', '/cli_echo_probe', '--once', '--field', 'data')
+    finally:
+        stop.set()
+        thread.join()
+        ros_node.destroy_publisher(publisher)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.count('data: 3.141592653589793\n---\n') == 2
+    assert typed.returncode == 0, typed.stderr
+    assert typed.stdout.startswith('3.141592653589793\n---')
+    assert rclpy.ok()
