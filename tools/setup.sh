@@ -34,6 +34,10 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 py="$venv/bin/python"
 
+# One setup at a time (several shells or test runs may call make at once).
+exec 9>"$venv/.setup.lock"
+flock 9
+
 # 2. pinned dependencies
 deps_hash=$(hash_of "$root/requirements.txt" "$root/constraints.txt")
 if ! up_to_date deps "$deps_hash"; then

@@ -3,6 +3,7 @@
 Services (relative names, so a namespace or remap moves them):
 
 * ``plan_orientation`` (orienter_interfaces/srv/PlanOrientation): sensorless orienting plan.
+* ``~/ping`` (std_srvs/srv/Trigger): health check for cell software; answers at once.
 
 Each service lives in its own module (``orientation_service`` ...) exposing
 ``PARAMS`` (its parameters) and ``register(node, params)``; this node only declares the parameters
@@ -12,6 +13,7 @@ and registers the services, so adding a service is one line in ``SERVICE_MODULES
 from __future__ import annotations
 
 from rclpy.node import Node
+from std_srvs.srv import Trigger
 
 from orienter_nodes.nodes import orientation_service
 from orienter_nodes.nodes.common import declare_parameters, spin_node
@@ -28,8 +30,14 @@ class PlannerNode(Node):
         for module in SERVICE_MODULES:
             params = declare_parameters(self, module.PARAMS)
             self.services.append(module.register(self, params))
+        self.ping = self.create_service(Trigger, '~/ping', self._on_ping)
         names = ', '.join(s.srv_name for s in self.services)
         self.get_logger().info(f'planner ready: {names}')
+
+    def _on_ping(self, request, response):
+        response.success = True
+        response.message = 'planner ready'
+        return response
 
 
 def main(args=None) -> int:
