@@ -21,8 +21,8 @@ def test_yaml_request_fills_nested_messages_like_ros2_service_call():
         {'x': 0, 'y': 0}, {'x': 0.02, 'y': 0.0}, {'x': 0.02, 'y': 0.02}]}},
         'angular_tolerance': 1})
     assert request.part.name == 'sq'
-    assert [(p.x, p.y) for p in request.part.outline.points] == pytest.approx(
-        [(0, 0), (0.02, 0), (0.02, 0.02)])
+    coords = [c for p in request.part.outline.points for c in (p.x, p.y)]
+    assert coords == pytest.approx([0, 0, 0.02, 0, 0.02, 0.02])
     assert request.angular_tolerance == 1.0
     assert import_type('orienter_interfaces/PlanOrientation', 'srv') is srv
 
@@ -31,7 +31,7 @@ def test_yaml_request_fills_nested_messages_like_ros2_service_call():
     ({'nope': 1}, "no field 'nope'"),
     ({'part': 3}, 'give a mapping'),
     ({'part': {'outline': {'points': 5}}}, 'give a list'),
-    ({'angular_tolerance': 'wide'}, 'expects float64'),
+    ({'angular_tolerance': 'wide'}, 'expects double'),
 ])
 def test_bad_yaml_fields_are_named(values, needle):
     request = import_type('orienter_interfaces/srv/PlanOrientation', 'srv').Request()

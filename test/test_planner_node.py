@@ -50,6 +50,16 @@ def test_square_gets_one_squeeze_and_a_verified_plan(planner):
     assert response.hull_vertices == 4
 
 
+@pytest.mark.parametrize('k', range(3, 13))
+def test_regular_polygons_need_one_squeeze_despite_float32_outlines(planner, k):
+    """Point32 rounds the outline to float32; symmetry is still detected (period 2pi/(k(1+k%2)))."""
+    response = planner(regular_polygon(k, 0.02, phase=0.3))
+    assert response.success, response.message
+    assert response.plan_length == 1
+    assert response.period == pytest.approx(2 * math.pi / (k * (1 + k % 2)), rel=1e-6)
+    assert len(response.final_orientations) == round(2 * math.pi / response.period)
+
+
 def test_random_part_plan_orients_from_every_start(planner):
     outline = random_convex_polygon(9, np.random.default_rng(3), 0.03)
     response = planner(outline)
@@ -67,7 +77,7 @@ def test_random_part_plan_orients_from_every_start(planner):
 @pytest.mark.parametrize('points, fields, reason', [
     ([], {}, 'at least 3'),
     ([(0.0, 0.0), (0.01, 0.0)], {}, 'at least 3'),
-    ([(0.0, 0.0), (0.01, 0.01), (0.02, 0.02), (0.03, 0.03)], {}, 'collinear'),
+    ([(0.0, 0.0), (0.01, 0.01), (0.02, 0.02), (0.03, 0.03)], {}, 'on one line'),
     ([(0.0, 0.0), (float('nan'), 0.0), (0.0, 0.01)], {}, 'finite'),
     ([(0.0, 0.0), (float('inf'), 0.0), (0.0, 0.01)], {}, 'finite'),
     ([(0.0, 0.0), (0.01, 0.0), (0.0, 0.01)], {'action': 'push_grasp'}, 'push_grasp'),

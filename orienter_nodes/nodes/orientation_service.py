@@ -18,6 +18,10 @@ PARAMS = (
           'Largest number of outline points accepted in one request.', 3, 10_000_000),
     Param('max_hull_vertices', 1024,
           'Largest convex hull (vertices) the planner accepts.', 3, 100_000),
+    Param('symmetry_tolerance', 1e-5,
+          'Angles (rad) within which two squeeze steps count as equal when the symmetry period '
+          'is detected; outlines arrive as float32 (geometry_msgs/Point32), so keep it above '
+          'about 1e-6.', 1e-12, 1e-2),
     Param('max_angular_tolerance', 0.5,
           'Largest angular_tolerance (rad) a request may ask for.', 0.0, math.pi / 2),
 )
@@ -53,7 +57,8 @@ class _OrientationHandler:
                                   self.params['max_outline_points'])
         hull = convex_hull(points, max_points=self.params['max_outline_points'],
                            max_vertices=self.params['max_hull_vertices'])
-        plan = plan_orientation(SqueezeFunction(hull), angle_tolerance=tol)
+        squeeze = SqueezeFunction(hull, symmetry_tol=self.params['symmetry_tolerance'])
+        plan = plan_orientation(squeeze, angle_tolerance=tol)
         response.success = True
         response.gripper_angles = [float(a) for a in plan.gripper_angles]
         response.final_orientations = [float(a) for a in plan.final_orientations]

@@ -3,6 +3,10 @@
 Services (relative names, so a namespace or remap moves them):
 
 * ``plan_orientation`` (orienter_interfaces/srv/PlanOrientation): sensorless orienting plan.
+* ``plan_registration_mark`` (orienter_interfaces/srv/PlanRegistrationMark): registration mark
+  for k poses or a two-axis grasp.
+* ``plan_recognition`` (orienter_interfaces/srv/PlanRecognition): decision tree of grasps that
+  identifies a part of a known set and its orientation from jaw widths.
 * ``~/ping`` (std_srvs/srv/Trigger): health check for cell software; answers at once.
 
 Each service lives in its own module (``orientation_service`` ...) exposing
@@ -15,10 +19,10 @@ from __future__ import annotations
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
-from orienter_nodes.nodes import orientation_service
+from orienter_nodes.nodes import orientation_service, recognition_service, registration_service
 from orienter_nodes.nodes.common import declare_parameters, spin_node
 
-SERVICE_MODULES = (orientation_service,)
+SERVICE_MODULES = (orientation_service, registration_service, recognition_service)
 
 
 class PlannerNode(Node):
@@ -26,12 +30,12 @@ class PlannerNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('planner', **kwargs)
-        self.services = []
+        self.plan_services = []
         for module in SERVICE_MODULES:
             params = declare_parameters(self, module.PARAMS)
-            self.services.append(module.register(self, params))
+            self.plan_services.append(module.register(self, params))
         self.ping = self.create_service(Trigger, '~/ping', self._on_ping)
-        names = ', '.join(s.srv_name for s in self.services)
+        names = ', '.join(s.srv_name for s in self.plan_services)
         self.get_logger().info(f'planner ready: {names}')
 
     def _on_ping(self, request, response):

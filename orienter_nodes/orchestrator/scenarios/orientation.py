@@ -27,6 +27,11 @@ def distinct_mod(angles: np.ndarray, period: float, tol: float = ORIENTATION_TOL
     return max(1, int(np.count_nonzero(gaps > tol)))
 
 
+def _min_margin(margins) -> str:
+    finite = [m for m in margins if math.isfinite(m)]
+    return f'{math.degrees(min(finite)):.2f}°' if finite else 'any'
+
+
 def run(ctx: ScenarioContext) -> ScenarioResult:
     from orienter_interfaces.srv import PlanOrientation
     from orienter_nodes.nodes.common import part_msg
@@ -55,7 +60,7 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         lines.append(
             f'{name:<20} {response.hull_vertices:>4} {response.plan_length:>5}  {angles:<34} '
             f'{math.degrees(response.period):>6.1f}° {response.final_width * 1000:>9.3f} mm '
-            f'{math.degrees(min(response.step_margins)):>9.2f}°  '
+            f'{_min_margin(response.step_margins):>10}  '
             + (f'1 final orientation from {CHECK_STARTS} starts' if good
                else f'FAILED: {n_final} final orientations'))
         if ctx.plots:

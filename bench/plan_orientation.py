@@ -1,0 +1,135 @@
+#!/usr/bin/env python3
+"""Benchmark of sensorless orienting plans (issue 2, Deliver 8).
+
+Sections (each a function returning a Markdown section; add more, e.g. the DDS service latency,
+by appending to ``SECTIONS``):
+
+* ``hull_sizes``: in-process ``plan_orientation`` on random convex n-gons, n = 4, 8, ..., 1024
+  (whole pipeline: hull, d, Gamma, symmetry, Algorithm A, plan recovery);
+* ``point_clouds``: the same on 10^3, 10^4, 10^5 uniform random points in a square.
+
+Targets (issue 2 acceptance): a 64-vertex hull in under 1 ms, a 10^5-point input in under 100 ms
+(medians).  The exit status is 1 when a target is missed (``--no-check`` to report only).
+Writes the tables to ``bench/results/plan_orientation.md``.
+"""
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from orienter_nodes.geometry import shapes  # noqa: E402
+from orienter_nodes.geometry.hull import convex_hull  # noqa: E402
+from orienter_nodes.planning.orient import plan_orientation  # noqa: E402
+
+RESULTS = Path(__file__).resolve().parent / 'results' / 'plan_orientation.md'
+TARGETS_MS = {('hull_sizes', 64): 1.0, ('point_clouds', 100_000): 100.0}
+
+
+def time_calls(fn, repeats: int) -> tuple[float, float]:
+    """(median, p95) wall time of ``fn()`` in ms over ``repeats`` calls after one warm-up."""
+    fn()
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append((time.perf_counter() - t0) * 1e3)
+    times.sort()
+    return statistics.median(times), times[min(len(times) - 1, int(0.95 * len(times)))]
+
+
+def table(title: str, rows: list[dict], size_label: str) -> str:
+    """Markdown table: size, median, p95, ratio of the median to the previous size's, extras."""
+    lines = [f'### {title}', '',
+             f'| {size_label} | median (ms) | p95 (ms) | ratio to previous | hull | plan length |',
+             '|---:|---:|---:|---:|---:|---:|']
+    previous = None
+    for row in rows:
+        ratio = '' if previous is None else f"{row['median'] / previous:.2f}"
+        lines.append(f"| {row['size']} | {row['median']:.3f} | {row['p95']:.3f} | {ratio} | "
+                     f"{row['hull']} | {row['length']} |")
+        previous = row['median']
+    return '\n'.join(lines) + '\n'
+
+
+def hull_sizes(args) -> tuple[str, dict]:
+    """Plan time against hull size (random convex polygons, several shapes per size)."""
+    rng = np.random.default_rng(args.seed)
+    rows, medians = [], {}
+    for n in args.sizes:
+        polys = [shapes.random_convex_polygon(n, rng) for _ in range(args.shapes)]
+        samples = [time_calls(lambda p=p: plan_orientation(p), args.repeats) for p in polys]
+        median = statistics.median(s[0] for s in samples)
+        p95 = statistics.median(s[1] for s in samples)
+        lengths = sorted({plan_orientation(p).length for p in polys})
+        rows.append({'size': n, 'median': median, 'p95': p95, 'hull': n,
+                     'length': '-'.join(map(str, (lengths[0], lengths[-1])))
+                     if len(lengths) > 1 else lengths[0]})
+        medians[('hull_sizes', n)] = median
+    text = table(f'In-process plan time by hull size ({args.shapes} random convex polygons per '
+                 f'size, {args.repeats} calls each)', rows, 'hull vertices')
+    return text, medians
+
+
+def point_clouds(args) -> tuple[str, dict]:
+    """Plan time against the number of input points (uniform in the unit square)."""
+    rng = np.random.default_rng(args.seed + 1)
+    rows, medians = [], {}
+    for m in args.points:
+        cloud = rng.random((m, 2)) * 0.04
+        median, p95 = time_calls(lambda: plan_orientation(cloud), args.repeats)
+        rows.append({'size': m, 'median': median, 'p95': p95, 'hull': len(convex_hull(cloud)),
+                     'length': plan_orientation(cloud).length})
+        medians[('point_clouds', m)] = median
+    text = table(f'In-process plan time by input size (uniform random points, {args.repeats} '
+                 'calls each)', rows, 'input points')
+    return text, medians
+
+
+SECTIONS = [hull_sizes, point_clouds]
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--sizes', type=int, nargs='+',
+                        default=[4 * 2**k for k in range(9)], help='hull sizes (4 ... 1024)')
+    parser.add_argument('--points', type=int, nargs='+', default=[1000, 10_000, 100_000],
+                        help='input point counts')
+    parser.add_argument('--repeats', type=int, default=50, help='timed calls per case')
+    parser.add_argument('--shapes', type=int, default=5, help='random polygons per hull size')
+    parser.add_argument('--seed', type=int, default=2, help='random seed')
+    parser.add_argument('--output', type=Path, default=RESULTS, help='Markdown output file')
+    parser.add_argument('--no-check', action='store_true', help='do not fail on missed targets')
+    args = parser.parse_args(argv)
+
+    parts, medians = ['# plan_orientation benchmark', '',
+                      f'numpy {np.__version__}, Python {sys.version.split()[0]}; '
+                      'times are wall-clock per call.', ''], {}
+    for section in SECTIONS:
+        text, numbers = section(args)
+        print(text)
+        parts.append(text)
+        medians.update(numbers)
+    verdicts = []
+    for key, limit in TARGETS_MS.items():
+        if key in medians:
+            ok = medians[key] < limit
+            verdicts.append((ok, f'{key[0]} {key[1]}: median {medians[key]:.3f} ms, target < '
+                                 f'{limit:g} ms: {"PASS" if ok else "FAIL"}'))
+    parts.append('### Targets\n\n' + '\n'.join(f'* {v}' for _, v in verdicts) + '\n')
+    for _, v in verdicts:
+        print(v)
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.write_text('\n'.join(parts))
+    print(f'wrote {args.output}')
+    return 0 if args.no_check or all(ok for ok, _ in verdicts) else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

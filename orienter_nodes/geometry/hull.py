@@ -1,0 +1,173 @@
+"""Validated convex hull of a planar outline.
+
+A rigid part between parallel jaws behaves as its convex hull (rao.md 1.1, assumption 2), so every
+planner starts here.  The hull is Andrew's monotone chain, vectorised with numpy: after an
+Akl-Toussaint prefilter (points strictly inside the polygon of 8 extreme points cannot be hull
+vertices), each pass removes, all at once, every chain vertex that does not turn strictly left.
+Each removed point lies on or above the segment between two other input points, so it is not a
+hull vertex; removing several neighbours in one pass is safe for the same reason.  The passes stop
+when the chain is convex (a few passes for typical input); a plain monotone-chain loop finishes
+the rare input that needs more.
+"""
+
+import numpy as np
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.tolerances import AREA_RTOL, COLLINEAR_RTOL, LENGTH_RTOL
+
+MAX_POINTS = 100_000
+"""Default bound on the number of input points."""
+
+MAX_VERTICES = 1024
+"""Default bound on the number of hull vertices."""
+
+_PREFILTER_MIN_POINTS = 64
+_PREFILTER_DIRECTIONS = 8
+_MAX_VECTOR_PASSES = 48
+
+
+def convex_hull(points, *, max_points: int = MAX_POINTS,
+                max_vertices: int = MAX_VERTICES) -> np.ndarray:
+    """Return the convex hull of ``points`` as an (m, 2) float64 array, counter-clockwise.
+
+    The hull starts at the lexicographically smallest vertex and has no repeated or collinear
+    vertices (tolerances ``LENGTH_RTOL`` and ``COLLINEAR_RTOL`` relative to the bounding-box
+    diagonal).  Non-convex input gives its hull.
+
+    Raises ``InputError`` for: input that is not an (n, 2) array of numbers, NaN or inf, more
+    than ``max_points`` points, fewer than 3 distinct points, all points on one line (hull area at
+    most ``AREA_RTOL`` * diagonal**2), or a hull with more than ``max_vertices`` vertices.
+    """
+    pts = _validated_points(points, max_points, max_vertices)
+    if len(pts) < 3:
+        raise InputError(f'the outline has only {len(pts)} point(s); a part needs at least 3 '
+                         'points that are not all on one line')
+    x, y = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
+    scale = float(np.hypot(x.max() - x.min(), y.max() - y.min()))
+    area_tol = COLLINEAR_RTOL * scale * scale
+    if len(pts) > _PREFILTER_MIN_POINTS:
+        pts = _drop_interior_points(pts, x, y, area_tol)
+    pts = _sorted_distinct(pts)
+    if len(pts) < 3:
+        raise InputError(f'the outline has only {len(pts)} distinct point(s); a part needs at '
+                         'least 3 points that do not all lie on one line')
+    hull = _simplified(_monotone_chain(pts, area_tol), area_tol, LENGTH_RTOL * scale)
+    if len(hull) < 3 or polygon_area(hull) <= AREA_RTOL * scale * scale:
+        raise InputError(f'all {len(pts)} distinct points of the outline lie on one line (its '
+                         'convex hull has zero area); a part needs a two-dimensional outline')
+    if len(hull) > max_vertices:
+        raise InputError(f'the convex hull of the outline has {len(hull)} vertices; at most '
+                         f'{max_vertices} are allowed (simplify the outline)')
+    return hull
+
+
+def polygon_area(vertices: np.ndarray) -> float:
+    """Signed area of a polygon (shoelace formula); positive when counter-clockwise."""
+    x, y = vertices[:, 0], vertices[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def _validated_points(points, max_points: int, max_vertices: int) -> np.ndarray:
+    for name, bound in (('max_points', max_points), ('max_vertices', max_vertices)):
+        if not isinstance(bound, (int, np.integer)) or bound < 3:
+            raise InputError(f'{name} must be an integer >= 3, got {bound!r}')
+    try:
+        pts = np.asarray(points, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError('the outline must be a sequence of (x, y) number pairs; '
+                         f'it could not be read as numbers ({exc})') from None
+    if pts.ndim != 2 or pts.shape[1] != 2:
+        raise InputError('the outline must be a sequence of (x, y) points, i.e. an array of '
+                         f'shape (n, 2); got shape {pts.shape}')
+    if len(pts) > max_points:
+        raise InputError(f'the outline has {len(pts)} points; at most {max_points} are allowed')
+    if not np.isfinite(pts).all():
+        finite = np.isfinite(pts).all(axis=1)
+        bad = int(np.flatnonzero(~finite)[0])
+        raise InputError(f'point {bad} of the outline, {pts[bad].tolist()}, is not finite; '
+                         'every coordinate must be a finite number (no NaN or inf)')
+    return pts
+
+
+def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """z-component of (a - o) x (b - o), row-wise; positive for a left (CCW) turn."""
+    return ((a[..., 0] - o[..., 0]) * (b[..., 1] - o[..., 1])
+            - (a[..., 1] - o[..., 1]) * (b[..., 0] - o[..., 0]))
+
+
+def _drop_interior_points(pts: np.ndarray, x: np.ndarray, y: np.ndarray,
+                          area_tol: float) -> np.ndarray:
+    """Akl-Toussaint prefilter: drop points strictly inside the octagon of extreme points.
+
+    The extremes are those of x, y, x + y and x - y; coordinates are taken as contiguous arrays
+    (``x``, ``y``) and each octagon edge is one linear test: a few passes over the input.
+    """
+    s, t = x + y, x - y
+    extreme = np.array([np.argmin(y), np.argmax(t), np.argmax(x), np.argmax(s),
+                        np.argmax(y), np.argmin(t), np.argmin(x), np.argmin(s)])
+    keep = np.concatenate([[True], extreme[1:] != extreme[:-1]])
+    extreme = extreme[keep]
+    if len(extreme) > 1 and extreme[-1] == extreme[0]:
+        extreme = extreme[:-1]
+    if len(extreme) < 3:
+        return pts
+    corners = pts[extreme]
+    inside = None
+    for (ax, ay), (bx, by) in zip(corners, np.roll(corners, -1, axis=0)):
+        ex, ey = bx - ax, by - ay
+        # cross((b - a), (p - a)) > area_tol  <=>  ex * y - ey * x > area_tol + ex * ay - ey * ax
+        test = (ex * y - ey * x) > (area_tol + ex * ay - ey * ax)
+        inside = test if inside is None else inside & test
+    return pts[~inside]
+
+
+def _sorted_distinct(pts: np.ndarray) -> np.ndarray:
+    """Points sorted by (x, y) with exact duplicates removed."""
+    pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]
+    fresh = np.concatenate([[True], np.any(pts[1:] != pts[:-1], axis=1)])
+    return pts[fresh]
+
+
+def _monotone_chain(pts: np.ndarray, area_tol: float) -> np.ndarray:
+    """Counter-clockwise hull of sorted distinct points: lower chain, then upper chain."""
+    first, last = pts[0], pts[-1]
+    side = _cross(first, last, pts)
+    lower = _convex_chain(pts[side <= 0.0], area_tol)
+    upper = _convex_chain(pts[side >= 0.0][::-1], area_tol)
+    return np.concatenate([lower[:-1], upper[:-1]])
+
+
+def _convex_chain(chain: np.ndarray, area_tol: float) -> np.ndarray:
+    """Keep the vertices of an x-monotone chain that turn strictly left (one half-hull)."""
+    for _ in range(_MAX_VECTOR_PASSES):
+        if len(chain) < 3:
+            return chain
+        left = _cross(chain[:-2], chain[1:-1], chain[2:]) > area_tol
+        if left.all():
+            return chain
+        chain = chain[np.concatenate([[True], left, [True]])]
+    kept: list[np.ndarray] = []
+    for p in chain:
+        while len(kept) >= 2 and _cross(kept[-2], kept[-1], p) <= area_tol:
+            kept.pop()
+        kept.append(p)
+    return np.array(kept)
+
+
+def _simplified(hull: np.ndarray, area_tol: float, length_tol: float) -> np.ndarray:
+    """Drop hull vertices that repeat their predecessor or are collinear with their neighbours.
+
+    Dropping any vertices of a convex polygon leaves a convex polygon, so each pass drops all
+    flagged vertices at once; repeats go first, so that a doubled corner keeps one copy.
+    """
+    while len(hull) >= 3:
+        before, after = np.roll(hull, 1, axis=0), np.roll(hull, -1, axis=0)
+        drop = np.hypot(*(hull - before).T) <= length_tol
+        if not drop.any():
+            drop = _cross(before, hull, after) <= area_tol
+            if not drop.any():
+                break
+        if drop.all():
+            return hull[:0]
+        hull = hull[~drop]
+    return hull

@@ -1,0 +1,196 @@
+"""Goldberg's Algorithm A with plan recovery: the shortest sensorless squeeze plan (rao.md 3.1).
+
+An interval Phi = [b, c) is a run of consecutive steps of Gamma; its image Gamma(Phi) is the arc
+[first fixed point, last fixed point].  Algorithm A (rao.md 3.1):
+
+1. Phi_1 <- the widest single step;
+2. while |Phi_i| < T: Phi_{i+1} <- the widest interval with |Gamma(Phi_{i+1})| < |Phi_i|;
+
+and it is complete and optimal (its plan is the shortest; rao.md 3.1, Thm 14 for A').  A run of
+more than the m steps of one period has an image of at least T, so runs are at most m long and
+Phi_N, m steps wide, is exactly T.
+
+Each iteration is vectorised: the image of the run from step i to step j is A[j] - A[i] with A the
+unwrapped fixed points, so for every start i the furthest admissible end is one ``searchsorted``
+of A[i] + |Phi_i| in A; the widest run is then an ``argmax``.
+
+Plan recovery is eq. 3.1 [Gol92], with phi_j the left end of Phi_j:
+beta_N = 0,
+beta_j = Gamma(Phi_{j+1})_left - phi_j - (|Phi_j| - |Gamma(Phi_{j+1})|) / 2 + beta_{j+1},
+which centres the image of each stage inside the next interval; beta_N is executed first.  A
+squeeze by a gripper at beta maps the part orientation psi to beta + Gamma(psi - beta)
+(docs/conventions.md).
+
+With ``angle_tolerance`` tol > 0 every stage must satisfy |Gamma(Phi_{i+1})| + 2 tol <= |Phi_i|:
+the image then fits inside the next interval even if the gripper's rotation between the two
+squeezes is off by up to tol either way.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import TWO_PI, wrap
+from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.planning.squeeze import SqueezeFunction
+
+STRICT_SLACK = ANGLE_TOL
+"""|Gamma(Phi_{i+1})| < |Phi_i| is tested as |Gamma(Phi_{i+1})| <= |Phi_i| - STRICT_SLACK."""
+
+_TOLERANCE_SEARCH_STEPS = 40
+
+
+@dataclass(frozen=True)
+class OrientationPlan:
+    """A sensorless squeeze plan and what it guarantees.
+
+    * ``gripper_angles``: beta_N, ..., beta_1 in execution order (rad, world frame, [0, 2 pi)).
+    * ``final_orientations``: the part's orientation relative to the last gripper angle after the
+      plan, every symmetric copy in [0, 2 pi), sorted (spaced by ``period``).
+    * ``period``: T of Gamma (rad); the part ends in one orientation modulo T.
+    * ``final_width``: d at the final orientation: the jaw width read after the last squeeze.
+    * ``margins``: per executed step (aligned with ``gripper_angles``), the slack of eq. 3.1,
+      (|Phi_j| - |Gamma(Phi_{j+1})|) / 2: how far (rad) the gripper may rotate off the plan,
+      relative
+      to the previous squeeze, before that step can fail.  The first step acts on an unknown
+      orientation, so no error can hurt it: its margin is ``math.inf``.
+    * ``intervals``: Phi_1, ..., Phi_N of Algorithm A as (start, end) in rad, relative to the
+      gripper of that stage (``intervals[::-1]`` is aligned with ``gripper_angles``).
+    * ``images``: Gamma(Phi_j) as (first fixed point, last fixed point), same order as intervals.
+    """
+
+    gripper_angles: tuple[float, ...]
+    final_orientations: tuple[float, ...]
+    period: float
+    final_width: float
+    margins: tuple[float, ...]
+    intervals: tuple[tuple[float, float], ...]
+    images: tuple[tuple[float, float], ...]
+    angle_tolerance: float = 0.0
+
+    @property
+    def length(self) -> int:
+        """Number of squeezes N."""
+        return len(self.gripper_angles)
+
+
+def plan_orientation(squeeze_or_outline, *, angle_tolerance: float = 0.0) -> OrientationPlan:
+    """The shortest squeeze plan that leaves the part in one orientation modulo its period.
+
+    ``squeeze_or_outline`` is a ``SqueezeFunction`` or an outline accepted by ``convex_hull``.
+    Raises ``InputError`` for a bad outline, a bad ``angle_tolerance``, or a tolerance no plan can
+    absorb (the message gives the largest one that works).
+    """
+    squeeze = (squeeze_or_outline if isinstance(squeeze_or_outline, SqueezeFunction)
+               else SqueezeFunction.from_outline(squeeze_or_outline))
+    tol = _checked_tolerance(angle_tolerance)
+    stages = _algorithm_a(squeeze, tol)
+    if stages is None:
+        best = largest_angle_tolerance(squeeze)
+        raise InputError(
+            f'no squeeze plan absorbs an angle tolerance of {tol:.6g} rad '
+            f'({math.degrees(tol):.4g} deg) for this part; the largest tolerance that works is '
+            f'{best:.6g} rad ({math.degrees(best):.4g} deg)')
+    return _recover_plan(squeeze, stages, tol)
+
+
+def largest_angle_tolerance(squeeze: SqueezeFunction) -> float:
+    """The largest ``angle_tolerance`` (rad) any plan absorbs (``math.inf`` for 1-step plans).
+
+    Feasibility is monotone in the tolerance, so bisection finds it to ~1e-12 rad; the value
+    returned is the smallest margin of the plan found there, which is achievable exactly.
+    """
+    stages = _algorithm_a(squeeze, 0.0)
+    if len(stages) == 1:
+        return math.inf
+    lo, hi = 0.0, 0.5 * squeeze.period
+    for _ in range(_TOLERANCE_SEARCH_STEPS):
+        mid = 0.5 * (lo + hi)
+        if _algorithm_a(squeeze, mid) is None:
+            hi = mid
+        else:
+            lo = mid
+    plan = _recover_plan(squeeze, _algorithm_a(squeeze, lo), lo)
+    return float(min(plan.margins))
+
+
+def apply_plan(squeeze: SqueezeFunction, gripper_angles, psi0):
+    """Part orientation after squeezing at each gripper angle in turn (vectorised over psi0).
+
+    A squeeze at beta maps psi -> beta + Gamma(psi - beta) (docs/conventions.md).
+    """
+    psi = wrap(np.asarray(psi0, dtype=np.float64))
+    for beta in gripper_angles:
+        psi = wrap(beta + squeeze(psi - beta))
+    return psi
+
+
+def _checked_tolerance(angle_tolerance) -> float:
+    try:
+        tol = float(angle_tolerance)
+    except (TypeError, ValueError):
+        raise InputError('angle_tolerance must be a number (rad), got '
+                         f'{angle_tolerance!r}') from None
+    if not math.isfinite(tol) or tol < 0.0:
+        raise InputError(f'angle_tolerance must be a finite number >= 0 (rad), got {tol!r}')
+    return tol
+
+
+def _algorithm_a(squeeze: SqueezeFunction, tol: float) -> list[tuple[int, int]] | None:
+    """Stages (i, j) of Algorithm A: Phi = steps i..j (j unwrapped), or None if tol blocks it."""
+    b, a, c = squeeze.step_starts, squeeze.step_fixed, squeeze.step_ends
+    n = len(b)
+    per_period = max(1, round(n * squeeze.period / TWO_PI))
+    a_ext = np.concatenate([a, a + TWO_PI])
+    c_ext = np.concatenate([c, c + TWO_PI])
+    need = max(2.0 * tol, STRICT_SLACK)
+    first = int(np.argmax(c - b))
+    stages = [(first, first)]
+    width = c[first] - b[first]
+    start = np.arange(n)
+    while width < squeeze.period - ANGLE_TOL:
+        if width < need:
+            return None
+        end = np.searchsorted(a_ext, a + (width - need), side='right') - 1
+        end = np.minimum(end, start + per_period - 1)
+        widths = c_ext[end] - b
+        best = int(np.argmax(widths))
+        if widths[best] <= width + ANGLE_TOL:
+            return None
+        stages.append((best, int(end[best])))
+        width = widths[best]
+    return stages
+
+
+def _recover_plan(squeeze: SqueezeFunction, stages: list[tuple[int, int]],
+                  tol: float) -> OrientationPlan:
+    """Gripper angles by eq. 3.1, the final orientations and the margins."""
+    b, a, c = squeeze.step_starts, squeeze.step_fixed, squeeze.step_ends
+    n = len(b)
+    a_ext = np.concatenate([a, a + TWO_PI])
+    c_ext = np.concatenate([c, c + TWO_PI])
+    intervals = [(float(b[i]), float(c_ext[j])) for i, j in stages]
+    images = [(float(a[i]), float(a_ext[j])) for i, j in stages]
+    betas = [0.0]                               # beta_N, then beta_{N-1}, ..., beta_1
+    slacks = []
+    for k in range(len(stages) - 2, -1, -1):
+        phi_left, phi_right = intervals[k]
+        image_left, image_right = images[k + 1]
+        slack = 0.5 * ((phi_right - phi_left) - (image_right - image_left))
+        betas.append(image_left - phi_left - slack + betas[-1])
+        slacks.append(slack)
+    period = squeeze.period
+    copies = round(TWO_PI / period)
+    final = np.sort(wrap(a[stages[0][0]] + period * np.arange(copies)))
+    return OrientationPlan(
+        gripper_angles=tuple(float(x) for x in wrap(np.array(betas))),
+        final_orientations=tuple(float(x) for x in final),
+        period=float(period),
+        final_width=float(squeeze.diameter(a[stages[0][0]])),
+        margins=(math.inf, *slacks),
+        intervals=tuple(intervals),
+        images=tuple(images),
+        angle_tolerance=tol,
+    )

@@ -1,0 +1,185 @@
+"""Diameter function: exactness, period, Cauchy, symmetrization (E21), E3 and Lemma 2 counts."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from orienter_nodes.geometry import shapes
+from orienter_nodes.geometry.diameter import DiameterFunction
+from orienter_nodes.geometry.hull import convex_hull
+
+polygons = st.builds(
+    lambda n, seed: shapes.random_convex_polygon(n, np.random.default_rng(seed)),
+    st.integers(3, 12), st.integers(0, 2**32 - 1))
+grid_hulls = st.lists(st.tuples(st.integers(-6, 6), st.integers(-6, 6)), min_size=3,
+                      max_size=12).filter(lambda p: len({(x, y) for x, y in p}) >= 3)
+
+
+def brute_width(vertices, phi):
+    """y-extent of R(phi) v (docs/conventions.md), by direct projection of every vertex."""
+    v = np.asarray(vertices, dtype=float)
+    y = np.sin(phi)[:, None] * v[None, :, 0] + np.cos(phi)[:, None] * v[None, :, 1]
+    return y.max(axis=1) - y.min(axis=1)
+
+
+def hull_or_none(points):
+    try:
+        return convex_hull(points)
+    except ValueError:
+        return None
+
+
+def symmetrization(hull):
+    """(P + (-P)) / 2: the zonogon with edges +-e_j / 2 sorted by direction (rao.md E21)."""
+    e = np.roll(hull, -1, axis=0) - hull
+    edges = np.concatenate([e, -e]) / 2.0
+    edges = edges[np.argsort(np.arctan2(edges[:, 1], edges[:, 0]))]
+    return np.cumsum(edges, axis=0)
+
+
+PHI = np.random.default_rng(0).uniform(-10.0, 10.0, 400)
+
+
+@settings(max_examples=60)
+@given(polygons)
+def test_exact_pieces_equal_brute_force_projection(poly):
+    d = DiameterFunction(convex_hull(poly))
+    np.testing.assert_allclose(d(PHI), brute_width(poly, PHI), rtol=0, atol=1e-12)
+
+
+@settings(max_examples=60)
+@given(grid_hulls)
+def test_exact_pieces_on_degenerate_grid_polygons(points):
+    hull = hull_or_none(points)
+    if hull is None:
+        return
+    d = DiameterFunction(hull)
+    np.testing.assert_allclose(d(PHI), brute_width(points, PHI), rtol=0, atol=1e-11)
+
+
+@settings(max_examples=60)
+@given(polygons)
+def test_period_pi(poly):
+    d = DiameterFunction(convex_hull(poly))
+    np.testing.assert_allclose(d(PHI + math.pi), d(PHI), rtol=0, atol=1e-12)
+
+
+@settings(max_examples=40)
+@given(polygons)
+def test_cauchy_integral_is_perimeter(poly):
+    d = DiameterFunction(convex_hull(poly))
+    phi = np.linspace(0.0, math.pi, 20001)
+    integral = np.trapezoid(d(phi), phi)
+    e = np.diff(np.vstack([poly, poly[:1]]), axis=0)
+    assert integral == pytest.approx(np.hypot(*e.T).sum(), rel=1e-6)
+    assert d.perimeter == pytest.approx(np.hypot(*e.T).sum(), rel=1e-12)
+
+
+@settings(max_examples=60)
+@given(polygons)
+def test_central_symmetrization_and_reflection_have_the_same_d(poly):
+    hull = convex_hull(poly)
+    d = DiameterFunction(hull)
+    np.testing.assert_allclose(DiameterFunction(convex_hull(symmetrization(hull)))(PHI), d(PHI),
+                               rtol=0, atol=1e-12)
+    np.testing.assert_allclose(DiameterFunction(convex_hull(-hull))(PHI), d(PHI), rtol=0,
+                               atol=1e-12)
+
+
+def local_extrema_by_dense_scan(d, samples=200_000):
+    """Independent oracle for counts: strict local extrema of brute-force samples over [0, pi)."""
+    phi = np.linspace(0.0, math.pi, samples, endpoint=False)
+    y = brute_width(d.hull, phi)
+    left, right = np.roll(y, 1), np.roll(y, -1)
+    return phi[(y < left) & (y <= right)], phi[(y > left) & (y >= right)]
+
+
+@settings(max_examples=25)
+@given(polygons)
+def test_extrema_alternate_and_match_a_dense_scan(poly):
+    d = DiameterFunction(convex_hull(poly))
+    mins, maxs = d.minima(), d.maxima()
+    assert 1 <= len(mins) == len(maxs) <= len(poly)
+    both = np.sort(np.concatenate([mins, maxs]))
+    kinds = np.isin(both, mins)
+    assert np.all(kinds[1:] != kinds[:-1]), 'minima and maxima alternate'
+    scan_min, scan_max = local_extrema_by_dense_scan(d)
+    assert len(scan_min) == len(mins) and len(scan_max) == len(maxs)
+    np.testing.assert_allclose(scan_min, mins, atol=1e-4)
+    np.testing.assert_allclose(scan_max, maxs, atol=1e-4)
+    # minima are breakpoints (Thm 3) and d' changes sign there
+    assert np.all(np.isin(mins, d.breakpoints))
+    assert np.all(d.derivative(mins) > 0) and np.all(d.derivative(mins - 1e-6) < 0)
+
+
+def parallel_pairs(hull):
+    e = np.roll(hull, -1, axis=0) - hull
+    g = np.mod(np.arctan2(e[:, 1], e[:, 0]), math.pi)
+    g = np.where(g > math.pi - 1e-9, 0.0, g)
+    return sum(1 for i in range(len(g)) for j in range(i + 1, len(g)) if abs(g[i] - g[j]) < 1e-9)
+
+
+def test_e3_obtuse_triangle_one_minimum_two_kinks():
+    tri = np.array([(0.0, 0.0), (4.0, 0.0), (5.0, 1.0)])   # obtuse at (4, 0); long side 0 -> 2
+    d = DiameterFunction(convex_hull(tri))
+    assert len(d.minima()) == 1 and len(d.kinks()) == 2
+    long_side = math.atan2(1.0, 5.0)                        # edge direction gamma
+    assert d.minima()[0] == pytest.approx(math.pi - long_side)   # flush at phi = -gamma mod pi
+    assert d(d.minima()[0]) == pytest.approx(4.0 * 1.0 / math.hypot(5.0, 1.0))
+
+
+def test_right_triangle_legs_are_kinks_not_minima():
+    """3-4-5 triangle: with a leg flush the opposite vertex is over its end (rao.md 1.6)."""
+    d = DiameterFunction(convex_hull(shapes.triangle_345(1.0)))
+    assert len(d.minima()) == 1 and len(d.kinks()) == 2
+    assert d(d.minima()[0]) == pytest.approx(12.0 / 5.0)
+
+
+@pytest.mark.parametrize('name, outline, n_minus_p', [
+    ('parallelogram', [(0, 0), (3, 0), (4, 2), (1, 2)], 2),
+    ('rectangle', shapes.rectangle(2.0, 1.0), 2),
+    ('triangle', [(0, 0), (3, 0), (1, 2)], 3),
+    ('trapezium', [(0, 0), (5, 0), (3, 2), (1, 2)], 3),
+    ('(5,2)-gon', [(0, 0), (2, 0), (3, 1), (3, 1.5), (1.5, 1.5)], 3),
+    ('(6,3)-gon', shapes.regular_polygon(6), 3),
+    ('regular pentagon', shapes.regular_polygon(5), 5),
+])
+def test_lemma2_minima_plus_kinks(name, outline, n_minus_p):
+    hull = convex_hull(outline)
+    d = DiameterFunction(hull)
+    assert len(hull) - parallel_pairs(hull) == n_minus_p
+    assert len(d.minima()) + len(d.kinks()) == n_minus_p
+
+
+@settings(max_examples=60)
+@given(grid_hulls)
+def test_lemma2_on_grid_polygons(points):
+    hull = hull_or_none(points)
+    if hull is None:
+        return
+    d = DiameterFunction(hull)
+    assert len(d.minima()) + len(d.kinks()) == len(hull) - parallel_pairs(hull)
+
+
+@pytest.mark.parametrize('n', [3, 4, 7, 12, 64, 256])
+def test_random_convex_polygon_has_exactly_n_vertices(n):
+    poly = shapes.random_convex_polygon(n, np.random.default_rng(n), radius=2.0)
+    assert len(convex_hull(poly)) == n
+    assert np.hypot(*(poly - poly.mean(axis=0)).T).max() == pytest.approx(2.0)
+
+
+def test_default_part_set():
+    parts = shapes.default_part_set(0.05)
+    assert list(parts) == ['rectangle_2to1', 'triangle_345', 'l_shape', 'isosceles_trapezoid',
+                           'regular_triangle', 'square', 'regular_pentagon', 'regular_hexagon',
+                           'random_12gon']
+    hull_sizes = {name: len(convex_hull(p)) for name, p in parts.items()}
+    assert hull_sizes == {'rectangle_2to1': 4, 'triangle_345': 3, 'l_shape': 5,
+                          'isosceles_trapezoid': 4, 'regular_triangle': 3, 'square': 4,
+                          'regular_pentagon': 5, 'regular_hexagon': 6, 'random_12gon': 12}
+    for outline in parts.values():
+        assert 0.02 <= np.ptp(outline, axis=0).max() <= 0.05
+    again = shapes.default_part_set(0.05)['random_12gon']
+    np.testing.assert_array_equal(parts['random_12gon'], again)
