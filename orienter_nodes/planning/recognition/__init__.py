@@ -1,0 +1,22 @@
+"""Part recognition with the jaw-width sensor (rao.md ch. 2, SHAPE): ROS-free core.
+
+``plan_recognition`` builds a decision tree of grasps that identifies a part from a known set and
+its orientation; ``online`` walks it with measured widths.  Modules: ``sensor``
+(sigma = d o Gamma), ``stable_graph`` (graph of stable diameters, R(e)), ``suboptimal`` /
+``optimal`` (planners), ``twins`` (pseudo-twins, R2, Theorem 4), ``tree`` (the executable
+plan), ``validate`` (request checks).
+"""
+
+from orienter_nodes.planning.recognition.online import (
+    AnalyticGripper, Identification, OnlineRecognizer, UnexpectedWidth, identify, run_plan)
+from orienter_nodes.planning.recognition.plan import (
+    RecognitionPlan, plan_from_sensors, plan_recognition)
+from orienter_nodes.planning.recognition.sensor import (
+    SensorFunction, from_rao_angle, to_rao_angle)
+from orienter_nodes.planning.recognition.tree import Candidate, RecognitionTree, TreeNode
+
+__all__ = [
+    'AnalyticGripper', 'Candidate', 'Identification', 'OnlineRecognizer', 'RecognitionPlan',
+    'RecognitionTree', 'SensorFunction', 'TreeNode', 'UnexpectedWidth', 'from_rao_angle',
+    'identify', 'plan_from_sensors', 'plan_recognition', 'run_plan', 'to_rao_angle',
+]

@@ -1,0 +1,136 @@
+"""Top-level entry: ``plan_recognition`` (rao.md 2.2) and the plan it returns."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.planning.recognition.builder import TreeBuilder
+from orienter_nodes.planning.recognition.optimal import (
+    OPTIMAL_MAX_CLIQUE, OPTIMAL_MAX_STATES, OptimalPlanner)
+from orienter_nodes.planning.recognition.sensor import SensorFunction
+from orienter_nodes.planning.recognition.stable_graph import StableDiameterGraph
+from orienter_nodes.planning.recognition.suboptimal import suboptimal_policy
+from orienter_nodes.planning.recognition.tree import RecognitionTree
+from orienter_nodes.planning.recognition.twins import (
+    CONSTANT_REASON, IndistinguishableGroup, PseudoTwinPair, leaf_reason, pseudo_twin_pairs,
+    true_twin_groups)
+from orienter_nodes.planning.recognition.validate import (
+    MAX_FACES, MAX_PARTS, PLANNERS, PartsArg, check_positive, validate_request)
+
+
+@dataclass
+class RecognitionPlan:
+    """A recognition plan and what it found about the part set."""
+
+    names: list[str]
+    tree: RecognitionTree
+    groups: list[IndistinguishableGroup]
+    pseudo_twins: list[PseudoTwinPair]
+    graph: StableDiameterGraph
+    planner: str
+    tolerance: float
+    seconds: float
+
+    @property
+    def depth(self) -> int:
+        """Longest grasp sequence (the grasp length max_i X_i of Sec. 2.2.2)."""
+        return self.tree.depth()
+
+    @property
+    def n_stable(self) -> int:
+        """Stable orientations in [0, pi) over all parts (the dissertation's n)."""
+        return sum(s.n_stable for s in self.graph.sensors)
+
+    @property
+    def n_vertices(self) -> int:
+        """Vertices of the graph (stable orientations modulo each part's period)."""
+        return self.graph.n_vertices
+
+    @property
+    def largest_clique(self) -> int:
+        """q: the largest set of stable orientations one first reading leaves."""
+        return max(len(c) for c in self.graph.clusters(range(self.graph.n_vertices)))
+
+
+def _groups_from_leaves(tree: RecognitionTree, exact: list[IndistinguishableGroup]
+                        ) -> list[IndistinguishableGroup]:
+    out: list[IndistinguishableGroup] = list(exact)
+    covered = [set(g.parts) for g in exact]
+    seen: set[tuple[str, ...]] = set()
+    for i in tree.leaves():
+        node = tree.nodes[i]
+        parts = tuple(sorted(node.parts))
+        if len(parts) < 2 or parts in seen or any(set(parts) <= c for c in covered):
+            continue
+        seen.add(parts)
+        exact_group = node.reason == CONSTANT_REASON
+        out.append(IndistinguishableGroup(parts, node.reason, exact=exact_group))
+    return out
+
+
+def plan_from_sensors(names: Sequence[str], sensors: Sequence[SensorFunction], *,
+                      tolerance: float = 0.0, planner: str = 'suboptimal',
+                      max_clique: int = OPTIMAL_MAX_CLIQUE,
+                      max_states: int = OPTIMAL_MAX_STATES,
+                      twins: Sequence[IndistinguishableGroup] = (),
+                      report_pseudo_twins: bool = True) -> RecognitionPlan:
+    """Plan from sensor functions (e.g. step functions known only by their steps, rao.md E10)."""
+    if planner not in PLANNERS:
+        raise InputError(f'unknown planner {planner!r}; choose one of {", ".join(PLANNERS)}')
+    if not math.isfinite(tolerance) or tolerance < 0:
+        raise InputError(f'the sensor tolerance must be a finite width >= 0, got {tolerance!r}')
+    check_positive(max_clique=max_clique, max_states=max_states)
+    names = list(names)
+    if not names or len(names) != len(sensors):
+        raise InputError(f'need one name per sensor function and at least one part; got '
+                         f'{len(names)} names for {len(sensors)} sensor functions')
+    if len(set(names)) != len(names):
+        raise InputError('duplicate part names; every part needs its own name')
+    start = time.perf_counter()
+    graph = StableDiameterGraph(sensors, tolerance)
+    if planner == 'optimal':
+        policy = OptimalPlanner(graph, max_clique, max_states).policy
+    else:
+        policy = suboptimal_policy(graph)
+    tree = TreeBuilder(graph, names, policy, leaf_reason(graph, names, list(twins))).build()
+    groups = _groups_from_leaves(tree, list(twins))
+    pairs = pseudo_twin_pairs(graph, names) if report_pseudo_twins else []
+    return RecognitionPlan(list(names), tree, groups, pairs, graph, planner, float(tolerance),
+                           time.perf_counter() - start)
+
+
+def plan_recognition(parts: PartsArg | Mapping[str, object], *, tolerance: float = 0.0,
+                     planner: str = 'suboptimal', max_parts: int = MAX_PARTS,
+                     max_faces: int = MAX_FACES, max_clique: int = OPTIMAL_MAX_CLIQUE,
+                     max_states: int = OPTIMAL_MAX_STATES,
+                     report_pseudo_twins: bool = True) -> RecognitionPlan:
+    """Plan how to recognise a part from a known set with the jaw-width sensor (rao.md 2.2).
+
+    ``parts`` maps names to outlines (points in the part frame, any order; the hull is used), or is
+    a list of (name, outline) pairs.  ``tolerance`` is the sensor resolution eps of Sec. 2.2.3:
+    widths closer than eps count as one reading, and the plan is guaranteed for reading errors
+    below eps / 2.  ``planner`` is 'suboptimal' (O(n^2 log n)) or 'optimal' (OPT_GRASP, bounded by
+    ``max_clique`` and ``max_states``).  Raises InputError for a request it cannot plan.
+
+    Each tree node says how far to *rotate the gripper* (counter-clockwise, relative to the previous
+    grasp) before squeezing; with the part at relative orientation phi that squeeze leaves it at
+    Gamma(phi - rotate_by), i.e. the dissertation's grasp angle is alpha = -rotate_by (``sensor``).
+    Leaves give the orientation relative to the gripper at the last grasp, modulo the part's
+    period.
+    """
+    from orienter_nodes.planning.squeeze import SqueezeFunction
+
+    check_positive(max_parts=max_parts, max_faces=max_faces)
+    names, outlines = validate_request(parts, tolerance, planner, max_parts, max_faces)
+    start = time.perf_counter()
+    sensors = [SensorFunction.from_squeeze(SqueezeFunction(h)) for h in outlines]
+    twins = true_twin_groups(names, outlines)
+    plan = plan_from_sensors(names, sensors, tolerance=float(tolerance), planner=planner,
+                             max_clique=max_clique, max_states=max_states, twins=twins,
+                             report_pseudo_twins=report_pseudo_twins)
+    plan.seconds = time.perf_counter() - start
+    return plan

@@ -1,0 +1,248 @@
+"""Parts a plan cannot (or can only just) tell apart.
+
+* **Pseudo-twins** (rao.md 2.2.1, Lemma 6): vertices u, v of different parts with R((u, v)) = {};
+  u and v witness that the parts are sigma-equivalent, and no single grasp separates them there.
+  Sec. 2.2.6 separates them with two grasps when R2((u, v)) is not empty:
+  R2 = union over migrations of M(u, w, v, x) x R((w, x)), with the vertex migration range
+  M(u, w) = the rotations that send u to w (one step of Gamma_u) and M(u, w, v, x) =
+  M(u, w) intersected with M(v, x).
+* **True twins** (Theorem 4): parts with the same diameter function up to a rotation, i.e. the same
+  cyclic ANGLES and PARTIALS.  Every grasp reads the same width on both from matching orientations,
+  so no plan of any length can separate them.  Detected exactly from the hull edges.
+
+Angles are gripper rotations delta in our convention (alpha_rao = -delta, see ``sensor``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from orienter_nodes.geometry.angles import wrap_signed
+from orienter_nodes.geometry.hull import convex_hull
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, LENGTH_RTOL
+from orienter_nodes.planning.recognition.sensor import HALF_TURN
+from orienter_nodes.planning.recognition.stable_graph import IntervalSet, StableDiameterGraph
+
+
+# --------------------------------------------------------------------------- Theorem 4
+@dataclass(frozen=True)
+class EdgeData:
+    """ANGLES (edge orientations mod pi, sorted) and PARTIALS (total length at each) of a part."""
+
+    angles: np.ndarray
+    partials: np.ndarray
+
+    @property
+    def perimeter(self) -> float:
+        """Sum of the partials (Cauchy: also the integral of d over a half-turn)."""
+        return float(np.sum(self.partials))
+
+
+def edge_data(outline) -> EdgeData:
+    """ANGLES and PARTIALS of the convex hull of ``outline`` (rao.md 2.1.2)."""
+    hull = convex_hull(outline)
+    e = np.roll(hull, -1, axis=0) - hull
+    length = np.hypot(e[:, 0], e[:, 1])
+    ang = np.arctan2(e[:, 1], e[:, 0]) % HALF_TURN
+    ang = np.where(HALF_TURN - ang < ANGLE_TOL, 0.0, ang)
+    order = np.argsort(ang)
+    ang, length = ang[order], length[order]
+    angles: list[float] = []
+    partials: list[float] = []
+    for a, l in zip(ang, length):
+        if angles and a - angles[-1] < ANGLE_TOL:
+            partials[-1] += l
+        else:
+            angles.append(float(a))
+            partials.append(float(l))
+    if len(angles) > 1 and angles[0] + HALF_TURN - angles[-1] < ANGLE_TOL:
+        partials[0] += partials.pop()
+        angles.pop()
+    return EdgeData(np.asarray(angles), np.asarray(partials))
+
+
+def diameter_rotation(p: EdgeData, q: EdgeData) -> float | None:
+    """rho with ANGLES(Q) = ANGLES(P) + rho (mod pi) and equal PARTIALS, or None (Theorem 4)."""
+    m = p.angles.size
+    tol = LENGTH_RTOL * max(p.perimeter, q.perimeter)
+    if m != q.angles.size or abs(p.perimeter - q.perimeter) > tol * m:
+        return None
+    if np.any(np.abs(np.sort(p.partials) - np.sort(q.partials)) > tol):
+        return None
+    for k in range(m):
+        rho = (q.angles[k] - p.angles[0]) % HALF_TURN
+        qa = np.roll(q.angles, -k)
+        qp = np.roll(q.partials, -k)
+        da = (qa - p.angles - rho + HALF_TURN / 2) % HALF_TURN - HALF_TURN / 2
+        if np.all(np.abs(da) < ANGLE_TOL * 10) and np.all(np.abs(qp - p.partials) <= tol):
+            return float(wrap_signed(rho, HALF_TURN))
+    return None
+
+
+@dataclass(frozen=True)
+class IndistinguishableGroup:
+    """Parts the plan may end on together, and why."""
+
+    parts: tuple[str, ...]
+    reason: str
+    exact: bool
+
+
+def true_twin_groups(names: Sequence[str], outlines: Sequence) -> list[IndistinguishableGroup]:
+    """Groups of parts with identical diameter functions (Theorem 4), found exactly."""
+    data = [edge_data(o) for o in outlines]
+    root = list(range(len(names)))
+    rot: dict[tuple[int, int], float] = {}
+
+    def find(i: int) -> int:
+        while root[i] != i:
+            root[i] = root[root[i]]
+            i = root[i]
+        return i
+
+    key = [round(d.perimeter, 6) for d in data]       # bucket: equal perimeter is necessary
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
+            if abs(data[i].perimeter - data[j].perimeter) > 1e-6 * max(1.0, key[i]):
+                continue
+            r = diameter_rotation(data[i], data[j])
+            if r is not None:
+                rot[(i, j)] = r
+                root[find(j)] = find(i)
+    groups: dict[int, list[int]] = {}
+    for i in range(len(names)):
+        groups.setdefault(find(i), []).append(i)
+    out = []
+    for members in groups.values():
+        if len(members) < 2:
+            continue
+        parts = tuple(names[i] for i in members)
+        rots = ', '.join(f'{names[j]} = {names[i]} turned by {math.degrees(r):.3f} deg'
+                         for (i, j), r in rot.items() if i in members)
+        out.append(IndistinguishableGroup(parts, (
+            'identical diameter functions (Theorem 4: same ANGLES and PARTIALS; '
+            f'{rots}); every grasp reads the same width on them, so no plan can separate them'),
+            exact=True))
+    return out
+
+
+# --------------------------------------------------------------------------- R2 (Sec. 2.2.6)
+def migration_range(graph: StableDiameterGraph, u: int, w: int) -> IntervalSet:
+    """M(u, w): gripper rotations that send vertex u to vertex w (one step of Gamma_u)."""
+    ei = graph.elementary_intervals([u])
+    return IntervalSet.from_mask(ei.lo, ei.hi, ei.outcome[0] == w)
+
+
+@dataclass(frozen=True)
+class SecondGraspSet:
+    """R2((u, v)) as a union of products M(u, w, v, x) x R((w, x))."""
+
+    products: tuple[tuple[int, int, IntervalSet, IntervalSet], ...]
+
+    @property
+    def empty(self) -> bool:
+        """True when no two-grasp sequence separates the pair."""
+        return not self.products
+
+    def contains(self, first: float, second: float) -> bool:
+        """True when rotating by ``first`` then ``second`` separates the pair."""
+        return any(m.contains(first) and r.contains(second) for _, _, m, r in self.products)
+
+    def example(self) -> tuple[float, float]:
+        """A robust pair: middles of the widest pieces of the first product."""
+        _, _, m, r = max(self.products, key=lambda t: min(t[2].widest()[1], t[3].widest()[1]))
+        return m.widest()[0], r.widest()[0]
+
+
+def second_grasp_breaking_set(graph: StableDiameterGraph, u: int, v: int) -> SecondGraspSet:
+    """R2((u, v)) by edge migrations (Sec. 2.2.6, 'Computation of the R2(e)')."""
+    pu, pv = int(graph.part[u]), int(graph.part[v])
+    products = []
+    for w in range(graph.offset[pu], graph.offset[pu + 1]):
+        muw = migration_range(graph, u, w)
+        if muw.empty:
+            continue
+        for x in range(graph.offset[pv], graph.offset[pv + 1]):
+            m = muw.intersect(migration_range(graph, v, x))
+            if m.empty or w == x:
+                continue
+            r = graph.breaking_set(w, x)
+            if not r.empty:
+                products.append((int(w), int(x), m, r))
+    return SecondGraspSet(tuple(products))
+
+
+@dataclass(frozen=True)
+class PseudoTwinPair:
+    """Vertices of two parts that witness sigma-equivalence (R(e) empty)."""
+
+    part_a: str
+    orientation_a: float
+    part_b: str
+    orientation_b: float
+    separation: tuple[float, float] | None
+
+    @property
+    def separable(self) -> bool:
+        """True when a two-grasp sequence (R2) separates the pair."""
+        return self.separation is not None
+
+
+def pseudo_twin_pairs(graph: StableDiameterGraph, names: Sequence[str]) -> list[PseudoTwinPair]:
+    """Every witnessing pair (Lemma 6: R(e) = {}), with an R2 separation where one exists."""
+    out = []
+    for comp in graph.clusters(range(graph.n_vertices)):
+        for i, u in enumerate(comp):
+            for v in comp[i + 1:]:
+                if graph.part[u] == graph.part[v] or not graph.breaking_set(u, v).empty:
+                    continue
+                r2 = second_grasp_breaking_set(graph, u, v)
+                out.append(PseudoTwinPair(
+                    names[graph.part[u]], float(graph.orientation[u]),
+                    names[graph.part[v]], float(graph.orientation[v]),
+                    None if r2.empty else r2.example()))
+    return out
+
+
+def same_constant_sensor(graph: StableDiameterGraph, parts: Sequence[int]) -> bool:
+    """True when all ``parts`` read one and the same width after every grasp (sigma constant).
+
+    Then every grasp sequence reads the same widths on all of them: no plan can separate them.
+    """
+    widths = np.concatenate([graph.sensors[p].class_width for p in parts])
+    return bool(np.ptp(widths) < graph.resolution)
+
+
+CONSTANT_REASON = ('each reads the same width after every grasp (one stable width, constant '
+                   'sensor function), so no plan can separate them')
+
+
+def leaf_reason(graph: StableDiameterGraph, names: Sequence[str],
+                twins: Sequence[IndistinguishableGroup]):
+    """Explain why a leaf holding several candidates could not be refined."""
+    exact = [set(g.parts) for g in twins]
+
+    def reason(state: Sequence[int]) -> str:
+        parts = sorted({names[graph.part[v]] for v in state})
+        if len(state) < 2:
+            return ''
+        if len(parts) == 1:
+            return (f'{parts[0]} identified; its orientation is one of {len(state)} that no '
+                    'grasp or two-grasp sequence tells apart')
+        if any(set(parts) <= g for g in exact):
+            return 'identical diameter functions (Theorem 4): no plan can separate them'
+        if same_constant_sensor(graph, sorted({int(graph.part[v]) for v in state})):
+            return CONSTANT_REASON
+        pairs = [(u, v) for i, u in enumerate(state) for v in state[i + 1:]
+                 if graph.part[u] != graph.part[v]]
+        if all(graph.breaking_set(u, v).empty for u, v in pairs):
+            return ('pseudo-twins at their witnessing orientations: R(e) is empty for every '
+                    'pair and no two-grasp sequence (R2, rao.md 2.2.6) separates them')
+        return (f'every grasp and two-grasp sequence reads widths that chain within the sensor '
+                f'tolerance {graph.resolution:.3g} across them')
+
+    return reason

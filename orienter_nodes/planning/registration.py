@@ -1,0 +1,490 @@
+"""Registration-mark placement: the point of a part whose images under k poses lie farthest apart.
+
+rao.md 3.7 (dissertation Sec. 3.6, Eqs. 3.2-3.3): given rigid poses T_1..T_k, find
+
+    p0 = argmax_{p in P} M(p),   M(p) = min_{i<j} d_ij(p),   d_ij(p) = |T_i p - T_j p|^2.
+
+For rigid planar motions every squared distance function is d_ij = A |p|^2 + D x + E y + F with
+A = 2 (1 - cos(theta_i - theta_j)) >= 0 (Sec. 3.6.2, "A = B and C = 0"), so each d_ij is either
+constant (equal rotations) or strictly convex.  Instead of building the minimization diagram
+(Lemmas 26-27, Thm 20) this module uses an equally exact candidate method.  The maximum of M over
+the closed polygon is attained at one of
+
+1. a polygon vertex;
+2. a point of a polygon edge where two distance functions are equal (a root of a quadratic);
+3. a triple point d_a = d_b = d_c inside the polygon (radical line of the two circles
+   d_a = d_b and d_a = d_c, intersected with one of them).
+
+Why nothing else: at an interior local maximum p with value v, a neighbourhood of p lies in the
+union of the closed discs {d <= v} of the active functions, and p is on the boundary of each.
+One or two strictly convex discs cannot cover a neighbourhood of a common boundary point (a
+direction leaves both), so at least three functions are active, or an active function is
+constant, in which case M <= that constant everywhere and the value is also reached at a vertex,
+an edge crossing or a triple point.  On an edge, M is a minimum of convex quadratics in the edge
+parameter, so its maxima are crossings or end points.  Consequently the critical points of d_a
+along an arc d_a = d_b (the Lagrange quartic of Sec. 3.6.2, Eq. 3.4) are never strict maxima of
+M and are not needed.  Every candidate is a closed-form point and M is evaluated exactly there,
+so the best candidate is the optimum up to floating-point rounding.
+
+Rods (two-point outlines) are solved by parabola envelopes in `orienter_nodes.planning.rod_mark`.
+The admissible region {M > sensor accuracy} (Sec. 3.6.4) is returned as an exact predicate plus
+a raster estimate of its area at a stated resolution (`AdmissibleRegion`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import math
+from typing import Sequence
+
+import numpy as np
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.hull import polygon_area
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, LENGTH_RTOL
+
+MAX_POSES = 16
+"""Default upper bound on k; the candidate count grows like k^6 / 48 (triples of pairs)."""
+MAX_VERTICES = 500
+"""Default upper bound on the outline's vertex count (simplicity check is O(n^2))."""
+COEFF_TOL = 1e-12
+"""Tolerance on normalised (dimensionless) distance-function coefficients."""
+CHUNK = 1 << 16
+"""Candidates evaluated per block when computing the envelope (bounds memory)."""
+DEFAULT_REGION_RESOLUTION = 128
+"""Raster cells along the longer side of the part's bounding box for the admissible region."""
+
+
+@dataclass(frozen=True)
+class DistanceFunctions:
+    """The N = k(k-1)/2 squared distance functions d_ij = A|p|^2 + D x + E y + F (rao.md 3.7).
+
+    ``coefficients`` has one row (A, D, E, F) per pair; ``pairs`` the pose indices (i, j), i < j.
+    """
+
+    coefficients: np.ndarray
+    pairs: np.ndarray
+
+    def __call__(self, points: np.ndarray) -> np.ndarray:
+        """Evaluate every function at ``points`` (m, 2); returns an (m, N) array."""
+        return _evaluate(self.coefficients, np.asarray(points, dtype=float).reshape(-1, 2))
+
+    def envelope(self, points: np.ndarray) -> np.ndarray:
+        """Lower envelope M(p) = min_ij d_ij(p) (squared distances) at ``points`` (m, 2)."""
+        return self(points).min(axis=1)
+
+
+def distance_functions(poses: np.ndarray) -> DistanceFunctions:
+    """Coefficients of d_ij for poses (k, 3) of rows (x, y, psi): T p = R(psi) p + (x, y).
+
+    With R_i - R_j applied to p, |(R_i - R_j) p|^2 = 2 (1 - cos(psi_i - psi_j)) |p|^2 and the
+    cross term is 2 ((R_i - R_j)^T (t_i - t_j)) . p (rao.md 3.7, Sec. 3.6.2).
+    """
+    poses = np.asarray(poses, dtype=float)
+    i, j = np.triu_indices(len(poses), k=1)
+    ci, si = np.cos(poses[i, 2]), np.sin(poses[i, 2])
+    cj, sj = np.cos(poses[j, 2]), np.sin(poses[j, 2])
+    dc, ds = ci - cj, si - sj
+    tx, ty = poses[i, 0] - poses[j, 0], poses[i, 1] - poses[j, 1]
+    a = 2.0 * (1.0 - np.cos(poses[i, 2] - poses[j, 2]))
+    # (R_i - R_j) = [[dc, -ds], [ds, dc]]; its transpose applied to t gives the linear term.
+    d = 2.0 * (dc * tx + ds * ty)
+    e = 2.0 * (-ds * tx + dc * ty)
+    f = tx * tx + ty * ty
+    return DistanceFunctions(np.stack([a, d, e, f], axis=1), np.stack([i, j], axis=1))
+
+
+def _evaluate(coeffs: np.ndarray, points: np.ndarray) -> np.ndarray:
+    x, y = points[:, 0:1], points[:, 1:2]
+    return coeffs[:, 0] * (x * x + y * y) + coeffs[:, 1] * x + coeffs[:, 2] * y + coeffs[:, 3]
+
+
+def transform_points(poses: np.ndarray, point: Sequence[float]) -> np.ndarray:
+    """Images T_i p of one part-frame point under every pose (k, 3); returns (k, 2)."""
+    poses = np.asarray(poses, dtype=float)
+    px, py = float(point[0]), float(point[1])
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    return np.stack([poses[:, 0] + c * px - s * py, poses[:, 1] + s * px + c * py], axis=1)
+
+
+# --------------------------------------------------------------------------------------------
+# Polygon helpers
+# --------------------------------------------------------------------------------------------
+
+def points_in_polygon(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """Even-odd test of ``points`` (m, 2) against a simple polygon; boundary points undefined."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    px, py = points[:, 0:1], points[:, 1:2]
+    ax, ay = vertices[:, 0], vertices[:, 1]
+    bx, by = np.roll(ax, -1), np.roll(ay, -1)
+    straddles = (ay > py) != (by > py)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        x_cross = ax + (py - ay) * (bx - ax) / (by - ay)
+    crossings = straddles & (px < x_cross)
+    return (np.count_nonzero(crossings, axis=1) % 2) == 1
+
+
+def _segments_cross(p1, p2, q1, q2) -> np.ndarray:
+    def orient(a, b, c):
+        return np.sign((b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1])
+                       - (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0]))
+    return ((orient(p1, p2, q1) * orient(p1, p2, q2) < 0)
+            & (orient(q1, q2, p1) * orient(q1, q2, p2) < 0))
+
+
+def validate_outline(outline, *, max_vertices: int = MAX_VERTICES) -> np.ndarray:
+    """Check a part outline (simple polygon, any winding) and return it as a CCW (n, 2) array."""
+    try:
+        pts = np.asarray(outline, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError('the outline must be a list of (x, y) points') from None
+    if pts.ndim != 2 or pts.shape[1] != 2:
+        raise InputError(f'the outline must be a list of (x, y) points; got shape {pts.shape}')
+    if not np.all(np.isfinite(pts)):
+        raise InputError('the outline contains a NaN or infinite coordinate')
+    if len(pts) > max_vertices:
+        raise InputError(f'the outline has {len(pts)} vertices; at most {max_vertices} allowed')
+    scale = float(np.ptp(pts, axis=0).max()) if len(pts) else 0.0
+    gaps = np.linalg.norm(pts - np.roll(pts, 1, axis=0), axis=1)
+    keep = gaps > LENGTH_RTOL * scale
+    pts = pts[keep] if len(pts) > 1 else pts
+    if len(pts) < 3:
+        raise InputError(f'the outline has only {len(pts)} distinct points; a polygonal part '
+                         'needs at least 3 (use place_rod_mark for a rod)')
+    n = len(pts)
+    a, b = pts, np.roll(pts, -1, axis=0)
+    ii, jj = np.triu_indices(n, k=2)
+    nonadjacent = ~((ii == 0) & (jj == n - 1))
+    ii, jj = ii[nonadjacent], jj[nonadjacent]
+    if np.any(_segments_cross(a[ii], b[ii], a[jj], b[jj])):
+        raise InputError('the outline crosses itself; give a simple polygon in boundary order')
+    area = polygon_area(pts)
+    if abs(area) <= LENGTH_RTOL * scale * scale:
+        raise InputError('the outline encloses no area (its points are collinear)')
+    return pts if area > 0 else pts[::-1].copy()
+
+
+def validate_poses(poses, *, max_poses: int = MAX_POSES, scale: float = 1.0) -> np.ndarray:
+    """Check k poses (rows x, y, psi); refuse fewer than 2, more than max_poses, or duplicates."""
+    try:
+        arr = np.asarray(poses, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError('the poses must be a list of (x, y, psi) triples') from None
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise InputError(f'the poses must be a list of (x, y, psi) triples; got shape {arr.shape}')
+    if not np.all(np.isfinite(arr)):
+        raise InputError('a pose contains a NaN or infinite value')
+    if len(arr) < 2:
+        raise InputError(f'{len(arr)} pose given; a registration mark needs at least 2 poses '
+                         'to tell apart')
+    if len(arr) > max_poses:
+        raise InputError(f'{len(arr)} poses given; at most {max_poses} are allowed')
+    arr = arr.copy()
+    arr[:, 2] = np.mod(arr[:, 2], 2.0 * math.pi)
+    i, j = np.triu_indices(len(arr), k=1)
+    dpsi = np.abs(np.angle(np.exp(1j * (arr[i, 2] - arr[j, 2]))))
+    dpos = np.hypot(arr[i, 0] - arr[j, 0], arr[i, 1] - arr[j, 1])
+    size = max(scale, float(np.abs(arr[:, :2]).max()))
+    same = (dpsi <= ANGLE_TOL) & (dpos <= LENGTH_RTOL * size)
+    if np.any(same):
+        a, b = int(i[same][0]), int(j[same][0])
+        raise InputError(f'poses {a} and {b} are the same; no mark can tell them apart')
+    return arr
+
+
+# --------------------------------------------------------------------------------------------
+# Exact candidate set (rao.md 3.7, Sec. 3.6.2)
+# --------------------------------------------------------------------------------------------
+
+def _normalise(coeffs: np.ndarray, origin: np.ndarray, scale: float) -> np.ndarray:
+    """Rewrite d(p) as d(origin + scale q) / scale^2, a function of the dimensionless q."""
+    a, d, e, f = coeffs.T
+    ox, oy = origin
+    return np.stack([a,
+                     (2.0 * a * ox + d) / scale,
+                     (2.0 * a * oy + e) / scale,
+                     (a * (ox * ox + oy * oy) + d * ox + e * oy + f) / (scale * scale)], axis=1)
+
+
+def _unique_rows(coeffs: np.ndarray) -> np.ndarray:
+    """Indices of the first occurrence of each distinct (within COEFF_TOL) coefficient row."""
+    keep: list[int] = []
+    for idx, row in enumerate(coeffs):
+        tol = COEFF_TOL * max(1.0, float(np.abs(row).max()))
+        if all(np.abs(coeffs[k] - row).max() > tol for k in keep):
+            keep.append(idx)
+    return np.asarray(keep, dtype=int)
+
+
+def _solve_quadratic(a: np.ndarray, b: np.ndarray, c: np.ndarray):
+    """Real roots of a t^2 + b t + c = 0 elementwise (two arrays, NaN where absent)."""
+    scale = np.maximum(np.maximum(np.abs(a), np.abs(b)), np.abs(c))
+    scale = np.where(scale > 0, scale, 1.0)
+    a, b, c = a / scale, b / scale, c / scale
+    linear = np.abs(a) <= COEFF_TOL
+    disc = b * b - 4.0 * a * c
+    with np.errstate(divide='ignore', invalid='ignore'):
+        sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+        qq = -0.5 * (b + np.copysign(sq, b))
+        r1 = np.where(linear, np.where(np.abs(b) > COEFF_TOL, -c / b, np.nan), qq / a)
+        r2 = np.where(linear, np.nan, c / qq)
+    return r1, r2
+
+
+def _pair_differences(coeffs: np.ndarray):
+    ia, ib = np.triu_indices(len(coeffs), k=1)
+    return ia, ib, coeffs[ia] - coeffs[ib]
+
+
+def _edge_candidates(diffs: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """Type 2: points of the polygon edges where two distance functions are equal."""
+    p = vertices
+    w = np.roll(vertices, -1, axis=0) - vertices
+    al, lx, ly, ph = (diffs[:, k:k + 1] for k in range(4))
+    px, py, wx, wy = p[:, 0], p[:, 1], w[:, 0], w[:, 1]
+    qa = al * (wx * wx + wy * wy)
+    qb = 2.0 * al * (px * wx + py * wy) + lx * wx + ly * wy
+    qc = al * (px * px + py * py) + lx * px + ly * py + ph
+    out = []
+    for s in _solve_quadratic(qa, qb, qc):
+        ok = np.isfinite(s) & (s >= 0.0) & (s <= 1.0)
+        rows, cols = np.nonzero(ok)
+        ss = s[rows, cols]
+        out.append(p[cols] + ss[:, None] * w[cols])
+    return np.concatenate(out) if out else np.empty((0, 2))
+
+
+def _triple_candidates(diffs_ab: np.ndarray, diffs_ac: np.ndarray) -> np.ndarray:
+    """Type 3: points where d_a = d_b = d_c (two generalised circles h1 = h2 = 0 meet).
+
+    Returns (2 m, 2): the two roots for each of the m triples in turn, NaN where absent.
+    """
+    a1, a2 = diffs_ab[:, 0], diffs_ac[:, 0]
+    both_lines = (np.abs(a1) <= COEFF_TOL) & (np.abs(a2) <= COEFF_TOL)
+    # Radical line a2 h1 - a1 h2 = 0 (or h1 itself when both are lines).
+    rad = np.where(both_lines[:, None], diffs_ab, a2[:, None] * diffs_ab - a1[:, None] * diffs_ac)
+    lx, ly, c0 = rad[:, 1], rad[:, 2], rad[:, 3]
+    ln2 = lx * lx + ly * ly
+    use_first = np.abs(a1) >= np.abs(a2)
+    quad = np.where((use_first & ~both_lines)[:, None], diffs_ab, diffs_ac)
+    valid = ln2 > COEFF_TOL ** 2
+    ln2 = np.where(valid, ln2, 1.0)
+    p0 = -c0[:, None] * np.stack([lx, ly], axis=1) / ln2[:, None]
+    w = np.stack([-ly, lx], axis=1) / np.sqrt(ln2)[:, None]
+    qa, qlx, qly, qph = quad.T
+    ta = qa
+    tb = qlx * w[:, 0] + qly * w[:, 1]
+    tc = qa * (p0 * p0).sum(axis=1) + qlx * p0[:, 0] + qly * p0[:, 1] + qph
+    out = []
+    for t in _solve_quadratic(ta, tb, tc):
+        ok = valid & np.isfinite(t)
+        out.append(np.where(ok[:, None], p0 + t[:, None] * w, np.nan))
+    return np.concatenate(out)
+
+
+def _all_candidates(coeffs: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """Every candidate maximiser of M on the closed polygon (normalised coordinates)."""
+    _, _, diffs = _pair_differences(coeffs)
+    boundary = [vertices, _edge_candidates(diffs, vertices)]
+    interior = [np.empty((0, 2))]
+    n = len(coeffs)
+    if n >= 3:
+        a, b, c = (idx.ravel() for idx in np.meshgrid(*(np.arange(n),) * 3, indexing='ij'))
+        keep = (a < b) & (b < c)
+        a, b, c = a[keep], b[keep], c[keep]
+        interior.append(_triple_candidates(coeffs[a] - coeffs[b], coeffs[a] - coeffs[c]))
+    inner = np.concatenate(interior)
+    inner = inner[np.all(np.isfinite(inner), axis=1)]
+    inner = inner[points_in_polygon(inner, vertices)] if len(inner) else inner
+    return np.concatenate(boundary + [inner])
+
+
+def _best_candidate(coeffs: np.ndarray, candidates: np.ndarray) -> tuple[np.ndarray, float]:
+    best_value, best_point = -math.inf, candidates[0]
+    for start in range(0, len(candidates), CHUNK):
+        block = candidates[start:start + CHUNK]
+        values = _evaluate(coeffs, block).min(axis=1)
+        k = int(np.argmax(values))
+        if values[k] > best_value:
+            best_value, best_point = float(values[k]), block[k]
+    return best_point, best_value
+
+
+VERTEX_RTOL = 1e-7
+"""Relative tolerance for 'three functions are equal to the envelope' at a diagram vertex."""
+
+
+def diagram_vertices(poses) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices of the minimization diagram over the whole plane (rao.md 3.7, Lemma 26, Fig. 3.29).
+
+    A vertex is a point where three distinct distance functions are equal and attain M.  Returns
+    (points (m, 2), M at them); the E18 transforms T1..T3 give the two printed triple points.
+    """
+    poses = validate_poses(poses)
+    functions = distance_functions(poses)
+    span = float(np.abs(poses[:, :2]).max())
+    scale = span if span > 0 else 1.0
+    norm = _normalise(functions.coefficients, np.zeros(2), scale)
+    norm = norm[_unique_rows(norm)]
+    n = len(norm)
+    if n < 3:
+        return np.empty((0, 2)), np.empty(0)
+    a, b, c = (idx.ravel() for idx in np.meshgrid(*(np.arange(n),) * 3, indexing='ij'))
+    keep = (a < b) & (b < c)
+    a, b, c = a[keep], b[keep], c[keep]
+    pts = _triple_candidates(norm[a] - norm[b], norm[a] - norm[c])
+    reps = len(pts) // len(a)
+    a, b, c = np.tile(a, reps), np.tile(b, reps), np.tile(c, reps)
+    ok = np.all(np.isfinite(pts), axis=1)
+    pts, a, b, c = pts[ok], a[ok], b[ok], c[ok]
+    values = _evaluate(norm, pts)
+    m = values.min(axis=1)
+    rows = np.arange(len(pts))
+    tol = VERTEX_RTOL * np.maximum(np.abs(m), 1.0)
+    on = ((values[rows, a] - m <= tol) & (values[rows, b] - m <= tol)
+          & (values[rows, c] - m <= tol))
+    pts, m = pts[on] * scale, m[on] * scale * scale
+    if len(pts) == 0:
+        return pts, m
+    order = np.lexsort((pts[:, 1], pts[:, 0]))
+    pts, m = pts[order], m[order]
+    distinct = np.ones(len(pts), dtype=bool)
+    distinct[1:] = np.hypot(*(pts[1:] - pts[:-1]).T) > LENGTH_RTOL * scale
+    return pts[distinct], m[distinct]
+
+
+# --------------------------------------------------------------------------------------------
+# Results
+# --------------------------------------------------------------------------------------------
+
+class AdmissibleRegion:
+    """The admissible region {p in P : M(p) > d_s^2} of rao.md 3.7 (Sec. 3.6.4).
+
+    ``contains`` is the exact predicate.  ``area``, ``fraction`` and ``raster`` come from a
+    raster of square cells of side ``cell_size`` (the longer side of the part's bounding box over
+    ``resolution``), each cell classified by its centre; the area estimate is therefore exact up
+    to the cells cut by the region's boundary (error below perimeter * cell_size).
+    """
+
+    def __init__(self, vertices: np.ndarray, functions: DistanceFunctions, threshold: float,
+                 resolution: int = DEFAULT_REGION_RESOLUTION):
+        self.vertices = vertices
+        self.functions = functions
+        self.sensor_accuracy = threshold
+        self.resolution = int(resolution)
+        lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+        self.cell_size = float((hi - lo).max()) / self.resolution
+        self._origin = lo
+        self._raster: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def contains(self, points) -> np.ndarray:
+        """True where a point lies inside the part and M there exceeds the sensor accuracy^2."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        inside = points_in_polygon(pts, self.vertices)
+        return inside & (self.functions.envelope(pts) > self.sensor_accuracy ** 2)
+
+    def raster(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(mask[rows, cols], x of column centres, y of row centres) over the bounding box."""
+        if self._raster is None:
+            span = self.vertices.max(axis=0) - self._origin
+            nx, ny = (np.maximum(1, np.ceil(span / self.cell_size - 1e-9))).astype(int)
+            xs = self._origin[0] + (np.arange(nx) + 0.5) * self.cell_size
+            ys = self._origin[1] + (np.arange(ny) + 0.5) * self.cell_size
+            gx, gy = np.meshgrid(xs, ys)
+            mask = self.contains(np.stack([gx.ravel(), gy.ravel()], axis=1)).reshape(gx.shape)
+            self._raster = (mask, xs, ys)
+        return self._raster
+
+    @property
+    def area(self) -> float:
+        """Raster estimate of the region's area (part units squared)."""
+        return float(np.count_nonzero(self.raster()[0])) * self.cell_size ** 2
+
+    @property
+    def fraction(self) -> float:
+        """Estimated share of the part's area that is admissible."""
+        return self.area / abs(polygon_area(self.vertices))
+
+
+@dataclass(frozen=True)
+class MarkPlacement:
+    """Optimal registration mark (rao.md 3.7): the point, its separations, and the poses.
+
+    ``min_separation`` is the distance between the two closest images of the mark (metres when
+    the inputs are metres); ``min_squared_separation`` is M at the point (the dissertation's
+    squared convention, e.g. M(0, 0) = 1 in E18).  ``closest_pairs`` lists the pose pairs (i, j)
+    at that separation.  ``admissible`` is min_separation > sensor_accuracy.
+    """
+
+    point: tuple[float, float]
+    min_separation: float
+    min_squared_separation: float
+    poses: np.ndarray
+    closest_pairs: tuple[tuple[int, int], ...]
+    sensor_accuracy: float
+    admissible: bool
+    region: AdmissibleRegion | None = field(default=None, repr=False)
+    candidates: int = 0
+
+    @property
+    def mark_images(self) -> np.ndarray:
+        """World positions T_i p0 of the mark in every pose, (k, 2)."""
+        return transform_points(self.poses, self.point)
+
+
+def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
+                            max_poses: int = MAX_POSES, max_vertices: int = MAX_VERTICES,
+                            region_resolution: int = DEFAULT_REGION_RESOLUTION) -> MarkPlacement:
+    """Optimal registration mark on a part for k poses (rao.md 3.7, Eqs. 3.2-3.3, Thm 20).
+
+    ``outline`` is the part in its own frame: a simple polygon (convex or not, any winding), or
+    two points for a rod (solved by `place_rod_mark`, Thm 21).  ``poses`` are rows (x, y, psi)
+    meaning T p = R(psi) p + (x, y), as in docs/conventions.md.  Returns the exact maximiser of
+    the minimum distance between the mark's images, with the admissible region for
+    ``sensor_accuracy`` (a distance, same unit as the outline).
+    """
+    if not (isinstance(sensor_accuracy, (int, float)) and math.isfinite(sensor_accuracy)
+            and sensor_accuracy >= 0):
+        raise InputError(f'the sensor accuracy must be a finite distance >= 0; got '
+                         f'{sensor_accuracy!r}')
+    if int(region_resolution) < 1:
+        raise InputError('the region resolution must be at least 1 cell')
+    pts = np.asarray(outline, dtype=float) if _looks_like_rod(outline) else None
+    if pts is not None:
+        from orienter_nodes.planning.rod_mark import place_rod_mark_between
+        return place_rod_mark_between(pts[0], pts[1], poses, sensor_accuracy=sensor_accuracy,
+                                      max_poses=max_poses)
+    vertices = validate_outline(outline, max_vertices=max_vertices)
+    lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+    origin, scale = 0.5 * (lo + hi), float((hi - lo).max())
+    poses = validate_poses(poses, max_poses=max_poses, scale=scale)
+    functions = distance_functions(poses)
+    norm = _normalise(functions.coefficients, origin, scale)
+    unique = _unique_rows(norm)
+    candidates = _all_candidates(norm[unique], (vertices - origin) / scale)
+    q, _ = _best_candidate(norm[unique], candidates)
+    point = origin + scale * q
+    values = functions(point[None, :])[0]
+    m = float(values.min())
+    tol = 1e-9 * max(abs(m), scale * scale * 1e-6)
+    closest = tuple((int(a), int(b)) for a, b in functions.pairs[values <= m + tol])
+    separation = math.sqrt(max(m, 0.0))
+    region = AdmissibleRegion(vertices, functions, float(sensor_accuracy), region_resolution)
+    return MarkPlacement((float(point[0]), float(point[1])), separation, m, poses, closest,
+                         float(sensor_accuracy), separation > sensor_accuracy, region,
+                         len(candidates))
+
+
+def _looks_like_rod(outline) -> bool:
+    try:
+        pts = np.asarray(outline, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return pts.ndim == 2 and pts.shape == (2, 2)
+
+
+def poses_from_two_axis_grasp(outline, gripper_angle: float, axis_angle: float, *,
+                              centre: Sequence[float] = (0.0, 0.0)) -> np.ndarray:
+    """All final poses (k, 3) of a part after one two-axis grasp (rao.md App. B)."""
+    from orienter_nodes.planning.two_axis import two_axis_poses
+    return two_axis_poses(outline, gripper_angle, axis_angle, centre=centre).pose_array()

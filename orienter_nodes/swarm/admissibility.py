@@ -1,0 +1,297 @@
+"""Centralized admissibility check: Direct Edges, IsAdmissible, Find Path (hex.md 2.2-2.7).
+
+Frame (hex.md 2.1): the chain I is (0,0)..(0,n-1), c11 = (0,0) is the only cell shared with the
+goal G and c10 = (0,1).  Columns C_1..C_m of the seed are the goal cells with x = 0..m-1; within
+a column c_(i,1) is the northernmost cell.
+
+* Condition 1 (Section V-B): every column must be contiguous (checked in this fixed frame; the
+  seed's re-orientation of I is the job of ``placement``).
+* Direct Edges (Fig. 8, hex.md 2.5) builds the directed graph H east to west, with line 7 read as
+  x := j-1 and c10 treated as a north-section node of C_1.
+* IsAdmissible (Fig. 9/10, hex.md 2.6) with the label geometry of the hex.md 2.6 table.
+* Find Path (Fig. 11, hex.md 2.7); the remove set applied at line 8 is the one of the tail of the
+  vertical edge (Lemma 2), and the NE/SE choice is made by a named heuristic.
+
+A refusal says which case rejected the goal and at which cell (``Refusal``).
+``definition3_violation`` is a direct checker of Definition 3 used to validate returned paths.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC, ChoiceContext, get_heuristic
+from orienter_nodes.swarm.lattice import N, NE, S, SE, Cell, direction_between
+
+C11: Cell = (0, 0)
+C10: Cell = (0, 1)
+
+#: Offsets of the IsAdmissible labels from the tail u of a candidate vertical edge (hex.md 2.6).
+#: Key = direction of the candidate edge; 'q_edge' = direction of Q's edge that triggers Case 2/3.
+_LABELS = {
+    N: {'A': (1, 1), 'P': (2, 1), 'B': (2, 0), 'Q': (3, 0), 'C': (3, -1),
+        'xyz': ((1, 0), (2, -1), (3, -2)), 'q_edge': S},
+    S: {'A': (1, -2), 'P': (2, -3), 'B': (2, -2), 'Q': (3, -3), 'C': (3, -2),
+        'xyz': ((1, -1), (2, -1), (3, -1)), 'q_edge': N},
+}
+#: Definition 3: the x, y, z diagonal of the head c_i of a north / south segment (hex.md 2.3).
+_XYZ_OF_HEAD = {N: ((1, -1), (2, -2), (3, -3)), S: ((1, 0), (2, 0), (3, 0))}
+#: Definition 3 looks this many segments past a vertical segment for an opposite one.
+OPPOSITE_SEGMENT_GAP = 3
+
+CASES = {
+    'condition1': 'a goal column is not contiguous (Condition 1, Section V-B)',
+    'case1': 'a goal cell lies on the x, y, z diagonal of a vertical edge (IsAdmissible Case 1)',
+    'case2': 'the only way east passes an opposite vertical edge too closely and cell B is '
+             'missing (IsAdmissible Case 2)',
+    'unmarked': 'Direct Edges left c10 unmarked: no admissible substrate path reaches the '
+                'easternmost column',
+    'stuck': 'Find Path found no usable directed edge out of a cell',
+}
+
+
+def _add(cell: Cell, offset: Cell) -> Cell:
+    return (cell[0] + offset[0], cell[1] + offset[1])
+
+
+@dataclass(frozen=True)
+class Refusal:
+    """Why a goal is inadmissible: the case (a key of ``CASES``), where, and the details."""
+
+    case: str
+    cell: Cell
+    detail: str
+
+    def message(self) -> str:
+        """A sentence a person understands."""
+        return f'goal is not admissible: {CASES[self.case]}, at cell {self.cell}: {self.detail}'
+
+
+@dataclass(frozen=True)
+class Admissibility:
+    """Result of the check: the H path c10, c11, ..., (ends in C_m) or a refusal."""
+
+    admissible: bool
+    path: tuple[Cell, ...] = ()
+    refusal: Refusal | None = None
+    rejections: tuple[Refusal, ...] = ()
+
+    @property
+    def substrate(self) -> tuple[Cell, ...]:
+        """The substrate-path list p of hex.md 3.2 (c10 and c11 excluded)."""
+        return self.path[2:]
+
+
+def goal_columns(goal: frozenset[Cell]) -> dict[int, tuple[int, int]] | Refusal:
+    """Return {x: (top y, bottom y)} for every column of ``goal``, or a Condition-1 refusal."""
+    by_x: dict[int, list[int]] = {}
+    for x, y in goal:
+        by_x.setdefault(x, []).append(y)
+    columns = {}
+    for x in sorted(by_x):
+        ys = by_x[x]
+        top, bottom = max(ys), min(ys)
+        if top - bottom + 1 != len(ys):
+            gap = next(y for y in range(top, bottom, -1) if y not in set(ys))
+            return Refusal('condition1', (x, gap),
+                           f'column x={x} spans y={bottom}..{top} but cell {(x, gap)} is '
+                           'not a goal cell')
+        columns[x] = (top, bottom)
+    return columns
+
+
+@dataclass
+class SubstrateGraph:
+    """The directed graph H of hex.md 2.4 after Direct Edges."""
+
+    goal: frozenset[Cell]
+    columns: dict[int, tuple[int, int]]
+    onpath: dict[Cell, bool] = field(default_factory=dict)
+    edges: dict[Cell, list[int]] = field(default_factory=dict)
+    remove: dict[Cell, Cell] = field(default_factory=dict)
+    rejections: list[Refusal] = field(default_factory=list)
+
+    @property
+    def last_column(self) -> int:
+        """x of the easternmost column C_m."""
+        return max(self.columns)
+
+    def has_edge(self, cell: Cell, direction: int) -> bool:
+        """True when H has an edge directed from ``cell`` in ``direction``."""
+        return direction in self.edges.get(cell, ())
+
+    def direct(self, cell: Cell, direction: int) -> None:
+        """Mark ``cell`` and direct an edge from it (Direct Edges lines 11-12, 17-18, 25-26)."""
+        self.onpath[cell] = True
+        self.edges.setdefault(cell, []).append(direction)
+
+    def is_admissible(self, direction: int, tail: Cell) -> bool:
+        """IsAdmissible(d, i, j) of Fig. 9 for the candidate edge from ``tail`` in ``direction``.
+
+        ``direction`` N is the seed's d = s (a south-section cell), S is d = n.  Case 1 and
+        Case 2 record a ``Refusal``; Case 3 stores P in the remove set of the tail.
+        """
+        labels = _LABELS[direction]
+        goal = self.goal
+        for offset in labels['xyz']:
+            cell = _add(tail, offset)
+            if cell in goal:
+                self.rejections.append(Refusal(
+                    'case1', tail, f'the {"north" if direction == N else "south"} edge from '
+                    f'{tail} has goal cell {cell} on its x, y, z diagonal'))
+                return False
+        a, c, q = (_add(tail, labels[k]) for k in ('A', 'C', 'Q'))
+        if a in goal and c in goal and self.has_edge(q, labels['q_edge']):
+            b = _add(tail, labels['B'])
+            if b not in goal:
+                self.rejections.append(Refusal(
+                    'case2', tail, f'A={a} and C={c} are goal cells, Q={q} has the opposite '
+                    f'vertical edge and B={b} is not a goal cell'))
+                return False
+            self.remove[tail] = _add(tail, labels['P'])
+        return True
+
+
+def direct_edges(goal: frozenset[Cell], columns: dict[int, tuple[int, int]]) -> SubstrateGraph:
+    """Algorithm Direct Edges (Fig. 8, hex.md 2.5) over contiguous columns."""
+    graph = SubstrateGraph(goal, columns)
+    m = graph.last_column
+    for cell in goal:
+        graph.onpath[cell] = cell[0] == m
+    onpath = graph.onpath
+    for x in range(m - 1, min(columns) - 1, -1):
+        top, bottom = columns[x]
+        east_top, east_bottom = columns[x + 1]
+        # A cell (x, y) has an east neighbour iff y lies in [east_bottom, east_top + 1].
+        central_top = min(top, east_top + 1)
+        central_bottom = max(bottom, east_bottom)
+        for y in range(central_top, central_bottom - 1, -1):            # lines 8-22
+            cell = (x, y)
+            ne, se = (x + 1, y), (x + 1, y - 1)
+            if onpath.get(ne) and not graph.has_edge(ne, S):
+                graph.direct(cell, NE)
+            if onpath.get(se) and not graph.has_edge(se, N):
+                graph.direct(cell, SE)
+        for y in range(min(top, central_bottom - 1), bottom - 1, -1):     # lines 23-29
+            cell = (x, y)
+            if onpath.get((x, y + 1)) and graph.is_admissible(N, cell):
+                graph.direct(cell, N)
+        for y in range(max(bottom, central_top + 1), top + 1):            # lines 30-36
+            cell = (x, y)
+            if onpath.get((x, y - 1)) and graph.is_admissible(S, cell):
+                graph.direct(cell, S)
+    # c10 is a north-section node of C_1 (hex.md 2.5, implementation notes).
+    if onpath.get(C11) and graph.is_admissible(S, C10):
+        graph.direct(C10, S)
+    return graph
+
+
+def _unmarked_refusal(graph: SubstrateGraph) -> Refusal:
+    at_c10 = [r for r in graph.rejections if r.cell == C10]
+    if at_c10:
+        return at_c10[0]
+    others = '; '.join(f'{r.case} at {r.cell}' for r in graph.rejections[:3])
+    detail = 'c11 has no directed path to the easternmost column'
+    if others:
+        detail += f' (IsAdmissible rejected: {others})'
+    return Refusal('unmarked', C11, detail)
+
+
+def find_path(graph: SubstrateGraph, heuristic: str = DEFAULT_HEURISTIC) -> Admissibility:
+    """Algorithm Find Path (Fig. 11, hex.md 2.7) on a graph built by ``direct_edges``."""
+    choose = get_heuristic(heuristic)
+    rejections = tuple(graph.rejections)
+    if not graph.onpath.get(C10):
+        return Admissibility(False, refusal=_unmarked_refusal(graph), rejections=rejections)
+    onpath = dict(graph.onpath)
+    onpath[C10] = True
+    columns = graph.columns
+    m = graph.last_column
+    path = [C10, C11]
+    if C10 in graph.remove:
+        onpath[graph.remove[C10]] = False
+    balance = 0
+    cell = C11
+    while cell[0] < m:
+        x, y = cell
+        edges = graph.edges.get(cell, ())
+        east = [(x + 1, y) if d == NE else (x + 1, y - 1) for d in edges if d in (NE, SE)]
+        east = [h for h in east if onpath.get(h)]
+        if east:
+            top, bottom = columns[x]
+            ys = [c[1] for c in path if c[0] == x]
+            balance += (top - max(ys)) - (min(ys) - bottom)
+            if len(east) == 2:
+                nxt = choose(east[0], east[1], ChoiceContext(columns, path, balance))
+            else:
+                nxt = east[0]
+        else:
+            vertical = [(x, y + 1) if d == N else (x, y - 1) for d in edges if d in (N, S)]
+            vertical = [h for h in vertical if onpath.get(h)]
+            if not vertical:
+                return Admissibility(False, refusal=Refusal(
+                    'stuck', cell, f'Find Path reached {cell} and no marked neighbour is '
+                    'reachable along a directed edge'), rejections=rejections)
+            nxt = vertical[0]
+            if cell in graph.remove:                                   # lines 8-9, Lemma 2
+                onpath[graph.remove[cell]] = False
+        path.append(nxt)
+        cell = nxt
+    return Admissibility(True, path=tuple(path), rejections=rejections)
+
+
+def check_admissible(goal, n: int | None = None,
+                     heuristic: str = DEFAULT_HEURISTIC) -> Admissibility:
+    """Validate ``goal`` (canonical frame, see ``goals.validate_goal``) and run the check.
+
+    Raises InputError for malformed input (duplicates, wrong size, disconnected, overlap with the
+    chain); returns an ``Admissibility`` with a ``Refusal`` for a well-formed inadmissible goal.
+    """
+    from orienter_nodes.swarm.goals import validate_goal
+    cells = validate_goal(goal, n)
+    columns = goal_columns(cells)
+    if isinstance(columns, Refusal):
+        return Admissibility(False, refusal=columns, rejections=(columns,))
+    return find_path(direct_edges(cells, columns), heuristic)
+
+
+def definition3_violation(path, goal, n: int) -> str | None:
+    """Check Definitions 1 and 3 (hex.md 2.3) for an H path c10, c11, ... ; None if admissible.
+
+    The chain cells (0, n-1)..(0, 2) are prepended so the path begins with I from north to south.
+    Vertical segments need their x, y, z cells free of goal cells and no opposite vertical segment
+    among the next ``OPPOSITE_SEGMENT_GAP`` segments starting after their head.
+    """
+    goal = frozenset(goal)
+    path = tuple(path)
+    if path[:2] != (C10, C11):
+        return 'the path must start c10, c11'
+    cells = [(0, y) for y in range(n - 1, 1, -1)] + list(path)
+    if len(set(cells)) != len(cells):
+        return 'the path revisits a cell'
+    if any(c not in goal for c in path[1:]):
+        return 'a cell after c10 is not a goal cell'
+    if path[-1][0] != max(x for x, _ in goal):
+        return 'the path does not end in the easternmost column'
+    steps = []
+    for a, b in zip(cells, cells[1:]):
+        step = direction_between(a, b)
+        if step not in (N, S, NE, SE):
+            return f'step {a} -> {b} is not to an adjacent N, S, NE or SE cell'
+        steps.append(step)
+    for i, step in enumerate(steps):
+        if step not in (N, S):
+            continue
+        head = cells[i + 1]
+        for offset in _XYZ_OF_HEAD[step]:
+            if _add(head, offset) in goal:
+                return f'vertical segment into {head} has goal cell {_add(head, offset)} at x/y/z'
+        opposite = S if step == N else N
+        if opposite in steps[i + 2:i + 2 + OPPOSITE_SEGMENT_GAP]:
+            return f'vertical segment into {head} is followed too closely by an opposite one'
+    return None
+
+
+__all__ = ['Admissibility', 'CASES', 'C10', 'C11', 'Refusal', 'SubstrateGraph',
+           'check_admissible', 'definition3_violation', 'direct_edges', 'find_path',
+           'goal_columns']

@@ -1,0 +1,206 @@
+"""Per-module controller: a pure state machine (hex.md 3.2-3.8, seed Section VI).
+
+Inputs, and the only ones, every round: the round number r (1, 2, ...), the module's own cell
+and its six contact sensors (a 6-bit mask, bit k = neighbour in direction k occupied, see
+``rules``); at construction: the module id (only used to label its moves), its initial cell,
+the goal G, n and the substrate-path heuristic name (every module must use the same one).
+Output: ``Move(module_id, direction, pivot)`` or None (stay).  All cells are in the canonical
+frame of hex.md 2.1 (``placement`` maps a user placement onto it).
+
+Initial computation (3.2-3.3): the goal ordering (substrate list p, north list, south list) from
+Direct Edges + Find Path; position = n - LD(cell, c11), so the northernmost module is position 1
+and the module in c11 (position n) never moves.  Goal, rotation sense and delay (3.6, 3.8):
+
+* positions 1..|p|: p[position], CW, 2-unidirectional (delay 2; position 1 delay 0);
+* then q = position - |p| with k = min(|N|, |S|): for q <= 2k the (1,0)-bidirectional pattern
+  alternates, odd q -> next south cell CCW with delay 0, even q -> next north cell CW with
+  delay 1.  The seed lost which side goes first (hex.md 3.3); we start CCW (south) because the
+  previous mover was CW, the choice hex.md 3.3 calls more natural;
+* the remaining modules go to the longer list, 2-unidirectional (delay 2), CW for north, CCW
+  for south.
+
+Each round (3.5, 3.8).  **Design choices filling the lost Fig. 18 (hex.md 3.5):**
+
+* *free* = the contacts form exactly one contiguous arc, tested at the start of a round; a module
+  free in round r with delay d first tries to move in round r + d (so k-unidirectional leaves k
+  empty cells between movers, hex.md 3.4).  A mid-chain module (N and S contacts) and the module
+  just below a departing one (S plus NE/NW) are therefore "other", not free;
+* a moving module wall-follows: CW pivots on the counter-clockwise-most end of the contact arc
+  that holds its previous pivot, CCW on the clockwise-most end (its first move uses its single
+  arc); it rotates when the sensors show C1 and C2 empty, otherwise it stays that round;
+* stopping rule (end of Section VI-B): in its goal cell a module stops and never moves again.
+
+``polls_every_round`` tells a driver whether the controller's answer can change while its
+inputs other than the round number stay the same (a waiting or finished module only reacts to a
+change of its contacts), so the simulation need not call idle modules.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import NamedTuple
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.swarm.admissibility import C11, check_admissible
+from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
+from orienter_nodes.swarm.lattice import Cell, direction_between, lattice_distance, neighbour
+from orienter_nodes.swarm.rules import (CCW, CW, arc_count, arc_end, has_contact,
+                                        swept_directions)
+
+#: Delays of the rotation/delay patterns (hex.md 3.4): 2-unidirectional, (1,0)-bidirectional.
+UNIDIRECTIONAL_DELAY = 2
+BIDIRECTIONAL_CW_DELAY = 1
+BIDIRECTIONAL_CCW_DELAY = 0
+FIRST_MOVER_DELAY = 0
+
+WAITING, DELAYED, MOVING, DONE = range(4)
+PHASE_NAMES = ('waiting', 'delayed', 'moving', 'done')
+
+
+class Move(NamedTuple):
+    """One module's intent for a round: enter the neighbour in ``direction`` about ``pivot``."""
+
+    module_id: int
+    direction: int
+    pivot: Cell
+
+
+class InadmissibleGoal(InputError):
+    """The goal fails the admissibility check; ``refusal`` says which case and where."""
+
+    def __init__(self, refusal):
+        super().__init__(refusal.message())
+        self.refusal = refusal
+
+
+@dataclass(frozen=True)
+class GoalOrdering:
+    """The three goal lists of hex.md 3.2; |path| + |north| + |south| + 1 = n."""
+
+    path: tuple[Cell, ...]
+    north: tuple[Cell, ...]
+    south: tuple[Cell, ...]
+
+
+@dataclass(frozen=True)
+class ModulePlan:
+    """What a module computes initially (hex.md 3.3): its target, sense and delay."""
+
+    position: int
+    target: Cell
+    sense: int
+    delay: int
+
+
+@lru_cache(maxsize=16)
+def goal_ordering(goal: frozenset[Cell], heuristic: str = DEFAULT_HEURISTIC) -> GoalOrdering:
+    """Compute p, the north list and the south list (hex.md 3.2) or raise InadmissibleGoal.
+
+    Deterministic and pure, so it is cached: modules sharing a process share the computation.
+    """
+    result = check_admissible(goal, len(goal), heuristic)
+    if not result.admissible:
+        raise InadmissibleGoal(result.refusal)
+    runs: dict[int, list[int]] = {}
+    for x, y in result.path[1:]:
+        runs.setdefault(x, []).append(y)
+    by_x: dict[int, list[int]] = {}
+    for x, y in goal:
+        by_x.setdefault(x, []).append(y)
+    north: list[Cell] = []
+    south: list[Cell] = []
+    for x in sorted(by_x, reverse=True):
+        ys = by_x[x]
+        north.extend((x, y) for y in range(max(runs[x]) + 1, max(ys) + 1))
+        south.extend((x, y) for y in range(min(runs[x]) - 1, min(ys) - 1, -1))
+    return GoalOrdering(result.substrate, tuple(north), tuple(south))
+
+
+def module_plan(position: int, ordering: GoalOrdering, n: int) -> ModulePlan:
+    """Target, rotation sense and delay of the module in ``position`` (hex.md 3.3, 3.6, 3.8)."""
+    if not 1 <= position <= n:
+        raise InputError(f'position {position} is outside 1..{n}')
+    if position == n:
+        return ModulePlan(position, C11, CW, 0)
+    path, north, south = ordering.path, ordering.north, ordering.south
+    if position <= len(path):
+        delay = FIRST_MOVER_DELAY if position == 1 else UNIDIRECTIONAL_DELAY
+        return ModulePlan(position, path[position - 1], CW, delay)
+    q = position - len(path)
+    k = min(len(north), len(south))
+    if q <= 2 * k:
+        if q % 2:
+            target, sense, delay = south[q // 2], CCW, BIDIRECTIONAL_CCW_DELAY
+        else:
+            target, sense, delay = north[q // 2 - 1], CW, BIDIRECTIONAL_CW_DELAY
+    else:
+        longer, sense = (north, CW) if len(north) > len(south) else (south, CCW)
+        target = longer[k + q - 2 * k - 1]
+        delay = UNIDIRECTIONAL_DELAY
+    if position == 1:
+        delay = FIRST_MOVER_DELAY
+    return ModulePlan(position, target, sense, delay)
+
+
+class ModuleController:
+    """The state machine one module runs; see the module docstring for its exact inputs."""
+
+    __slots__ = ('module_id', 'plan', 'phase', 'start_round', 'last_pivot')
+
+    def __init__(self, module_id: int, cell: Cell, goal, n: int,
+                 heuristic: str = DEFAULT_HEURISTIC):
+        goal = goal if isinstance(goal, frozenset) else frozenset(map(tuple, goal))
+        if len(goal) != n:
+            raise InputError(f'the goal has {len(goal)} cells but n is {n}')
+        if cell[0] != 0 or not 0 <= cell[1] < n:
+            raise InputError(f'module {module_id} starts in {cell}, which is not a cell of '
+                             f'the chain (0,0)..(0,{n - 1})')
+        position = n - lattice_distance(cell, C11)
+        self.module_id = module_id
+        self.plan = module_plan(position, goal_ordering(goal, heuristic), n)
+        self.phase = DONE if cell == self.plan.target else WAITING
+        self.start_round = 0
+        self.last_pivot: Cell | None = None
+
+    @property
+    def polls_every_round(self) -> bool:
+        """True while the answer may change with the round number alone (delayed or moving)."""
+        return self.phase in (DELAYED, MOVING)
+
+    def decide(self, round_number: int, cell: Cell, contacts: int) -> Move | None:
+        """One round: return the move to make, or None to stay."""
+        if self.phase == DONE:
+            return None
+        plan = self.plan
+        if cell == plan.target:
+            self.phase = DONE
+            return None
+        if self.phase == WAITING:
+            if arc_count(contacts) != 1:
+                return None
+            self.phase = DELAYED
+            self.start_round = round_number + plan.delay
+        if self.phase == DELAYED:
+            if round_number < self.start_round:
+                return None
+            self.phase = MOVING
+        start = None
+        if self.last_pivot is not None:
+            start = direction_between(cell, self.last_pivot)
+            if start is not None and not has_contact(contacts, start):
+                start = None
+        if start is None:
+            if arc_count(contacts) != 1 or contacts == 0:
+                return None
+            start = next(k for k in range(6) if has_contact(contacts, k))
+        pivot_direction = arc_end(contacts, start, plan.sense)
+        c1, c2 = swept_directions(pivot_direction, plan.sense)
+        if has_contact(contacts, c1) or has_contact(contacts, c2):
+            return None
+        self.last_pivot = neighbour(cell, pivot_direction)
+        return Move(self.module_id, c1, self.last_pivot)
+
+
+__all__ = ['CCW', 'CW', 'GoalOrdering', 'InadmissibleGoal', 'ModuleController', 'ModulePlan',
+           'Move', 'goal_ordering', 'module_plan']
