@@ -28,6 +28,8 @@ setup(
             'orienter = orienter_nodes.cli.main:main',
             'orienter_cell = orienter_nodes.orchestrator.main:main',
             'planner = orienter_nodes.nodes.planner_node:main',
+            'camera = orienter_nodes.nodes.camera_node:main',
+            'recognizer = orienter_nodes.nodes.recognizer_node:main',
         ],
     },
 )

@@ -14,9 +14,37 @@ nodes:
   - name: planner
     module: orienter_nodes.nodes.planner_node
     params_file: config/planner.yaml
-    ready_services: [/plan_orientation]
+    ready_services: [/plan_orientation, /plan_registration_mark]
+  - name: camera
+    module: orienter_nodes.nodes.camera_node
+    params_file: config/camera.yaml
+    ready_services: [/camera/set_mark, /camera/capture]
+  - name: recognizer
+    module: orienter_nodes.nodes.recognizer_node
+    params_file: config/recognizer.yaml
+    ready_actions: [/recognize_part]
 
-scenarios: [orientation]
+scenarios: [orientation, registration, recognition]
+
+# Scenario registration: one two-axis grasp (needs the gripper's /gripper/grasp_two_axis), then
+# the camera reads the mark. Angles in rad, lengths in m.
+registration:
+  part: l_shape
+  gripper_angle: 0.3
+  axis_angle: 1.5707963267948966
+  gripper_centre: [0.0, 0.0]
+  sensor_accuracy: 0.001
+  place_service: /gripper/place_part   # '' = the gripper chooses the random start itself
+
+# Scenario recognition: a part drawn at random from the default set is placed at a random
+# orientation through place_service; /recognize_part identifies it from the jaw widths.
+recognition:
+  trials: 5                          # parts drawn (with replacement), one recognition each
+  sensor_tolerance: 0.0001           # m, eps of the plan (readings may err by eps / 2)
+  planner: suboptimal                # or optimal
+  orientation_tolerance: 0.01        # rad, recognised vs true orientation (mod the period)
+  place_service: /gripper/place_part
+  timeout: 120.0                     # s, per recognition
 
 parts:
   rectangle_2to1:      {polygon: [[0.0, 0.0], [0.04, 0.0], [0.04, 0.02], [0.0, 0.02]]}

@@ -4,3 +4,18 @@ planner:
     max_outline_points: 100000     # points accepted in one request's outline
     max_hull_vertices: 1024        # convex-hull vertices the orienting planner accepts
     max_angular_tolerance: 0.5     # rad, largest angular_tolerance a request may ask for
+    symmetry_tolerance: 0.00001    # rad; outlines arrive as float32, so keep it above ~1e-6
+    # plan_registration_mark (orienter_nodes.nodes.registration_service)
+    registration_max_poses: 16               # poses k a mark is placed for (O(k^6) candidates)
+    registration_max_vertices: 200           # outline vertices accepted
+    registration_region_resolution: 128      # raster cells across the part for the region area
+    registration_max_sensor_accuracy: 1.0    # m, largest sensor_accuracy a request may give
+    # plan_recognition (orienter_nodes.nodes.recognition_service); the recognizer node plans
+    # with the same limits (config/recognizer.yaml)
+    recognition_max_parts: 50                # candidate parts in one request
+    recognition_max_faces: 64                # convex-hull edges of one part
+    recognition_max_outline_points: 10000    # outline points of one part
+    recognition_max_sensor_tolerance: 0.01   # m, largest sensor_tolerance a request may ask for
+    recognition_symmetry_tolerance: 0.00001  # rad; outlines arrive as float32: keep > ~1e-6
+    recognition_optimal_max_clique: 12       # optimal planner: largest equal-width set (2^q)
+    recognition_optimal_max_states: 20000    # optimal planner: candidate sets it may solve

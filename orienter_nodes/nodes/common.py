@@ -16,6 +16,7 @@ from typing import Any, Callable, Iterable, Sequence
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 import rclpy
+import rclpy.executors
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
@@ -115,16 +116,24 @@ def check_angles(values: Sequence[float], name: str, max_len: int) -> list[float
     return out
 
 
-def spin_node(node_factory: Callable[[], Node], args=None) -> int:
-    """Create a node, spin it until Ctrl-C / SIGTERM, then shut down cleanly. Returns an exit code."""
+def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None) -> int:
+    """Create a node, spin it until Ctrl-C / SIGTERM, then shut down cleanly. Returns an exit code.
+
+    ``executor_factory`` (e.g. ``lambda: MultiThreadedExecutor(num_threads=4)``) is for nodes whose
+    callbacks wait on other callbacks; the default is a single-threaded executor.
+    """
     rclpy.init(args=args if args is not None else sys.argv)
     node = None
+    executor = executor_factory() if executor_factory is not None else \
+        rclpy.executors.SingleThreadedExecutor()
     try:
         node = node_factory()
-        rclpy.spin(node)
+        executor.add_node(node)
+        executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        executor.shutdown()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

@@ -15,6 +15,8 @@ import numpy as np
 
 SCENARIOS = {
     'orientation': 'orienter_nodes.orchestrator.scenarios.orientation',
+    'registration': 'orienter_nodes.orchestrator.scenarios.registration',
+    'recognition': 'orienter_nodes.orchestrator.scenarios.recognition',
 }
 
 

@@ -1,0 +1,233 @@
+"""Node ``camera``: a synthetic overhead camera that reads the registration mark.
+
+Each frame is rendered from the simulator's ground truth (the placed part's outline and its
+current pose) by ``vision.render.render_part``; the mark is found by ``vision.blob.find_mark``
+(sub-pixel centroid) and assigned to the nearest of the k known poses by
+``vision.pose_id.identify_pose`` (rao.md 3.7, App. B).  The node only converts messages.
+
+Subscriptions (absolute names: the gripper node owns them):
+
+* ``/gripper/part_shape`` (orienter_interfaces/msg/PartShape), QoS reliable + transient_local,
+  depth 1: the placed part's outline (part frame, m); a late-joining camera still gets it.
+* ``/gripper/part_pose`` (geometry_msgs/msg/Pose2D), QoS reliable + volatile, depth 1: the
+  ground-truth part pose (world frame); the latest one is rendered.
+
+Publications (relative names, under ``camera/``), QoS reliable + volatile, depth 5, one message
+each per frame (``rate`` Hz while a part is present, and once per ``capture``):
+
+* ``camera/image`` (sensor_msgs/msg/Image, mono8): the rendered frame (if ``publish_image``).
+* ``camera/mark`` (geometry_msgs/msg/PointStamped): the mark found, world frame, m.
+* ``camera/pose_estimate`` (orienter_interfaces/msg/PoseEstimate): the identified pose, its
+  index and distance margin; published only when a known pose is within ``max_residual``.
+
+Services:
+
+* ``camera/set_mark`` (orienter_interfaces/srv/SetRegistrationMark): the mark point (part frame)
+  and the k known poses to tell apart.
+* ``camera/capture`` (orienter_interfaces/srv/CapturePose): one fresh frame now; the estimate,
+  or ``success: false`` with the reason (no part, no mark set, mark not found, no pose within
+  ``max_residual``).
+"""
+
+from __future__ import annotations
+
+import array
+import math
+
+from geometry_msgs.msg import Point, PointStamped, Pose2D
+from orienter_interfaces.msg import PartShape, PoseEstimate
+from orienter_interfaces.srv import CapturePose, SetRegistrationMark
+import numpy as np
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Image
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.nodes.common import (
+    check_finite, declare_parameters, fail, guarded, Param, polygon_to_array, spin_node)
+from orienter_nodes.nodes.registration_service import poses_from_msgs
+from orienter_nodes.vision.blob import find_mark
+from orienter_nodes.vision.pose_id import identify_pose
+from orienter_nodes.vision.render import CameraModel, render_part, RenderSettings
+
+PARAMS = (
+    Param('width', 640, 'Image width, pixels.', 8, 4096, read_only=True),
+    Param('height', 480, 'Image height, pixels.', 8, 4096, read_only=True),
+    Param('field_of_view', 0.32, 'Width of the imaged world strip, m (square pixels).',
+          1e-4, 100.0, read_only=True),
+    Param('centre_x', 0.0, 'World x of the image centre, m.', read_only=True),
+    Param('centre_y', 0.0, 'World y of the image centre, m.', read_only=True),
+    Param('pixel_noise', 3.0, 'Additive Gaussian pixel noise, grey levels (sigma).',
+          0.0, 100.0, read_only=True),
+    Param('blur', 1.0, 'Gaussian blur sigma, pixels (0 = none).', 0.0, 20.0, read_only=True),
+    Param('supersampling', 4, 'Sample lines per pixel row when rendering.', 1, 16,
+          read_only=True),
+    Param('mark_radius', 0.002, 'Radius of the painted registration mark, m.', 1e-6, 1.0,
+          read_only=True),
+    Param('background_level', 40.0, 'Grey level of the table.', 0.0, 255.0, read_only=True),
+    Param('part_level', 140.0, 'Grey level of the part.', 0.0, 255.0, read_only=True),
+    Param('mark_level', 250.0, 'Grey level of the mark.', 0.0, 255.0, read_only=True),
+    Param('rate', 30.0, 'Frames per second published while a part is present (0 = only on '
+          'capture).', 0.0, 1000.0, read_only=True),
+    Param('seed', 0, 'Seed of the pixel-noise generator (deterministic frames).', 0, 2**31 - 1,
+          read_only=True),
+    Param('max_residual', 0.003, 'Largest distance (m) between the observed mark and the '
+          'nearest expected mark image for an estimate.', 0.0, 10.0, read_only=True),
+    Param('max_poses', 64, 'Largest number of known poses camera/set_mark accepts.', 1, 4096,
+          read_only=True),
+    Param('max_outline_points', 1000, 'Largest part outline (points) accepted.', 3, 100_000,
+          read_only=True),
+    Param('publish_image', True, 'Publish every frame on camera/image.', read_only=True),
+    Param('frame_id', 'world', 'frame_id of the published headers (the world frame).',
+          read_only=True),
+)
+
+SHAPE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+OUT_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.VOLATILE)
+
+
+class CameraNode(Node):
+    """Renders, detects and identifies; all vision happens in ``orienter_nodes.vision``."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__('camera', **kwargs)
+        p = declare_parameters(self, PARAMS)
+        self.params = p
+        self.camera = CameraModel(p['width'], p['height'], p['field_of_view'],
+                                  (p['centre_x'], p['centre_y']))
+        self.settings = RenderSettings(
+            background=p['background_level'], part_level=p['part_level'],
+            mark_level=p['mark_level'], mark_radius=p['mark_radius'],
+            noise_sigma=p['pixel_noise'], blur_sigma=p['blur'],
+            supersampling=p['supersampling'])
+        self.rng = np.random.default_rng(p['seed'])
+        self.outline: np.ndarray | None = None
+        self.part_name = ''
+        self.pose: tuple[float, float, float] | None = None
+        self.mark: tuple[float, float] | None = None
+        self.poses: np.ndarray | None = None
+        self.create_subscription(PartShape, '/gripper/part_shape', self._on_shape, SHAPE_QOS)
+        self.create_subscription(Pose2D, '/gripper/part_pose', self._on_pose, POSE_QOS)
+        self.image_pub = self.create_publisher(Image, 'camera/image', OUT_QOS)
+        self.mark_pub = self.create_publisher(PointStamped, 'camera/mark', OUT_QOS)
+        self.estimate_pub = self.create_publisher(PoseEstimate, 'camera/pose_estimate', OUT_QOS)
+        self.set_mark_srv = self.create_service(SetRegistrationMark, 'camera/set_mark',
+                                                self._on_set_mark)
+        self.capture_srv = self.create_service(CapturePose, 'camera/capture', self._on_capture)
+        if p['rate'] > 0:
+            self.timer = self.create_timer(1.0 / p['rate'], self._on_timer)
+        self.get_logger().info(
+            f"camera ready: {p['width']}x{p['height']} px over {p['field_of_view']:g} m, "
+            f"noise {p['pixel_noise']:g}, blur {p['blur']:g} px, {p['rate']:g} Hz")
+
+    # ---- inputs ---------------------------------------------------------------------------
+
+    def _on_shape(self, msg: PartShape) -> None:
+        try:
+            pts = polygon_to_array(msg.outline, f"outline of part '{msg.name}'",
+                                   self.params['max_outline_points'])
+            if len(pts) < 3 or not np.all(np.isfinite(pts)):
+                raise InputError(f"the outline of part '{msg.name}' needs at least 3 finite "
+                                 f'points; got {len(pts)}')
+        except InputError as exc:
+            self.get_logger().warning(f'ignoring part shape: {exc}')
+            return
+        self.outline, self.part_name = pts, msg.name
+        self.get_logger().info(f"part '{msg.name}' with {len(pts)} outline points")
+
+    def _on_pose(self, msg: Pose2D) -> None:
+        pose = (msg.x, msg.y, msg.theta)
+        if not all(math.isfinite(q) for q in pose):
+            self.get_logger().warning(f'ignoring non-finite part pose {pose}')
+            return
+        self.pose = pose
+
+    @guarded(fail)
+    def _on_set_mark(self, request, response):
+        mark = (check_finite(request.mark.x, 'mark.x'), check_finite(request.mark.y, 'mark.y'))
+        poses = poses_from_msgs(request.poses, self.params['max_poses'])
+        if len(poses) == 0:
+            raise InputError('no poses given; the camera needs the k >= 1 known poses to tell '
+                             'apart')
+        self.mark, self.poses = mark, poses
+        response.success = True
+        response.message = (f'looking for the mark at ({mark[0]:.6g}, {mark[1]:.6g}) m among '
+                            f'{len(poses)} poses')
+        self.get_logger().info(response.message)
+        return response
+
+    # ---- frames ---------------------------------------------------------------------------
+
+    def frame(self) -> tuple[PoseEstimate, tuple[float, float, float]]:
+        """Render, publish and identify one frame; InputError says why there is no estimate."""
+        if self.outline is None:
+            raise InputError('no part: no outline received on /gripper/part_shape yet')
+        if self.pose is None:
+            raise InputError('no part: no pose received on /gripper/part_pose yet')
+        if self.mark is None or self.poses is None:
+            raise InputError('no mark set: call camera/set_mark with the mark and the poses')
+        pose = self.pose
+        image = render_part(self.outline, pose, self.mark, camera=self.camera,
+                            settings=self.settings, rng=self.rng)
+        stamp = self.get_clock().now().to_msg()
+        frame_id = self.params['frame_id']
+        if self.params['publish_image']:
+            self.image_pub.publish(self._image_msg(image, stamp, frame_id))
+        blob = find_mark(image, self.settings.mark_threshold)
+        world = self.camera.image_to_world([[blob.u, blob.v]])[0]
+        mark = Point(x=float(world[0]), y=float(world[1]), z=0.0)
+        self.mark_pub.publish(PointStamped(header=_header(stamp, frame_id), point=mark))
+        ident = identify_pose(world, self.poses, self.mark,
+                              max_residual=self.params['max_residual'])
+        estimate = PoseEstimate(
+            header=_header(stamp, frame_id),
+            pose=Pose2D(x=ident.pose[0], y=ident.pose[1], theta=ident.pose[2]),
+            pose_index=ident.index, margin=float(ident.margin), residual=float(ident.distance),
+            mark=mark, pose_count=len(self.poses), mark_pixels=blob.pixels,
+            mark_contrast=float(blob.contrast))
+        self.estimate_pub.publish(estimate)
+        return estimate, pose
+
+    def _image_msg(self, image: np.ndarray, stamp, frame_id: str) -> Image:
+        msg = Image(header=_header(stamp, frame_id), height=image.shape[0],
+                    width=image.shape[1], encoding='mono8', is_bigendian=0, step=image.shape[1])
+        msg.data = array.array('B', image.tobytes())
+        return msg
+
+    def _on_timer(self) -> None:
+        if self.outline is None or self.pose is None or self.mark is None:
+            return
+        try:
+            self.frame()
+        except InputError as exc:
+            self.get_logger().warning(f'frame without estimate: {exc}',
+                                      throttle_duration_sec=5.0)
+
+    @guarded(fail)
+    def _on_capture(self, request, response):
+        if self.pose is not None:        # also on a refusal: which pose the frame showed
+            response.rendered_pose = Pose2D(x=self.pose[0], y=self.pose[1], theta=self.pose[2])
+        estimate, _ = self.frame()
+        response.success = True
+        response.estimate = estimate
+        response.message = (f'pose {estimate.pose_index} of {estimate.pose_count}: residual '
+                            f'{estimate.residual:.3g} m, margin {estimate.margin:.3g} m')
+        return response
+
+
+def _header(stamp, frame_id: str):
+    from std_msgs.msg import Header
+    return Header(stamp=stamp, frame_id=frame_id)
+
+
+def main(args=None) -> int:
+    """Entry point of the ``camera`` executable."""
+    return spin_node(CameraNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

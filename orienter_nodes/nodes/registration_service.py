@@ -1,0 +1,122 @@
+"""The ``plan_registration_mark`` service: a thin wrapper around the mark-placement core.
+
+The poses come from the request, or from one two-axis grasp
+(``planning.two_axis.two_axis_poses``, rao.md App. B); the mark is
+``planning.registration.place_registration_mark`` (rao.md 3.7, Eqs. 3.2-3.3), exact for polygons
+and for rods (two-point outlines).
+"""
+
+from __future__ import annotations
+
+import math
+
+from geometry_msgs.msg import Point, Pose2D
+from orienter_interfaces.srv import PlanRegistrationMark
+import numpy as np
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.nodes.common import check_finite, fail, guarded, Param, polygon_to_array
+from orienter_nodes.planning.registration import place_registration_mark
+from orienter_nodes.planning.two_axis import two_axis_poses
+
+PARAMS = (
+    Param('registration_max_poses', 16,
+          'Largest number of poses k a mark is placed for (given or from a grasp); the exact '
+          'method evaluates O(k^6) candidates.', 2, 24),
+    Param('registration_max_vertices', 200,
+          'Largest outline (vertices) plan_registration_mark accepts.', 3, 5000),
+    Param('registration_region_resolution', 128,
+          'Raster cells along the longer side of the part for the admissible-region area.',
+          8, 1024),
+    Param('registration_max_sensor_accuracy', 1.0,
+          'Largest sensor_accuracy (m) a request may give.', 0.0, 100.0),
+)
+
+
+def register(node, params):
+    """Create the service on ``node``; returns it."""
+    handler = _RegistrationHandler(node, params)
+    return node.create_service(PlanRegistrationMark, 'plan_registration_mark', handler.handle)
+
+
+def poses_from_msgs(poses, max_poses: int) -> np.ndarray:
+    """(k, 3) array of (x, y, theta) from ``geometry_msgs/Pose2D[]``, bounded and finite."""
+    if len(poses) > max_poses:
+        raise InputError(f'{len(poses)} poses given; at most {max_poses} are accepted '
+                         '(parameter registration_max_poses)')
+    arr = np.array([(p.x, p.y, p.theta) for p in poses], dtype=float).reshape(-1, 3)
+    bad = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))
+    if len(bad):
+        raise InputError(f'poses[{int(bad[0])}] must have a finite x, y (m) and theta (rad)')
+    return arr
+
+
+def pose_msgs(poses: np.ndarray) -> list[Pose2D]:
+    """``geometry_msgs/Pose2D[]`` from rows (x, y, theta)."""
+    return [Pose2D(x=float(x), y=float(y), theta=float(t)) for x, y, t in poses]
+
+
+class _RegistrationHandler:
+    def __init__(self, node, params) -> None:
+        self.node = node
+        self.params = params
+
+    def get_logger(self):
+        return self.node.get_logger()
+
+    @guarded(fail)
+    def handle(self, request, response):
+        p = self.params
+        name = request.part.name
+        outline = polygon_to_array(request.part.outline, f"outline of part '{name}'",
+                                   p['registration_max_vertices'])
+        accuracy = check_finite(request.sensor_accuracy, 'sensor_accuracy', 0.0,
+                                p['registration_max_sensor_accuracy'])
+        fractions: list[float] = []
+        if request.poses:
+            poses = poses_from_msgs(request.poses, p['registration_max_poses'])
+            source = f'{len(poses)} given poses'
+        else:
+            beta = check_finite(request.gripper_angle, 'gripper_angle')
+            alpha = check_finite(request.axis_angle, 'axis_angle')
+            centre = (check_finite(request.gripper_centre.x, 'gripper_centre.x'),
+                      check_finite(request.gripper_centre.y, 'gripper_centre.y'))
+            if len(outline) < 3:
+                raise InputError(f"the outline of part '{name}' has {len(outline)} points; a "
+                                 'two-axis grasp needs a polygon of at least 3 (or give poses)')
+            grasp = two_axis_poses(outline, beta, alpha, centre=centre)
+            poses = grasp.pose_array()
+            if len(poses) > p['registration_max_poses']:
+                raise InputError(f'the two-axis grasp leaves {len(poses)} poses; at most '
+                                 f"{p['registration_max_poses']} are accepted (parameter "
+                                 'registration_max_poses)')
+            if len(poses) < 2:
+                raise InputError('the two-axis grasp leaves the part in a single pose; no mark '
+                                 'is needed to tell poses apart')
+            fractions = [float(q.fraction) for q in grasp.poses]
+            source = (f'{len(poses)} poses of a two-axis grasp at '
+                      f'{math.degrees(beta):.1f}° / {math.degrees(alpha):.1f}°')
+        placement = place_registration_mark(
+            outline, poses, sensor_accuracy=accuracy, max_poses=p['registration_max_poses'],
+            max_vertices=p['registration_max_vertices'],
+            region_resolution=p['registration_region_resolution'])
+        response.success = True
+        response.mark = Point(x=placement.point[0], y=placement.point[1], z=0.0)
+        response.min_separation = float(placement.min_separation)
+        response.admissible = bool(placement.admissible)
+        response.poses = pose_msgs(placement.poses)
+        response.pose_fractions = fractions
+        response.mark_images = [Point(x=float(x), y=float(y), z=0.0)
+                                for x, y in placement.mark_images]
+        response.closest_pairs = [int(i) for pair in placement.closest_pairs for i in pair]
+        if placement.region is not None:
+            response.admissible_area = float(placement.region.area)
+            response.admissible_fraction = float(placement.region.fraction)
+            response.admissible_cell_size = float(placement.region.cell_size)
+        response.message = (
+            f"part '{name}', {source}: mark at ({placement.point[0]:.6g}, "
+            f'{placement.point[1]:.6g}) m, min separation {placement.min_separation:.6g} m'
+            + ('' if placement.admissible else
+               f' (not above the sensor accuracy {accuracy:g} m)'))
+        self.get_logger().info(response.message)
+        return response
