@@ -1,0 +1,10 @@
+"""Simulated instrumented gripper (ROS-free): pymunk physics decides what a squeeze does."""
+
+from orienter_nodes.sim.config import GripperConfig
+from orienter_nodes.sim.gripper import (GripperSim, PlanExecution, ReleaseResult, SimRun,
+                                        SimState, SqueezeResult, check_plan)
+from orienter_nodes.sim.jaws import Drive, JawPair
+from orienter_nodes.sim.part import PartPose
+
+__all__ = ['Drive', 'GripperConfig', 'GripperSim', 'JawPair', 'PartPose', 'PlanExecution',
+           'ReleaseResult', 'SimRun', 'SimState', 'SqueezeResult', 'check_plan']

@@ -1,0 +1,127 @@
+"""Physical and numerical parameters of the simulated instrumented gripper.
+
+Every number the simulation uses is here, with its unit, so that a node can expose them as
+parameters and a test can state which ones it changes.  ``GripperConfig.validated()`` refuses
+values the simulation cannot honour, with a sentence a person understands.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+import math
+
+from orienter_nodes.errors import InputError
+
+
+@dataclass(frozen=True)
+class GripperConfig:
+    """Parameters of the simulated gripper (SI units).
+
+    Drive: each jaw pair is a force-controlled actuator (think of a pneumatic gripper): a constant
+    closing force ``squeeze_force`` acts between the two jaws and a damper between them limits the
+    free closing speed to ``closing_speed``.  The pair floats along its axis, so the first jaw to
+    touch the part does not push it across the table: it waits for the second one (the pure
+    squeeze of rao.md 1.1, assumption 8, realised physically rather than assumed).
+
+    Table: the part lies flat on a table seen from above (no gravity in the plane).  Quasi-static
+    sliding (rao.md 1.1, assumption 5) is modelled as strong viscous drag on the part: its linear
+    and angular velocities decay with the e-folding time ``drag_time``.  The jaws slide in their
+    guides with a much weaker drag (``jaw_drag_time``), so that a jaw pushing on its own meets no
+    resistance from its partner and the pair centres itself on the part.
+    """
+
+    # Integration.
+    time_step: float = 2e-3                 # s, fixed physics step
+    solver_iterations: int = 10             # pymunk contact/constraint iterations per step
+    collision_slop: float = 1e-6            # m, allowed overlap (pymunk's default is for pixels)
+    overlap_time: float = 0.01              # s, e-folding time of overlap removal (keep ~5 steps)
+    seed: int = 0                           # seeds the sensor-noise generator
+
+    # Actuation (per jaw pair).
+    squeeze_force: float = 0.01             # N, closing (and opening) force between the jaws
+    closing_speed: float = 0.05             # m/s, free closing speed set by the drive's damper
+    jaw_mass: float = 1e-3                  # kg, each jaw
+    jaw_length: float = 0.2                 # m, along the jaw; the part must stay within it
+    jaw_thickness: float = 0.005            # m
+    open_margin: float = 0.003              # m, open jaws clear the part's circle by this much
+
+    # Part and table.
+    areal_density: float = 10.0             # kg/m^2, uniform (4 mm aluminium plate is ~10.8)
+    drag_time: float = 0.01                 # s, e-folding time of the part's velocity (table)
+    jaw_drag_time: float = 1.0              # s, e-folding time of the jaws' velocity (guides)
+    contact_friction: float = 0.0           # Coulomb coefficient jaw/part (0 = frictionless)
+
+    # Rest detection (see GripperSim._squeeze_steps): a squeeze ends when, between two
+    # consecutive windows of ``rest_window`` seconds, the window mean of the jaw width changed
+    # less than ``rest_width``, the mean angle of the part less than ``rest_angle`` and its
+    # position (at the window ends) less than ``rest_distance``, and both jaws pressed on the
+    # part at the end of both windows.  ``rest_distance`` is looser: between frictionless jaws
+    # the part is free to slide along them, and solver chatter makes it creep that way at
+    # ~1e-5 m/s.
+    rest_window: float = 0.2                # s
+    rest_width: float = 1e-6                # m
+    rest_angle: float = 1e-4                # rad
+    rest_distance: float = 2e-5             # m
+    max_squeeze_time: float = 20.0          # s of simulated time before a squeeze gives up
+    max_release_time: float = 5.0           # s of simulated time before a release gives up
+
+    # Sensing.
+    sensor_noise: float = 0.0               # m, standard deviation of the jaw-width reading
+
+    # Input bounds.
+    min_part_size: float = 1e-3             # m, smallest accepted part diameter
+    max_part_size: float = 0.08             # m, largest accepted part diameter
+    min_part_width: float = 1e-3            # m, thinnest accepted part (smallest jaw width)
+    max_vertices: int = 512                 # largest accepted outline
+
+    def validated(self) -> 'GripperConfig':
+        """Return self if every parameter is usable, else raise InputError naming the problem."""
+        positive = ('time_step', 'collision_slop', 'overlap_time', 'squeeze_force',
+                    'closing_speed', 'jaw_mass', 'jaw_length', 'jaw_thickness', 'open_margin',
+                    'areal_density', 'drag_time', 'jaw_drag_time',
+                    'rest_window', 'rest_width', 'rest_angle', 'rest_distance',
+                    'max_squeeze_time',
+                    'max_release_time',
+                    'min_part_size', 'max_part_size', 'min_part_width')
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise InputError(f'gripper parameter {f.name} must be a number, got {value!r}')
+            if not math.isfinite(value):
+                raise InputError(f'gripper parameter {f.name} must be finite, got {value!r}')
+            if f.name in positive and value <= 0:
+                raise InputError(f'gripper parameter {f.name} must be positive, got {value!r}')
+        for name in ('solver_iterations', 'max_vertices'):
+            value = getattr(self, name)
+            if int(value) != value or value < 1:
+                raise InputError(f'gripper parameter {name} must be a whole number >= 1, '
+                                 f'got {value!r}')
+        for name in ('contact_friction', 'sensor_noise'):
+            if getattr(self, name) < 0:
+                raise InputError(f'gripper parameter {name} must be >= 0, '
+                                 f'got {getattr(self, name)!r}')
+        if self.min_part_size >= self.max_part_size:
+            raise InputError('min_part_size must be smaller than max_part_size')
+        if self.max_part_size + 2 * self.open_margin > self.jaw_length / 2:
+            raise InputError(f'jaw_length {self.jaw_length} m is too short for parts up to '
+                             f'{self.max_part_size} m: it must be at least '
+                             f'2 * (max_part_size + 2 * open_margin)')
+        for name in ('drag_time', 'jaw_drag_time', 'overlap_time', 'rest_window'):
+            if getattr(self, name) < 2 * self.time_step:
+                raise InputError(f'{name} {getattr(self, name)} s must be at least two time '
+                                 f'steps ({2 * self.time_step} s)')
+        if self.max_squeeze_time < self.rest_window or self.max_release_time < self.rest_window:
+            raise InputError('max_squeeze_time and max_release_time must be at least rest_window')
+        return self
+
+    @property
+    def rest_steps(self) -> int:
+        """Number of physics steps in the rest window."""
+        return max(1, math.ceil(self.rest_window / self.time_step - 1e-9))
+
+    def replace(self, **changes) -> 'GripperConfig':
+        """Return a validated copy with some parameters changed."""
+        unknown = set(changes) - {f.name for f in fields(self)}
+        if unknown:
+            raise InputError(f'unknown gripper parameters: {", ".join(sorted(unknown))}')
+        return GripperConfig(**{**asdict(self), **changes}).validated()

@@ -1,0 +1,137 @@
+"""One parallel-jaw pair: two dynamic jaw bodies on one axis of the gripper frame.
+
+The pair is a reusable unit: a gripper holds one (or, for a two-axis gripper, a second one at a
+configured ``axis_offset``).  Each jaw is a dynamic body whose contact face is the line through
+its body origin; a pymunk ``GrooveJoint`` keeps it on the pair's axis and its infinite moment
+keeps the face parallel to the axis's normal.  The jaws are never moved kinematically while they
+act: the drive is a force-limited position servo between the two jaws, a pymunk ``PinJoint``
+whose target distance is the commanded gap, whose ``max_bias`` caps the closing (or opening)
+speed and whose ``max_force`` caps the squeeze force.  A squeeze commands gap 0, so once both
+jaws touch the part the servo pushes with exactly ``squeeze_force``.  The servo acts between the
+jaws only, so the pair floats along its axis: the first jaw to touch the part stops and waits for
+the other, and the part is squeezed, not pushed across the table (rao.md 1.1, assumption 8).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+
+import pymunk
+
+from orienter_nodes.sim.config import GripperConfig
+
+# Collision group shared by every jaw: jaws never collide with each other.
+JAW_GROUP = 1
+
+
+class Drive(enum.Enum):
+    """Command of a jaw pair's actuator."""
+
+    CLOSE = 1
+    OPEN = -1
+    HOLD = 0
+
+
+class JawPair:
+    """Two jaws closing toward the gripper centre along the frame's (rotated) y-axis.
+
+    ``axis_offset`` (rad) turns the pair's axis relative to the gripper frame: 0 for the primary
+    pair; a second pair of a two-axis gripper uses its configured angle.  Jaw ``low`` sits on the
+    negative side of the axis, jaw ``high`` on the positive side; the width is the distance
+    between their faces measured from the two bodies' positions.
+    """
+
+    def __init__(self, space: pymunk.Space, frame: pymunk.Body, config: GripperConfig,
+                 axis_offset: float = 0.0) -> None:
+        self.config = config
+        self.frame = frame
+        self.axis_offset = float(axis_offset)
+        half = config.jaw_length / 2
+        t = config.jaw_thickness
+        c, s = math.cos(self.axis_offset), math.sin(self.axis_offset)
+        self._axis_local = (-s, c)         # the pair's closing axis in the frame
+        groove = config.jaw_length         # reaches past any open position
+        self.low = self._make_jaw(space, [(-half, 0.0), (half, 0.0), (half, -t), (-half, -t)],
+                                  groove)
+        self.high = self._make_jaw(space, [(-half, 0.0), (-half, t), (half, t), (half, 0.0)],
+                                   groove)
+        self.servo = pymunk.PinJoint(self.low, self.high, (0, 0), (0, 0))
+        self.servo.max_force = config.squeeze_force
+        self.servo.max_bias = config.closing_speed
+        space.add(self.servo)
+        self.place(config.jaw_length / 4)
+
+    def _make_jaw(self, space: pymunk.Space, box, groove: float) -> pymunk.Body:
+        body = pymunk.Body(self.config.jaw_mass, math.inf)
+        shape = pymunk.Poly(body, box)
+        shape.friction = self.config.contact_friction
+        shape.elasticity = 0.0
+        shape.filter = pymunk.ShapeFilter(group=JAW_GROUP)
+        ax, ay = self._axis_local
+        joint = pymunk.GrooveJoint(self.frame, body, (-groove * ax, -groove * ay),
+                                   (groove * ax, groove * ay), (0, 0))
+        space.add(body, shape, joint)
+        return body
+
+    # Geometry -------------------------------------------------------------------------------
+
+    @property
+    def angle(self) -> float:
+        """World angle of the pair's jaws (the gripper angle plus the pair's offset)."""
+        return self.frame.angle + self.axis_offset
+
+    def axis(self) -> pymunk.Vec2d:
+        """Unit vector of the closing axis in the world, from jaw ``low`` to jaw ``high``."""
+        return self._axis
+
+    def width(self) -> float:
+        """Distance between the jaw faces, from the jaw bodies' positions (the true width)."""
+        low, high = self.low.position, self.high.position
+        return (high.x - low.x) * self._axis.x + (high.y - low.y) * self._axis.y
+
+    def closing_rate(self) -> float:
+        """Rate at which the width shrinks, m/s (positive while closing)."""
+        return -(self.high.velocity - self.low.velocity).dot(self.axis())
+
+    def presses(self, part: pymunk.Body) -> bool:
+        """True if both jaws pushed on ``part`` during the last step (non-zero contact impulse)."""
+        pressing = set()
+
+        def collect(arbiter: pymunk.Arbiter) -> None:
+            if arbiter.total_impulse.length > 0.0:
+                pressing.update(arbiter.bodies)
+
+        part.each_arbiter(collect)
+        return self.low in pressing and self.high in pressing
+
+    # Motion ---------------------------------------------------------------------------------
+
+    def place(self, half_gap: float) -> None:
+        """Put the open jaws at +-half_gap about the gripper centre, at rest, square to the axis.
+
+        Only for an open gripper in free space (the caller checks that the part is clear): this
+        is the arm moving the gripper, not the jaws acting on the part.  Call it after every
+        change of the frame's angle.
+        """
+        self._axis = axis = pymunk.Vec2d(*self._axis_local).rotated(self.frame.angle)
+        centre = self.frame.position
+        for body, sign in ((self.low, -1.0), (self.high, 1.0)):
+            body.position = centre + axis * (sign * half_gap)
+            body.angle = self.angle
+            body.velocity = (0.0, 0.0)
+            body.angular_velocity = 0.0
+        self.command(Drive.HOLD)
+
+    def command(self, drive: Drive, gap: float = 0.0) -> None:
+        """Set the servo: CLOSE to gap 0, OPEN to ``gap`` (m), HOLD at the current width."""
+        if drive is Drive.CLOSE:
+            self.servo.distance = 0.0
+        elif drive is Drive.OPEN:
+            self.servo.distance = float(gap)
+        else:
+            self.servo.distance = self.width()
+
+    def contact_force(self) -> float:
+        """Force the servo exerted during the last step, N (equals squeeze_force when blocked)."""
+        return self.servo.impulse / self.config.time_step

@@ -1,0 +1,169 @@
+"""The simulated part: a rigid, uniform-density plate built from an outline.
+
+The collision shape is the outline's convex hull: a parallel-jaw gripper only ever touches the
+hull (rao.md 1.1, assumptions 1-2).  Mass, centre of mass and moment of inertia come from the
+outline itself when it is a simple polygon (uniform areal density), so a non-convex part has its
+true inertia; a point set that is not a simple polygon gets the inertia of its hull.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple, Sequence
+
+import numpy as np
+import pymunk
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import wrap
+from orienter_nodes.geometry.hull import convex_hull, polygon_area
+from orienter_nodes.geometry.tolerances import AREA_RTOL
+from orienter_nodes.sim.config import GripperConfig
+
+
+class PartPose(NamedTuple):
+    """Part pose in the world frame: position (m) of the part-frame origin and psi in [0, 2 pi)."""
+
+    x: float
+    y: float
+    psi: float
+
+
+def check_angle(value: float, what: str) -> float:
+    """Return ``value`` as a float if it is a finite angle, else raise InputError."""
+    try:
+        angle = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f'{what} must be a number (radians), got {value!r}') from None
+    if not math.isfinite(angle):
+        raise InputError(f'{what} must be a finite angle in radians, got {value!r}')
+    return angle
+
+
+def check_pose(pose: Sequence[float]) -> PartPose:
+    """Return ``pose`` (x, y, psi) as a PartPose if it holds three finite numbers."""
+    try:
+        values = [float(v) for v in pose]
+    except (TypeError, ValueError):
+        raise InputError(f'a part pose is (x, y, psi) in metres and radians, got {pose!r}') \
+            from None
+    if len(values) != 3:
+        raise InputError(f'a part pose has 3 numbers (x, y, psi), got {len(values)}')
+    if not all(math.isfinite(v) for v in values):
+        raise InputError(f'a part pose must be finite, got {tuple(values)}')
+    return PartPose(values[0], values[1], float(wrap(values[2])))
+
+
+def part_outline(outline, config: GripperConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Validate an outline (part frame, metres); return it as an (n, 2) array and its hull.
+
+    Accepts anything ``convex_hull`` reads as (n, 2), or an object with an ``outline``,
+    ``points`` or ``vertices`` attribute holding one (a ``PartShape``).  Refuses, with
+    ``InputError``, what ``convex_hull`` refuses (NaN, fewer than 3 distinct points, all points
+    on a line), more than ``max_vertices`` points, and parts outside the size bounds.
+    """
+    for attribute in ('outline', 'points', 'vertices'):
+        if hasattr(outline, attribute) and not isinstance(outline, np.ndarray):
+            outline = getattr(outline, attribute)
+            break
+    hull = convex_hull(outline, max_points=config.max_vertices,
+                       max_vertices=config.max_vertices)
+    points = np.asarray(outline, dtype=np.float64)
+    size = _diameter(hull)
+    if not config.min_part_size <= size <= config.max_part_size:
+        raise InputError(f'the part is {size:.4g} m across; the gripper takes parts from '
+                         f'{config.min_part_size} to {config.max_part_size} m '
+                         f'(parameters min_part_size, max_part_size)')
+    thinnest = _minimum_width(hull)
+    if thinnest < config.min_part_width:
+        raise InputError(f'the part is only {thinnest:.4g} m thick at its thinnest; the jaws '
+                         f'need at least {config.min_part_width} m (parameter min_part_width)')
+    return points, hull
+
+
+def build_part_body(points: np.ndarray, hull: np.ndarray, pose: PartPose,
+                    config: GripperConfig) -> tuple[pymunk.Body, pymunk.Poly]:
+    """Make the dynamic pymunk body and hull shape of a validated outline at ``pose``.
+
+    The body origin is the part-frame origin, so ``body.position`` and ``body.angle`` are the
+    pose (x, y, psi) of the conventions; the centre of gravity is the outline's centroid.
+    """
+    polygon = _mass_polygon(points, hull)
+    mass = config.areal_density * abs(polygon_area(polygon))
+    centroid = _centroid(polygon)
+    moment = pymunk.moment_for_poly(mass, [tuple(p) for p in polygon],
+                                    offset=(-centroid[0], -centroid[1]))
+    body = pymunk.Body(mass, moment)
+    body.center_of_gravity = centroid
+    body.position = (pose.x, pose.y)
+    body.angle = pose.psi
+    body.velocity_func = table_drag(config.drag_time)
+    shape = pymunk.Poly(body, [tuple(v) for v in hull])
+    shape.friction = 1.0        # the jaws carry the coefficient (pymunk multiplies the two)
+    shape.elasticity = 0.0
+    return body, shape
+
+
+def table_drag(drag_time: float):
+    """Velocity integrator of a part on the table: viscous drag with e-folding ``drag_time``.
+
+    Quasi-static sliding (rao.md 1.1, assumption 5): every step the table removes the fraction
+    1 - exp(-dt / drag_time) of the part's linear and angular velocity (the same rate for both,
+    as for uniform viscous drag per unit area), so the part moves only while the jaws push it.
+    """
+    kept_per_second = math.exp(-1.0 / drag_time)
+    integrate = pymunk.Body.update_velocity
+
+    def drag(body: pymunk.Body, gravity, damping: float, dt: float) -> None:
+        integrate(body, gravity, kept_per_second, dt)
+
+    return drag
+
+
+def _mass_polygon(points: np.ndarray, hull: np.ndarray) -> np.ndarray:
+    """The polygon whose area carries the mass: the outline if it is simple, else its hull."""
+    if len(points) < 3 or _self_intersects(points):
+        return hull
+    if abs(polygon_area(points)) <= AREA_RTOL * _diameter(hull) ** 2:
+        return hull
+    return points
+
+
+def _centroid(polygon: np.ndarray) -> tuple[float, float]:
+    """Area centroid of a simple polygon (either winding), by the shoelace formula."""
+    x, y = polygon[:, 0], polygon[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    six_area = 3.0 * cross.sum()
+    return (float(((x + xn) * cross).sum() / six_area),
+            float(((y + yn) * cross).sum() / six_area))
+
+
+def _self_intersects(points: np.ndarray) -> bool:
+    """True if two edges of the closed polygon properly cross (vectorised, O(n^2), n bounded)."""
+    a = points
+    b = np.roll(points, -1, axis=0)
+
+    def orient(u, v, w):
+        return ((v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1])
+                - (v[..., 1] - u[..., 1]) * (w[..., 0] - u[..., 0]))
+
+    p, q = a[:, None, :], b[:, None, :]
+    r, s = a[None, :, :], b[None, :, :]
+    cross = (orient(r, s, p) * orient(r, s, q) < 0) & (orient(p, q, r) * orient(p, q, s) < 0)
+    return bool(cross.any())
+
+
+def _minimum_width(hull: np.ndarray) -> float:
+    """Smallest jaw separation over all orientations (attained with an edge flush, rao.md 1.2)."""
+    edges = np.roll(hull, -1, axis=0) - hull
+    normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1)
+    normals /= np.hypot(normals[:, 0], normals[:, 1])[:, None]
+    heights = np.einsum('evk,ek->ev', hull[None, :, :] - hull[:, None, :], normals)
+    return float(np.abs(heights).max(axis=1).min())
+
+
+def _diameter(hull: np.ndarray) -> float:
+    """Largest distance between two hull vertices, m."""
+    diff = hull[:, None, :] - hull[None, :, :]
+    return float(np.sqrt((diff ** 2).sum(-1)).max())

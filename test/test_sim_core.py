@@ -1,0 +1,150 @@
+"""The simulated gripper's mechanics: determinism, friction, sensing, stepping and refusals."""
+
+import math
+
+import numpy as np
+import pymunk
+import pytest
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.shapes import rectangle, regular_polygon
+from orienter_nodes.sim import GripperConfig, GripperSim
+
+RECT = rectangle(0.03, 0.01)                 # d(phi) = 0.03 |sin phi| + 0.01 |cos phi|
+RECT_MAX = math.atan(3.0)                    # unstable equilibrium: the diagonal is vertical
+DEG = math.radians(1.0)
+
+
+def _relative(sim, outline, phi0, beta=0.3):
+    sim.place_part(outline, (0.001, -0.001, beta + phi0))
+    result = sim.squeeze(beta)
+    sim.release()
+    return result
+
+
+def test_same_seed_same_run_and_noise_is_seeded():
+    config = GripperConfig(sensor_noise=1e-4, seed=7)
+    runs = []
+    for _ in range(2):
+        sim = GripperSim(config)
+        sim.place_part(regular_polygon(5, 0.015), (0.002, 0.0, 0.4))
+        widths = []
+        execution = sim.execute_plan([0.0, 1.0], on_step=lambda s: widths.append(s.jaw_width))
+        runs.append((execution, widths))
+    (a, wa), (b, wb) = runs
+    assert a == b and wa == wb                               # bit-identical
+    other = GripperSim(config.replace(seed=8))
+    other.place_part(regular_polygon(5, 0.015), (0.002, 0.0, 0.4))
+    c = other.execute_plan([0.0, 1.0])
+    assert c.final_pose == a.final_pose                      # noise does not touch the physics
+    assert c.widths != a.widths                              # ... only the readings
+    assert all(abs(w - s.true_width) < 6e-4 for w, s in zip(a.widths, a.squeezes))
+
+
+def test_rest_is_reached_and_the_width_is_read_from_the_jaw_bodies():
+    sim = GripperSim()
+    result = _relative(sim, RECT, 0.5)
+    assert result.settled and result.steps > 0
+    assert result.sim_time == pytest.approx(result.steps * sim.config.time_step)
+    assert abs(result.relative_orientation) < DEG or abs(result.relative_orientation
+                                                         - 2 * math.pi) < DEG
+    assert result.width == pytest.approx(0.01, rel=1e-3)     # the short side between the jaws
+    low, high = sim.jaws.low, sim.jaws.high
+    assert low.body_type == high.body_type == pymunk.Body.DYNAMIC
+
+
+def test_squeeze_run_yields_every_step_and_the_jaws_only_close():
+    sim = GripperSim()
+    sim.place_part(RECT, (0.0, 0.0, 1.0))
+    run = sim.start_squeeze(0.2)
+    states = list(run)
+    assert run.result is not None and len(states) == run.result.steps
+    widths = np.array([s.jaw_width for s in states])
+    step = sim.config.closing_speed * sim.config.time_step
+    assert np.diff(widths).min() == pytest.approx(-step)     # closes at the servo's speed
+    # never opens while squeezing, except by the overlap recovery after impact (< step / 5)
+    assert np.diff(widths).max() < step / 5
+    assert widths[-1] - widths.min() < step
+    assert {s.phase for s in states} == {'close'}
+    released = sim.release()
+    assert released.settled and released.width > 0.03        # clear of the part again
+
+
+def test_gripper_angle_only_shifts_the_outcome():
+    """Squeezing at beta maps psi to beta + Gamma(psi - beta) (docs/conventions.md)."""
+    sim = GripperSim()
+    finals = [_relative(sim, RECT, 0.6, beta=beta).relative_orientation
+              for beta in (0.0, 1.1, 4.0)]
+    assert np.ptp(finals) < DEG
+
+
+@pytest.mark.parametrize('offset_deg, mu, wedged', [
+    (10.0, 0.0, False), (10.0, 0.1, False), (10.0, 0.3, True), (10.0, 1.0, True),
+    (40.0, 0.3, False), (40.0, 1.0, True), (60.0, 1.0, False)])
+def test_friction_wedges_within_the_friction_angle(offset_deg, mu, wedged):
+    """Deterministic friction model (rao.md 3.6): the part wedges iff phi0 is within
+    alpha = atan(mu) of the unstable equilibrium (the end of its step); otherwise it slides to
+    the frictionless fixed point.  For the rectangle the contact chord makes an angle
+    |phi - RECT_MAX| with the jaw normal, so that is exactly the friction-cone test."""
+    sim = GripperSim(GripperConfig(contact_friction=mu))
+    phi0 = RECT_MAX - math.radians(offset_deg)
+    final = _relative(sim, RECT, phi0).relative_orientation
+    turned = abs(math.remainder(final - phi0, 2 * math.pi))
+    if wedged:
+        assert turned < DEG                                   # stopped where it was gripped
+    else:
+        assert abs(math.remainder(final, 2 * math.pi)) < DEG  # Gamma(phi0) = 0
+
+
+def test_more_friction_never_turns_the_part_further():
+    phi0 = RECT_MAX - math.radians(25.0)
+    turned = []
+    for mu in (0.0, 0.2, 0.4, 0.8):
+        final = _relative(GripperSim(GripperConfig(contact_friction=mu)), RECT, phi0)
+        turned.append(abs(math.remainder(final.relative_orientation - phi0, 2 * math.pi)))
+    assert all(b <= a + DEG for a, b in zip(turned, turned[1:]))
+    assert turned[0] > math.radians(40) and turned[-1] < DEG
+
+
+@pytest.mark.parametrize('outline, reason', [
+    ([(0, 0), (0.01, 0), (0.02, 0)], 'line'),
+    ([(0, 0), (0.01, 0)], 'at least 3'),
+    ([(0, 0), (0.01, 0), (float('nan'), 0.01)], 'finite'),
+    (rectangle(0.5, 0.3), 'across'),
+    (rectangle(0.03, 0.0002), 'thick'),
+])
+def test_degenerate_or_out_of_bounds_parts_are_refused(outline, reason):
+    with pytest.raises(InputError, match=reason):
+        GripperSim().place_part(outline, (0, 0, 0))
+
+
+@pytest.mark.parametrize('pose', [(0, 0, float('nan')), (0, 0), (0, float('inf'), 0)])
+def test_bad_poses_are_refused(pose):
+    with pytest.raises(InputError, match='pose'):
+        GripperSim().place_part(RECT, pose)
+
+
+def test_bad_angles_and_plans_are_refused():
+    sim = GripperSim()
+    with pytest.raises(InputError, match='no part'):
+        sim.squeeze(0.0)
+    sim.place_part(RECT, (0, 0, 0))
+    with pytest.raises(InputError, match='finite'):
+        sim.squeeze(float('nan'))
+    with pytest.raises(InputError, match='empty'):
+        sim.execute_plan([])
+    with pytest.raises(InputError, match='gripper angle 1'):
+        sim.execute_plan([0.0, float('nan')])
+    with pytest.raises(InputError, match='number'):
+        sim.execute_plan(['left'])
+    with pytest.raises(InputError, match='reach'):
+        sim.place_part(RECT, (0.09, 0.0, 0.0))               # out of the jaws' reach
+
+
+@pytest.mark.parametrize('changes, reason', [
+    ({'time_step': 0.0}, 'positive'), ({'contact_friction': -0.1}, '>= 0'),
+    ({'squeeze_force': float('nan')}, 'finite'), ({'drag_time': 1e-4}, 'two time steps'),
+    ({'no_such_parameter': 1.0}, 'unknown')])
+def test_bad_parameters_are_refused(changes, reason):
+    with pytest.raises(InputError, match=reason):
+        GripperConfig().replace(**changes)
