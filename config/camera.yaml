@@ -15,7 +15,8 @@ camera:
     mark_level: 250.0
     rate: 30.0                 # Hz while a part is present; 0 = only on camera/capture
     seed: 0                    # pixel-noise generator seed
-    max_residual: 0.003        # m, farthest an observed mark may be from an expected image
+    max_residual: 0.0005       # m, farthest an observed mark may be from an expected image
+                               # (1 px: 4x the centroid's 0.25 px bound, test_vision_blob)
     max_poses: 64              # known poses camera/set_mark accepts
     max_outline_points: 1000   # part outline points accepted
     publish_image: true        # publish every frame on camera/image

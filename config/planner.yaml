@@ -10,6 +10,7 @@ planner:
     registration_max_vertices: 200           # outline vertices accepted
     registration_region_resolution: 128      # raster cells across the part for the region area
     registration_max_sensor_accuracy: 1.0    # m, largest sensor_accuracy a request may give
+    registration_max_mark_radius: 1.0        # m, largest printed-mark radius (inset) accepted
     # plan_recognition (orienter_nodes.nodes.recognition_service); the recognizer node plans
     # with the same limits (config/recognizer.yaml)
     recognition_max_parts: 50                # candidate parts in one request

@@ -92,7 +92,7 @@ def camera(ros_node, start_nodes):
 def grasp():
     """The two-axis grasp's poses and the optimal mark for them (rao.md App. B, 3.7)."""
     g = two_axis_poses(PART, BETA, ALPHA)
-    return g, place_registration_mark(PART, g.pose_array())
+    return g, place_registration_mark(PART, g.pose_array(), inset=CONFIG['mark_radius'])
 
 
 def test_refusals_with_reasons_in_the_order_a_cell_comes_up(camera, grasp, ros_node):
@@ -155,8 +155,8 @@ def test_frames_are_published_as_image_mark_and_estimate(camera, grasp, ros_node
     u, v = int(expected[0] / PIXEL + 320), int(240 - expected[1] / PIXEL)
     assert pixels[v, u] > 195 > np.median(pixels)                # the mark is bright there
     assert mark.header.frame_id == 'world' == estimate.header.frame_id
-    # The blob centroid of a mark on the part's edge is biased by ~3 px toward the part (see the
-    # report of issue 5); the camera's own tolerance is the bound asserted here.
+    # The printed mark lies fully on the part, and the centroid is sub-pixel accurate.
+    assert math.dist((mark.point.x, mark.point.y), expected) < 0.25 * PIXEL
     assert math.dist((mark.point.x, mark.point.y), expected) < MAX_RESIDUAL
     assert estimate.residual == pytest.approx(math.dist((mark.point.x, mark.point.y), expected))
     assert estimate.pose_index == 1 and estimate.pose_count == len(g.poses)
@@ -183,4 +183,5 @@ def test_pose_identified_in_99_percent_of_200_random_grasps(camera, grasp):
     assert right >= 0.99 * TRIALS
     assert len(set(g.index_of(f[2]) for f in finals)) == len(g.poses)  # every pose was seen
     assert max(residuals) < MAX_RESIDUAL < 0.5 * placement.min_separation
+    assert max(residuals) < 0.25 * PIXEL
     camera.cell.check()

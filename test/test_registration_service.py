@@ -23,6 +23,7 @@ PLANNER = NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/plann
 T1234 = [(0.5, 0.5, 0.0), (-0.5, 0.5, math.pi / 2), (-0.25, -11.0, math.pi / 4 - math.pi / 36),
          (-2.0, 25.0, math.pi)]
 SQUARE_10 = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)]
+SQUARE_1 = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
 L_SHAPE = [(0.0, 0.0), (0.04, 0.0), (0.04, 0.01), (0.01, 0.01), (0.01, 0.03), (0.0, 0.03)]
 # geometry_msgs/Polygon carries float32 points: what the service sees of L_SHAPE, and how far
 # (m) a separation may move when the outline is rounded to float32.
@@ -118,7 +119,28 @@ def test_two_axis_grasp_poses_and_mark(plan):
     assert 0.0 < response.admissible_fraction <= 1.0
 
 
+def test_mark_radius_keeps_the_printed_mark_on_the_part(plan):
+    """With mark_radius r the centre stays r from every edge (here: the two-axis L grasp)."""
+    radius = 0.002
+    request = {'gripper_angle': 0.3, 'axis_angle': math.pi / 2}
+    point_mark = plan(L_SHAPE, **request)
+    printed = plan(L_SHAPE, mark_radius=radius, **request)
+    assert point_mark.success and printed.success, printed.message
+    mark = np.array([printed.mark.x, printed.mark.y])
+    poly = np.asarray(L_SHAPE)
+    a, b = poly, np.roll(poly, -1, axis=0)
+    t = np.clip(((mark - a) * (b - a)).sum(axis=1) / ((b - a) ** 2).sum(axis=1), 0, 1)
+    clearance = np.hypot(*(a + t[:, None] * (b - a) - mark).T).min()
+    assert clearance >= radius - 1e-9
+    assert (mark[0] <= 0.01 or mark[1] <= 0.01) and mark.min() > 0        # inside the L
+    assert printed.min_separation <= point_mark.min_separation
+    poses = [(p.x, p.y, p.theta) for p in printed.poses]
+    assert printed.min_separation == pytest.approx(min_gap(poses, mark), rel=1e-9)
+
+
 @pytest.mark.parametrize('outline, poses, fields, reason', [
+    (SQUARE_10, T1234, {'mark_radius': -0.1}, 'mark_radius'),
+    (SQUARE_1, T1234, {'mark_radius': 0.9}, 'does not fit'),
     ([], T1234, {}, 'at least 3'),
     ([(0, 0), (1, 1), (1, 0), (0, 1)], T1234, {}, 'crosses itself'),
     ([(0, 0), (float('nan'), 0), (0, 1)], T1234, {}, 'nan'),

@@ -71,7 +71,7 @@ PARAMS = (
           'capture).', 0.0, 1000.0, read_only=True),
     Param('seed', 0, 'Seed of the pixel-noise generator (deterministic frames).', 0, 2**31 - 1,
           read_only=True),
-    Param('max_residual', 0.003, 'Largest distance (m) between the observed mark and the '
+    Param('max_residual', 0.0005, 'Largest distance (m) between the observed mark and the '
           'nearest expected mark image for an estimate.', 0.0, 10.0, read_only=True),
     Param('max_poses', 64, 'Largest number of known poses camera/set_mark accepts.', 1, 4096,
           read_only=True),
@@ -177,7 +177,8 @@ class CameraNode(Node):
         frame_id = self.params['frame_id']
         if self.params['publish_image']:
             self.image_pub.publish(self._image_msg(image, stamp, frame_id))
-        blob = find_mark(image, self.settings.mark_threshold)
+        blob = find_mark(image, self.settings.mark_threshold,
+                         blur_sigma=self.settings.blur_sigma)
         world = self.camera.image_to_world([[blob.u, blob.v]])[0]
         mark = Point(x=float(world[0]), y=float(world[1]), z=0.0)
         self.mark_pub.publish(PointStamped(header=_header(stamp, frame_id), point=mark))

@@ -3,7 +3,7 @@
 The poses come from the request, or from one two-axis grasp
 (``planning.two_axis.two_axis_poses``, rao.md App. B); the mark is
 ``planning.registration.place_registration_mark`` (rao.md 3.7, Eqs. 3.2-3.3), exact for polygons
-and for rods (two-point outlines).
+and for rods (two-point outlines), with the centre kept ``mark_radius`` from the outline's edge.
 """
 
 from __future__ import annotations
@@ -30,6 +30,8 @@ PARAMS = (
           8, 1024),
     Param('registration_max_sensor_accuracy', 1.0,
           'Largest sensor_accuracy (m) a request may give.', 0.0, 100.0),
+    Param('registration_max_mark_radius', 1.0,
+          'Largest mark_radius (m) a request may give.', 0.0, 100.0),
 )
 
 
@@ -72,6 +74,8 @@ class _RegistrationHandler:
                                    p['registration_max_vertices'])
         accuracy = check_finite(request.sensor_accuracy, 'sensor_accuracy', 0.0,
                                 p['registration_max_sensor_accuracy'])
+        radius = check_finite(request.mark_radius, 'mark_radius', 0.0,
+                              p['registration_max_mark_radius'])
         fractions: list[float] = []
         if request.poses:
             poses = poses_from_msgs(request.poses, p['registration_max_poses'])
@@ -99,7 +103,7 @@ class _RegistrationHandler:
         placement = place_registration_mark(
             outline, poses, sensor_accuracy=accuracy, max_poses=p['registration_max_poses'],
             max_vertices=p['registration_max_vertices'],
-            region_resolution=p['registration_region_resolution'])
+            region_resolution=p['registration_region_resolution'], inset=radius)
         response.success = True
         response.mark = Point(x=placement.point[0], y=placement.point[1], z=0.0)
         response.min_separation = float(placement.min_separation)

@@ -26,6 +26,29 @@ along an arc d_a = d_b (the Lagrange quartic of Sec. 3.6.2, Eq. 3.4) are never s
 M and are not needed.  Every candidate is a closed-form point and M is evaluated exactly there,
 so the best candidate is the optimum up to floating-point rounding.
 
+Printed marks (``inset`` r > 0).  A mark is a disc of radius r, so its centre must lie in the
+eroded polygon E = {p in P : dist(p, boundary of P) >= r}.  The boundary of E consists of
+inward offset segments (edge i moved by r along its inward normal) and arcs of radius r around
+reflex vertices (around a convex vertex the nearest boundary point of a point of P is never the
+vertex alone, so no arc there); E may be empty or split into several pieces.  The same argument
+applies with E for P: interior maxima are triple points inside E (or a constant function is
+active, see above).  A local maximum on a boundary piece away from E's vertices where only one
+function d is active cannot be on an offset segment (d is a strictly convex quadratic of the
+segment parameter) nor on an arc: on the circle |p - c| = r, d = K + r grad d(c).u, and at any
+point of the arc grad d(p) = grad d(c) + 2 A r u has a positive component along u, pointing
+away from c, i.e. into E, so d increases into E.  The candidates are therefore
+
+1'. the vertices of E: offset segment ends and the intersections of any two pieces (lines and
+    circles, generalised circles intersected in closed form by `_triple_candidates`);
+2'. points of the offset segments where two distance functions are equal (a quadratic in the
+    segment parameter) and of the reflex circles (d_a - d_b on the circle is a sinusoid
+    K + r g.u in the angle, zero at atan2(g) +- acos(-K / (r |g|)));
+3'. triple points inside E.
+
+Pieces are taken whole (full circles, segments beyond E) and every candidate is kept only if it
+lies in E (to INSET_RTOL of the part's size), so the candidates are feasible and include all the
+ones above; the best is the exact optimum over E.  No candidate in E means E is empty.
+
 Rods (two-point outlines) are solved by parabola envelopes in `orienter_nodes.planning.rod_mark`.
 The admissible region {M > sensor accuracy} (Sec. 3.6.4) is returned as an exact predicate plus
 a raster estimate of its area at a stated resolution (`AdmissibleRegion`).
@@ -51,6 +74,8 @@ COEFF_TOL = 1e-12
 """Tolerance on normalised (dimensionless) distance-function coefficients."""
 CHUNK = 1 << 16
 """Candidates evaluated per block when computing the envelope (bounds memory)."""
+INSET_RTOL = 1e-9
+"""Relative tolerance (of the part's size) on 'at least inset from the boundary'."""
 DEFAULT_REGION_RESOLUTION = 128
 """Raster cells along the longer side of the part's bounding box for the admissible region."""
 
@@ -238,8 +263,14 @@ def _pair_differences(coeffs: np.ndarray):
 
 def _edge_candidates(diffs: np.ndarray, vertices: np.ndarray) -> np.ndarray:
     """Type 2: points of the polygon edges where two distance functions are equal."""
-    p = vertices
-    w = np.roll(vertices, -1, axis=0) - vertices
+    return _segment_candidates(diffs, vertices, np.roll(vertices, -1, axis=0) - vertices)
+
+
+def _segment_candidates(diffs: np.ndarray, starts: np.ndarray,
+                        directions: np.ndarray) -> np.ndarray:
+    """Points p + s w, 0 <= s <= 1, of segments (starts p, directions w) where a difference
+    h = d_a - d_b of two distance functions vanishes: h(p + s w) is a quadratic in s."""
+    p, w = starts, directions
     al, lx, ly, ph = (diffs[:, k:k + 1] for k in range(4))
     px, py, wx, wy = p[:, 0], p[:, 1], w[:, 0], w[:, 1]
     qa = al * (wx * wx + wy * wy)
@@ -252,6 +283,31 @@ def _edge_candidates(diffs: np.ndarray, vertices: np.ndarray) -> np.ndarray:
         ss = s[rows, cols]
         out.append(p[cols] + ss[:, None] * w[cols])
     return np.concatenate(out) if out else np.empty((0, 2))
+
+
+def _circle_candidates(diffs: np.ndarray, centres: np.ndarray, radius: float) -> np.ndarray:
+    """Points c + r u(theta) of circles (centres c, radius r) where h = d_a - d_b vanishes.
+
+    On the circle |p|^2 = |c|^2 + 2 r c.u + r^2, so h = alpha |p|^2 + lambda.p + phi becomes
+    K + r g.u with g = 2 alpha c + lambda = grad h(c) and K = h(c) + alpha r^2: a sinusoid in
+    theta, zero at theta = atan2(g) +- acos(-K / (r |g|)) when |K| <= r |g|.
+    """
+    if len(centres) == 0 or len(diffs) == 0:
+        return np.empty((0, 2))
+    al, lx, ly, ph = (diffs[:, k:k + 1] for k in range(4))
+    cx, cy = centres[:, 0], centres[:, 1]
+    gx, gy = 2.0 * al * cx + lx, 2.0 * al * cy + ly
+    k0 = al * (cx * cx + cy * cy + radius * radius) + lx * cx + ly * cy + ph
+    g = np.hypot(gx, gy)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        ratio = -k0 / (radius * g)
+    ok = (g > COEFF_TOL) & (np.abs(ratio) <= 1.0)
+    rows, cols = np.nonzero(ok)
+    base = np.arctan2(gy[rows, cols], gx[rows, cols])
+    spread = np.arccos(ratio[rows, cols])
+    theta = np.concatenate([base + spread, base - spread])
+    c = np.concatenate([centres[cols], centres[cols]])
+    return c + radius * np.stack([np.cos(theta), np.sin(theta)], axis=1)
 
 
 def _triple_candidates(diffs_ab: np.ndarray, diffs_ac: np.ndarray) -> np.ndarray:
@@ -282,21 +338,91 @@ def _triple_candidates(diffs_ab: np.ndarray, diffs_ac: np.ndarray) -> np.ndarray
     return np.concatenate(out)
 
 
+def _triple_points(coeffs: np.ndarray) -> np.ndarray:
+    """Type 3 candidates: every finite point where three distance functions are equal."""
+    n = len(coeffs)
+    if n < 3:
+        return np.empty((0, 2))
+    a, b, c = (idx.ravel() for idx in np.meshgrid(*(np.arange(n),) * 3, indexing='ij'))
+    keep = (a < b) & (b < c)
+    a, b, c = a[keep], b[keep], c[keep]
+    pts = _triple_candidates(coeffs[a] - coeffs[b], coeffs[a] - coeffs[c])
+    return pts[np.all(np.isfinite(pts), axis=1)]
+
+
 def _all_candidates(coeffs: np.ndarray, vertices: np.ndarray) -> np.ndarray:
     """Every candidate maximiser of M on the closed polygon (normalised coordinates)."""
     _, _, diffs = _pair_differences(coeffs)
     boundary = [vertices, _edge_candidates(diffs, vertices)]
-    interior = [np.empty((0, 2))]
-    n = len(coeffs)
-    if n >= 3:
-        a, b, c = (idx.ravel() for idx in np.meshgrid(*(np.arange(n),) * 3, indexing='ij'))
-        keep = (a < b) & (b < c)
-        a, b, c = a[keep], b[keep], c[keep]
-        interior.append(_triple_candidates(coeffs[a] - coeffs[b], coeffs[a] - coeffs[c]))
-    inner = np.concatenate(interior)
-    inner = inner[np.all(np.isfinite(inner), axis=1)]
+    inner = _triple_points(coeffs)
     inner = inner[points_in_polygon(inner, vertices)] if len(inner) else inner
     return np.concatenate(boundary + [inner])
+
+
+def boundary_distance(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """Distance from each point (m, 2) to the closed polyline of ``vertices`` (n, 2)."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    a = vertices
+    w = np.roll(vertices, -1, axis=0) - vertices
+    ww = np.maximum((w * w).sum(axis=1), np.finfo(float).tiny)
+    out = np.empty(len(points))
+    step = max(1, CHUNK // max(1, len(vertices)))
+    for start in range(0, len(points), step):
+        q = points[start:start + step, None, :] - a[None, :, :]
+        s = np.clip((q * w[None]).sum(axis=2) / ww, 0.0, 1.0)
+        r = q - s[..., None] * w[None]
+        out[start:start + step] = np.sqrt((r * r).sum(axis=2)).min(axis=1)
+    return out
+
+
+def eroded_boundary(vertices: np.ndarray, inset: float):
+    """Pieces bounding the eroded polygon {p in P : dist(p, boundary) >= inset} (CCW input).
+
+    Returns (starts, directions) of the inward offset segments (edge i moved by ``inset`` along
+    its inward normal) and the reflex vertices, centres of the arcs of radius ``inset``.
+    """
+    w = np.roll(vertices, -1, axis=0) - vertices
+    normals = np.stack([-w[:, 1], w[:, 0]], axis=1) / np.hypot(w[:, 0], w[:, 1])[:, None]
+    w_prev = np.roll(w, 1, axis=0)
+    turn = w_prev[:, 0] * w[:, 1] - w_prev[:, 1] * w[:, 0]
+    return vertices + inset * normals, w, vertices[turn < 0]
+
+
+def _as_circles(starts: np.ndarray, directions: np.ndarray, centres: np.ndarray,
+                radius: float) -> np.ndarray:
+    """The offset lines and the arc circles as rows (alpha, lx, ly, phi) of alpha|p|^2 + ... ."""
+    n = np.stack([-directions[:, 1], directions[:, 0]], axis=1)
+    n /= np.hypot(n[:, 0], n[:, 1])[:, None]
+    lines = np.column_stack([np.zeros(len(n)), n, -(n * starts).sum(axis=1)])
+    circles = np.column_stack([np.ones(len(centres)), -2.0 * centres,
+                               (centres * centres).sum(axis=1) - radius * radius])
+    return np.concatenate([lines, circles])
+
+
+def _eroded_candidates(coeffs: np.ndarray, vertices: np.ndarray, inset: float,
+                       tol: float) -> np.ndarray:
+    """Every candidate maximiser of M on the eroded polygon (normalised coordinates; module
+    docstring): its vertices, crossings on its boundary pieces, triple points inside it."""
+    _, _, diffs = _pair_differences(coeffs)
+    starts, directions, reflex = eroded_boundary(vertices, inset)
+    pieces = _as_circles(starts, directions, reflex, inset)
+    ia, ib = np.triu_indices(len(pieces), k=1)
+    corners = _triple_candidates(pieces[ia], pieces[ib])
+    raw = np.concatenate([starts, starts + directions, corners[np.all(np.isfinite(corners),
+                                                                      axis=1)],
+                          _segment_candidates(diffs, starts, directions),
+                          _circle_candidates(diffs, reflex, inset), _triple_points(coeffs)])
+    return raw[in_eroded_region(raw, vertices, inset, tol)] if len(raw) else raw
+
+
+def in_eroded_region(points: np.ndarray, vertices: np.ndarray, inset: float,
+                     tol: float = 0.0) -> np.ndarray:
+    """True where a point is inside the polygon at distance >= inset - tol from its boundary."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    inside = points_in_polygon(points, vertices)
+    far = np.zeros(len(points), dtype=bool)
+    far[inside] = boundary_distance(points[inside], vertices) >= inset - tol
+    return inside & far
 
 
 def _best_candidate(coeffs: np.ndarray, candidates: np.ndarray) -> tuple[np.ndarray, float]:
@@ -434,7 +560,8 @@ class MarkPlacement:
 
 def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
                             max_poses: int = MAX_POSES, max_vertices: int = MAX_VERTICES,
-                            region_resolution: int = DEFAULT_REGION_RESOLUTION) -> MarkPlacement:
+                            region_resolution: int = DEFAULT_REGION_RESOLUTION,
+                            inset: float = 0.0) -> MarkPlacement:
     """Optimal registration mark on a part for k poses (rao.md 3.7, Eqs. 3.2-3.3, Thm 20).
 
     ``outline`` is the part in its own frame: a simple polygon (convex or not, any winding), or
@@ -442,7 +569,14 @@ def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
     meaning T p = R(psi) p + (x, y), as in docs/conventions.md.  Returns the exact maximiser of
     the minimum distance between the mark's images, with the admissible region for
     ``sensor_accuracy`` (a distance, same unit as the outline).
+
+    ``inset`` (same unit, >= 0; the printed mark's radius) keeps the mark's centre at least
+    that far from the outline's boundary (module docstring: exact over the eroded polygon); a
+    rod is shortened by ``inset`` at both ends.  A part too small for the inset is refused.
     """
+    if not (isinstance(inset, (int, float)) and math.isfinite(inset) and inset >= 0):
+        raise InputError(f'the inset (mark radius) must be a finite distance >= 0; got '
+                         f'{inset!r}')
     if not (isinstance(sensor_accuracy, (int, float)) and math.isfinite(sensor_accuracy)
             and sensor_accuracy >= 0):
         raise InputError(f'the sensor accuracy must be a finite distance >= 0; got '
@@ -452,6 +586,13 @@ def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
     pts = np.asarray(outline, dtype=float) if _looks_like_rod(outline) else None
     if pts is not None:
         from orienter_nodes.planning.rod_mark import place_rod_mark_between
+        length = float(np.hypot(*(pts[1] - pts[0])))
+        if inset > 0:
+            if not length > 2.0 * inset:
+                raise InputError(f'the rod is {length:.6g} long; a mark of radius {inset:.6g} '
+                                 'needs more than twice that so it lies fully on the rod')
+            axis = (pts[1] - pts[0]) / length
+            pts = np.stack([pts[0] + inset * axis, pts[1] - inset * axis])
         return place_rod_mark_between(pts[0], pts[1], poses, sensor_accuracy=sensor_accuracy,
                                       max_poses=max_poses)
     vertices = validate_outline(outline, max_vertices=max_vertices)
@@ -461,7 +602,14 @@ def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
     functions = distance_functions(poses)
     norm = _normalise(functions.coefficients, origin, scale)
     unique = _unique_rows(norm)
-    candidates = _all_candidates(norm[unique], (vertices - origin) / scale)
+    local = (vertices - origin) / scale
+    if inset > 0:
+        candidates = _eroded_candidates(norm[unique], local, inset / scale, INSET_RTOL)
+        if len(candidates) == 0:
+            raise InputError(f'no point of the part is {inset:.6g} or more from its edge; a '
+                             f'mark of radius {inset:.6g} does not fit on it')
+    else:
+        candidates = _all_candidates(norm[unique], local)
     q, _ = _best_candidate(norm[unique], candidates)
     point = origin + scale * q
     values = functions(point[None, :])[0]

@@ -17,7 +17,7 @@ import numpy as np
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.planning.registration import transform_points
-from orienter_nodes.vision.blob import Blob, find_mark
+from orienter_nodes.vision.blob import Blob, DEFAULT_BLUR, find_mark
 from orienter_nodes.vision.render import CameraModel
 
 
@@ -65,8 +65,10 @@ def identify_pose(mark_world: Sequence[float], poses, mark_point: Sequence[float
 
 def identify_from_image(image: np.ndarray, camera: CameraModel, poses,
                         mark_point: Sequence[float], threshold: float, *,
-                        max_residual: float = math.inf) -> tuple[Blob, PoseIdentification]:
-    """Find the mark in ``image``, map it to the world and identify the pose."""
-    blob = find_mark(image, threshold)
+                        max_residual: float = math.inf,
+                        blur_sigma: float = DEFAULT_BLUR) -> tuple[Blob, PoseIdentification]:
+    """Find the mark in ``image`` (taken with ``blur_sigma`` px blur), map it to the world and
+    identify the pose."""
+    blob = find_mark(image, threshold, blur_sigma=blur_sigma)
     world = camera.image_to_world([[blob.u, blob.v]])[0]
     return blob, identify_pose(world, poses, mark_point, max_residual=max_residual)

@@ -1,7 +1,9 @@
 """Scenario ``registration``: one two-axis grasp from a random start; the camera reads the mark.
 
 1. ``/plan_registration_mark`` places the mark for the configured part and two-axis grasp
-   (rao.md 3.7, App. B) and lists the k poses the grasp can leave the part in;
+   (rao.md 3.7, App. B), fully on the part for the camera's printed-mark radius (the camera's
+   ``mark_radius`` parameter, or ``mark_radius`` in the section), and lists the k poses the
+   grasp can leave the part in;
 2. ``/camera/set_mark`` tells the camera the mark and the poses;
 3. the part is placed at a random orientation near the gripper centre (``place_service``, the
    gripper's ``PlacePart`` service; skipped when empty) and ``/gripper/grasp_two_axis`` grasps it once;
@@ -26,7 +28,7 @@ from orienter_nodes.vision.render import pose_points
 
 DESCRIPTION = 'two-axis grasp from a random start; the camera reads the mark and names the pose'
 DEFAULTS = {'part': 'l_shape', 'gripper_angle': 0.3, 'axis_angle': math.pi / 2,
-            'gripper_centre': [0.0, 0.0], 'sensor_accuracy': 0.001,
+            'gripper_centre': [0.0, 0.0], 'sensor_accuracy': 0.001, 'mark_radius': None,
             'place_service': '/gripper/place_part',
             'start_offset': 0.003, 'grasp_timeout': 60.0}
 SYNC_TIMEOUT = 3.0
@@ -73,6 +75,27 @@ def _call(ctx, srv_type, name: str, request, timeout: float = 10.0):
     if not response.success:
         raise ScenarioFailed(f'{name} refused: {response.message}')
     return response
+
+
+def _camera_mark_radius(ctx, cfg) -> float:
+    """The printed mark's radius (m): the section's ``mark_radius``, else the camera's."""
+    if cfg.get('mark_radius') is not None:
+        return float(cfg['mark_radius'])
+    from rcl_interfaces.srv import GetParameters
+    client = ctx.node.create_client(GetParameters, '/camera/get_parameters')
+    try:
+        if not client.wait_for_service(timeout_sec=SERVICE_WAIT):
+            raise ScenarioFailed('service /camera/get_parameters is not available')
+        try:
+            response = call_service(ctx.node, client, GetParameters.Request(
+                names=['mark_radius']))
+        except CallTimeout as exc:
+            raise ScenarioFailed(str(exc)) from None
+    finally:
+        ctx.node.destroy_client(client)
+    if len(response.values) != 1 or not math.isfinite(response.values[0].double_value):
+        raise ScenarioFailed('the camera did not report its mark_radius parameter')
+    return float(response.values[0].double_value)
 
 
 def _place(ctx, cfg, name, outline, rng) -> tuple[float, float, float] | None:
@@ -136,14 +159,17 @@ def _run(ctx, cfg, lines) -> ScenarioResult:
     outline = np.asarray(ctx.config.parts[name], dtype=float)
     beta, alpha = float(cfg['gripper_angle']), float(cfg['axis_angle'])
     cx, cy = (float(v) for v in cfg['gripper_centre'])
+    radius = _camera_mark_radius(ctx, cfg)
     request = PlanRegistrationMark.Request(
         part=part_msg(name, outline), gripper_angle=beta, axis_angle=alpha,
-        gripper_centre=Point(x=cx, y=cy, z=0.0), sensor_accuracy=float(cfg['sensor_accuracy']))
+        gripper_centre=Point(x=cx, y=cy, z=0.0), sensor_accuracy=float(cfg['sensor_accuracy']),
+        mark_radius=radius)
     plan = _call(ctx, PlanRegistrationMark, '/plan_registration_mark', request, timeout=30.0)
     poses = np.array([(p.x, p.y, p.theta) for p in plan.poses])
     lines.append(f"part '{name}', grasp at {math.degrees(beta):.1f}° / "
                  f'{math.degrees(alpha):.1f}°: {len(poses)} possible poses; mark at '
-                 f'({plan.mark.x * 1e3:.2f}, {plan.mark.y * 1e3:.2f}) mm, min separation '
+                 f'({plan.mark.x * 1e3:.2f}, {plan.mark.y * 1e3:.2f}) mm (radius '
+                 f'{radius * 1e3:.2f} mm, fully on the part), min separation '
                  f'{plan.min_separation * 1e3:.2f} mm, admissible share '
                  f'{plan.admissible_fraction * 100:.1f}%')
     _call(ctx, SetRegistrationMark, '/camera/set_mark',
