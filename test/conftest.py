@@ -32,14 +32,23 @@ REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope='session')
-def ros_node():
-    """This test process's rclpy node, on the run's private domain."""
+def _rclpy_session():
+    """rclpy initialised once per test run, on the run's private domain."""
     rclpy = pytest.importorskip('rclpy')
     rclpy.init(args=[], domain_id=TEST_DOMAIN_ID)
-    node = rclpy.create_node(f'test_client_{os.getpid()}')
+    yield rclpy
+    rclpy.try_shutdown()
+
+
+@pytest.fixture(scope='module')
+def ros_node(_rclpy_session):
+    """This test module's own client node: whatever a module creates on it (publishers,
+    services, stand-in simulators) is destroyed with it, so modules cannot leak into each other."""
+    name = os.environ.get('PYTEST_CURRENT_TEST', 'test').split('::')[0]
+    node = _rclpy_session.create_node(
+        'test_' + ''.join(c if c.isalnum() else '_' for c in pathlib.Path(name).stem))
     yield node
     node.destroy_node()
-    rclpy.try_shutdown()
 
 
 @pytest.fixture(scope='module')
