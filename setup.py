@@ -28,8 +28,11 @@ setup(
             'orienter = orienter_nodes.cli.main:main',
             'orienter_cell = orienter_nodes.orchestrator.main:main',
             'planner = orienter_nodes.nodes.planner_node:main',
+            'hex_world = orienter_nodes.nodes.hex_world_node:main',
+            'hex_module = orienter_nodes.nodes.hex_module_node:main',
             'camera = orienter_nodes.nodes.camera_node:main',
             'recognizer = orienter_nodes.nodes.recognizer_node:main',
+            'gripper = orienter_nodes.nodes.gripper_node:main',
         ],
     },
 )

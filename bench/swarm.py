@@ -1,12 +1,17 @@
 #!/usr/bin/env python3
 """Swarm benchmark (issue 6 item 6).
 
-Core section: rounds per second and wall time to completion of the ROS-free simulation for
-n = 10 ... 10,000 on constructive admissible ``band_goal`` goals (moves grow as n^2), stopping
-when the total time limit is spent and reporting how far it got.  Acceptance: a 1,000-module
-reconfiguration completes in under 30 s.  Each section is a function returning table rows, so a
-ROS end-to-end section can be added next to ``core_section``.
-Prints a markdown table and writes bench/results/swarm.md.
+Core section (``core_section``): rounds per second and wall time to completion of the ROS-free
+simulation for n = 10 ... 10,000 on constructive admissible ``band_goal`` goals (moves grow as
+n^2), stopping when the total time limit is spent and reporting how far it got. Acceptance: a
+1,000-module reconfiguration completes in under 30 s. ROS section (``ros_section``): wall time end
+to end through ROS for n = 12, 50, 100: the ``hex_world`` node and ceil(n / MODULES_PER_PROCESS)
+module host processes (one node per module), one ``hex/reconfigure`` goal (12: the default goal;
+otherwise a seeded band goal). "wall time" is the action (handshake + rounds); "start-up" the
+processes until the action server and every module's sensing subscription are visible (the next
+size waits until the previous world has left the graph). Acceptance: 100 module nodes complete a
+reconfiguration. Prints a markdown table and writes bench/results/swarm.md; a section that is not
+run keeps its rows from the existing file.
 """
 
 from __future__ import annotations
@@ -21,6 +26,10 @@ from orienter_nodes.swarm.simulate import simulate
 
 RESULTS = Path(__file__).resolve().parent / 'results' / 'swarm.md'
 DEFAULT_SIZES = [10, 30, 100, 300, 1000, 3000, 10000]
+ROS_SIZES = [12, 50, 100]
+ROS_ACCEPTANCE_N = 100
+MODULES_PER_PROCESS = 25
+ROS_DOMAIN = 61
 ACCEPTANCE_N = 1000
 ACCEPTANCE_SECONDS = 30.0
 HEADER = ['section', 'n', 'outcome', 'rounds', 'moves', 'violations', 'wall time (s)',
@@ -60,6 +69,88 @@ def core_section(sizes: list[int], time_limit: float, seed: int) -> list[list]:
     return rows
 
 
+def ros_section(sizes: list[int], seed: int, per_process: int = MODULES_PER_PROCESS,
+                timeout: float = 600.0) -> list[list]:
+    """Reconfigure through ROS for each size: real node processes, one DDS domain."""
+    import math
+    import os
+    import tempfile
+    os.environ['ROS_DOMAIN_ID'] = str(ROS_DOMAIN)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    import rclpy
+    from orienter_nodes.orchestrator.scenarios.swarm import module_host_specs, reconfigure
+    from orienter_nodes.orchestrator.supervisor import Cell, NodeSpec, wait_until_ready
+    from orienter_nodes.swarm.goals import default_goal
+    world = NodeSpec('hex_world', 'orienter_nodes.nodes.hex_world_node', 'config/hex_world.yaml',
+                     ready_actions=('/hex/reconfigure',))
+    root = Path(__file__).resolve().parents[1]
+    rclpy.init(args=[], domain_id=ROS_DOMAIN)
+    node = rclpy.create_node('bench_swarm')
+    rows, previous, rng = [], None, random.Random(seed)
+    try:
+        for n in sizes:
+            goal = default_goal() if n == 12 else sorted(band_goal(n, rng))
+            specs = [world] + module_host_specs(n, max(1, math.ceil(n / per_process)))
+            with Cell(root, ROS_DOMAIN, Path(tempfile.mkdtemp(prefix='bench_swarm_'))) as cell:
+                t0 = time.perf_counter()
+                for spec in specs:
+                    cell.start(spec)
+                wait_until_ready(node, cell, specs[:1], 60.0, progress=lambda m: None)
+                _wait_graph(node, lambda: all(node.count_subscribers(
+                    f'/hex/module_{i}/sensing') > 0 for i in range(n)))
+                startup = time.perf_counter() - t0
+                start = time.perf_counter()
+                accepted, result = reconfigure(node, goal, '', timeout)
+                elapsed = time.perf_counter() - start
+            _wait_graph(node, lambda: '/hex/reconfigure/_action/send_goal' not in
+                        {name for name, _ in node.get_service_names_and_types()})
+            outcome = 'complete' if accepted and result.success else \
+                f'failed: {result.message if accepted else "goal rejected"}'
+            ratio = f'{elapsed / previous:.1f}' if previous else ''
+            previous = elapsed
+            rows.append([f'ros ({len(specs) - 1} host processes, start-up {startup:.1f} s)', n,
+                         outcome, result.rounds, result.moves, result.violations,
+                         f'{elapsed:.2f}', f'{result.rounds / elapsed:.0f}', ratio])
+            print(' | '.join(str(v) for v in rows[-1]), flush=True)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return rows
+
+
+def _wait_graph(node, condition, timeout: float = 60.0) -> None:
+    """Spin ``node`` until ``condition()`` holds on its view of the ROS graph (or the timeout)."""
+    import rclpy
+    deadline = time.perf_counter() + timeout
+    while not condition() and time.perf_counter() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.1)
+
+
+def ros_acceptance(rows: list[list]) -> str:
+    """Verdict on the ROS acceptance criterion."""
+    for row in rows:
+        if str(row[0]).startswith('ros') and row[1] == ROS_ACCEPTANCE_N:
+            ok = row[2] == 'complete' and row[5] == 0
+            return (f'Acceptance (ROS, {ROS_ACCEPTANCE_N} module nodes complete a '
+                    f'reconfiguration, 0 violations): {"PASS" if ok else "FAIL"} ({row[6]} s)')
+    return f'Acceptance (ROS, n = {ROS_ACCEPTANCE_N}): not run'
+
+
+def previous_rows(path: Path, section: str) -> list[list]:
+    """Rows of ``section`` ('core' or 'ros') from an earlier results file, as strings."""
+    if not path.exists():
+        return []
+    rows = []
+    for line in path.read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip('|').split('|')]
+        if line.startswith('|') and cells[0].startswith(section) and len(cells) == len(HEADER):
+            cells[1] = int(cells[1])
+            if cells[5].isdigit():
+                cells[5] = int(cells[5])
+            rows.append(cells)
+    return rows
+
+
 def table(rows: list[list]) -> str:
     """Markdown table."""
     lines = ['| ' + ' | '.join(HEADER) + ' |', '|' + '---|' * len(HEADER)]
@@ -87,11 +178,24 @@ def main() -> None:
                         help='total seconds for the core section (default 600)')
     parser.add_argument('--seed', type=int, default=1, help='random seed of the goals')
     parser.add_argument('--output', type=Path, default=RESULTS, help='markdown output file')
+    parser.add_argument('--sections', nargs='+', choices=('core', 'ros'), default=['core', 'ros'],
+                        help='sections to run (default both); the others keep their rows from '
+                        'the existing output file')
+    parser.add_argument('--ros-sizes', type=int, nargs='+', default=ROS_SIZES,
+                        help='module counts of the ROS section (default: 12 50 100)')
+    parser.add_argument('--modules-per-process', type=int, default=MODULES_PER_PROCESS,
+                        help='module nodes per host process in the ROS section (default 25)')
     args = parser.parse_args()
-    rows = core_section(args.sizes, args.time_limit, args.seed)
+    core = core_section(args.sizes, args.time_limit, args.seed) if 'core' in args.sections \
+        else previous_rows(args.output, 'core')
+    ros = ros_section(args.ros_sizes, args.seed, args.modules_per_process) \
+        if 'ros' in args.sections else previous_rows(args.output, 'ros')
+    rows = core + ros
     text = ('# Swarm benchmark\n\nCore: ROS-free simulation, band goals (NE/SE substrate path '
-            'with runs of up to 3 cells above and below).\n\n' + table(rows) + '\n\n'
-            + acceptance(rows) + '\n')
+            'with runs of up to 3 cells above and below). ROS: hex_world + one node per module, '
+            f'{args.modules_per_process} module nodes per host process, wall time of the '
+            'Reconfigure action (handshake + rounds) on this 2-core machine.\n\n'
+            + table(rows) + '\n\n' + acceptance(rows) + '\n\n' + ros_acceptance(rows) + '\n')
     print(text)
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(text)

@@ -19,12 +19,30 @@ nodes:
     module: orienter_nodes.nodes.camera_node
     params_file: config/camera.yaml
     ready_services: [/camera/set_mark, /camera/capture]
+  - name: gripper
+    module: orienter_nodes.nodes.gripper_node
+    params_file: config/gripper.yaml
+    ros_args: ['-p', 'real_time:=false']   # the demo runs the physics as fast as possible
+    ready_services: [/gripper/place_part]
+    ready_actions: [/gripper/execute_plan]
   - name: recognizer
     module: orienter_nodes.nodes.recognizer_node
     params_file: config/recognizer.yaml
     ready_actions: [/recognize_part]
+  - name: hex_world        # the swarm's world; module hosts are started by scenario swarm
+    module: orienter_nodes.nodes.hex_world_node
+    params_file: config/hex_world.yaml
+    ready_services: [/hex/check_admissible]
+    ready_actions: [/hex/reconfigure]
 
-scenarios: [orientation, registration, recognition]
+scenarios: [orientation, gripper, registration, recognition, swarm]
+
+# Scenario gripper: each default part is placed (centroid at the gripper centre) at a random
+# orientation and the gripper executes its /plan_orientation plan through /gripper/execute_plan.
+gripper:
+  orientation_tolerance: 0.017453292519943295   # rad (1 deg), final vs predicted, mod period
+  width_rtol: 0.005                  # measured final width vs the plan's final_width
+  timeout: 120.0                     # s, per plan
 
 # Scenario registration: one two-axis grasp (needs the gripper's /gripper/grasp_two_axis), then
 # the camera reads the mark. Angles in rad, lengths in m.
@@ -57,3 +75,7 @@ parts:
   regular_pentagon:    {regular_polygon: {sides: 5, circumradius: 0.02}}
   regular_hexagon:     {regular_polygon: {sides: 6, circumradius: 0.02}}
   random_12gon:        {random_convex: {vertices: 12, radius: 0.025, seed: 12}}
+
+# Scenario swarm: settings in config/swarm.yaml (goal, n, processes, heuristic); keys here override.
+swarm:
+  config: config/swarm.yaml

@@ -15,8 +15,10 @@ import numpy as np
 
 SCENARIOS = {
     'orientation': 'orienter_nodes.orchestrator.scenarios.orientation',
+    'gripper': 'orienter_nodes.orchestrator.scenarios.gripper',
     'registration': 'orienter_nodes.orchestrator.scenarios.registration',
     'recognition': 'orienter_nodes.orchestrator.scenarios.recognition',
+    'swarm': 'orienter_nodes.orchestrator.scenarios.swarm',
 }
 
 
