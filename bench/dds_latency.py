@@ -4,7 +4,10 @@
 Starts the planner node in its own process (as the orchestrator does), then times, in the same
 run and interleaved, ``/plan_orientation`` for parts of several sizes and ``/planner/ping``
 (std_srvs/Trigger, answered at once by the same node), so the planner's own share of the round
-trip is visible. Used by bench/plan_orientation.py; runnable alone.
+trip is visible. Two cases per size: *new part* (every call a different random part, so the
+planner computes every plan: the cold path) and *same part* (one part asked for again and again,
+as a cell does with its part types: the plan cache answers). Used by bench/plan_orientation.py;
+runnable alone.
 """
 
 from __future__ import annotations
@@ -52,25 +55,36 @@ def measure(sizes=(8, 32, 128), calls=300, domain_id=None, progress=print):
         plan_client = node.create_client(PlanOrientation, '/plan_orientation')
         ping_client = node.create_client(Trigger, '/planner/ping')
         rng = np.random.default_rng(1)
-        requests = {n: PlanOrientation.Request(part=part_msg(f'{n}-gon', random_convex_polygon(
-            n, rng, 0.03))) for n in sizes}
-        samples = {'trivial (std_srvs/Trigger)': []} | {f'plan_orientation {n}-gon': []
-                                                         for n in sizes}
-        for _ in range(20):   # warm-up: discovery, first-call allocation
-            call_service(node, ping_client, Trigger.Request())
-            for req in requests.values():
-                assert call_service(node, plan_client, req).success
-        for i in range(calls):
+
+        def request(n):
+            return PlanOrientation.Request(part=part_msg(f'{n}-gon', random_convex_polygon(
+                n, rng, 0.03)))
+
+        warmup = 20
+        fresh = {n: [request(n) for _ in range(calls + warmup)] for n in sizes}
+        same = {n: request(n) for n in sizes}
+        trivial = 'trivial (std_srvs/Trigger)'
+        samples = {trivial: []}
+        for n in sizes:
+            samples[f'plan_orientation {n}-gon, new part'] = []
+            samples[f'plan_orientation {n}-gon, same part'] = []
+        for i in range(calls + warmup):   # the first rounds warm up discovery and allocation
+            timed = i >= warmup
             t = time.perf_counter()
             call_service(node, ping_client, Trigger.Request())
-            samples['trivial (std_srvs/Trigger)'].append(time.perf_counter() - t)
-            for n, req in requests.items():
-                t = time.perf_counter()
-                call_service(node, plan_client, req)
-                samples[f'plan_orientation {n}-gon'].append(time.perf_counter() - t)
+            if timed:
+                samples[trivial].append(time.perf_counter() - t)
+            for n in sizes:
+                for label, req in ((f'plan_orientation {n}-gon, new part', fresh[n][i]),
+                                   (f'plan_orientation {n}-gon, same part', same[n])):
+                    t = time.perf_counter()
+                    response = call_service(node, plan_client, req)
+                    if timed:
+                        samples[label].append(time.perf_counter() - t)
+                    assert response.success, response.message
             if progress and (i + 1) % 100 == 0:
-                progress(f'  {i + 1}/{calls} rounds')
-        base = percentile_ms(samples['trivial (std_srvs/Trigger)'], 50)
+                progress(f'  {i + 1}/{calls + warmup} rounds')
+        base = percentile_ms(samples[trivial], 50)
         return [(label, percentile_ms(s, 50), percentile_ms(s, 99),
                  percentile_ms(s, 50) / base) for label, s in samples.items()]
     finally:

@@ -6,10 +6,13 @@ by appending to ``SECTIONS``):
 
 * ``hull_sizes``: in-process ``plan_orientation`` on random convex n-gons, n = 4, 8, ..., 1024
   (whole pipeline: hull, d, Gamma, symmetry, Algorithm A, plan recovery);
-* ``point_clouds``: the same on 10^3, 10^4, 10^5 uniform random points in a square.
+* ``point_clouds``: the same on 10^3, 10^4, 10^5 uniform random points in a square;
+* ``service_latency``: round trip of ``/plan_orientation`` through DDS (planner node in its own
+  process) beside the trivial ``/planner/ping`` (std_srvs/Trigger) in the same run
+  (``bench/dds_latency.py``).
 
 Targets (issue 2 acceptance): a 64-vertex hull in under 1 ms, a 10^5-point input in under 100 ms
-(medians).  The exit status is 1 when a target is missed (``--no-check`` to report only).
+(medians), and the service's p50 for a 32-vertex part within 1.5x the trivial service's.  The exit status is 1 when a target is missed (``--no-check`` to report only).
 Writes the tables to ``bench/results/plan_orientation.md``.
 """
 
@@ -28,7 +31,8 @@ from orienter_nodes.geometry.hull import convex_hull  # noqa: E402
 from orienter_nodes.planning.orient import plan_orientation  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / 'results' / 'plan_orientation.md'
-TARGETS_MS = {('hull_sizes', 64): 1.0, ('point_clouds', 100_000): 100.0}
+TARGETS_MS = {('hull_sizes', 64): 1.0, ('point_clouds', 100_000): 100.0,
+              ('service_p50_ratio_new_part', 32): 1.5, ('service_p50_ratio_same_part', 32): 1.5}
 
 
 def time_calls(fn, repeats: int) -> tuple[float, float]:
@@ -91,7 +95,26 @@ def point_clouds(args) -> tuple[str, dict]:
     return text, medians
 
 
-SECTIONS = [hull_sizes, point_clouds]
+def service_latency(args) -> tuple[str, dict]:
+    """DDS round trip of the plan service against a trivial service, same node, same run."""
+    if args.no_dds:
+        return '', {}
+    import dds_latency
+    rows = dds_latency.measure(sizes=(8, 32, 128), calls=args.dds_calls, progress=None)
+    ratios = {}
+    for label, _, _, ratio in rows:
+        if label.startswith('plan_orientation'):
+            n = int(label.split()[1].split('-')[0])
+            kind = 'new_part' if label.endswith('new part') else 'same_part'
+            ratios[(f'service_p50_ratio_{kind}', n)] = ratio
+    text = ('### Service round trip through DDS (planner node in its own process)\n\n'
+            'New part: every call plans a different random part (the planner computes every '
+            'plan). Same part: one part asked for again, answered from the plan cache '
+            '(parameter plan_cache_size).\n\n' + dds_latency.table(rows) + '\n')
+    return text, ratios
+
+
+SECTIONS = [hull_sizes, point_clouds, service_latency]
 
 
 def main(argv=None) -> int:
@@ -106,6 +129,9 @@ def main(argv=None) -> int:
     parser.add_argument('--seed', type=int, default=2, help='random seed')
     parser.add_argument('--output', type=Path, default=RESULTS, help='Markdown output file')
     parser.add_argument('--no-check', action='store_true', help='do not fail on missed targets')
+    parser.add_argument('--no-dds', action='store_true', help='skip the DDS service section')
+    parser.add_argument('--dds-calls', type=int, default=300,
+                        help='timed round trips per service in the DDS section')
     args = parser.parse_args(argv)
 
     parts, medians = ['# plan_orientation benchmark', '',
@@ -120,8 +146,9 @@ def main(argv=None) -> int:
     for key, limit in TARGETS_MS.items():
         if key in medians:
             ok = medians[key] < limit
-            verdicts.append((ok, f'{key[0]} {key[1]}: median {medians[key]:.3f} ms, target < '
-                                 f'{limit:g} ms: {"PASS" if ok else "FAIL"}'))
+            unit = 'x' if key[0].endswith('ratio') else ' ms'
+            verdicts.append((ok, f'{key[0]} {key[1]}: {medians[key]:.3f}{unit}, target < '
+                                 f'{limit:g}{unit}: {"PASS" if ok else "FAIL"}'))
     parts.append('### Targets\n\n' + '\n'.join(f'* {v}' for _, v in verdicts) + '\n')
     for _, v in verdicts:
         print(v)

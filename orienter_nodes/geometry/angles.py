@@ -10,7 +10,10 @@ TWO_PI = 2.0 * math.pi
 def wrap(angle, period: float = TWO_PI):
     """Reduce ``angle`` (scalar or array) into [0, period), guarding round-off at ``period``."""
     reduced = np.mod(angle, period)
-    return np.where(reduced >= period, 0.0, reduced)[()]
+    if isinstance(reduced, np.ndarray):             # a new array: guard it in place
+        reduced[reduced >= period] = 0.0
+        return reduced
+    return reduced.dtype.type(0.0) if reduced >= period else reduced
 
 
 def wrap_signed(angle, period: float = TWO_PI):

@@ -17,6 +17,10 @@ pieces (Thm 3: MIN is a subset of the breakpoints, MAX avoids them).  Slopes wit
 of zero (an edge flush with the opposite vertex projecting exactly onto its end, e.g. a leg of a
 right triangle: 'unilaterally unstable', rao.md 1.6) count as neither sign, and the extrema are
 read off the sign changes of the cyclic slope sequence, so minima and maxima always alternate.
+
+The edge vectors and directions are computed once and shared by the breakpoints and the antipodal
+pairs; hulls of at most ``_SMALL_HULL_VERTICES`` vertices are built by ``diameter_small`` (the
+same operations in plain Python, identical results).
 """
 
 import math
@@ -24,10 +28,15 @@ import math
 import numpy as np
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry import diameter_small as small
 from orienter_nodes.geometry.angles import wrap, wrap_signed
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
 
 HALF_TURN = math.pi
+
+_SMALL_HULL_VERTICES = 12
+"""Hulls of at most this many vertices are built by ``diameter_small`` (same floats, plain
+Python), where numpy's per-call overhead would dominate."""
 
 
 class DiameterFunction:
@@ -49,16 +58,55 @@ class DiameterFunction:
             raise InputError('a diameter function needs a convex polygon of at least 3 vertices '
                              f'as an (n, 2) array; got shape {v.shape}')
         self.hull = v
-        edges = np.roll(v, -1, axis=0) - v
-        self.perimeter = float(np.hypot(edges[:, 0], edges[:, 1]).sum())
-        self.breakpoints = _transition_orientations(edges)
-        self.pairs = _antipodal_pairs(v, edges, self.breakpoints)
+        edges = np.concatenate((v[1:], v[:1])) - v                  # edge i: v_{i+1} - v_i
+        ex, ey = edges[:, 0], edges[:, 1]
+        self.perimeter = float(np.hypot(ex, ey).sum())
+        gamma = np.arctan2(ey, ex)                                  # edge directions, once
+        if len(v) <= _SMALL_HULL_VERTICES and math.isfinite(self.perimeter):
+            if self._build_small(v, gamma):
+                return
+        self.breakpoints = _transition_orientations(gamma)
+        self._piece_ends = np.concatenate((self.breakpoints[1:],
+                                           self.breakpoints[:1] + HALF_TURN))
+        self.pairs = _antipodal_pairs(gamma, self.breakpoints, self._piece_ends)
         self.chords = v[self.pairs[:, 0]] - v[self.pairs[:, 1]]
-        self._piece_ends = np.append(self.breakpoints[1:], self.breakpoints[0] + HALF_TURN)
         self._classify_extrema()
+
+    def _build_small(self, v: np.ndarray, gamma: np.ndarray) -> bool:
+        """The same attributes by ``diameter_small`` (plain Python, identical floats).
+
+        Returns False, having set nothing final, when a chord has zero length (then the
+        vectorised code decides).
+        """
+        g = gamma.tolist()
+        b = small.transition_orientations(g)
+        ends = b[1:] + [b[0] + HALF_TURN]
+        pairs = np.array(small.antipodal_pairs(g, b, ends), dtype=np.intp)
+        chords = v[pairs[:, 0]] - v[pairs[:, 1]]
+        try:
+            extrema = small.classify_extrema(b, ends, chords)
+        except ValueError:
+            raise InputError('the polygon has a constant diameter function; it cannot be '
+                             'oriented by squeezing (rao.md 1.5)') from None
+        if extrema is None:
+            return False
+        self.breakpoints, self._piece_ends = np.array(b), np.array(ends)
+        self.pairs, self.chords = pairs, chords
+        self._is_minimum = np.zeros(len(b), dtype=bool)
+        self._is_minimum[extrema[0]] = True
+        self._minima = self.breakpoints[self._is_minimum]
+        self._maxima = np.array(extrema[1], dtype=np.float64)
+        return True
 
     def __call__(self, phi):
         """d(phi) for a scalar or array of orientations (rad), exact from the pieces."""
+        if isinstance(phi, (float, np.float64)):         # one orientation: same operations
+            phi = wrap(np.float64(phi), HALF_TURN)
+            k = int(np.searchsorted(self.breakpoints, phi, side='right')) - 1
+            if k < 0:
+                phi = phi + HALF_TURN                   # before b_0: the last piece, wrapped
+            wx, wy = self.chords[k]
+            return wx * np.sin(phi) + wy * np.cos(phi)
         phi = wrap(np.asarray(phi, dtype=np.float64), HALF_TURN)
         k = np.searchsorted(self.breakpoints, phi, side='right') - 1
         phi = np.where(k < 0, phi + HALF_TURN, phi)     # before b_0: the last piece, wrapped
@@ -88,59 +136,70 @@ class DiameterFunction:
     def _classify_extrema(self) -> None:
         """Minima, maxima and kinks from the signs of d' at both ends of every piece."""
         b, c, w = self.breakpoints, self._piece_ends, self.chords
-        amplitude = np.hypot(w[:, 0], w[:, 1])
-        slope_start = (w[:, 0] * np.cos(b) - w[:, 1] * np.sin(b)) / amplitude
-        slope_end = (w[:, 0] * np.cos(c) - w[:, 1] * np.sin(c)) / amplitude
-        slopes = np.stack([slope_start, slope_end], axis=1).ravel()   # s_0, e_0, s_1, e_1, ...
-        signs = np.where(slopes > ANGLE_TOL, 1, np.where(slopes < -ANGLE_TOL, -1, 0))
-        where = np.flatnonzero(signs)
+        z = len(b)
+        wx, wy = w[:, 0], w[:, 1]
+        amplitude = np.hypot(wx, wy)
+        # c is b shifted by one piece (its last entry b_0 + pi), so one cos and one sin of
+        # [b_0, ..., b_{Z-1}, b_0 + pi] give both ends of every piece.
+        ends = np.concatenate((b, c[-1:]))
+        cos_e, sin_e = np.cos(ends), np.sin(ends)
+        slopes = np.empty(2 * z)                                    # s_0, e_0, s_1, e_1, ...
+        slopes[0::2] = (wx * cos_e[:-1] - wy * sin_e[:-1]) / amplitude
+        slopes[1::2] = (wx * cos_e[1:] - wy * sin_e[1:]) / amplitude
+        where = np.flatnonzero((slopes > ANGLE_TOL) | (slopes < -ANGLE_TOL))
         if len(where) == 0:
             raise InputError('the polygon has a constant diameter function; it cannot be '
                              'oriented by squeezing (rao.md 1.5)')
-        here, after = where, np.roll(where, -1)
-        change = signs[here] != signs[after]
-        falling = change & (signs[here] > 0)
-        rising = change & (signs[here] < 0)
+        positive = slopes[where] > 0.0                              # sign of each nonzero slope
+        change = positive != np.concatenate((positive[1:], positive[:1]))
         # A rise (min) happens at the first breakpoint after a negative slope: that is the start
-        # of the next piece (entry i odd: i + 1; entry i even: the piece itself falls, so i + 2).
-        rise_from = here[rising]
-        min_piece = ((rise_from + np.where(rise_from % 2 == 1, 1, 2)) // 2) % len(b)
-        self._is_minimum = np.zeros(len(b), dtype=bool)
+        # of the next piece (entry i odd: (i + 1) / 2; entry i even: the piece itself falls, so
+        # (i + 2) / 2; both are i // 2 + 1).
+        min_piece = (where[change & ~positive] // 2 + 1) % z
+        self._is_minimum = np.zeros(z, dtype=bool)
         self._is_minimum[min_piece] = True
         self._minima = b[self._is_minimum]
         # A fall (max) happens inside the piece of the last positive slope, at the sinusoid's top.
-        k = here[falling] // 2
-        mid = 0.5 * (b[k] + c[k])
-        top = mid + wrap_signed(np.arctan2(w[k, 0], w[k, 1]) - mid)
-        self._maxima = np.sort(wrap(np.clip(top, b[k], c[k]), HALF_TURN))
+        k = where[change & positive] // 2
+        lo, hi = b[k], c[k]
+        mid = 0.5 * (lo + hi)
+        top = mid + wrap_signed(np.arctan2(wx[k], wy[k]) - mid)
+        self._maxima = np.sort(wrap(np.minimum(np.maximum(top, lo), hi), HALF_TURN))
 
 
-def _transition_orientations(edges: np.ndarray) -> np.ndarray:
-    """Sorted distinct phi in [0, pi) at which some edge is flush: phi = -gamma (mod pi)."""
-    gamma = np.arctan2(edges[:, 1], edges[:, 0])
-    phi = np.sort(wrap(-gamma, HALF_TURN))
-    phi = np.where(phi > HALF_TURN - ANGLE_TOL, 0.0, phi)   # pi (mod pi) is 0 (rao.md 8)
-    phi = np.sort(phi)
-    fresh = np.concatenate([[True], np.diff(phi) > ANGLE_TOL])
+def _transition_orientations(gamma: np.ndarray) -> np.ndarray:
+    """Sorted distinct phi in [0, pi) at which some edge is flush: phi = -gamma (mod pi).
+
+    ``gamma`` holds the edge directions (rad).
+    """
+    phi = np.mod(-gamma, HALF_TURN)
+    phi[phi > HALF_TURN - ANGLE_TOL] = 0.0              # pi (mod pi) is 0 (rao.md 8); wrap's guard
+    phi.sort()
+    fresh = np.empty(len(phi), dtype=bool)
+    fresh[0] = True
+    np.greater(phi[1:] - phi[:-1], ANGLE_TOL, out=fresh[1:])
     return phi[fresh]
 
 
-def _antipodal_pairs(v: np.ndarray, edges: np.ndarray, breakpoints: np.ndarray) -> np.ndarray:
+def _antipodal_pairs(gamma: np.ndarray, breakpoints: np.ndarray,
+                     ends: np.ndarray) -> np.ndarray:
     """(top, bottom) vertex indices on each piece, by binary search of the normal angles.
 
     Vertex i maximises u.v for directions alpha in its normal cone [nu_{i-1}, nu_i], where
     nu_i = gamma_i - pi/2 is edge i's outward normal angle (increasing for a CCW polygon).
-    u(phi) = (sin phi, cos phi) has direction angle alpha = pi/2 - phi.
+    u(phi) = (sin phi, cos phi) has direction angle alpha = pi/2 - phi.  ``ends`` are the
+    pieces' right ends (breakpoints[1:] and breakpoints[0] + pi).
     """
-    n = len(v)
-    gamma = np.arctan2(edges[:, 1], edges[:, 0])
-    turn = wrap(np.roll(gamma, -1) - gamma)                     # exterior angle at vertex i+1
-    normal = gamma[0] - 0.5 * math.pi + np.concatenate([[0.0], np.cumsum(turn[:-1])])
-    ends = np.append(breakpoints[1:], breakpoints[0] + HALF_TURN)
+    n, z = len(gamma), len(breakpoints)
+    turn = wrap(np.concatenate((gamma[1:], gamma[:1])) - gamma)  # exterior angle at vertex i+1
+    normal = np.empty(n)
+    normal[0] = 0.0
+    np.cumsum(turn[:-1], out=normal[1:])
+    normal = gamma[0] - 0.5 * math.pi + normal
     alpha = 0.5 * math.pi - 0.5 * (breakpoints + ends)
-
-    def support(direction: np.ndarray) -> np.ndarray:
-        unwrapped = normal[0] + wrap(direction - normal[0])
-        return np.searchsorted(normal, unwrapped, side='right') % n
-
-    return np.stack([support(alpha), support(alpha + math.pi)], axis=1)
+    direction = np.concatenate((alpha, alpha + math.pi))         # tops, then bottoms
+    unwrapped = normal[0] + wrap(direction - normal[0])
+    support = np.searchsorted(normal, unwrapped, side='right') % n
+    pairs = np.empty((z, 2), dtype=support.dtype)
+    pairs[:, 0], pairs[:, 1] = support[:z], support[z:]
+    return pairs

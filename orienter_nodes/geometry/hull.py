@@ -7,12 +7,15 @@ vertices), each pass removes, all at once, every chain vertex that does not turn
 Each removed point lies on or above the segment between two other input points, so it is not a
 hull vertex; removing several neighbours in one pass is safe for the same reason.  The passes stop
 when the chain is convex (a few passes for typical input); a plain monotone-chain loop finishes
-the rare input that needs more.
+the rare input that needs more.  Inputs of at most ``_SMALL_INPUT_POINTS`` points run the same
+algorithm in plain Python (``hull_small``, identical floats), where numpy's per-call overhead
+would dominate.
 """
 
 import numpy as np
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.hull_small import small_hull
 from orienter_nodes.geometry.tolerances import AREA_RTOL, COLLINEAR_RTOL, LENGTH_RTOL
 
 MAX_POINTS = 100_000
@@ -22,6 +25,9 @@ MAX_VERTICES = 1024
 """Default bound on the number of hull vertices."""
 
 _PREFILTER_MIN_POINTS = 64
+_SMALL_INPUT_POINTS = 40
+"""Inputs of at most this many points take the plain-Python hull (``hull_small``): the same
+algorithm and floats, without numpy's per-call overhead."""
 _PREFILTER_DIRECTIONS = 8
 _MAX_VECTOR_PASSES = 48
 
@@ -42,18 +48,23 @@ def convex_hull(points, *, max_points: int = MAX_POINTS,
     if len(pts) < 3:
         raise InputError(f'the outline has only {len(pts)} point(s); a part needs at least 3 '
                          'points that are not all on one line')
-    x, y = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
-    scale = float(np.hypot(x.max() - x.min(), y.max() - y.min()))
-    area_tol = COLLINEAR_RTOL * scale * scale
-    if len(pts) > _PREFILTER_MIN_POINTS:
-        pts = _drop_interior_points(pts, x, y, area_tol)
-    pts = _sorted_distinct(pts)
-    if len(pts) < 3:
-        raise InputError(f'the outline has only {len(pts)} distinct point(s); a part needs at '
+    if len(pts) <= _SMALL_INPUT_POINTS:
+        hull, distinct, scale = _small_input_hull(pts)
+    else:
+        x, y = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
+        scale = float(np.hypot(x.max() - x.min(), y.max() - y.min()))
+        area_tol = COLLINEAR_RTOL * scale * scale
+        if len(pts) > _PREFILTER_MIN_POINTS:
+            pts = _drop_interior_points(pts, x, y, area_tol)
+        pts = _sorted_distinct(pts)
+        distinct = len(pts)
+        if distinct >= 3:
+            hull = _simplified(_monotone_chain(pts, area_tol), area_tol, LENGTH_RTOL * scale)
+    if distinct < 3:
+        raise InputError(f'the outline has only {distinct} distinct point(s); a part needs at '
                          'least 3 points that do not all lie on one line')
-    hull = _simplified(_monotone_chain(pts, area_tol), area_tol, LENGTH_RTOL * scale)
     if len(hull) < 3 or polygon_area(hull) <= AREA_RTOL * scale * scale:
-        raise InputError(f'all {len(pts)} distinct points of the outline lie on one line (its '
+        raise InputError(f'all {distinct} distinct points of the outline lie on one line (its '
                          'convex hull has zero area); a part needs a two-dimensional outline')
     if len(hull) > max_vertices:
         raise InputError(f'the convex hull of the outline has {len(hull)} vertices; at most '
@@ -61,10 +72,26 @@ def convex_hull(points, *, max_points: int = MAX_POINTS,
     return hull
 
 
+def _small_input_hull(pts: np.ndarray) -> tuple[np.ndarray, int, float]:
+    """(hull, number of distinct points, scale) by ``hull_small``: same algorithm, plain Python."""
+    points = pts.tolist()
+    xs, ys = [p[0] for p in points], [p[1] for p in points]
+    scale = float(np.hypot(max(xs) - min(xs), max(ys) - min(ys)))
+    vertices, distinct = small_hull(points, COLLINEAR_RTOL * scale * scale, LENGTH_RTOL * scale,
+                                    _MAX_VECTOR_PASSES)
+    hull = np.array(vertices, dtype=np.float64) if vertices else np.empty((0, 2))
+    return hull, distinct, scale
+
+
 def polygon_area(vertices: np.ndarray) -> float:
     """Signed area of a polygon (shoelace formula); positive when counter-clockwise."""
     x, y = vertices[:, 0], vertices[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+    return 0.5 * float(np.dot(x, _rolled(y)) - np.dot(y, _rolled(x)))
+
+
+def _rolled(a: np.ndarray, shift: int = 1) -> np.ndarray:
+    """``np.roll(a, -shift, axis=0)`` (a[shift:] then a[:shift]) without its overhead."""
+    return np.concatenate((a[shift:], a[:shift]))
 
 
 def _validated_points(points, max_points: int, max_vertices: int) -> np.ndarray:
@@ -91,8 +118,8 @@ def _validated_points(points, max_points: int, max_vertices: int) -> np.ndarray:
 
 def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """z-component of (a - o) x (b - o), row-wise; positive for a left (CCW) turn."""
-    return ((a[..., 0] - o[..., 0]) * (b[..., 1] - o[..., 1])
-            - (a[..., 1] - o[..., 1]) * (b[..., 0] - o[..., 0]))
+    u, w = a - o, b - o
+    return u[..., 0] * w[..., 1] - u[..., 1] * w[..., 0]
 
 
 def _drop_interior_points(pts: np.ndarray, x: np.ndarray, y: np.ndarray,
@@ -105,7 +132,9 @@ def _drop_interior_points(pts: np.ndarray, x: np.ndarray, y: np.ndarray,
     s, t = x + y, x - y
     extreme = np.array([np.argmin(y), np.argmax(t), np.argmax(x), np.argmax(s),
                         np.argmax(y), np.argmin(t), np.argmin(x), np.argmin(s)])
-    keep = np.concatenate([[True], extreme[1:] != extreme[:-1]])
+    keep = np.empty(len(extreme), dtype=bool)
+    keep[0] = True
+    np.not_equal(extreme[1:], extreme[:-1], out=keep[1:])
     extreme = extreme[keep]
     if len(extreme) > 1 and extreme[-1] == extreme[0]:
         extreme = extreme[:-1]
@@ -113,7 +142,7 @@ def _drop_interior_points(pts: np.ndarray, x: np.ndarray, y: np.ndarray,
         return pts
     corners = pts[extreme]
     inside = None
-    for (ax, ay), (bx, by) in zip(corners, np.roll(corners, -1, axis=0)):
+    for (ax, ay), (bx, by) in zip(corners.tolist(), _rolled(corners).tolist()):
         ex, ey = bx - ax, by - ay
         # cross((b - a), (p - a)) > area_tol  <=>  ex * y - ey * x > area_tol + ex * ay - ey * ax
         test = (ex * y - ey * x) > (area_tol + ex * ay - ey * ax)
@@ -124,7 +153,10 @@ def _drop_interior_points(pts: np.ndarray, x: np.ndarray, y: np.ndarray,
 def _sorted_distinct(pts: np.ndarray) -> np.ndarray:
     """Points sorted by (x, y) with exact duplicates removed."""
     pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]
-    fresh = np.concatenate([[True], np.any(pts[1:] != pts[:-1], axis=1)])
+    differs = pts[1:] != pts[:-1]
+    fresh = np.empty(len(pts), dtype=bool)
+    fresh[0] = True
+    np.logical_or(differs[:, 0], differs[:, 1], out=fresh[1:])
     return pts[fresh]
 
 
@@ -142,10 +174,11 @@ def _convex_chain(chain: np.ndarray, area_tol: float) -> np.ndarray:
     for _ in range(_MAX_VECTOR_PASSES):
         if len(chain) < 3:
             return chain
-        left = _cross(chain[:-2], chain[1:-1], chain[2:]) > area_tol
-        if left.all():
+        keep = np.ones(len(chain), dtype=bool)
+        np.greater(_cross(chain[:-2], chain[1:-1], chain[2:]), area_tol, out=keep[1:-1])
+        if keep.all():
             return chain
-        chain = chain[np.concatenate([[True], left, [True]])]
+        chain = chain[keep]
     kept: list[np.ndarray] = []
     for p in chain:
         while len(kept) >= 2 and _cross(kept[-2], kept[-1], p) <= area_tol:
@@ -161,8 +194,9 @@ def _simplified(hull: np.ndarray, area_tol: float, length_tol: float) -> np.ndar
     flagged vertices at once; repeats go first, so that a doubled corner keeps one copy.
     """
     while len(hull) >= 3:
-        before, after = np.roll(hull, 1, axis=0), np.roll(hull, -1, axis=0)
-        drop = np.hypot(*(hull - before).T) <= length_tol
+        before, after = _rolled(hull, -1), _rolled(hull)
+        step = hull - before
+        drop = np.hypot(step[:, 0], step[:, 1]) <= length_tol
         if not drop.any():
             drop = _cross(before, hull, after) <= area_tol
             if not drop.any():

@@ -6,6 +6,7 @@ the ROS-free core and convert back. The pieces every node needs live here once.
 
 from __future__ import annotations
 
+import collections
 from dataclasses import dataclass
 import functools
 import math
@@ -56,6 +57,45 @@ def declare_parameters(node: Node, params: Iterable[Param]) -> dict[str, Any]:
     return values
 
 
+class ServiceHandler:
+    """Base of a service module's handler: the node (for logging) and its parameter values.
+
+    Subclasses implement ``handle(self, request, response)``, decorated with ``@guarded(fail)``.
+    """
+
+    def __init__(self, node: Node, params: dict[str, Any]) -> None:
+        self.node = node
+        self.params = params
+
+    def get_logger(self):
+        return self.node.get_logger()
+
+
+class LruCache:
+    """A small least-recently-used cache (``maxsize`` 0 disables it)."""
+
+    def __init__(self, maxsize: int) -> None:
+        self.maxsize = int(maxsize)
+        self._items: 'collections.OrderedDict' = collections.OrderedDict()
+        self.hits = self.misses = 0
+
+    def get_or_compute(self, key, compute: Callable[[], Any]):
+        if self.maxsize <= 0:
+            return compute()
+        try:
+            value = self._items[key]
+        except KeyError:
+            self.misses += 1
+            value = compute()
+            self._items[key] = value
+            if len(self._items) > self.maxsize:
+                self._items.popitem(last=False)
+            return value
+        self.hits += 1
+        self._items.move_to_end(key)
+        return value
+
+
 def guarded(fill_failure: Callable[[Any, str], Any]):
     """Wrap a service callback so that no request can crash the node.
 
@@ -92,7 +132,8 @@ def polygon_to_array(polygon, what: str = 'outline', max_points: int | None = No
     if max_points is not None and n > max_points:
         raise InputError(f'the {what} has {n} points; at most {max_points} are accepted '
                          '(parameter max_outline_points)')
-    return np.array([(p.x, p.y) for p in polygon.points], dtype=np.float64).reshape(n, 2)
+    points = polygon.points
+    return np.array([[p.x for p in points], [p.y for p in points]], dtype=np.float64).T.copy()
 
 
 def check_finite(value: float, name: str, low: float = -math.inf, high: float = math.inf) -> float:

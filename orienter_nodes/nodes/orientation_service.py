@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from array import array
 import math
 
 from orienter_interfaces.srv import PlanOrientation
@@ -9,7 +10,7 @@ from orienter_interfaces.srv import PlanOrientation
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.hull import convex_hull
 from orienter_nodes.nodes.common import (
-    check_finite, fail, guarded, Param, polygon_to_array)
+    check_finite, fail, guarded, LruCache, Param, polygon_to_array, ServiceHandler)
 from orienter_nodes.planning.orient import plan_orientation
 from orienter_nodes.planning.squeeze import SqueezeFunction
 
@@ -24,6 +25,9 @@ PARAMS = (
           'about 1e-6.', 1e-12, 1e-2),
     Param('max_angular_tolerance', 0.5,
           'Largest angular_tolerance (rad) a request may ask for.', 0.0, math.pi / 2),
+    Param('plan_cache_size', 256,
+          'Plans kept for parts asked for again (same outline, same tolerance); a feeding cell '
+          'sees the same part types over and over. 0 disables the cache.', 0, 100_000),
 )
 
 SUPPORTED_ACTIONS = (PlanOrientation.Request.ACTION_SQUEEZE,)
@@ -35,13 +39,16 @@ def register(node, params):
     return node.create_service(PlanOrientation, 'plan_orientation', handler.handle)
 
 
-class _OrientationHandler:
+class _OrientationHandler(ServiceHandler):
     def __init__(self, node, params) -> None:
-        self.node = node
-        self.params = params
+        super().__init__(node, params)
+        self.cache = LruCache(params['plan_cache_size'])
 
-    def get_logger(self):
-        return self.node.get_logger()
+    def _plan(self, points, tol):
+        hull = convex_hull(points, max_points=self.params['max_outline_points'],
+                           max_vertices=self.params['max_hull_vertices'])
+        squeeze = SqueezeFunction(hull, symmetry_tol=self.params['symmetry_tolerance'])
+        return plan_orientation(squeeze, angle_tolerance=tol), len(hull)
 
     @guarded(fail)
     def handle(self, request, response):
@@ -55,20 +62,21 @@ class _OrientationHandler:
                            0.0, self.params['max_angular_tolerance'])
         points = polygon_to_array(request.part.outline, f"outline of part '{request.part.name}'",
                                   self.params['max_outline_points'])
-        hull = convex_hull(points, max_points=self.params['max_outline_points'],
-                           max_vertices=self.params['max_hull_vertices'])
-        squeeze = SqueezeFunction(hull, symmetry_tol=self.params['symmetry_tolerance'])
-        plan = plan_orientation(squeeze, angle_tolerance=tol)
+        # Refusals are not cached: the InputError propagates before anything is stored.
+        plan, hull_vertices = self.cache.get_or_compute(
+            (points.tobytes(), tol), lambda: self._plan(points, tol))
+        # The plan's fields are already Python floats (OrientationPlan); array('d') is what the
+        # message stores, so the setters take it as it is.
         response.success = True
-        response.gripper_angles = [float(a) for a in plan.gripper_angles]
-        response.final_orientations = [float(a) for a in plan.final_orientations]
-        response.period = float(plan.period)
-        response.final_width = float(plan.final_width)
+        response.gripper_angles = array('d', plan.gripper_angles)
+        response.final_orientations = array('d', plan.final_orientations)
+        response.period = plan.period
+        response.final_width = plan.final_width
         response.plan_length = len(plan.gripper_angles)
-        response.step_margins = [float(m) for m in plan.margins]
-        response.hull_vertices = len(hull)
+        response.step_margins = array('d', plan.margins)
+        response.hull_vertices = hull_vertices
         response.message = (
             f"part '{request.part.name}': {response.plan_length} squeeze(s), period "
             f'{math.degrees(plan.period):.2f} deg, final width {plan.final_width:.6g} m')
-        self.get_logger().info(response.message)
+        self.get_logger().debug(response.message)   # per request: debug; refusals: warning
         return response

@@ -21,7 +21,8 @@ from orienter_interfaces.msg import IndistinguishableGroup, RecognitionNode
 from orienter_interfaces.srv import PlanRecognition
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.nodes.common import check_finite, fail, guarded, Param, polygon_to_array
+from orienter_nodes.nodes.common import (
+    check_finite, fail, guarded, Param, polygon_to_array, ServiceHandler)
 from orienter_nodes.planning.recognition import (
     RecognitionPlan, RecognitionTree, SensorFunction, plan_from_sensors)
 from orienter_nodes.planning.recognition.optimal import OPTIMAL_MAX_CLIQUE, OPTIMAL_MAX_STATES
@@ -168,14 +169,7 @@ def summary(plan: RecognitionPlan) -> str:
     return text + f'; planned in {plan.seconds * 1000:.1f} ms'
 
 
-class _RecognitionHandler:
-    def __init__(self, node, params) -> None:
-        self.node = node
-        self.params = params
-
-    def get_logger(self):
-        return self.node.get_logger()
-
+class _RecognitionHandler(ServiceHandler):
     @guarded(fail)
     def handle(self, request, response):
         plan = plan_from_msgs(request.parts, request.sensor_tolerance, request.planner,

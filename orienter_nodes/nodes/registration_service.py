@@ -15,7 +15,8 @@ from orienter_interfaces.srv import PlanRegistrationMark
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.nodes.common import check_finite, fail, guarded, Param, polygon_to_array
+from orienter_nodes.nodes.common import (
+    check_finite, fail, guarded, Param, polygon_to_array, ServiceHandler)
 from orienter_nodes.planning.registration import place_registration_mark
 from orienter_nodes.planning.two_axis import two_axis_poses
 
@@ -58,14 +59,7 @@ def pose_msgs(poses: np.ndarray) -> list[Pose2D]:
     return [Pose2D(x=float(x), y=float(y), theta=float(t)) for x, y, t in poses]
 
 
-class _RegistrationHandler:
-    def __init__(self, node, params) -> None:
-        self.node = node
-        self.params = params
-
-    def get_logger(self):
-        return self.node.get_logger()
-
+class _RegistrationHandler(ServiceHandler):
     @guarded(fail)
     def handle(self, request, response):
         p = self.params

@@ -86,14 +86,15 @@ def plan_orientation(squeeze_or_outline, *, angle_tolerance: float = 0.0) -> Ori
     squeeze = (squeeze_or_outline if isinstance(squeeze_or_outline, SqueezeFunction)
                else SqueezeFunction.from_outline(squeeze_or_outline))
     tol = _checked_tolerance(angle_tolerance)
-    stages = _algorithm_a(squeeze, tol)
+    steps = _StepArrays(squeeze)
+    stages = _algorithm_a(steps, tol)
     if stages is None:
         best = largest_angle_tolerance(squeeze)
         raise InputError(
             f'no squeeze plan absorbs an angle tolerance of {tol:.6g} rad '
             f'({math.degrees(tol):.4g} deg) for this part; the largest tolerance that works is '
             f'{best:.6g} rad ({math.degrees(best):.4g} deg)')
-    return _recover_plan(squeeze, stages, tol)
+    return _recover_plan(steps, stages, tol)
 
 
 def largest_angle_tolerance(squeeze: SqueezeFunction) -> float:
@@ -102,17 +103,18 @@ def largest_angle_tolerance(squeeze: SqueezeFunction) -> float:
     Feasibility is monotone in the tolerance, so bisection finds it to ~1e-12 rad; the value
     returned is the smallest margin of the plan found there, which is achievable exactly.
     """
-    stages = _algorithm_a(squeeze, 0.0)
+    steps = _StepArrays(squeeze)
+    stages = _algorithm_a(steps, 0.0)
     if len(stages) == 1:
         return math.inf
     lo, hi = 0.0, 0.5 * squeeze.period
     for _ in range(_TOLERANCE_SEARCH_STEPS):
         mid = 0.5 * (lo + hi)
-        if _algorithm_a(squeeze, mid) is None:
+        if _algorithm_a(steps, mid) is None:
             hi = mid
         else:
             lo = mid
-    plan = _recover_plan(squeeze, _algorithm_a(squeeze, lo), lo)
+    plan = _recover_plan(steps, _algorithm_a(steps, lo), lo)
     return float(min(plan.margins))
 
 
@@ -138,23 +140,47 @@ def _checked_tolerance(angle_tolerance) -> float:
     return tol
 
 
-def _algorithm_a(squeeze: SqueezeFunction, tol: float) -> list[tuple[int, int]] | None:
+def _wrapped(angle: float) -> float:
+    """``wrap(angle)`` for one float (``%`` is numpy's mod for floats: fmod, sign of divisor)."""
+    reduced = angle % TWO_PI
+    return 0.0 if reduced >= TWO_PI else reduced
+
+
+class _StepArrays:
+    """The step arrays Algorithm A and plan recovery share, built once per plan.
+
+    ``starts``, ``fixed``, ``ends`` are the steps of Gamma; ``fixed_ext`` and ``ends_ext`` append
+    their copies one turn later, so a run of steps from i to j (j unwrapped, j < 2 n) reads
+    ``fixed_ext[j]`` and ``ends_ext[j]``.
+    """
+
+    def __init__(self, squeeze: SqueezeFunction):
+        self.squeeze = squeeze
+        b, a, c = squeeze.step_starts, squeeze.step_fixed, squeeze.step_ends
+        self.starts, self.fixed, self.ends = b, a, c
+        self.period = squeeze.period
+        n = len(b)
+        self.fixed_ext = np.concatenate((a, a + TWO_PI))
+        self.ends_ext = np.concatenate((c, c + TWO_PI))
+        self.per_period = max(1, round(n * self.period / TWO_PI))
+        self.last_in_period = np.arange(self.per_period - 1, n + self.per_period - 1)
+        """For each start i, the last step i + per_period - 1 a run from i may reach."""
+
+
+def _algorithm_a(steps: _StepArrays, tol: float) -> list[tuple[int, int]] | None:
     """Stages (i, j) of Algorithm A: Phi = steps i..j (j unwrapped), or None if tol blocks it."""
-    b, a, c = squeeze.step_starts, squeeze.step_fixed, squeeze.step_ends
-    n = len(b)
-    per_period = max(1, round(n * squeeze.period / TWO_PI))
-    a_ext = np.concatenate([a, a + TWO_PI])
-    c_ext = np.concatenate([c, c + TWO_PI])
+    b, a, c = steps.starts, steps.fixed, steps.ends
+    a_ext, c_ext = steps.fixed_ext, steps.ends_ext
+    period = steps.period
     need = max(2.0 * tol, STRICT_SLACK)
     first = int(np.argmax(c - b))
     stages = [(first, first)]
     width = c[first] - b[first]
-    start = np.arange(n)
-    while width < squeeze.period - ANGLE_TOL:
+    while width < period - ANGLE_TOL:
         if width < need:
             return None
         end = np.searchsorted(a_ext, a + (width - need), side='right') - 1
-        end = np.minimum(end, start + per_period - 1)
+        np.minimum(end, steps.last_in_period, out=end)
         widths = c_ext[end] - b
         best = int(np.argmax(widths))
         if widths[best] <= width + ANGLE_TOL:
@@ -164,15 +190,13 @@ def _algorithm_a(squeeze: SqueezeFunction, tol: float) -> list[tuple[int, int]] 
     return stages
 
 
-def _recover_plan(squeeze: SqueezeFunction, stages: list[tuple[int, int]],
+def _recover_plan(steps: _StepArrays, stages: list[tuple[int, int]],
                   tol: float) -> OrientationPlan:
     """Gripper angles by eq. 3.1, the final orientations and the margins."""
-    b, a, c = squeeze.step_starts, squeeze.step_fixed, squeeze.step_ends
-    n = len(b)
-    a_ext = np.concatenate([a, a + TWO_PI])
-    c_ext = np.concatenate([c, c + TWO_PI])
-    intervals = [(float(b[i]), float(c_ext[j])) for i, j in stages]
-    images = [(float(a[i]), float(a_ext[j])) for i, j in stages]
+    b, a = steps.starts.tolist(), steps.fixed.tolist()
+    a_ext, c_ext = steps.fixed_ext, steps.ends_ext
+    intervals = [(b[i], float(c_ext[j])) for i, j in stages]
+    images = [(a[i], float(a_ext[j])) for i, j in stages]
     betas = [0.0]                               # beta_N, then beta_{N-1}, ..., beta_1
     slacks = []
     for k in range(len(stages) - 2, -1, -1):
@@ -181,14 +205,15 @@ def _recover_plan(squeeze: SqueezeFunction, stages: list[tuple[int, int]],
         slack = 0.5 * ((phi_right - phi_left) - (image_right - image_left))
         betas.append(image_left - phi_left - slack + betas[-1])
         slacks.append(slack)
-    period = squeeze.period
+    period = steps.period
     copies = round(TWO_PI / period)
-    final = np.sort(wrap(a[stages[0][0]] + period * np.arange(copies)))
+    final_fixed = a[stages[0][0]]
+    final = sorted(_wrapped(final_fixed + period * k) for k in range(copies))
     return OrientationPlan(
-        gripper_angles=tuple(float(x) for x in wrap(np.array(betas))),
-        final_orientations=tuple(float(x) for x in final),
+        gripper_angles=tuple(_wrapped(beta) for beta in betas),
+        final_orientations=tuple(final),
         period=float(period),
-        final_width=float(squeeze.diameter(a[stages[0][0]])),
+        final_width=float(steps.squeeze.diameter(final_fixed)),
         margins=(math.inf, *slacks),
         intervals=tuple(intervals),
         images=tuple(images),

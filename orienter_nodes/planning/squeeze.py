@@ -64,15 +64,16 @@ class SqueezeFunction:
         self.hull = np.asarray(hull, dtype=np.float64)
         self.symmetry_tol = float(symmetry_tol)
         self.diameter = DiameterFunction(self.hull)
-        maxima, minima = self.diameter.maxima(), self.diameter.minima()
-        starts = np.concatenate([maxima, maxima + math.pi])
-        lows = np.concatenate([minima, minima + math.pi, minima[:1] + TWO_PI])
+        maxima, minima = self.diameter._maxima, self.diameter._minima   # read-only here
+        starts = np.concatenate((maxima, maxima + math.pi))
+        lows = np.concatenate((minima, minima + math.pi, minima[:1] + TWO_PI))
         self.step_starts = starts
-        self.step_ends = np.append(starts[1:], starts[0] + TWO_PI)
+        self.step_ends = np.concatenate((starts[1:], starts[:1] + TWO_PI))
         self.step_fixed = lows[np.searchsorted(lows, starts, side='right')]
-        widths = self.step_ends - starts
-        shift = smallest_cyclic_shift(
-            np.stack([widths, self.step_fixed - starts], axis=1), self.symmetry_tol)
+        features = np.empty((len(starts), 2))           # (width, offset of the fixed point)
+        np.subtract(self.step_ends, starts, out=features[:, 0])
+        np.subtract(self.step_fixed, starts, out=features[:, 1])
+        shift = smallest_cyclic_shift(features, self.symmetry_tol)
         self.period = TWO_PI * shift / len(starts)
         """Exact period T of Gamma (rad); T divides pi."""
 

@@ -14,19 +14,46 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
 from orienter_nodes.geometry.tolerances import ANGLE_TOL, LENGTH_RTOL
 
+_QUICK_REJECT_ROWS = 4
+"""Rows compared in plain Python before the full vectorised test of a candidate shift."""
+
+_LISTED_ROWS = 256
+"""Sequences of at most this many rows are converted to a list once for those comparisons."""
+
 
 def smallest_cyclic_shift(features: np.ndarray, tolerances) -> int:
     """Smallest s > 0 with features[i] == features[(i + s) % n] for all i, within tolerances.
 
     ``features`` is (n,) or (n, k); ``tolerances`` is a scalar or one absolute tolerance per
     column.  The result divides n (n itself when the sequence has no shorter period).
+
+    Every divisor s of n is tested on all n rows (exact, no sampling); the first
+    ``_QUICK_REJECT_ROWS`` rows are compared first in plain Python, which rejects most shifts of
+    an asymmetric sequence without a numpy call and never changes the verdict.
     """
     f = np.asarray(features, dtype=np.float64)
     f = f.reshape(len(f), -1)
-    tol = np.broadcast_to(np.asarray(tolerances, dtype=np.float64), f.shape[1:])
+    tol = np.asarray(tolerances, dtype=np.float64)
+    if tol.ndim:
+        tol = np.broadcast_to(tol, f.shape[1:])
+        tol_list = tol.tolist()
+    else:
+        tol_list = [float(tol)] * f.shape[1]
     n = len(f)
+    if n < 2:
+        return n
+    doubled = np.concatenate((f, f))                # doubled[i + s] = f[(i + s) % n]
+    rows = f.tolist() if n <= _LISTED_ROWS else None
+    head = f[:_QUICK_REJECT_ROWS].tolist()
     for shift in range(1, n):
-        if n % shift == 0 and np.all(np.abs(f - np.roll(f, -shift, axis=0)) <= tol):
+        if n % shift:
+            continue
+        if not all(abs(a - b) <= t
+                   for row, shifted in zip(head, rows[shift:shift + len(head)] if rows else
+                                           doubled[shift:shift + len(head)].tolist())
+                   for a, b, t in zip(row, shifted, tol_list)):
+            continue
+        if np.all(np.abs(f - doubled[shift:shift + n]) <= tol):
             return shift
     return n
 
@@ -41,10 +68,10 @@ def rotational_symmetry_order(hull: np.ndarray, *, length_rtol: float = LENGTH_R
     v = np.asarray(hull, dtype=np.float64)
     if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
         raise InputError(f'symmetry needs a polygon of at least 3 vertices; got shape {v.shape}')
-    edges = np.roll(v, -1, axis=0) - v
+    edges = np.concatenate((v[1:], v[:1])) - v
     length = np.hypot(edges[:, 0], edges[:, 1])
     gamma = np.arctan2(edges[:, 1], edges[:, 0])
-    turn = wrap(np.roll(gamma, -1) - gamma)
+    turn = wrap(np.concatenate((gamma[1:], gamma[:1])) - gamma)
     features = np.stack([length / length.sum(), turn], axis=1)
     return len(v) // smallest_cyclic_shift(features, [length_rtol, angle_tol])
 
