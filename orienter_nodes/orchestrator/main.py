@@ -96,7 +96,15 @@ def main(argv=None) -> int:
         for name, module in zip(names, modules):
             print(f'\n== scenario {name}: {module.DESCRIPTION}', flush=True)
             started = time.monotonic()
-            result = module.run(ctx)
+            try:
+                result = module.run(ctx)
+            except (ChildDied, KeyboardInterrupt):
+                raise
+            except Exception as exc:  # noqa: B902 - one broken scenario must not hide the rest
+                cell.check()          # a dead node explains the failure better than its symptom
+                result = scenario_registry.ScenarioResult(
+                    name, False, [f'scenario raised {type(exc).__name__}: {exc}'],
+                    'the scenario did not finish')
             cell.check()
             results.append(result)
             for line in result.lines:

@@ -1,0 +1,97 @@
+"""The orchestrator ``orienter_cell`` as a user runs it: a real process starting real nodes."""
+
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import yaml
+
+from orienter_nodes.orchestrator import config as cell_config
+
+pytestmark = pytest.mark.ros
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def _cell_file(tmp_path, ros_args=()):
+    cfg = yaml.safe_load((ROOT / 'config' / 'cell.yaml').read_text())
+    planner = next(n for n in cfg['nodes'] if n['name'] == 'planner')
+    planner['ready_services'] = ['/plan_orientation']
+    planner['ros_args'] = list(ros_args)
+    cfg['nodes'] = [planner]
+    cfg['scenarios'] = ['orientation']
+    cfg['cell']['ready_timeout'] = 20.0
+    path = tmp_path / 'cell.yaml'
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
+def _run(*args, timeout=120):
+    return subprocess.run([sys.executable, '-m', 'orienter_nodes.orchestrator.main', *args],
+                          capture_output=True, text=True, timeout=timeout, env=dict(os.environ))
+
+
+def test_help_and_scenario_list():
+    assert 'usage: orienter_cell' in _run('--help').stdout
+    listed = _run('--list-scenarios').stdout
+    for name in ('orientation', 'gripper', 'registration', 'recognition', 'swarm'):
+        assert name in listed
+
+
+def test_default_config_parses_and_names_every_default_part():
+    cfg = cell_config.load(ROOT / 'config' / 'cell.yaml')
+    assert set(cfg.parts) == {
+        'rectangle_2to1', 'triangle_345', 'l_shape', 'isosceles_trapezoid', 'regular_triangle',
+        'square', 'regular_pentagon', 'regular_hexagon', 'random_12gon'}
+    assert len(cfg.parts['random_12gon']) == 12
+    assert {n.name for n in cfg.nodes} >= {'planner', 'gripper', 'camera', 'hex_world'}
+
+
+def test_orientation_scenario_prints_a_checked_plan_per_part_and_stops_cleanly(tmp_path):
+    result = _run('--config', str(_cell_file(tmp_path)), '--output-dir', str(tmp_path / 'out'),
+                  '--no-plots', '--domain-id', os.environ['ROS_DOMAIN_ID'])
+    assert result.returncode == 0, result.stdout + result.stderr
+    for part in cell_config.load(ROOT / 'config' / 'cell.yaml').parts:
+        assert any(line.strip().startswith(part) and '1 final orientation from 720 starts' in line
+                   for line in result.stdout.splitlines()), part
+    assert 'regular_pentagon' in result.stdout and '-> PASS' in result.stdout
+    assert 'stopped 1 node process(es) cleanly' in result.stdout
+    assert (tmp_path / 'out' / 'logs' / 'planner.log').exists()
+
+
+def test_a_child_that_dies_is_reported_with_name_exit_code_and_log(tmp_path):
+    # max_hull_vertices below its declared range: the planner refuses to start.
+    cell = _cell_file(tmp_path, ros_args=['-p', 'max_hull_vertices:=1'])
+    result = _run('--config', str(cell), '--output-dir', str(tmp_path / 'out'), '--no-plots',
+                  '--domain-id', os.environ['ROS_DOMAIN_ID'])
+    assert result.returncode == 1
+    assert "node process 'planner' died with exit code" in result.stderr
+    assert 'max_hull_vertices' in result.stderr        # its last log lines say why
+
+
+def test_ctrl_c_stops_the_cell_and_its_nodes(tmp_path):
+    cell = _cell_file(tmp_path)
+    proc = subprocess.Popen(
+        [sys.executable, '-m', 'orienter_nodes.orchestrator.main', '--config', str(cell),
+         '--output-dir', str(tmp_path / 'out'), '--no-plots', '--keep-running',
+         '--domain-id', os.environ['ROS_DOMAIN_ID']],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
+    lines = []
+    deadline = time.monotonic() + 90
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        lines.append(line)
+        if 'cell running' in line or not line:
+            break
+    pids = [int(line.split('pid')[1]) for line in lines if 'started planner' in line]
+    assert pids, ''.join(lines)
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=30)
+    assert proc.returncode == 130, ''.join(lines) + out
+    assert 'stopped 1 node process(es) cleanly' in out
+    with pytest.raises(ProcessLookupError):
+        os.kill(pids[0], 0)
