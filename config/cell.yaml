@@ -23,7 +23,7 @@ nodes:
     module: orienter_nodes.nodes.gripper_node
     params_file: config/gripper.yaml
     ros_args: ['-p', 'real_time:=false']   # the demo runs the physics as fast as possible
-    ready_services: [/gripper/place_part]
+    ready_services: [/gripper/place_part, /gripper/grasp_two_axis]
     ready_actions: [/gripper/execute_plan]
   - name: recognizer
     module: orienter_nodes.nodes.recognizer_node

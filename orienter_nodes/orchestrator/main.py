@@ -14,6 +14,7 @@ import pathlib
 import signal
 import sys
 import time
+import zlib
 
 import numpy as np
 
@@ -95,6 +96,9 @@ def main(argv=None) -> int:
             log=lambda m: print(f'    {m}', flush=True), plots=not args.no_plots)
         for name, module in zip(names, modules):
             print(f'\n== scenario {name}: {module.DESCRIPTION}', flush=True)
+            # Each scenario draws from its own stream: adding or dropping one leaves the others'
+            # random parts and orientations as they were.
+            ctx.rng = np.random.default_rng([seed, zlib.crc32(name.encode())])
             started = time.monotonic()
             try:
                 result = module.run(ctx)

@@ -2,9 +2,10 @@
 
 from orienter_nodes.sim.config import GripperConfig
 from orienter_nodes.sim.gripper import (GripperSim, PlanExecution, ReleaseResult, SimRun,
-                                        SimState, SqueezeResult, check_plan)
+                                        SimState, SqueezeResult, TwoAxisResult,
+                                        check_plan)
 from orienter_nodes.sim.jaws import Drive, JawPair
 from orienter_nodes.sim.part import PartPose
 
 __all__ = ['Drive', 'GripperConfig', 'GripperSim', 'JawPair', 'PartPose', 'PlanExecution',
-           'ReleaseResult', 'SimRun', 'SimState', 'SqueezeResult', 'check_plan']
+           'ReleaseResult', 'SimRun', 'SimState', 'SqueezeResult', 'TwoAxisResult', 'check_plan']

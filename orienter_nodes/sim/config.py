@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass, fields
 import math
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.planning.two_axis import MIN_AXIS_SINE
 
 
 @dataclass(frozen=True)
@@ -44,6 +45,15 @@ class GripperConfig:
     jaw_length: float = 0.2                 # m, along the jaw; the part must stay within it
     jaw_thickness: float = 0.005            # m
     open_margin: float = 0.003              # m, open jaws clear the part's circle by this much
+
+    # Two-axis gripper (rao.md App. B; GripperSim.start_two_axis): a second jaw pair at
+    # ``second_axis_angle`` to the first closes after it.  After its squeeze each pair is
+    # braked (JawPair.lock: its separation locked) and its carriage carries it, part clamped,
+    # at ``centring_speed`` until the pair is centred on the gripper centre.
+    second_axis_angle: float = 1.5707963267948966   # rad, second pair relative to the first
+    centring_speed: float = 0.003           # m/s, speed of the carriage of a braked pair
+    two_axis_iterations: int = 40           # solver iterations while a pair is braked (the
+                                            # wedged part needs them to stay out of the jaws)
 
     # Part and table.
     areal_density: float = 10.0             # kg/m^2, uniform (4 mm aluminium plate is ~10.8)
@@ -79,6 +89,7 @@ class GripperConfig:
         positive = ('time_step', 'collision_slop', 'overlap_time', 'squeeze_force',
                     'closing_speed', 'jaw_mass', 'jaw_length', 'jaw_thickness', 'open_margin',
                     'areal_density', 'drag_time', 'jaw_drag_time',
+                    'centring_speed',
                     'rest_window', 'rest_width', 'rest_angle', 'rest_distance',
                     'max_squeeze_time',
                     'max_release_time',
@@ -91,7 +102,7 @@ class GripperConfig:
                 raise InputError(f'gripper parameter {f.name} must be finite, got {value!r}')
             if f.name in positive and value <= 0:
                 raise InputError(f'gripper parameter {f.name} must be positive, got {value!r}')
-        for name in ('solver_iterations', 'max_vertices'):
+        for name in ('solver_iterations', 'two_axis_iterations', 'max_vertices'):
             value = getattr(self, name)
             if int(value) != value or value < 1:
                 raise InputError(f'gripper parameter {name} must be a whole number >= 1, '
@@ -100,6 +111,9 @@ class GripperConfig:
             if getattr(self, name) < 0:
                 raise InputError(f'gripper parameter {name} must be >= 0, '
                                  f'got {getattr(self, name)!r}')
+        if abs(math.sin(self.second_axis_angle)) < MIN_AXIS_SINE:
+            raise InputError(f'second_axis_angle {self.second_axis_angle} rad makes the two jaw '
+                             f'pairs (nearly) parallel; |sin| must be at least {MIN_AXIS_SINE}')
         if self.min_part_size >= self.max_part_size:
             raise InputError('min_part_size must be smaller than max_part_size')
         if self.max_part_size + 2 * self.open_margin > self.jaw_length / 2:

@@ -10,7 +10,8 @@ positions, optionally with Gaussian sensor noise drawn from a generator seeded b
 Stepping is the caller's business: ``start_squeeze``/``start_release``/``start_plan`` return
 runs that advance one physics step per iteration and yield a ``SimState``, so a node can publish
 the jaw width while a squeeze runs, in real time or as fast as possible.  ``squeeze``,
-``release`` and ``execute_plan`` run to the end.
+``release`` and ``execute_plan`` run to the end.  ``start_two_axis``/``grasp_two_axis`` add a
+second jaw pair for one two-axis grasp (issue 5, rao.md App. B).
 """
 
 from __future__ import annotations
@@ -24,10 +25,15 @@ import pymunk
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
+from orienter_nodes.planning.two_axis import MIN_AXIS_SINE
 from orienter_nodes.sim.config import GripperConfig
 from orienter_nodes.sim.jaws import Drive, JawPair
 from orienter_nodes.sim.part import (PartPose, build_part_body, check_angle, check_pose,
                                      part_outline)
+
+
+CENTRE_TOL = 1e-9
+"""m: a carried jaw pair whose midpoint is this close to the gripper centre has arrived."""
 
 
 class SimState(NamedTuple):
@@ -82,6 +88,22 @@ class PlanExecution:
         return tuple(s.width for s in self.squeezes)
 
 
+@dataclass(frozen=True)
+class TwoAxisResult:
+    """Outcome of one two-axis grasp (rao.md App. B): pair 1 at beta, pair 2 at beta + alpha."""
+
+    gripper_angle: float        # rad, beta of the first pair
+    axis_angle: float           # rad, alpha: the second pair's angle relative to the first
+    first_width: float          # m, reading of the first pair at the end (with sensor noise)
+    second_width: float         # m, reading of the second pair at the end (with sensor noise)
+    first_true_width: float     # m, from the jaw bodies' positions
+    second_true_width: float    # m
+    pose: PartPose              # final part pose, world frame
+    sim_time: float             # s, simulated duration of the grasp
+    steps: int
+    settled: bool               # False if a stage ran out of max_squeeze_time
+
+
 class SimRun:
     """A squeeze, release or plan being simulated: iterate it to step, then read ``result``."""
 
@@ -106,9 +128,10 @@ class GripperSim:
 
     Changing the gripper angle is a free-space move of the open gripper (the arm turns it about
     its centre): the jaws are put at the new angle only while open and clear of the part's
-    circle about the centre, so the move cannot touch the part.  A two-axis gripper adds a
-    second ``JawPair(self.space, self.frame, config, axis_offset)`` and closes it after the
-    first, with the same ``_squeeze_steps`` logic.
+    circle about the centre, so the move cannot touch the part.  The two-axis grasp
+    (``start_two_axis``) puts a second ``JawPair`` at ``axis_angle`` into the world, closes it
+    after the first with the same rest logic (``_press_until_rest``) and takes it out again
+    when the jaws open, so single-axis squeezes never pay for it.
     """
 
     def __init__(self, config: GripperConfig | None = None,
@@ -125,6 +148,7 @@ class GripperSim:
         self.frame.position = tuple(float(c) for c in centre)
         self.space.add(self.frame)
         self.jaws = JawPair(self.space, self.frame, cfg)
+        self.second: JawPair | None = None      # second pair, in the space only while in use
         self._rng = np.random.default_rng(int(cfg.seed))
         self._part: pymunk.Body | None = None
         self._part_shape: pymunk.Poly | None = None
@@ -209,7 +233,124 @@ class GripperSim:
         """Squeeze and release at each gripper angle in order; return widths and final pose."""
         return self.start_plan(gripper_angles).run(on_step)
 
+    def start_two_axis(self, gripper_angle: float, axis_angle: float | None = None) -> SimRun:
+        """Return the run of one two-axis grasp (rao.md App. B); ``axis_angle`` defaults to the
+        configured ``second_axis_angle``.
+
+        1. The first pair, at ``gripper_angle``, squeezes as a floating pair (the pure squeeze
+           of ``_squeeze_steps``): the part turns to a stable orientation, as Fact 1 says.
+        2. The pair is braked (its separation locked, ``JawPair.lock``) and its carriage
+           carries it, part clamped, until the jaws are centred on the gripper centre; it then
+           holds the part there.
+        3. The second pair, at ``gripper_angle + axis_angle``, squeezes the part (floating, as
+           in 1) where the first pair holds it, is braked, and its carriage carries it, the
+           part sliding along the frictionless first jaws, until the part's extent across the
+           second pair is centred too.
+        App. B's pairs close symmetrically toward the centre; here each pair squeezes first and
+        centres after, which reaches the same centred extents without a one-jaw push that could
+        turn the part.  The final pose is then what ``planning.two_axis.grasp_two_axis``
+        predicts (the first pair holds, the second centres): orientation
+        beta + Gamma(psi - beta), extents across both pairs centred on the gripper centre.
+        """
+        beta = check_angle(gripper_angle, 'the gripper angle')
+        alpha = self.config.second_axis_angle if axis_angle is None else check_angle(
+            axis_angle, 'the axis angle')
+        if abs(math.sin(alpha)) < MIN_AXIS_SINE:
+            raise InputError(f'the axis angle {alpha:.6f} rad makes the two jaw pairs (nearly) '
+                             f'parallel; |sin(axis_angle)| must be at least {MIN_AXIS_SINE}')
+        self._require_part()
+        return SimRun(self._two_axis_steps(beta, alpha))
+
+    def grasp_two_axis(self, gripper_angle: float, axis_angle: float | None = None,
+                       on_step: Callable[[SimState], None] | None = None) -> TwoAxisResult:
+        """One two-axis grasp to the end (see ``start_two_axis``)."""
+        return self.start_two_axis(gripper_angle, axis_angle).run(on_step)
+
+    def second_width(self) -> float:
+        """Reading of the second pair's width, m (InputError if it is not in use)."""
+        if self.second is None or self.second.low.space is None:
+            raise InputError('the second jaw pair is not in use: make a two-axis grasp first')
+        return self._read(self.second.width())
+
     # Internals ----------------------------------------------------------------------------
+
+    def _two_axis_steps(self, beta: float, alpha: float) -> Iterator[SimState]:
+        t0, n0 = self.time, self.steps
+        first = yield from self._squeeze_steps(beta, 0)
+        jaws = self.jaws
+        jaws.lock()
+        self.space.iterations = int(self.config.two_axis_iterations)
+        centred = yield from self._carry_steps(jaws, 0)
+        second = self._attach_second(alpha)
+        second.command(Drive.CLOSE)
+        closed = yield from self._press_until_rest(second, 'close', 1)
+        second.lock()
+        closed &= yield from self._carry_steps(second, 1)
+        return TwoAxisResult(
+            gripper_angle=beta, axis_angle=alpha, first_width=self.jaw_width(),
+            second_width=self._read(second.width()), first_true_width=jaws.width(),
+            second_true_width=second.width(), pose=self.part_pose(),
+            sim_time=self.time - t0, steps=self.steps - n0,
+            settled=first.settled and centred and closed)
+
+    def _carry_steps(self, pair: JawPair, step_index: int) -> Iterator[SimState]:
+        """Carry the braked ``pair`` (and the part) onto the gripper centre; True if it got there.
+
+        Ends one rest window after the pair arrived, so that the part settles against the
+        jaws; bounded by ``max_squeeze_time``.
+        """
+        cfg = self.config
+        arrived_at = None
+        for n in range(int(math.ceil(cfg.max_squeeze_time / cfg.time_step))):
+            left = pair.carry(cfg.centring_speed)
+            self._step()
+            yield SimState(self.time, 'centre', self._read(self.jaws.width()), step_index)
+            if arrived_at is None and left <= CENTRE_TOL:
+                arrived_at = n
+            if arrived_at is not None and n - arrived_at >= cfg.rest_steps:
+                pair.carry(0.0)
+                return True
+        pair.carry(0.0)
+        return False
+
+    def _attach_second(self, alpha: float) -> JawPair:
+        """Put the open second pair at ``alpha`` into the world, clear of the part."""
+        half_gap = self._clearance_half_gap()
+        if self.second is None:
+            self.second = JawPair(self.space, self.frame, self.config, alpha)
+        elif self.second.low.space is None:
+            self.space.add(*self.second.items())
+        self.second.set_axis_offset(alpha, half_gap)
+        return self.second
+
+    def _float_pairs(self) -> None:
+        """Back to the single-axis gripper: the first pair floats, the usual solver effort."""
+        self.jaws.float_free()
+        self.space.iterations = int(self.config.solver_iterations)
+
+    def _detach_second(self) -> None:
+        """Take the (open or idle) second pair out of the world."""
+        pair = self.second
+        if pair is not None and pair.low.space is not None:
+            pair.float_free()
+            self.space.remove(*pair.items())
+
+    def _open_second_steps(self, step_index: int) -> Iterator[SimState]:
+        """Open the second pair (floating) until it clears the part's circle; then remove it."""
+        pair = self.second
+        if pair is None or pair.low.space is None:
+            return
+        cfg = self.config
+        target = 2 * self._clearance_half_gap()
+        pair.float_free()
+        pair.command(Drive.OPEN, target + 2 * cfg.open_margin)
+        for _ in range(int(math.ceil(cfg.max_release_time / cfg.time_step))):
+            self._step()
+            yield SimState(self.time, 'open', self.jaw_width(), step_index)
+            if pair.width() >= target:
+                break
+        self._detach_second()
+
 
     def _require_part(self) -> pymunk.Body:
         if self._part is None:
@@ -231,6 +372,8 @@ class GripperSim:
         if half_gap > reach:
             raise InputError(f'the part reaches {half_gap:.4g} m from the gripper centre; the '
                              f'jaws reach {reach:.4g} m (parameter jaw_length): place it nearer')
+        self._detach_second()
+        self._float_pairs()
         self.frame.angle = beta
         self.jaws.place(half_gap)
         self._closed = False
@@ -256,34 +399,45 @@ class GripperSim:
         if self._closed:
             yield from self._release_steps(step_index)
         self._open_gripper_at(beta)
-        cfg = self.config
         t0, n0 = self.time, self.steps
-        max_steps = int(math.ceil(cfg.max_squeeze_time / cfg.time_step))
-        window = cfg.rest_steps
-        body, jaws = self._part, self.jaws
-        settled = False
-        previous = None
-        sa = sw = 0.0
+        jaws = self.jaws
         jaws.command(Drive.CLOSE)
-        for n in range(1, max_steps + 1):
-            self._step()
-            width = jaws.width()
-            sa += body.angle
-            sw += width
-            yield SimState(self.time, 'close', self._read(width), step_index)
-            if n % window:
-                continue
-            position = body.position
-            current = (position.x, position.y, sa / window, sw / window, jaws.presses(body))
-            sa = sw = 0.0
-            if previous is not None and self._came_to_rest(previous, current):
-                settled = True
-                break
-            previous = current
+        settled = yield from self._press_until_rest(jaws, 'close', step_index)
         self._closed = True
         return SqueezeResult(gripper_angle=beta, width=self.jaw_width(),
                              true_width=jaws.width(), pose=self.part_pose(),
                              sim_time=self.time - t0, steps=self.steps - n0, settled=settled)
+
+    def _press_until_rest(self, pair: JawPair, phase: str, step_index: int,
+                          done: Callable[[], bool] | None = None) -> Iterator[SimState]:
+        """Step until ``pair`` presses the part at rest (see ``_squeeze_steps``); settled?
+
+        ``done`` (optional) must also hold at the end of the window.  The states carry the
+        reading of the primary pair (the instrumented one).  ``max_squeeze_time`` bounds it.
+        """
+        cfg = self.config
+        max_steps = int(math.ceil(cfg.max_squeeze_time / cfg.time_step))
+        window = cfg.rest_steps
+        body = self._part
+        previous = None
+        sa = sw = 0.0
+        for n in range(1, max_steps + 1):
+            self._step()
+            width = pair.width()
+            sa += body.angle
+            sw += width
+            reading = width if pair is self.jaws else self.jaws.width()
+            yield SimState(self.time, phase, self._read(reading), step_index)
+            if n % window:
+                continue
+            position = body.position
+            current = (position.x, position.y, sa / window, sw / window, pair.presses(body))
+            sa = sw = 0.0
+            if (previous is not None and self._came_to_rest(previous, current)
+                    and (done is None or done())):
+                return True
+            previous = current
+        return False
 
     def _came_to_rest(self, before: tuple, after: tuple) -> bool:
         """Rest test between two consecutive window means (see ``_squeeze_steps``)."""
@@ -295,9 +449,15 @@ class GripperSim:
                 and abs(after[3] - before[3]) < cfg.rest_width)
 
     def _release_steps(self, step_index: int) -> Iterator[SimState]:
-        """Open the jaws until the gap clears the part's circle, then let them stop."""
+        """Open the jaws until the gap clears the part's circle, then let them stop.
+
+        After a two-axis grasp the second pair opens first (and leaves the world), then the
+        first pair, floating again.
+        """
         cfg = self.config
         t0, n0 = self.time, self.steps
+        yield from self._open_second_steps(step_index)
+        self._float_pairs()
         target = 2 * self._clearance_half_gap()
         max_steps = int(math.ceil(cfg.max_release_time / cfg.time_step))
         stopped_rate = cfg.rest_width / cfg.rest_window

@@ -10,6 +10,11 @@ speed and whose ``max_force`` caps the squeeze force.  A squeeze commands gap 0,
 jaws touch the part the servo pushes with exactly ``squeeze_force``.  The servo acts between the
 jaws only, so the pair floats along its axis: the first jaw to touch the part stops and waits for
 the other, and the part is squeezed, not pushed across the table (rao.md 1.1, assumption 8).
+
+Two-axis grasps (rao.md App. B) add a brake and a carriage: once a pair has squeezed, ``lock``
+stops its jaws and freezes their separation (kinematic bodies at rest, a self-locking drive:
+the closing itself stays force-limited), and ``carry`` moves the braked pair along its axis at a
+limited speed until it is centred on the gripper centre, the clamped part with it.
 """
 
 from __future__ import annotations
@@ -23,6 +28,8 @@ from orienter_nodes.sim.config import GripperConfig
 
 # Collision group shared by every jaw: jaws never collide with each other.
 JAW_GROUP = 1
+LOCK_PLAY = 4.0
+"""A braked pair backs off by this many collision slops (m) so that the part is not pinched."""
 
 
 class Drive(enum.Enum):
@@ -60,6 +67,8 @@ class JawPair:
         self.servo.max_force = config.squeeze_force
         self.servo.max_bias = config.closing_speed
         space.add(self.servo)
+        self.locked = False        # True while braked (``lock``)
+        self._play = 0.0           # m, separation still to add on the next ``carry``
         self.place(config.jaw_length / 4)
 
     def _make_jaw(self, space: pymunk.Space, box, groove: float) -> pymunk.Body:
@@ -131,6 +140,86 @@ class JawPair:
             self.servo.distance = float(gap)
         else:
             self.servo.distance = self.width()
+
+    def float_free(self) -> None:
+        """The pair floats along its axis (the default): only the servo between the jaws acts."""
+        self._unlock()
+        self.servo.max_force = self.config.squeeze_force
+
+    def items(self) -> list:
+        """Every pymunk object of the pair (bodies, shapes, constraints): to add or remove it."""
+        return [self.servo, self.low, self.high, *self.low.shapes, *self.high.shapes,
+                *self._grooves()]
+
+    def carry(self, speed: float) -> float:
+        """Move the braked pair one step toward the centred position; the offset left, m.
+
+        The braked pair rides on the gripper's carriage, a position-controlled drive along the
+        pair's axis: both jaws move together at ``speed`` at most (the last step lands exactly
+        on the centre), carrying the clamped part without changing the separation.
+        """
+        offset = self.offset()
+        step = self.config.time_step
+        velocity = -max(-speed, min(speed, offset / step))
+        spread, self._play = self._play / (2 * step), 0.0
+        for jaw, sign in ((self.low, -1.0), (self.high, 1.0)):
+            v = velocity + sign * spread
+            jaw.velocity = (self._axis.x * v, self._axis.y * v)
+        return abs(offset + velocity * step)
+
+    def lock(self) -> None:
+        """Brake the pair's separation where it is (App. B: the first pair holds).
+
+        The jaws stop and become kinematic bodies at rest (a self-locking drive), moved only by
+        ``carry``: an iterative solver's soft constraint would let the table's drag on a
+        carried part, or the second pair's wedging forces, spread them and turn the part.
+        ``float_free`` releases the brake.
+        """
+        if self.locked:
+            return
+        # The first carry step backs the jaws off by LOCK_PLAY * collision_slop: two braked
+        # jaws on a part that overlaps them would squeeze it out sideways (and turn it).
+        self._play = LOCK_PLAY * self.config.collision_slop
+        space = self.low.space
+        space.remove(self.servo, *self._grooves())
+        for jaw in (self.low, self.high):
+            jaw.velocity = (0.0, 0.0)
+            jaw.body_type = pymunk.Body.KINEMATIC
+        self.locked = True
+
+    def _unlock(self) -> None:
+        if not self.locked:
+            return
+        for jaw in (self.low, self.high):
+            jaw.body_type = pymunk.Body.DYNAMIC
+            jaw.mass = self.config.jaw_mass
+            jaw.moment = math.inf
+            jaw.velocity = (0.0, 0.0)
+        self.low.space.add(self.servo, *self._grooves())
+        self.locked = False
+
+    def _grooves(self) -> list:
+        return [c for jaw in (self.low, self.high) for c in jaw.constraints
+                if isinstance(c, pymunk.GrooveJoint)]
+
+    def offset(self) -> float:
+        """Signed distance of the jaws' midpoint from the gripper centre along the axis, m."""
+        low, high = self.low.position, self.high.position
+        mid = pymunk.Vec2d((low.x + high.x) / 2, (low.y + high.y) / 2)
+        return (mid - self.frame.position).dot(self._axis)
+
+    def set_axis_offset(self, axis_offset: float, half_gap: float) -> None:
+        """Turn the open pair to ``axis_offset`` in the frame and place it at +-half_gap."""
+        self.axis_offset = float(axis_offset)
+        c, s = math.cos(self.axis_offset), math.sin(self.axis_offset)
+        self._axis_local = (-s, c)
+        groove = self.config.jaw_length
+        for jaw in (self.low, self.high):
+            for joint in jaw.constraints:
+                if isinstance(joint, pymunk.GrooveJoint):
+                    joint.groove_a = (groove * s, -groove * c)
+                    joint.groove_b = (-groove * s, groove * c)
+        self.place(half_gap)
 
     def contact_force(self) -> float:
         """Force the servo exerted during the last step, N (equals squeeze_force when blocked)."""

@@ -1,0 +1,20 @@
+# Parameters of the simulated gripper node (orienter_nodes.nodes.gripper_node).
+# Every field of orienter_nodes.sim.GripperConfig is a parameter of the same name (defaults from
+# GripperConfig; orienter_nodes/sim/config.py says what each means); the most used are set here.
+gripper:
+  ros__parameters:
+    publish_rate: 50.0          # Hz (wall clock): jaw_width, gripper/joint_states, part_pose
+    real_time: true             # true: paced to the wall clock; false: as fast as possible
+    max_plan_length: 100        # gripper angles one ExecutePlan goal may hold
+    centre_x: 0.0               # m, world position of the gripper centre
+    centre_y: 0.0
+    # physics (GripperConfig)
+    time_step: 0.002            # s, fixed physics step
+    seed: 0                     # seeds the sensor noise: a fixed seed and step give one run
+    contact_friction: 0.0       # Coulomb coefficient jaw/part (0 = frictionless)
+    sensor_noise: 0.0           # m, standard deviation of the jaw-width reading
+    squeeze_force: 0.01         # N, jaw force (closing and opening)
+    closing_speed: 0.05         # m/s, free closing speed of the jaws
+    max_squeeze_time: 20.0      # s simulated before an unsettled squeeze gives up
+    max_part_size: 0.08         # m, largest part diameter accepted
+    max_vertices: 512           # largest part outline (points) accepted

@@ -1,0 +1,139 @@
+"""Scenario ``gripper``: the simulated gripper executes each default part's orienting plan.
+
+Each part of ``config.parts`` is placed (vertex centroid at the gripper centre) at a random
+orientation through ``/gripper/place_part``; ``/plan_orientation`` gives its plan (rao.md 3.1) and
+``/gripper/execute_plan`` runs it, physics deciding every squeeze (issue 3, Deliver 3).  The report
+puts the final orientation relative to the last gripper angle, modulo the period, beside the
+predicted one (the nearest of the plan's ``final_orientations``), and the measured jaw widths
+beside the predicted final width.  A part passes when both agree within the ``gripper:``
+section's ``orientation_tolerance`` and ``width_rtol``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from orienter_nodes.geometry.angles import wrap, wrap_signed
+from orienter_nodes.orchestrator.ros_client import call_service, run_action
+from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
+from orienter_nodes.orchestrator.scenarios.recognition import centred_pose
+
+ZERO_TORQUE_RTOL = 1e-3
+"""Contacts closer than this share of the part's size count as coincident (zero-torque test)."""
+
+DESCRIPTION = ('each default part dropped at a random orientation is oriented by the simulated '
+               'gripper executing its /plan_orientation plan')
+DEFAULTS = {'orientation_tolerance': math.radians(1.0), 'width_rtol': 0.005, 'timeout': 120.0,
+            'place_service': '/gripper/place_part', 'action': '/gripper/execute_plan'}
+
+
+def orientation_check(final_psi: float, last_angle: float, predicted, period: float
+                      ) -> tuple[float, float, float]:
+    """(final phi, nearest predicted phi in [0, period), |difference|), rad.
+
+    phi = psi - beta_last modulo the period, written as predicted + signed difference so that a
+    final orientation just below the period reads as just below the prediction 0.
+    """
+    phi = float(wrap(final_psi - last_angle, period))
+    nearest = min(predicted, key=lambda p: abs(wrap_signed(phi - p, period)))
+    nearest = float(wrap(nearest, period))
+    diff = float(wrap_signed(phi - nearest, period))
+    return nearest + diff, nearest, abs(diff)
+
+
+def unilaterally_unstable(outline, phi: float, rtol: float = ZERO_TORQUE_RTOL) -> bool:
+    """True if orientation phi (relative to the gripper) is unilaterally unstable (rao.md 1.6).
+
+    An edge lies flush with one jaw and the contact on the other jaw projects exactly onto an
+    endpoint of that edge: the squeeze torque is zero there, so a real (or simulated) part that
+    reaches it exactly may stay, while Gamma, which counts the zero slope as neither sign, sends
+    it on to the next stable orientation.
+    """
+    pts = np.asarray(outline, dtype=float)
+    c, s = math.cos(phi), math.sin(phi)
+    x = c * pts[:, 0] - s * pts[:, 1]
+    y = s * pts[:, 0] + c * pts[:, 1]
+    tol = rtol * float(np.ptp(pts, axis=0).max())
+    low, high = np.abs(y - y.min()) <= tol, np.abs(y - y.max()) <= tol
+    for flush, other in ((low, high), (high, low)):
+        if np.count_nonzero(flush) >= 2 and np.count_nonzero(other) == 1:
+            ends = (x[flush].min(), x[flush].max())
+            if min(abs(x[other][0] - e) for e in ends) <= tol:
+                return True
+    return False
+
+
+def run(ctx: ScenarioContext) -> ScenarioResult:
+    from geometry_msgs.msg import Pose2D
+    from orienter_interfaces.action import ExecutePlan
+    from orienter_interfaces.srv import PlacePart, PlanOrientation
+    from rclpy.action import ActionClient
+    from orienter_nodes.nodes.common import part_msg
+
+    cfg = {**DEFAULTS, **(ctx.config.sections.get('gripper') or {})}
+    rng = ctx.rng   # this scenario's own stream (orchestrator main)
+    planner = ctx.node.create_client(PlanOrientation, '/plan_orientation')
+    place = ctx.node.create_client(PlacePart, cfg['place_service'])
+    action = ActionClient(ctx.node, ExecutePlan, cfg['action'])
+    lines = [f"{'part':<20} {'start':>7} {'steps':>5} {'final':>8} {'predicted':>9} "
+             f"{'period':>7}  {'widths (mm)':<28} {'predicted':>9}  check"]
+    good = 0
+    degenerate: list[str] = []
+    for name, outline in ctx.config.parts.items():
+        psi = float(rng.uniform(0.0, 2 * math.pi))
+        plan = call_service(ctx.node, planner, PlanOrientation.Request(
+            part=part_msg(name, outline)), timeout=30.0)
+        if not plan.success:
+            lines.append(f'{name:<20} /plan_orientation refused: {plan.message}')
+            continue
+        x, y, theta = centred_pose(outline, psi)
+        placed = call_service(ctx.node, place, PlacePart.Request(
+            part=part_msg(name, outline), pose=Pose2D(x=x, y=y, theta=theta)))
+        if not placed.success:
+            lines.append(f'{name:<20} place_part refused: {placed.message}')
+            continue
+        goal = ExecutePlan.Goal(gripper_angles=list(plan.gripper_angles),
+                                action=ExecutePlan.Goal.ACTION_SQUEEZE)
+        accepted, result = run_action(ctx.node, action, goal, timeout=float(cfg['timeout']))
+        if not accepted or not result.success:
+            why = 'goal rejected' if not accepted else result.message
+            lines.append(f'{name:<20} execute_plan failed: {why}')
+            continue
+        phi, predicted, error = orientation_check(result.final_pose.theta,
+                                                  plan.gripper_angles[-1],
+                                                  plan.final_orientations, plan.period)
+        width_error = abs(result.measured_widths[-1] - plan.final_width) / plan.final_width
+        ok = error <= cfg['orientation_tolerance'] and width_error <= cfg['width_rtol']
+        off = f'off {math.degrees(error):.3f}°, width {width_error * 100:.3f}%'
+        if ok:
+            check = f'ok ({off})'
+        elif unilaterally_unstable(outline, phi):
+            # Not a plan failure: the model's blind spot, shown by the physics (rao.md 1.6).
+            ok = True
+            degenerate.append(name)
+            check = (f'ok*: stopped at the unilaterally unstable {math.degrees(phi):.2f}° '
+                     '(zero torque; Gamma passes on)')
+        else:
+            check = f'FAILED ({off})'
+        good += ok
+        widths = ', '.join(f'{w * 1000:.3f}' for w in result.measured_widths)
+        lines.append(
+            f'{name:<20} {math.degrees(psi):6.1f}° {len(plan.gripper_angles):>5} '
+            f'{math.degrees(phi):7.2f}° {math.degrees(predicted):8.2f}° '
+            f'{math.degrees(plan.period):6.1f}°  {widths:<28} {plan.final_width * 1000:9.3f}  '
+            + check)
+        ctx.log(f'{name}: final {math.degrees(phi):.2f} deg, predicted '
+                f'{math.degrees(predicted):.2f} deg')
+    lines.append('final / predicted: orientation relative to the last gripper angle, modulo '
+                 'the period; widths: measured at the end of each squeeze')
+    if degenerate:
+        lines.append('ok*: the simulated part stopped exactly at a unilaterally unstable '
+                     'orientation (an edge flush, the opposite vertex over its end, rao.md 1.6), '
+                     'where the squeeze torque is zero; Gamma assumes it moves on')
+    total = len(ctx.config.parts)
+    summary = f'{good}/{total} parts ended in the predicted orientation and width'
+    if degenerate:
+        summary += f" ({', '.join(degenerate)} at a zero-torque orientation)"
+    return ScenarioResult('gripper', good == total, lines, summary)

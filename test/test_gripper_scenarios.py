@@ -1,0 +1,72 @@
+"""End to end: the ``gripper`` and ``registration`` scenarios on real node processes (issue 3
+Deliver 3, issue 5 Deliver 4): planner, camera and the simulated gripper (as fast as possible),
+over DDS, with nothing played by the test process.
+"""
+
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+from orienter_nodes.orchestrator import config as cell_config
+from orienter_nodes.orchestrator.scenarios import load, ScenarioContext
+from orienter_nodes.orchestrator.supervisor import NodeSpec
+
+pytestmark = pytest.mark.ros
+
+REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
+NODES = (NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
+                  ready_services=('/plan_orientation', '/plan_registration_mark')),
+         NodeSpec('camera', 'orienter_nodes.nodes.camera_node', 'config/camera.yaml',
+                  ready_services=('/camera/set_mark', '/camera/capture')),
+         NodeSpec('gripper', 'orienter_nodes.nodes.gripper_node', 'config/gripper.yaml',
+                  ros_args=('-p', 'real_time:=false'),
+                  ready_services=('/gripper/place_part', '/gripper/grasp_two_axis'),
+                  ready_actions=('/gripper/execute_plan',)))
+
+
+@pytest.fixture(scope='module')
+def cell(ros_node, start_nodes):
+    return start_nodes(*NODES, timeout=60.0)
+
+
+def context(ros_node, cell, tmp_path, seed):
+    cfg = cell_config.load(REPO_ROOT / 'config' / 'cell.yaml')
+    return ScenarioContext(node=ros_node, cell=cell, config=cfg,
+                           rng=np.random.default_rng(seed), out_dir=tmp_path,
+                           log=lambda m: None, plots=False)
+
+
+@pytest.mark.parametrize('seed', [2026, 7])
+def test_gripper_scenario_orients_every_default_part(ros_node, cell, tmp_path, seed):
+    ctx = context(ros_node, cell, tmp_path, seed)
+    result = load('gripper').run(ctx)
+    assert result.ok, '\n'.join(result.lines)
+    rows = result.lines[1:1 + len(ctx.config.parts)]
+    assert [row.split()[0] for row in rows] == list(ctx.config.parts)
+    # Every part but a zero-torque stop (ok*, explained in the report) meets the prediction.
+    assert all(' ok (off ' in row or ' ok*: ' in row for row in rows), rows
+    assert sum(' ok (off ' in row for row in rows) >= len(rows) - 1
+    cell.check()
+
+
+@pytest.mark.parametrize('seed', [0, 1, 2])
+def test_registration_scenario_with_the_simulated_two_axis_gripper(ros_node, cell, tmp_path,
+                                                                   seed):
+    ctx = context(ros_node, cell, tmp_path, seed)
+    result = load('registration').run(ctx)
+    assert result.ok, '\n'.join(result.lines)
+    true_row = next(line for line in result.lines if line.startswith('true'))
+    est_row = next(line for line in result.lines if line.startswith('estimated'))
+    truth = [float(v) for v in true_row.split()[1:4]]
+    estimate = [float(v) for v in est_row.split()[1:4]]
+    assert math.hypot(truth[0] - estimate[0], truth[1] - estimate[1]) < 0.1     # mm
+    # The physics ends where App. B predicts: measured widths equal the predicted extents.
+    widths = next(line for line in result.lines if line.startswith('jaw widths'))
+    numbers = [float(t.rstrip('),')) for t in widths.replace('(', ' ').split()
+               if t.rstrip('),').replace('.', '', 1).isdigit()]
+    first, first_pred, second, second_pred = numbers
+    assert first == pytest.approx(first_pred, rel=5e-3)
+    assert second == pytest.approx(second_pred, rel=5e-3)
+    cell.check()
