@@ -12,19 +12,10 @@ from orienter_nodes.planning.recognition.stable_graph import StableDiameterGraph
 from orienter_nodes.planning.recognition.twins import (
     migration_range, second_grasp_breaking_set)
 from orienter_nodes.planning.squeeze import SqueezeFunction
+from support import e8_parts
 
 DEG = math.pi / 180
 D1, D2 = 1.0, 1.5
-
-
-def e8_parts():
-    """E8: equilateral triangle of altitude d1, a house of widths d1 / d2, a square of side d2."""
-    side = 2 * D1 / math.sqrt(3)
-    return {
-        'triangle': [(0, 0), (side, 0), (side / 2, D1)],
-        'house': [(0, 0), (D2, 0), (D2, 0.7 * D1), (D2 / 2, D1), (0, 0.7 * D1)],
-        'square': [(0, 0), (D2, 0), (D2, D2), (0, D2)],
-    }
 
 
 def arc_matches(arcs, lo_deg, hi_deg, tol=1e-6):
@@ -52,7 +43,7 @@ def ends_in_right_leaf(plan, outlines, initial):
 
 # ----------------------------------------------------------------------------------------- E8
 def test_e8_triangle_house_square_grasp_rotate_90_grasp():
-    parts = e8_parts()
+    parts = e8_parts(D1, D2)
     plan = plan_recognition(parts)
     tree = plan.tree
     assert plan.n_stable == 7                       # v1..v7 of Fig. 2.9
@@ -74,7 +65,7 @@ def test_e8_triangle_house_square_grasp_rotate_90_grasp():
 
 
 def test_e8_optimal_planner_gives_the_same_depth():
-    plan = plan_recognition(e8_parts(), planner='optimal')
+    plan = plan_recognition(e8_parts(D1, D2), planner='optimal')
     assert plan.depth == 2
     assert identify(plan.tree, [D1, D1]).part == 'triangle'
     assert identify(plan.tree, [D2, D1]).part == 'house'

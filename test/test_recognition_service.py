@@ -15,6 +15,7 @@ from orienter_nodes.orchestrator.ros_client import call_service
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.planning.recognition import AnalyticGripper
 from orienter_nodes.planning.squeeze import SqueezeFunction
+from support import e8_parts
 
 pytestmark = pytest.mark.ros
 
@@ -22,16 +23,6 @@ PLANNER = NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/plann
                    ready_services=('/plan_recognition',))
 D1, D2 = 0.010, 0.015      # m: rao.md E8 widths
 ORIENTATION_TOL = 1e-7     # rad
-
-
-def e8_parts():
-    """rao.md E8: triangle of altitude d1, house of widths d1 / d2, square of side d2 (metres)."""
-    side = 2 * D1 / math.sqrt(3)
-    return {
-        'triangle': [(0, 0), (side, 0), (side / 2, D1)],
-        'house': [(0, 0), (D2, 0), (D2, 0.7 * D1), (D2 / 2, D1), (0, 0.7 * D1)],
-        'square': [(0, 0), (D2, 0), (D2, D2), (0, D2)],
-    }
 
 
 @pytest.fixture(scope='module')
@@ -66,7 +57,7 @@ def walk(nodes, gripper):
 
 
 def test_e8_set_gets_a_depth_two_tree_that_identifies_every_start(plan):
-    parts = e8_parts()
+    parts = e8_parts(D1, D2)
     response = plan(list(parts.items()))
     assert response.success, response.message
     assert response.depth == 2 and len(response.nodes) == 7
@@ -89,7 +80,7 @@ def test_e8_set_gets_a_depth_two_tree_that_identifies_every_start(plan):
 
 
 def test_optimal_planner_over_dds_is_as_short(plan):
-    response = plan(list(e8_parts().items()), planner='optimal')
+    response = plan(list(e8_parts(D1, D2).items()), planner='optimal')
     assert response.success, response.message
     assert response.depth == 2
 

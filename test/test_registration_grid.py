@@ -8,20 +8,10 @@ from hypothesis import given, settings, strategies as st
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.registration import (
     distance_functions, place_registration_mark, points_in_polygon)
+from support import random_poses, star_polygon
 
 GRID = 121
 ZOOM_ROUNDS = 3
-
-
-def star_polygon(rng, n):
-    """Random simple star-shaped (usually non-convex) polygon around the origin."""
-    t = (np.arange(n) + rng.uniform(0.05, 0.95, n)) * 2 * math.pi / n
-    r = rng.uniform(0.3, 1.0, n)
-    return np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
-
-
-def random_poses(rng, k):
-    return np.column_stack([rng.normal(0, 1.0, (k, 2)), rng.uniform(0, 2 * math.pi, k)])
 
 
 def grid_search(poly, poses):

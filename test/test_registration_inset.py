@@ -10,22 +10,12 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.registration import (
     distance_functions, place_registration_mark, points_in_polygon)
+from support import random_poses, star_polygon
 
 GRID = 101
 ZOOM_ROUNDS = 3
 FEASIBLE_RTOL = 1e-8
 """The returned centre may sit this far (relative to the part size) inside the inset band."""
-
-
-def star_polygon(rng, n):
-    """Random simple star-shaped (usually non-convex) polygon around the origin."""
-    t = (np.arange(n) + rng.uniform(0.05, 0.95, n)) * 2 * math.pi / n
-    r = rng.uniform(0.4, 1.0, n)
-    return np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
-
-
-def random_poses(rng, k):
-    return np.column_stack([rng.normal(0, 1.0, (k, 2)), rng.uniform(0, 2 * math.pi, k)])
 
 
 def edge_distance(points, poly):
@@ -89,7 +79,7 @@ def check(poly, poses, inset):
        share=st.floats(0.02, 0.3))
 def test_beats_restricted_grid_search_on_star_polygons(seed, n, k, share):
     rng = np.random.default_rng(seed)
-    check(star_polygon(rng, n), random_poses(rng, k), share * 0.5)
+    check(star_polygon(rng, n, r_min=0.4), random_poses(rng, k), share * 0.5)
 
 
 @settings(max_examples=40)
@@ -116,7 +106,7 @@ def arc_case(seed):
     """Star polygon, poses and inset drawn as in the search that found optima on reflex arcs."""
     rng = np.random.default_rng(seed)
     n, k, inset = int(rng.integers(4, 10)), int(rng.integers(3, 6)), float(rng.uniform(0.05, 0.2))
-    return star_polygon(rng, n), random_poses(rng, k), inset
+    return star_polygon(rng, n, r_min=0.4), random_poses(rng, k), inset
 
 
 @pytest.mark.parametrize('seed', [13, 197, 826])
@@ -143,7 +133,7 @@ def test_mark_stays_off_the_vertex_it_would_sit_on():
 
 def test_zero_inset_is_the_point_mark():
     rng = np.random.default_rng(3)
-    poly, poses = star_polygon(rng, 9), random_poses(rng, 5)
+    poly, poses = star_polygon(rng, 9, r_min=0.4), random_poses(rng, 5)
     a = place_registration_mark(poly, poses)
     b = place_registration_mark(poly, poses, inset=0.0)
     assert a.point == b.point and a.min_separation == b.min_separation
