@@ -165,6 +165,14 @@ def _graph_list(kind: str, args) -> int:
         rclpy.try_shutdown()
 
 
+def _add_list_verb(verbs, kind: str) -> None:
+    """``orienter service list`` / ``orienter topic list``."""
+    verb = verbs.add_parser('list', help=f'list the {kind}s in the ROS graph')
+    verb.add_argument('-t', '--show-types', action='store_true', help=f'show {kind} types')
+    verb.add_argument('--wait', type=float, default=1.0, help='discovery time in s (default 1)')
+    verb.set_defaults(func=lambda a: _graph_list(kind, a))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog='orienter', description=__doc__.split('\n\n')[0],
@@ -189,10 +197,7 @@ def build_parser() -> argparse.ArgumentParser:
     call.add_argument('--yaml', action='store_true',
                       help='print the response as YAML instead of its repr')
     call.set_defaults(func=service_call)
-    slist = service_verbs.add_parser('list', help='list the services in the ROS graph')
-    slist.add_argument('-t', '--show-types', action='store_true', help='show service types')
-    slist.add_argument('--wait', type=float, default=1.0, help='discovery time in s (default 1)')
-    slist.set_defaults(func=lambda a: _graph_list('service', a))
+    _add_list_verb(service_verbs, 'service')
 
     topic = verbs.add_parser('topic', help='echo or list topics')
     topic_verbs = topic.add_subparsers(dest='verb', required=True, metavar='{echo,list}')
@@ -211,10 +216,7 @@ def build_parser() -> argparse.ArgumentParser:
     echo.add_argument('--timeout-total', type=float, default=None,
                       help='stop after this many seconds in all (exit 2 if too few messages)')
     echo.set_defaults(func=topic_echo)
-    tlist = topic_verbs.add_parser('list', help='list the topics in the ROS graph')
-    tlist.add_argument('-t', '--show-types', action='store_true', help='show message types')
-    tlist.add_argument('--wait', type=float, default=1.0, help='discovery time in s (default 1)')
-    tlist.set_defaults(func=lambda a: _graph_list('topic', a))
+    _add_list_verb(topic_verbs, 'topic')
     return parser
 
 
