@@ -49,7 +49,11 @@ def core_section(sizes: list[int], time_limit: float, seed: int) -> list[list]:
         goal = band_goal(n, rng)
         start = time.perf_counter()
 
+        reached = {}
+
         def progress(report, world, start=start, remaining=remaining):
+            reached.update(rounds=world.round, moves=world.moves,
+                           violations=world.violations, on_goal=world.on_goal)
             if time.perf_counter() - start > remaining:
                 raise TimeoutError
         try:
@@ -57,8 +61,10 @@ def core_section(sizes: list[int], time_limit: float, seed: int) -> list[list]:
         except TimeoutError:
             elapsed = time.perf_counter() - start
             spent += elapsed
-            rows.append(['core', n, 'stopped at the time limit', '', '', '', f'{elapsed:.2f}',
-                         '', ''])
+            rows.append(['core', n, f"stopped at the time limit with {reached['on_goal']} of {n} "
+                         'modules in goal cells', reached['rounds'], reached['moves'],
+                         reached['violations'], f'{elapsed:.2f}',
+                         f"{reached['rounds'] / elapsed:.0f}", ''])
             continue
         elapsed = time.perf_counter() - start
         spent += elapsed

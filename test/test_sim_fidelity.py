@@ -5,9 +5,14 @@ the diameter function d (rao.md 1.2) are the independent oracle.  On random conv
 centimetres, each squeezed once from an initial orientation at least 2 degrees from every
 unstable equilibrium, at least 99% of the squeezes must end within 1 degree of Gamma(phi0) and
 read a jaw width within 0.5% of d(Gamma(phi0)).
+
+The acceptance must hold for the core default (single squeezes) and for what the gripper node
+uses by default, config/gripper.yaml, whose modified grasp (rao.md App. A.1) makes each squeeze
+three: beta, beta - delta, beta.
 """
 
 import math
+import pathlib
 
 import numpy as np
 import pytest
@@ -17,6 +22,8 @@ from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim import GripperConfig, GripperSim
 
+REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
+
 TRIALS = 500
 SEED = 20240603
 UNSTABLE_MARGIN = math.radians(2.0)     # initial orientation this far from unstable equilibria
@@ -24,6 +31,9 @@ ANGLE_TOL = math.radians(1.0)
 WIDTH_RTOL = 0.005
 REQUIRED_RATE = 0.99
 MIN_THICKNESS = 0.002                   # m: parts thinner than this are redrawn (slivers)
+CONFIGS = {'core default': GripperConfig(),
+           'config/gripper.yaml': GripperConfig.from_params_file(
+               REPO_ROOT / 'config' / 'gripper.yaml')}
 
 
 def _draw_part(rng: np.random.Generator, config: GripperConfig) -> np.ndarray:
@@ -48,9 +58,10 @@ def _initial_orientation(rng: np.random.Generator, squeeze: SqueezeFunction) -> 
 
 
 @pytest.mark.slow
-def test_one_squeeze_ends_where_the_squeeze_function_says():
+@pytest.mark.parametrize('config_name', CONFIGS)
+def test_one_squeeze_ends_where_the_squeeze_function_says(config_name):
     rng = np.random.default_rng(SEED)
-    sim = GripperSim()
+    sim = GripperSim(CONFIGS[config_name])
     rows = {}          # hull size -> [trials, angle ok, width ok, worst angle, worst width]
     angle_ok = width_ok = 0
     unsettled = 0
@@ -77,7 +88,8 @@ def test_one_squeeze_ends_where_the_squeeze_function_says():
         angle_ok += angle_error <= ANGLE_TOL
         width_ok += width_error <= WIDTH_RTOL
 
-    print(f'\nfidelity, {TRIALS} squeezes of random convex parts (seed {SEED})')
+    print(f'\nfidelity, {TRIALS} squeezes of random convex parts (seed {SEED}), {config_name} '
+          f'(modified_grasp_delta {sim.config.modified_grasp_delta:.4g} rad)')
     print('| hull vertices | trials | orientation within 1 deg | width within 0.5% '
           '| worst angle error (deg) | worst width error |')
     print('|---|---|---|---|---|---|')

@@ -5,13 +5,16 @@ every initial orientation.  The simulation, in which physics decides every squee
 that from 100 random initial orientations per part (within 1 degree), at the orientation the
 plan predicts, and read the predicted final width d at the last squeeze.
 
-Not in the list: ``triangle_345``.  With a leg flush, its right-angle vertex projects exactly onto
-the end of the other leg (unilaterally unstable, rao.md 1.6): the squeeze torque is exactly zero
-there, and a simulated part that reaches that orientation stays in it, while Gamma (which counts
-a zero slope as neither sign) sends it on to the next minimum.
+``triangle_345`` runs with the cell's gripper (config/gripper.yaml), that is with Rao's modified
+grasp (rao.md App. A.1): with a leg flush, its right-angle vertex projects exactly onto the end
+of the other leg (unilaterally unstable, rao.md 1.6), the squeeze torque is exactly zero there,
+and a single simulated squeeze that reaches that orientation stays in it, while Gamma (which
+counts a zero slope as neither sign) sends it on to the next minimum
+(test_sim_modified_grasp.py).
 """
 
 import math
+import pathlib
 
 import numpy as np
 import pytest
@@ -19,12 +22,15 @@ import pytest
 from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.shapes import default_part_set
 from orienter_nodes.planning.orient import plan_orientation
-from orienter_nodes.sim import GripperSim
+from orienter_nodes.sim import GripperConfig, GripperSim
 
 STARTS = 100
 ANGLE_TOL = math.radians(1.0)
 WIDTH_RTOL = 0.005
-PARTS = ('random_12gon', 'l_shape', 'rectangle_2to1', 'isosceles_trapezoid')
+PARTS = ('random_12gon', 'l_shape', 'rectangle_2to1', 'isosceles_trapezoid', 'triangle_345')
+CELL_ONLY = {'triangle_345'}            # needs the cell's modified grasp (see above)
+CELL = GripperConfig.from_params_file(
+    pathlib.Path(__file__).resolve().parents[1] / 'config' / 'gripper.yaml')
 
 
 @pytest.mark.slow
@@ -33,7 +39,7 @@ def test_plan_orients_the_part_from_any_start(name):
     outline = default_part_set()[name]
     plan = plan_orientation(outline)
     rng = np.random.default_rng(sum(map(ord, name)))
-    sim = GripperSim()
+    sim = GripperSim(CELL if name in CELL_ONLY else GripperConfig())
     finals = []
     last_widths = []
     for _ in range(STARTS):

@@ -121,6 +121,9 @@ SIM_DESCRIPTIONS = {
     'drag_time': 'e-folding time of the part velocity on the table (quasi-static sliding), s.',
     'jaw_drag_time': 'e-folding time of the jaw velocity in their guides, s.',
     'contact_friction': 'Coulomb friction coefficient jaw/part (0 = frictionless).',
+    'modified_grasp_delta': "Rao's modified grasp (rao.md App. A.1), rad: each squeeze at beta "
+                            'is three, at beta, beta - delta and beta (0 = off); keep it below '
+                            "the parts' smallest stable-unstable separation.",
     'rest_window': 'Window of the rest test that ends a squeeze, s.',
     'rest_width': 'Rest test: largest change of the mean jaw width between windows, m.',
     'rest_angle': 'Rest test: largest change of the mean part angle between windows, rad.',

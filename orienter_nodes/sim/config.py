@@ -9,9 +9,14 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, fields
 import math
+from pathlib import Path
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.planning.two_axis import MIN_AXIS_SINE
+
+MAX_MODIFIED_GRASP_DELTA = math.radians(5.0)
+"""rad: largest accepted ``modified_grasp_delta``; larger ones would skip over the stable
+orientations of ordinary parts (rao.md App. A.1 needs delta below every stable-unstable gap)."""
 
 
 @dataclass(frozen=True)
@@ -61,7 +66,14 @@ class GripperConfig:
     jaw_drag_time: float = 1.0              # s, e-folding time of the jaws' velocity (guides)
     contact_friction: float = 0.0           # Coulomb coefficient jaw/part (0 = frictionless)
 
-    # Rest detection (see GripperSim._squeeze_steps): a squeeze ends when, between two
+    # Modified grasp (rao.md App. A.1; GripperSim._squeeze_steps): every squeeze at beta becomes
+    # three, at beta, beta - delta and beta again, so that a part stopped by zero torque at a
+    # unilaterally unstable orientation (rao.md 1.6) is moved on as Gamma predicts.  0 = off.
+    # Keep it below the smallest distance between a stable orientation and an unstable
+    # equilibrium of the parts in use (App. A.1's delta'); at most MAX_MODIFIED_GRASP_DELTA.
+    modified_grasp_delta: float = 0.0       # rad
+
+    # Rest detection (see GripperSim._single_squeeze_steps): a squeeze ends when, between two
     # consecutive windows of ``rest_window`` seconds, the window mean of the jaw width changed
     # less than ``rest_width``, the mean angle of the part less than ``rest_angle`` and its
     # position (at the window ends) less than ``rest_distance``, and both jaws pressed on the
@@ -107,6 +119,11 @@ class GripperConfig:
             if int(value) != value or value < 1:
                 raise InputError(f'gripper parameter {name} must be a whole number >= 1, '
                                  f'got {value!r}')
+        if not 0 <= self.modified_grasp_delta <= MAX_MODIFIED_GRASP_DELTA:
+            raise InputError(f'modified_grasp_delta {self.modified_grasp_delta!r} rad must be '
+                             f'0 (off) or positive and at most {MAX_MODIFIED_GRASP_DELTA:.4f} '
+                             'rad (5 degrees): it must stay below the smallest distance between '
+                             "a stable and an unstable orientation of the parts (rao.md App. A.1)")
         for name in ('contact_friction', 'sensor_noise'):
             if getattr(self, name) < 0:
                 raise InputError(f'gripper parameter {name} must be >= 0, '
@@ -132,6 +149,23 @@ class GripperConfig:
     def rest_steps(self) -> int:
         """Number of physics steps in the rest window."""
         return max(1, math.ceil(self.rest_window / self.time_step - 1e-9))
+
+    @classmethod
+    def from_params_file(cls, path, node: str = 'gripper') -> 'GripperConfig':
+        """The validated config a ROS parameter file gives ``node`` (e.g. config/gripper.yaml).
+
+        Reads ``node: ros__parameters:`` and keeps the entries named like fields (the node's
+        other parameters are ignored); fields the file does not set keep their defaults, as in
+        the gripper node.  Lets scripts and tests run the cell's gripper without ROS.
+        """
+        import yaml     # only here: the core config needs no YAML otherwise
+        try:
+            params = yaml.safe_load(Path(path).read_text())[node]['ros__parameters']
+        except (OSError, yaml.YAMLError, KeyError, TypeError) as exc:
+            raise InputError(f'cannot read the ros__parameters of node {node!r} from {path}: '
+                             f'{exc}') from None
+        names = {f.name for f in fields(cls)}
+        return cls().replace(**{k: v for k, v in params.items() if k in names})
 
     def replace(self, **changes) -> 'GripperConfig':
         """Return a validated copy with some parameters changed."""

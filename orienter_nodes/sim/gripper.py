@@ -16,7 +16,7 @@ second jaw pair for one two-axis grasp (issue 5, rao.md App. B).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 from typing import Callable, Iterator, NamedTuple, Sequence
 
@@ -210,7 +210,11 @@ class GripperSim:
 
     def squeeze(self, gripper_angle: float,
                 on_step: Callable[[SimState], None] | None = None) -> SqueezeResult:
-        """Squeeze at ``gripper_angle`` until the jaws and the part are at rest."""
+        """Squeeze at ``gripper_angle`` until the jaws and the part are at rest.
+
+        With ``modified_grasp_delta`` > 0 this is Rao's modified grasp (rao.md App. A.1): three
+        squeezes, at beta, beta - delta and beta (see ``_squeeze_steps``).
+        """
         return self.start_squeeze(gripper_angle).run(on_step)
 
     def start_release(self, step_index: int = 0) -> SimRun:
@@ -384,6 +388,38 @@ class GripperSim:
         self.steps += 1
 
     def _squeeze_steps(self, beta: float, step_index: int) -> Iterator[SimState]:
+        """One squeeze at beta: a single one, or Rao's modified grasp (rao.md App. A.1).
+
+        With ``modified_grasp_delta`` = delta > 0 the squeeze at beta becomes three squeezes,
+        at beta, beta - delta and beta again (App. A.1: grasp at alpha, turn by -delta and
+        grasp, turn by +delta and grasp); between them the jaws open and the gripper turns as
+        for any squeeze (``_single_squeeze_steps``).  Why: at a unilaterally unstable
+        orientation (rao.md 1.6: an edge flush, the opposite contact exactly over one of its
+        ends) d' is 0 on one side, so the squeeze torque vanishes there and frictionless physics
+        may leave the part at rest, although it is no equilibrium (Lemma 1) and Gamma sends it
+        on.  Of the two later squeezes one sees the part delta off that point on its sloped
+        side, so it moves on to Gamma's stable orientation (a real cell's vibration does the
+        same).  A part at a stable orientation s is not moved by them as long as delta is
+        below its distance to the nearest unstable equilibrium (App. A.1's delta' = min
+        |stable - unstable|); a larger delta would tip it over into the next step, so delta
+        must stay below the smallest such separation of the parts in use.  The last squeeze is
+        at beta again, so the final pose keeps the single squeeze's convention (psi = beta +
+        Gamma(psi0 - beta)) and the measured width is the last squeeze's.  The result covers
+        the three squeezes and the releases between them (``sim_time``, ``steps``; ``settled``
+        if all three settled).
+        """
+        delta = self.config.modified_grasp_delta
+        if delta == 0:
+            return (yield from self._single_squeeze_steps(beta, step_index))
+        t0, n0 = self.time, self.steps
+        settled = True
+        for angle in (beta, beta - delta):
+            settled &= (yield from self._single_squeeze_steps(angle, step_index)).settled
+        last = yield from self._single_squeeze_steps(beta, step_index)
+        return replace(last, sim_time=self.time - t0, steps=self.steps - n0,
+                       settled=settled and last.settled)
+
+    def _single_squeeze_steps(self, beta: float, step_index: int) -> Iterator[SimState]:
         """Close until the jaws stop in force balance and the part is at rest.
 
         The servo commands gap 0 with at most ``squeeze_force``.  Rest (``GripperConfig``, rest
@@ -410,7 +446,7 @@ class GripperSim:
 
     def _press_until_rest(self, pair: JawPair, phase: str, step_index: int,
                           done: Callable[[], bool] | None = None) -> Iterator[SimState]:
-        """Step until ``pair`` presses the part at rest (see ``_squeeze_steps``); settled?
+        """Step until ``pair`` presses the part at rest (see ``_single_squeeze_steps``); settled?
 
         ``done`` (optional) must also hold at the end of the window.  The states carry the
         reading of the primary pair (the instrumented one).  ``max_squeeze_time`` bounds it.
@@ -440,7 +476,7 @@ class GripperSim:
         return False
 
     def _came_to_rest(self, before: tuple, after: tuple) -> bool:
-        """Rest test between two consecutive window means (see ``_squeeze_steps``)."""
+        """Rest test between two consecutive window means (see ``_single_squeeze_steps``)."""
         cfg = self.config
         moved = math.hypot(after[0] - before[0], after[1] - before[1])
         return (before[4] and after[4]

@@ -7,6 +7,11 @@ puts the final orientation relative to the last gripper angle, modulo the period
 predicted one (the nearest of the plan's ``final_orientations``), and the measured jaw widths
 beside the predicted final width.  A part passes when both agree within the ``gripper:``
 section's ``orientation_tolerance`` and ``width_rtol``.
+
+No exception is made for zero-torque stops: the cell's gripper (config/gripper.yaml,
+``modified_grasp_delta``) runs Rao's modified grasp (rao.md App. A.1), which moves a part off a
+unilaterally unstable orientation (rao.md 1.6, e.g. ``triangle_345`` with a leg flush) as Gamma
+predicts, so such a stop is a failure like any other.
 """
 
 from __future__ import annotations
@@ -19,9 +24,6 @@ from orienter_nodes.geometry.angles import wrap, wrap_signed
 from orienter_nodes.orchestrator.ros_client import call_service, run_action
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.orchestrator.scenarios.recognition import centred_pose
-
-ZERO_TORQUE_RTOL = 1e-3
-"""Contacts closer than this share of the part's size count as coincident (zero-torque test)."""
 
 DESCRIPTION = ('each default part dropped at a random orientation is oriented by the simulated '
                'gripper executing its /plan_orientation plan')
@@ -43,28 +45,6 @@ def orientation_check(final_psi: float, last_angle: float, predicted, period: fl
     return nearest + diff, nearest, abs(diff)
 
 
-def unilaterally_unstable(outline, phi: float, rtol: float = ZERO_TORQUE_RTOL) -> bool:
-    """True if orientation phi (relative to the gripper) is unilaterally unstable (rao.md 1.6).
-
-    An edge lies flush with one jaw and the contact on the other jaw projects exactly onto an
-    endpoint of that edge: the squeeze torque is zero there, so a real (or simulated) part that
-    reaches it exactly may stay, while Gamma, which counts the zero slope as neither sign, sends
-    it on to the next stable orientation.
-    """
-    pts = np.asarray(outline, dtype=float)
-    c, s = math.cos(phi), math.sin(phi)
-    x = c * pts[:, 0] - s * pts[:, 1]
-    y = s * pts[:, 0] + c * pts[:, 1]
-    tol = rtol * float(np.ptp(pts, axis=0).max())
-    low, high = np.abs(y - y.min()) <= tol, np.abs(y - y.max()) <= tol
-    for flush, other in ((low, high), (high, low)):
-        if np.count_nonzero(flush) >= 2 and np.count_nonzero(other) == 1:
-            ends = (x[flush].min(), x[flush].max())
-            if min(abs(x[other][0] - e) for e in ends) <= tol:
-                return True
-    return False
-
-
 def run(ctx: ScenarioContext) -> ScenarioResult:
     from geometry_msgs.msg import Pose2D
     from orienter_interfaces.action import ExecutePlan
@@ -80,7 +60,6 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     lines = [f"{'part':<20} {'start':>7} {'steps':>5} {'final':>8} {'predicted':>9} "
              f"{'period':>7}  {'widths (mm)':<28} {'predicted':>9}  check"]
     good = 0
-    degenerate: list[str] = []
     for name, outline in ctx.config.parts.items():
         psi = float(rng.uniform(0.0, 2 * math.pi))
         plan = call_service(ctx.node, planner, PlanOrientation.Request(
@@ -107,16 +86,7 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         width_error = abs(result.measured_widths[-1] - plan.final_width) / plan.final_width
         ok = error <= cfg['orientation_tolerance'] and width_error <= cfg['width_rtol']
         off = f'off {math.degrees(error):.3f}°, width {width_error * 100:.3f}%'
-        if ok:
-            check = f'ok ({off})'
-        elif unilaterally_unstable(outline, phi):
-            # Not a plan failure: the model's blind spot, shown by the physics (rao.md 1.6).
-            ok = True
-            degenerate.append(name)
-            check = (f'ok*: stopped at the unilaterally unstable {math.degrees(phi):.2f}° '
-                     '(zero torque; Gamma passes on)')
-        else:
-            check = f'FAILED ({off})'
+        check = f'ok ({off})' if ok else f'FAILED ({off})'
         good += ok
         widths = ', '.join(f'{w * 1000:.3f}' for w in result.measured_widths)
         lines.append(
@@ -128,12 +98,6 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
                 f'{math.degrees(predicted):.2f} deg')
     lines.append('final / predicted: orientation relative to the last gripper angle, modulo '
                  'the period; widths: measured at the end of each squeeze')
-    if degenerate:
-        lines.append('ok*: the simulated part stopped exactly at a unilaterally unstable '
-                     'orientation (an edge flush, the opposite vertex over its end, rao.md 1.6), '
-                     'where the squeeze torque is zero; Gamma assumes it moves on')
     total = len(ctx.config.parts)
     summary = f'{good}/{total} parts ended in the predicted orientation and width'
-    if degenerate:
-        summary += f" ({', '.join(degenerate)} at a zero-torque orientation)"
     return ScenarioResult('gripper', good == total, lines, summary)
