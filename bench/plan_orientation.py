@@ -146,7 +146,7 @@ def main(argv=None) -> int:
     for key, limit in TARGETS_MS.items():
         if key in medians:
             ok = medians[key] < limit
-            unit = 'x' if key[0].endswith('ratio') else ' ms'
+            unit = 'x' if 'ratio' in key[0] else ' ms'
             verdicts.append((ok, f'{key[0]} {key[1]}: {medians[key]:.3f}{unit}, target < '
                                  f'{limit:g}{unit}: {"PASS" if ok else "FAIL"}'))
     parts.append('### Targets\n\n' + '\n'.join(f'* {v}' for _, v in verdicts) + '\n')
