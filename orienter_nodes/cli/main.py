@@ -26,6 +26,7 @@ from orienter_nodes.cli.message_yaml import (
 
 EXIT_TIMEOUT = 2
 EXIT_BAD_INPUT = 3
+STABLE_GRAPH_S = 0.5   # list verbs: the graph must stop growing for this long
 
 
 def _parse_values(text: str | None, stdin: bool):
@@ -152,11 +153,25 @@ def _graph_list(kind: str, args) -> int:
     import rclpy
     node = _hidden_node(rclpy, 'list')
     try:
-        end = time.monotonic() + args.wait
-        while time.monotonic() < end:
+        def graph():
+            return (node.get_service_names_and_types() if kind == 'service'
+                    else node.get_topic_names_and_types())
+
+        # Discovery has no end signal: spin for --wait seconds, then on while the graph still
+        # grows (a loaded machine can take longer than usual), at most three times as long.
+        start = time.monotonic()
+        seen, last_change = 0, start
+        while True:
             rclpy.spin_once(node, timeout_sec=0.05)
-        items = (node.get_service_names_and_types() if kind == 'service'
-                 else node.get_topic_names_and_types())
+            now = time.monotonic()
+            count = len(graph())
+            if count != seen:
+                seen, last_change = count, now
+            if now - start >= args.wait and now - last_change >= STABLE_GRAPH_S:
+                break
+            if now - start >= 3 * args.wait:
+                break
+        items = graph()
         for name, types in sorted(items):
             print(f"{name} [{', '.join(types)}]" if args.show_types else name)
         return 0
@@ -169,7 +184,8 @@ def _add_list_verb(verbs, kind: str) -> None:
     """``orienter service list`` / ``orienter topic list``."""
     verb = verbs.add_parser('list', help=f'list the {kind}s in the ROS graph')
     verb.add_argument('-t', '--show-types', action='store_true', help=f'show {kind} types')
-    verb.add_argument('--wait', type=float, default=1.0, help='discovery time in s (default 1)')
+    verb.add_argument('--wait', type=float, default=2.0,
+                      help='least discovery time in s (default 2)')
     verb.set_defaults(func=lambda a: _graph_list(kind, a))
 
 
