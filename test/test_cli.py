@@ -76,7 +76,12 @@ def test_service_call_against_the_planner_node(start_nodes):
     bad = _cli('service', 'call', '/plan_orientation', 'orienter_interfaces/srv/PlanOrientation',
                '{part: {name: x}}', '--yaml')
     assert bad.returncode == 0 and 'success: false' in bad.stdout
-    listed = _cli('service', 'list', '-t')
+    # A fresh participant's discovery can take several announcement periods on a loaded machine
+    # (like ros2 service list --no-daemon, the verb shows what it has discovered so far).
+    for _ in range(3):
+        listed = _cli('service', 'list', '-t', '--wait', '3')
+        if '/plan_orientation [' in listed.stdout:
+            break
     assert '/plan_orientation [orienter_interfaces/srv/PlanOrientation]' in listed.stdout
     missing = _cli('service', 'call', '/no_such_service', 'std_srvs/srv/Trigger', '--timeout', '1')
     assert missing.returncode == 2 and 'not available' in missing.stderr
