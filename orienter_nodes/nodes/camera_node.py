@@ -39,10 +39,10 @@ from orienter_interfaces.msg import PartShape, PoseEstimate
 from orienter_interfaces.srv import CapturePose, SetRegistrationMark
 import numpy as np
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Image
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import (
     check_finite, declare_parameters, fail, guarded, Param, polygon_to_array, spin_node)
 from orienter_nodes.nodes.registration_service import poses_from_msgs
@@ -82,12 +82,6 @@ PARAMS = (
           read_only=True),
 )
 
-SHAPE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
-POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
-OUT_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.VOLATILE)
 
 
 class CameraNode(Node):
@@ -110,11 +104,11 @@ class CameraNode(Node):
         self.pose: tuple[float, float, float] | None = None
         self.mark: tuple[float, float] | None = None
         self.poses: np.ndarray | None = None
-        self.create_subscription(PartShape, '/gripper/part_shape', self._on_shape, SHAPE_QOS)
-        self.create_subscription(Pose2D, '/gripper/part_pose', self._on_pose, POSE_QOS)
-        self.image_pub = self.create_publisher(Image, 'camera/image', OUT_QOS)
-        self.mark_pub = self.create_publisher(PointStamped, 'camera/mark', OUT_QOS)
-        self.estimate_pub = self.create_publisher(PoseEstimate, 'camera/pose_estimate', OUT_QOS)
+        self.create_subscription(PartShape, '/gripper/part_shape', self._on_shape, qos.PART_SHAPE)
+        self.create_subscription(Pose2D, '/gripper/part_pose', self._on_pose, qos.PART_POSE)
+        self.image_pub = self.create_publisher(Image, 'camera/image', qos.CAMERA_OUTPUT)
+        self.mark_pub = self.create_publisher(PointStamped, 'camera/mark', qos.CAMERA_OUTPUT)
+        self.estimate_pub = self.create_publisher(PoseEstimate, 'camera/pose_estimate', qos.CAMERA_OUTPUT)
         self.set_mark_srv = self.create_service(SetRegistrationMark, 'camera/set_mark',
                                                 self._on_set_mark)
         self.capture_srv = self.create_service(CapturePose, 'camera/capture', self._on_capture)

@@ -69,11 +69,11 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import (
     declare_parameters, fail, guarded, Param, polygon_to_array, spin_node)
 from orienter_nodes.sim import GripperConfig, GripperSim, check_plan
@@ -86,12 +86,6 @@ CACHE_STEPS = 16
 MIN_SLEEP = 0.002
 """s: in real-time mode the simulation sleeps once it is this far ahead of the wall clock."""
 
-WIDTH_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
-POSE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
-SHAPE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 PARAMS = (
     Param('publish_rate', 50.0, 'Rate (Hz, wall clock) of jaw_width, gripper/joint_states and '
@@ -187,10 +181,10 @@ class GripperNode(Node):
         self._pose: Pose2D | None = None         # cached ground-truth pose, None = no part
         self._period = 1.0 / p['publish_rate']
         self.group = ReentrantCallbackGroup()
-        self.width_pub = self.create_publisher(Float64, 'jaw_width', WIDTH_QOS)
-        self.joint_pub = self.create_publisher(JointState, 'gripper/joint_states', WIDTH_QOS)
-        self.pose_pub = self.create_publisher(Pose2D, 'gripper/part_pose', POSE_QOS)
-        self.shape_pub = self.create_publisher(PartShape, 'gripper/part_shape', SHAPE_QOS)
+        self.width_pub = self.create_publisher(Float64, 'jaw_width', qos.JAW_WIDTH)
+        self.joint_pub = self.create_publisher(JointState, 'gripper/joint_states', qos.JAW_WIDTH)
+        self.pose_pub = self.create_publisher(Pose2D, 'gripper/part_pose', qos.PART_POSE)
+        self.shape_pub = self.create_publisher(PartShape, 'gripper/part_shape', qos.PART_SHAPE)
         self.place_srv = self.create_service(PlacePart, 'gripper/place_part', self._on_place,
                                              callback_group=self.group)
         self.two_axis_srv = self.create_service(GraspTwoAxis, 'gripper/grasp_two_axis',

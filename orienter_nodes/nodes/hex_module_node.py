@@ -30,12 +30,12 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import remove_ros_args
 
 from orienter_interfaces.msg import HexCell, ModuleIntent, ModuleSensing, SwarmAssignment
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, Param
 from orienter_nodes.nodes.hex_common import cells_from_msg
 from orienter_nodes.swarm.controller import DONE, goal_ordering, ModuleController
@@ -47,11 +47,6 @@ PARAMS = (
           0, 1_000_000, read_only=True),
     Param('log_decisions', False, 'Log every move this module decides (debugging).'),
 )
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-SENSING_QOS = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE)
-INTENT_QOS = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class HexModuleNode(Node):
@@ -69,11 +64,11 @@ class HexModuleNode(Node):
         self.heuristic = ''
         self.controller: ModuleController | None = None
         self.last_round = 0
-        self.intent_pub = self.create_publisher(ModuleIntent, 'hex/intent', INTENT_QOS)
+        self.intent_pub = self.create_publisher(ModuleIntent, 'hex/intent', qos.swarm_intent())
         self.assignment_sub = self.create_subscription(
-            SwarmAssignment, 'hex/assignment', self._on_assignment, LATCHED)
+            SwarmAssignment, 'hex/assignment', self._on_assignment, qos.SWARM_ASSIGNMENT)
         self.sensing_sub = self.create_subscription(
-            ModuleSensing, f'hex/module_{module_id}/sensing', self._on_sensing, SENSING_QOS)
+            ModuleSensing, f'hex/module_{module_id}/sensing', self._on_sensing, qos.SWARM_SENSING)
 
     def _intent(self, round_number: int, move=None) -> None:
         msg = ModuleIntent(run=self.run, round=round_number, module_id=self.module_id,

@@ -47,7 +47,6 @@ import time
 
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.task import Future
 
 from orienter_interfaces.action import Reconfigure
@@ -55,6 +54,7 @@ from orienter_interfaces.msg import HexCell, ModuleIntent, ModuleSensing, SwarmA
     SwarmRound
 from orienter_interfaces.srv import CheckAdmissible
 
+from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
 from orienter_nodes.nodes.hex_common import cells_from_msg, cells_to_msg, GoalRefused, \
     prepare_goal
@@ -90,16 +90,6 @@ PARAMS = (
 
 #: Period (s) of the timer that enforces the timeouts while a round is collected.
 WATCHDOG_PERIOD = 0.02
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-SENSING_QOS = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE)
-TICK_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-
-
-def intent_qos(depth: int) -> QoSProfile:
-    """hex/intent: reliable and transient local, so an early acknowledgement is not lost."""
-    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def _fail_check(response, message: str):
@@ -129,11 +119,11 @@ class HexWorldNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__('hex_world', **kwargs)
         self.params = declare_parameters(self, PARAMS)
-        self.assignment_pub = self.create_publisher(SwarmAssignment, 'hex/assignment', LATCHED)
-        self.tick_pub = self.create_publisher(SwarmRound, 'hex/round', TICK_QOS)
+        self.assignment_pub = self.create_publisher(SwarmAssignment, 'hex/assignment', qos.SWARM_ASSIGNMENT)
+        self.tick_pub = self.create_publisher(SwarmRound, 'hex/round', qos.SWARM_TICK)
         self.sensing_pubs: dict[int, object] = {}
         self.intent_sub = self.create_subscription(
-            ModuleIntent, 'hex/intent', self._on_intent, intent_qos(self.params['max_modules']))
+            ModuleIntent, 'hex/intent', self._on_intent, qos.swarm_intent(self.params['max_modules']))
         self.check_srv = self.create_service(CheckAdmissible, 'hex/check_admissible',
                                              self._on_check)
         self.action = ActionServer(self, Reconfigure, 'hex/reconfigure', self._execute,
@@ -191,7 +181,7 @@ class HexWorldNode(Node):
         pub = self.sensing_pubs.get(module_id)
         if pub is None:
             pub = self.create_publisher(ModuleSensing, f'hex/module_{module_id}/sensing',
-                                        SENSING_QOS)
+                                        qos.SWARM_SENSING)
             self.sensing_pubs[module_id] = pub
         return pub
 

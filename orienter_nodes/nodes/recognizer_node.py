@@ -44,12 +44,12 @@ from rclpy.action import ActionClient, ActionServer, CancelResponse, GoalRespons
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
 from orienter_nodes.nodes import recognition_service
+from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, Param, spin_node
 from orienter_nodes.planning.recognition import OnlineRecognizer
 
@@ -77,8 +77,6 @@ PARAMS = (
           'orientations).', 1, 10_000),
 )
 
-WIDTH_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
 
 
 class GraspFailed(InputError):
@@ -109,7 +107,7 @@ class RecognizerNode(Node):
         self.gripper = ActionClient(self, ExecutePlan, self.params['gripper_action'],
                                     callback_group=self.group)
         self.width_sub = self.create_subscription(
-            Float64, self.params['jaw_width_topic'], self._on_width, WIDTH_QOS,
+            Float64, self.params['jaw_width_topic'], self._on_width, qos.JAW_WIDTH,
             callback_group=self.group)
         self.server = ActionServer(
             self, RecognizePart, 'recognize_part', execute_callback=self._execute,
