@@ -26,3 +26,29 @@ def e8_parts(d1, d2):
         'house': [(0, 0), (d2, 0), (d2, 0.7 * d1), (d2 / 2, d1), (0, 0.7 * d1)],
         'square': [(0, 0), (d2, 0), (d2, d2), (0, d2)],
     }
+
+
+def zoom_grid_search(envelope, poly, feasible, grid, zoom_rounds):
+    """Best value of ``envelope`` over a dense grid on ``poly``'s bounding box restricted to
+    ``feasible(points)``, then ``zoom_rounds`` finer grids around the best point so far.
+
+    Returns (value, point), point None when no grid point is feasible.  An oracle for exact
+    maximisers: independent of how they find their candidates.
+    """
+    lo, hi = poly.min(axis=0), poly.max(axis=0)
+    best_val, best_pt = -math.inf, None
+    centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    for _ in range(zoom_rounds + 1):
+        xs = np.linspace(centre[0] - half[0], centre[0] + half[0], grid)
+        ys = np.linspace(centre[1] - half[1], centre[1] + half[1], grid)
+        pts = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+        pts = pts[feasible(pts)]
+        if len(pts):
+            vals = envelope(pts)
+            k = int(np.argmax(vals))
+            if vals[k] > best_val:
+                best_val, best_pt = float(vals[k]), pts[k]
+        if best_pt is None:
+            return best_val, None
+        centre, half = best_pt, half * 4.0 / grid
+    return best_val, best_pt

@@ -8,30 +8,16 @@ from hypothesis import given, settings, strategies as st
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.registration import (
     distance_functions, place_registration_mark, points_in_polygon)
-from support import random_poses, star_polygon
+from support import random_poses, star_polygon, zoom_grid_search
 
 GRID = 121
 ZOOM_ROUNDS = 3
 
 
 def grid_search(poly, poses):
-    """Dense grid over the bounding box, then ZOOM_ROUNDS finer grids around the best point."""
-    f = distance_functions(poses)
-    lo, hi = poly.min(axis=0), poly.max(axis=0)
-    best_val, best_pt = -math.inf, None
-    centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    for _ in range(ZOOM_ROUNDS + 1):
-        xs = np.linspace(centre[0] - half[0], centre[0] + half[0], GRID)
-        ys = np.linspace(centre[1] - half[1], centre[1] + half[1], GRID)
-        pts = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
-        pts = pts[points_in_polygon(pts, poly)]
-        if len(pts):
-            vals = f.envelope(pts)
-            k = int(np.argmax(vals))
-            if vals[k] > best_val:
-                best_val, best_pt = float(vals[k]), pts[k]
-        centre, half = best_pt, half * 4.0 / GRID
-    return best_val, best_pt
+    """Dense grid over the part, then ZOOM_ROUNDS finer grids around the best point."""
+    return zoom_grid_search(distance_functions(poses).envelope, poly,
+                            lambda pts: points_in_polygon(pts, poly), GRID, ZOOM_ROUNDS)
 
 
 def distance_to_polygon(p, poly):

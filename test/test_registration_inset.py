@@ -10,7 +10,7 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.registration import (
     distance_functions, place_registration_mark, points_in_polygon)
-from support import random_poses, star_polygon
+from support import random_poses, star_polygon, zoom_grid_search
 
 GRID = 101
 ZOOM_ROUNDS = 3
@@ -33,25 +33,9 @@ def feasible(points, poly, inset):
 
 
 def grid_search(poly, poses, inset):
-    """Dense grid over the bounding box restricted to the eroded part, then finer zooms."""
-    f = distance_functions(poses)
-    lo, hi = poly.min(axis=0), poly.max(axis=0)
-    best_val, best_pt = -math.inf, None
-    centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    for _ in range(ZOOM_ROUNDS + 1):
-        xs = np.linspace(centre[0] - half[0], centre[0] + half[0], GRID)
-        ys = np.linspace(centre[1] - half[1], centre[1] + half[1], GRID)
-        pts = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
-        pts = pts[feasible(pts, poly, inset)]
-        if len(pts):
-            vals = f.envelope(pts)
-            k = int(np.argmax(vals))
-            if vals[k] > best_val:
-                best_val, best_pt = float(vals[k]), pts[k]
-        if best_pt is None:
-            return best_val, None
-        centre, half = best_pt, half * 4.0 / GRID
-    return best_val, best_pt
+    """Dense grid restricted to the eroded part, then finer zooms around the best point."""
+    return zoom_grid_search(distance_functions(poses).envelope, poly,
+                            lambda pts: feasible(pts, poly, inset), GRID, ZOOM_ROUNDS)
 
 
 def check(poly, poses, inset):
