@@ -6,7 +6,6 @@ their measured widths (issue 4: >= 98 % of 100 trials on a random set of 5 parts
 noise), and the ``recognition`` scenario passes on the default part set.
 """
 
-import importlib.util
 import math
 import pathlib
 
@@ -18,9 +17,7 @@ from orienter_nodes.orchestrator.ros_client import call_service, run_action
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from test_recognizer_node import action, goal, recognizer_spec  # noqa: F401 - fixture
 
-pytestmark = [pytest.mark.ros, pytest.mark.skipif(
-    importlib.util.find_spec('orienter_nodes.nodes.gripper_node') is None,
-    reason='the gripper node (orienter_nodes.nodes.gripper_node) is not there yet')]
+pytestmark = pytest.mark.ros
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 TOLERANCE = 5e-5           # m: the physics reads widths within ~2e-6 m of d
