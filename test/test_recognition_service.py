@@ -151,16 +151,22 @@ def test_too_large_a_clique_for_optimal_is_fine_for_suboptimal(plan):
     assert response.depth >= 2
 
 
-def test_float32_sensor_keeps_classes_of_symmetric_and_plain_parts():
+def test_float32_outlines_keep_their_classes_with_the_class_tolerance():
     from orienter_nodes.geometry.hull import convex_hull
     from orienter_nodes.geometry.shapes import random_convex_polygon
-    from orienter_nodes.nodes.recognition_service import float32_sensor
     from orienter_nodes.planning.recognition import SensorFunction
+
+    def float32_sensor(hull, tol):
+        return SensorFunction.from_squeeze(SqueezeFunction(hull, symmetry_tol=tol), class_tol=tol)
+
     for sides in (3, 4, 5, 6, 8):
         hull = convex_hull(regular_polygon(sides, 0.02).astype(np.float32).astype(float))
         sensor = float32_sensor(hull, 1e-5)
         period = 2 * math.pi / sides if sides % 2 == 0 else math.pi / sides   # rao.md E12
         assert sensor.n_classes == 1 and sensor.period == pytest.approx(period)
+        if sides == 6:   # without the class tolerance the float32 noise splits the classes
+            unsnapped = SensorFunction.from_squeeze(SqueezeFunction(hull, symmetry_tol=1e-5))
+            assert unsnapped.n_classes > 1
         assert 0.0 <= sensor.class_orientation[0] < sensor.period
     rng = np.random.default_rng(4)
     for _ in range(20):

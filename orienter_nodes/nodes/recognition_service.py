@@ -12,8 +12,6 @@ outline points, sensor tolerance, and the optimal planner's clique and memo size
 
 from __future__ import annotations
 
-import math
-import time
 from typing import Sequence
 
 import numpy as np
@@ -24,11 +22,9 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.common import (
     check_finite, fail, guarded, Param, polygon_to_array, ServiceHandler)
 from orienter_nodes.planning.recognition import (
-    RecognitionPlan, RecognitionTree, SensorFunction, plan_from_sensors)
+    plan_recognition, RecognitionPlan, RecognitionTree)
 from orienter_nodes.planning.recognition.optimal import OPTIMAL_MAX_CLIQUE, OPTIMAL_MAX_STATES
-from orienter_nodes.planning.recognition.twins import true_twin_groups
-from orienter_nodes.planning.recognition.validate import MAX_FACES, MAX_PARTS, validate_request
-from orienter_nodes.planning.squeeze import SqueezeFunction
+from orienter_nodes.planning.recognition.validate import MAX_FACES, MAX_PARTS
 
 PREFIX = 'recognition_'
 #: Width resolution of float32 outlines, relative to the largest coordinate (see
@@ -86,58 +82,27 @@ def outline_width_resolution(outlines: Sequence[np.ndarray]) -> float:
     return FLOAT32_WIDTH_RTOL * largest
 
 
-def float32_sensor(hull: np.ndarray, symmetry_tol: float) -> SensorFunction:
-    """Sensor function sigma = d o Gamma (rao.md 2.2.1) of a hull that travelled as float32.
-
-    Gamma's period is read with ``symmetry_tol`` (``SqueezeFunction``), and stable orientations
-    that agree within ``symmetry_tol`` modulo that period are snapped to one before the core
-    groups them into classes (the core merges within ANGLE_TOL = 1e-9 rad, below the float32
-    noise of about 1e-7 rad): a regular hexagon keeps one class, not three.
-    """
-    squeeze = SqueezeFunction(hull, symmetry_tol=symmetry_tol)
-    if not squeeze.steps:
-        return SensorFunction.from_squeeze(squeeze)    # refuses a constant-width part
-    starts = np.array([float(st.start) for st in squeeze.steps])
-    fixed = np.array([float(st.fixed) for st in squeeze.steps])
-    period = float(squeeze.period) if squeeze.period <= math.pi else math.pi
-    rep = np.mod(fixed, period)
-    rep = np.where(period - rep < symmetry_tol, rep - period, rep)
-    order = np.argsort(rep)
-    snapped = rep.copy()
-    for prev, cur in zip(order[:-1], order[1:]):
-        if rep[cur] - rep[prev] < symmetry_tol:
-            snapped[cur] = snapped[prev]
-    snapped = np.where(np.abs(snapped) < symmetry_tol, 0.0, snapped)   # class of 0 is 0
-    return SensorFunction.from_steps(starts, fixed - rep + snapped,
-                                     np.asarray(squeeze.diameter(fixed), dtype=float), period)
-
-
 def plan_from_msgs(parts: Sequence, sensor_tolerance: float, planner: str,
                    params) -> RecognitionPlan:
     """Validate a request's fields against the parameters and plan with the core (rao.md 2.2).
 
-    The same steps as ``plan_recognition``, with two allowances for outlines that travelled as
-    float32 (``geometry_msgs/Point32``): the symmetry period is read with the parameter
-    ``recognition_symmetry_tolerance`` (an equilateral triangle must stay one, with period
-    pi / 3), and the width tolerance is at least ``outline_width_resolution`` (an exact sensor,
-    0, cannot tell apart widths the float32 outlines already blur, e.g. rao.md E8's equal d1).
+    Two allowances for outlines that travelled as float32 (``geometry_msgs/Point32``): symmetry
+    periods and stable-orientation classes are read with ``recognition_symmetry_tolerance`` (an
+    equilateral triangle must stay one, with period pi / 3), and the width tolerance is at least
+    ``outline_width_resolution`` (an exact sensor, 0, cannot tell apart widths the float32
+    outlines already blur, e.g. rao.md E8's equal d1).
     """
     tolerance = check_finite(sensor_tolerance, 'sensor_tolerance (m)', 0.0,
                              params[PREFIX + 'max_sensor_tolerance'])
-    planner = planner or PlanRecognition.Request.PLANNER_SUBOPTIMAL
-    start = time.perf_counter()
-    names, hulls = validate_request(parts_from_msgs(parts, params), tolerance, planner,
-                                    params[PREFIX + 'max_parts'], params[PREFIX + 'max_faces'])
-    tolerance = max(tolerance, outline_width_resolution(hulls))
+    named = parts_from_msgs(parts, params)
     symmetry_tol = params[PREFIX + 'symmetry_tolerance']
-    sensors = [float32_sensor(h, symmetry_tol) for h in hulls]
-    plan = plan_from_sensors(
-        names, sensors, tolerance=tolerance, planner=planner,
+    return plan_recognition(
+        named, tolerance=max(tolerance, outline_width_resolution([o for _, o in named])),
+        planner=planner or PlanRecognition.Request.PLANNER_SUBOPTIMAL,
+        max_parts=params[PREFIX + 'max_parts'], max_faces=params[PREFIX + 'max_faces'],
         max_clique=params[PREFIX + 'optimal_max_clique'],
         max_states=params[PREFIX + 'optimal_max_states'],
-        twins=true_twin_groups(names, hulls))
-    plan.seconds = time.perf_counter() - start
-    return plan
+        symmetry_tol=symmetry_tol, class_tol=symmetry_tol)
 
 
 def tree_to_msgs(tree: RecognitionTree) -> list[RecognitionNode]:

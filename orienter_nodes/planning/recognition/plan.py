@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Mapping, Sequence
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.planning.recognition.builder import TreeBuilder
 from orienter_nodes.planning.recognition.optimal import (
     OPTIMAL_MAX_CLIQUE, OPTIMAL_MAX_STATES, OptimalPlanner)
@@ -107,7 +108,8 @@ def plan_recognition(parts: PartsArg | Mapping[str, object], *, tolerance: float
                      planner: str = 'suboptimal', max_parts: int = MAX_PARTS,
                      max_faces: int = MAX_FACES, max_clique: int = OPTIMAL_MAX_CLIQUE,
                      max_states: int = OPTIMAL_MAX_STATES,
-                     report_pseudo_twins: bool = True) -> RecognitionPlan:
+                     report_pseudo_twins: bool = True, symmetry_tol: float = ANGLE_TOL,
+                     class_tol: float = 0.0) -> RecognitionPlan:
     """Plan how to recognise a part from a known set with the jaw-width sensor (rao.md 2.2).
 
     ``parts`` maps names to outlines (points in the part frame, any order; the hull is used), or is
@@ -121,13 +123,19 @@ def plan_recognition(parts: PartsArg | Mapping[str, object], *, tolerance: float
     Gamma(phi - rotate_by), i.e. the dissertation's grasp angle is alpha = -rotate_by (``sensor``).
     Leaves give the orientation relative to the gripper at the last grasp, modulo the part's
     period.
+
+    ``symmetry_tol`` and ``class_tol`` (rad) are for outlines that lost precision on the way, e.g.
+    as float32 ``geometry_msgs/Point32``: the period of each squeeze function is read with
+    ``symmetry_tol`` (``SqueezeFunction``) and stable orientations within ``class_tol`` of each
+    other are one class (``SensorFunction.from_squeeze``).
     """
     from orienter_nodes.planning.squeeze import SqueezeFunction
 
     check_positive(max_parts=max_parts, max_faces=max_faces)
     names, outlines = validate_request(parts, tolerance, planner, max_parts, max_faces)
     start = time.perf_counter()
-    sensors = [SensorFunction.from_squeeze(SqueezeFunction(h)) for h in outlines]
+    sensors = [SensorFunction.from_squeeze(SqueezeFunction(h, symmetry_tol=symmetry_tol),
+                                           class_tol) for h in outlines]
     twins = true_twin_groups(names, outlines)
     plan = plan_from_sensors(names, sensors, tolerance=float(tolerance), planner=planner,
                              max_clique=max_clique, max_states=max_states, twins=twins,

@@ -72,15 +72,25 @@ class SensorFunction:
 
     # ----------------------------------------------------------------- construction
     @classmethod
-    def from_squeeze(cls, squeeze) -> 'SensorFunction':
-        """Build from an analytic ``SqueezeFunction``: its ``steps``, ``diameter``, ``period``."""
-        starts = [float(s.start) for s in squeeze.steps]
-        fixed = [float(s.fixed) for s in squeeze.steps]
-        if not starts:
+    def from_squeeze(cls, squeeze, class_tol: float = 0.0) -> 'SensorFunction':
+        """Build from an analytic ``SqueezeFunction``: its ``steps``, ``diameter``, ``period``.
+
+        ``class_tol`` (rad): stable orientations that agree within it modulo the period are
+        snapped to one before they are grouped into classes (which merge within ANGLE_TOL only).
+        Outlines that travelled as float32 (``geometry_msgs/Point32``) carry about 1e-7 rad of
+        noise, so a regular hexagon would otherwise keep three classes instead of one; build
+        the squeeze function with a matching ``symmetry_tol``.
+        """
+        starts = np.array([float(s.start) for s in squeeze.steps])
+        fixed = np.array([float(s.fixed) for s in squeeze.steps])
+        if not starts.size:
             raise InputError('the part has constant width (no squeeze steps); a grasp cannot '
                              'sense anything about it (rao.md 1.5)')
-        widths = np.asarray(squeeze.diameter(np.asarray(fixed)), dtype=float)
-        return cls.from_steps(starts, fixed, widths, period=float(squeeze.period))
+        widths = np.asarray(squeeze.diameter(fixed), dtype=float)
+        period = float(squeeze.period)
+        if class_tol > 0.0:
+            fixed = fixed + _snapped_offsets(np.mod(fixed, period), period, class_tol)
+        return cls.from_steps(starts, fixed, widths, period=period)
 
     @classmethod
     def from_steps(cls, starts: Sequence[float], fixed: Sequence[float],
@@ -170,3 +180,16 @@ class SensorFunction:
             return np.empty(0)
         changes = self.piece_class != np.roll(self.piece_class, 1)
         return np.sort(wrap(self.class_orientation[cls] - b[changes], HALF_TURN))
+
+
+def _snapped_offsets(rep: np.ndarray, period: float, tol: float) -> np.ndarray:
+    """Shifts that move representatives (in [0, period)) within ``tol`` of each other, or of
+    0 / period, onto one value (the smallest of a chain; the class of 0 is 0)."""
+    rep = np.where(period - rep < tol, rep - period, rep)
+    order = np.argsort(rep)
+    snapped = rep.copy()
+    for prev, cur in zip(order[:-1], order[1:]):
+        if rep[cur] - rep[prev] < tol:
+            snapped[cur] = snapped[prev]
+    snapped = np.where(np.abs(snapped) < tol, 0.0, snapped)
+    return snapped - rep
