@@ -160,8 +160,16 @@ def test_killed_module_process_is_detected_and_reported(ros_node, swarm):
     assert lost and set(lost) <= set(range(6, 12)), lost
     assert detected < DETECTION_BOUND
     assert swarm.processes[HOSTS[0].name].returncode() is None   # the others did not die
-    log = swarm.processes['hex_world'].last_lines(40)
-    assert any('stopped answering' in line and str(lost) in line for line in log)
+    # the log line travels through the world's stdout pipe, the result through DDS: either may
+    # arrive first, so give the log a moment
+    deadline = time.monotonic() + 5.0
+    while True:
+        log = swarm.processes['hex_world'].last_lines(40)
+        if any('stopped answering' in line and str(lost) in line for line in log) or \
+                time.monotonic() > deadline:
+            break
+        time.sleep(0.05)
+    assert any('stopped answering' in line and str(lost) in line for line in log), log
     # the surviving host is not stuck: restart the killed one and run again
     swarm.stop(victim.name)
     swarm.start(victim)

@@ -221,7 +221,7 @@ def _header(stamp, frame_id: str):
 
 def main(args=None) -> int:
     """Entry point of the ``camera`` executable."""
-    return spin_node(CameraNode, args)
+    return spin_node(CameraNode, args, doc=__doc__, params=PARAMS)
 
 
 if __name__ == '__main__':

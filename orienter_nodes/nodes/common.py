@@ -10,6 +10,7 @@ import collections
 from dataclasses import dataclass
 import functools
 import math
+import pathlib
 import sys
 import traceback
 from typing import Any, Callable, Iterable, Sequence
@@ -157,13 +158,40 @@ def check_angles(values: Sequence[float], name: str, max_len: int) -> list[float
     return out
 
 
-def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None) -> int:
+def parse_node_args(argv, prog: str, doc: str | None, params: Iterable[Param] = ()):
+    """``--help`` for a node executable: its docstring and parameters; ROS arguments pass through.
+
+    Anything after ``--ros-args`` goes to rclpy; any other argument than ``-h/--help`` is an
+    error with a usage line, so a typo does not start a node that ignores it.
+    """
+    import argparse
+    import textwrap
+    from rclpy.utilities import remove_ros_args
+
+    lines = [f'  {p.name} (default {p.default!r}): {p.description}' for p in params]
+    epilog = ('parameters (config/*.yaml as "node_name: ros__parameters:", or '
+              '--ros-args -p name:=value):\n'
+              + '\n'.join(textwrap.fill(line, 99, subsequent_indent='      ') for line in lines)
+              if lines else None)
+    summary = (doc or '').strip().split('\n\n')[0]
+    parser = argparse.ArgumentParser(
+        prog=prog, description=summary, epilog=epilog,
+        usage=f'{prog} [-h] [--ros-args ROS_ARGS ...]',
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    return parser.parse_args(remove_ros_args(list(argv))[1:])
+
+
+def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None, *,
+              doc: str | None = None, params: Iterable[Param] = ()) -> int:
     """Create a node, spin it until Ctrl-C / SIGTERM, then shut down cleanly. Returns an exit code.
 
     ``executor_factory`` (e.g. ``lambda: MultiThreadedExecutor(num_threads=4)``) is for nodes whose
-    callbacks wait on other callbacks; the default is a single-threaded executor.
+    callbacks wait on other callbacks; the default is a single-threaded executor. ``doc`` and
+    ``params`` make the executable's ``--help``.
     """
-    rclpy.init(args=args if args is not None else sys.argv)
+    argv = args if args is not None else sys.argv
+    parse_node_args(argv, pathlib.Path(argv[0]).name if argv else 'node', doc, params)
+    rclpy.init(args=argv)
     node = None
     executor = executor_factory() if executor_factory is not None else \
         rclpy.executors.SingleThreadedExecutor()

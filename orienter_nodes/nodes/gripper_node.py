@@ -428,7 +428,8 @@ class GripperNode(Node):
 def main(args=None) -> int:
     """Entry point of the ``gripper`` executable."""
     try:
-        return spin_node(GripperNode, args, lambda: MultiThreadedExecutor(num_threads=4))
+        return spin_node(GripperNode, args, lambda: MultiThreadedExecutor(num_threads=4),
+                         doc=__doc__, params=PARAMS)
     except InputError as exc:
         print(f'gripper: cannot start: {exc}', file=sys.stderr)
         return 2

@@ -350,7 +350,7 @@ class HexWorldNode(Node):
 
 def main(args=None) -> int:
     """Entry point of the ``hex_world`` executable."""
-    return spin_node(HexWorldNode, args)
+    return spin_node(HexWorldNode, args, doc=__doc__, params=PARAMS)
 
 
 if __name__ == '__main__':

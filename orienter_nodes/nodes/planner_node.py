@@ -46,7 +46,8 @@ class PlannerNode(Node):
 
 def main(args=None) -> int:
     """Entry point of the ``planner`` executable."""
-    return spin_node(PlannerNode, args)
+    return spin_node(PlannerNode, args, doc=__doc__,
+                     params=[p for m in SERVICE_MODULES for p in m.PARAMS])
 
 
 if __name__ == '__main__':

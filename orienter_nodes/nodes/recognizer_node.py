@@ -250,7 +250,8 @@ class RecognizerNode(Node):
 
 def main(args=None) -> int:
     """Entry point of the ``recognizer`` executable."""
-    return spin_node(RecognizerNode, args, lambda: MultiThreadedExecutor(num_threads=4))
+    return spin_node(RecognizerNode, args, lambda: MultiThreadedExecutor(num_threads=4),
+                     doc=__doc__, params=PARAMS)
 
 
 if __name__ == '__main__':
