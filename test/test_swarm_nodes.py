@@ -32,8 +32,10 @@ WORLD = NodeSpec('hex_world', 'orienter_nodes.nodes.hex_world_node', 'config/hex
                  ready_services=('/hex/check_admissible',), ready_actions=('/hex/reconfigure',))
 HOSTS = module_host_specs(N, 2)
 #: Detection bound asserted for a killed module process: round_timeout plus slack for the
-#: round in flight and DDS on a loaded 2-core machine.
-DETECTION_BOUND = ROUND_TIMEOUT + 3.0
+#: round in flight and for DDS. Usually the world reports after round_timeout (1.0 s measured);
+#: now and then its reliable publishes towards the dead process's readers stall for a few seconds
+#: before Fast DDS gives up on them (5.0 s measured once on the loaded 2-core machine).
+DETECTION_BOUND = ROUND_TIMEOUT + 6.0
 
 
 @pytest.fixture(scope='module')

@@ -201,6 +201,12 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # rclpy's RCLError (a RuntimeError): SIGINT shut the context down while the executor
+        # was building its wait set, the same clean shutdown reported late. Anything raised
+        # while the context is still valid is a real error.
+        if rclpy.ok():
+            raise
     finally:
         executor.shutdown()
         if node is not None:
