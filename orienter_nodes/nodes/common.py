@@ -13,7 +13,7 @@ import math
 import pathlib
 import sys
 import traceback
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any, Callable, Iterable
 
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
@@ -144,18 +144,6 @@ def check_finite(value: float, name: str, low: float = -math.inf, high: float = 
     if not low <= value <= high:
         raise InputError(f'{name} must lie in [{low:g}, {high:g}], got {value:g}')
     return value
-
-
-def check_angles(values: Sequence[float], name: str, max_len: int) -> list[float]:
-    """Validate a list of angles in rad: finite, not too many."""
-    if len(values) > max_len:
-        raise InputError(f'{name} has {len(values)} entries; at most {max_len} are accepted')
-    out = []
-    for i, v in enumerate(values):
-        if not math.isfinite(v):
-            raise InputError(f'{name}[{i}] must be a finite angle in rad, got {v}')
-        out.append(float(v))
-    return out
 
 
 def parse_node_args(argv, prog: str, doc: str | None, params: Iterable[Param] = ()):

@@ -55,6 +55,7 @@ timer publishes a cached state and never touches the simulation (nor its noise g
 from __future__ import annotations
 
 from dataclasses import fields
+import contextlib
 import math
 import sys
 import threading
@@ -292,13 +293,21 @@ class GripperNode(Node):
                 pass
         self._width = self.sim.jaws.width()
 
+    @contextlib.contextmanager
+    def _exclusive(self, retry: str):
+        """Hold the gripper for one service request; refuse while a plan or grasp has it."""
+        if not self._busy.acquire(blocking=False):
+            raise InputError(f'the gripper is executing a plan or grasp; {retry} when it has '
+                             'finished')
+        try:
+            yield
+        finally:
+            self._busy.release()
+
     # ------------------------------------------------------------------ place_part
     @guarded(fail)
     def _on_place(self, request, response):
-        if not self._busy.acquire(blocking=False):
-            raise InputError('the gripper is executing a plan or grasp; place the part when it '
-                             'has finished')
-        try:
+        with self._exclusive('place the part'):
             name = request.part.name or 'part'
             outline = polygon_to_array(request.part.outline, f"outline of part '{name}'")
             pose = self.sim.place_part(outline, (request.pose.x, request.pose.y,
@@ -306,8 +315,6 @@ class GripperNode(Node):
             self._width = self.sim.jaws.width()
             self.shape_pub.publish(request.part)
             self._pose_changed()
-        finally:
-            self._busy.release()
         response.success = True
         response.message = (f"placed '{name}' ({len(outline)} outline points) at "
                             f'({pose.x:.4f}, {pose.y:.4f}) m, {math.degrees(pose.psi):.2f} deg; '
@@ -318,18 +325,13 @@ class GripperNode(Node):
     # ------------------------------------------------------------------ grasp_two_axis
     @guarded(fail)
     def _on_two_axis(self, request, response):
-        if not self._busy.acquire(blocking=False):
-            raise InputError('the gripper is executing a plan or grasp; send the grasp when it '
-                             'has finished')
-        try:
+        with self._exclusive('send the grasp'):
             run = self.sim.start_two_axis(request.gripper_angle, request.axis_angle)
             try:
                 grasp = self.drive(run)
             except Stopped:
                 return fail(response, 'the gripper node is shutting down')
             response.final_pose = self._pose_changed()
-        finally:
-            self._busy.release()
         response.first_pair_width = float(grasp.first_width)
         response.second_pair_width = float(grasp.second_width)
         pose = grasp.pose
