@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import assume, given, settings, strategies as st
 
 from orienter_nodes.geometry import shapes
 from orienter_nodes.geometry.diameter import DiameterFunction
@@ -53,8 +53,7 @@ def test_exact_pieces_equal_brute_force_projection(poly):
 @given(grid_hulls)
 def test_exact_pieces_on_degenerate_grid_polygons(points):
     hull = hull_or_none(points)
-    if hull is None:
-        return
+    assume(hull is not None)   # degenerate draws are discarded, not counted as passes
     d = DiameterFunction(hull)
     np.testing.assert_allclose(d(PHI), brute_width(points, PHI), rtol=0, atol=1e-11)
 
@@ -157,8 +156,7 @@ def test_lemma2_minima_plus_kinks(name, outline, n_minus_p):
 @given(grid_hulls)
 def test_lemma2_on_grid_polygons(points):
     hull = hull_or_none(points)
-    if hull is None:
-        return
+    assume(hull is not None)   # degenerate draws are discarded, not counted as passes
     d = DiameterFunction(hull)
     assert len(d.minima()) + len(d.kinks()) == len(hull) - parallel_pairs(hull)
 
