@@ -2,7 +2,7 @@
 
 from glob import glob
 
-from setuptools import find_packages, setup
+from setuptools import Extension, find_packages, setup
 
 package_name = 'orienter_nodes'
 
@@ -15,6 +15,12 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
     ],
+    # The compiled hot path of /plan_orientation (planning/fast_plan.py). No fast-math and no
+    # fused multiply-add contraction: the kernel must do the reference's IEEE arithmetic.
+    ext_modules=[Extension(package_name + '.planning._squeeze_kernel',
+                           ['orienter_nodes/planning/_squeeze_kernel.c'],
+                           extra_compile_args=['-O2', '-ffp-contract=off', '-fno-fast-math',
+                                               '-std=c11', '-Wall', '-Wextra'])],
     install_requires=['setuptools'],
     zip_safe=False,
     maintainer='orienter maintainers',

@@ -4,7 +4,9 @@
 Starts the planner node in its own process (as the orchestrator does), then times, in the same
 run and interleaved, ``/plan_orientation`` for parts of several sizes and ``/planner/ping``
 (std_srvs/Trigger, answered at once by the same node), so the planner's own share of the round
-trip is visible. Two cases per size: *new part* (every call a different random part, so the
+trip is visible. Each round calls every case once, in an order shuffled by a seeded RNG: a call
+costs more after a bigger one (colder caches), and a fixed order would favour whichever case
+follows the smallest. Two cases per size: *new part* (every call a different random part, so the
 planner computes every plan: the cold path) and *same part* (one part asked for again and again,
 as a cell does with its part types: the plan cache answers). Used by bench/plan_orientation.py;
 runnable alone.
@@ -15,6 +17,7 @@ from __future__ import annotations
 import argparse
 import os
 import pathlib
+import random
 import sys
 import tempfile
 import time
@@ -29,68 +32,102 @@ def percentile_ms(samples, q):
     return float(np.percentile(np.asarray(samples) * 1e3, q))
 
 
-def measure(sizes=(8, 32, 128), calls=300, domain_id=None, progress=print):
-    """Return rows (label, p50 ms, p99 ms, ratio of p50 to the trivial service's p50)."""
+TRIVIAL = 'trivial (std_srvs/Trigger)'
+
+
+def time_rounds(node, cases, calls: int, seed: int, progress, warmup: int = 20) -> list[tuple]:
+    """Round trips of every case, one call per case and round, in a seeded shuffled order.
+
+    ``cases`` maps a label to (client, request for round i); the first label is the trivial
+    service the others are compared with. Returns rows (label, p50 ms, p99 ms, p50 ratio).
+    """
+    from orienter_nodes.orchestrator.ros_client import call_service
+    samples = {label: [] for label in cases}
+    order = random.Random(seed)
+    for i in range(calls + warmup):   # the first rounds warm up discovery and allocation
+        jobs = list(cases.items())
+        order.shuffle(jobs)   # no case always follows the same one (caches, allocator)
+        for label, (client, request) in jobs:
+            t = time.perf_counter()
+            response = call_service(node, client, request(i))
+            if i >= warmup:
+                samples[label].append(time.perf_counter() - t)
+            assert response.success, response.message
+        if progress and (i + 1) % 100 == 0:
+            progress(f'  {i + 1}/{calls + warmup} rounds')
+    base = percentile_ms(samples[next(iter(cases))], 50)
+    return [(label, percentile_ms(s, 50), percentile_ms(s, 99), percentile_ms(s, 50) / base)
+            for label, s in samples.items()]
+
+
+def _with_server(spec_args, domain_id, body):
+    """Start one server process (NodeSpec arguments), wait for it, run ``body(node)``, stop."""
     domain_id = domain_id if domain_id is not None else 150 + os.getpid() % 80
     os.environ['ROS_DOMAIN_ID'] = str(domain_id)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     import rclpy
-    from orienter_interfaces.srv import PlanOrientation
-    from std_srvs.srv import Trigger
 
-    from orienter_nodes.geometry.shapes import random_convex_polygon
-    from orienter_nodes.nodes.common import part_msg
-    from orienter_nodes.orchestrator.ros_client import call_service
     from orienter_nodes.orchestrator.supervisor import Cell, NodeSpec, wait_until_ready
-
-    spec = NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
-                    ros_args=('--log-level', 'warn'),
-                    ready_services=('/plan_orientation', '/planner/ping'))
+    spec = NodeSpec(*spec_args, ros_args=('--log-level', 'warn'),
+                    ready_services=('/plan_orientation',))
     rclpy.init(args=[], domain_id=domain_id)
     node = rclpy.create_node('bench_dds_latency')
     cell = Cell(ROOT, domain_id, pathlib.Path(tempfile.mkdtemp()) / 'logs')
     try:
         cell.start(spec)
         wait_until_ready(node, cell, [spec], 30.0, progress=lambda m: None)
-        plan_client = node.create_client(PlanOrientation, '/plan_orientation')
-        ping_client = node.create_client(Trigger, '/planner/ping')
-        rng = np.random.default_rng(1)
-
-        def request(n):
-            return PlanOrientation.Request(part=part_msg(f'{n}-gon', random_convex_polygon(
-                n, rng, 0.03)))
-
-        warmup = 20
-        fresh = {n: [request(n) for _ in range(calls + warmup)] for n in sizes}
-        same = {n: request(n) for n in sizes}
-        trivial = 'trivial (std_srvs/Trigger)'
-        samples = {trivial: []}
-        for n in sizes:
-            samples[f'plan_orientation {n}-gon, new part'] = []
-            samples[f'plan_orientation {n}-gon, same part'] = []
-        for i in range(calls + warmup):   # the first rounds warm up discovery and allocation
-            timed = i >= warmup
-            t = time.perf_counter()
-            call_service(node, ping_client, Trigger.Request())
-            if timed:
-                samples[trivial].append(time.perf_counter() - t)
-            for n in sizes:
-                for label, req in ((f'plan_orientation {n}-gon, new part', fresh[n][i]),
-                                   (f'plan_orientation {n}-gon, same part', same[n])):
-                    t = time.perf_counter()
-                    response = call_service(node, plan_client, req)
-                    if timed:
-                        samples[label].append(time.perf_counter() - t)
-                    assert response.success, response.message
-            if progress and (i + 1) % 100 == 0:
-                progress(f'  {i + 1}/{calls + warmup} rounds')
-        base = percentile_ms(samples[trivial], 50)
-        return [(label, percentile_ms(s, 50), percentile_ms(s, 99),
-                 percentile_ms(s, 50) / base) for label, s in samples.items()]
+        return body(node)
     finally:
         cell.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+def _random_requests(n, count, rng):
+    from orienter_interfaces.srv import PlanOrientation
+
+    from orienter_nodes.geometry.shapes import random_convex_polygon
+    from orienter_nodes.nodes.common import part_msg
+    return [PlanOrientation.Request(part=part_msg(f'{n}-gon', random_convex_polygon(n, rng, 0.03)))
+            for _ in range(count)]
+
+
+def measure(sizes=(8, 32, 128), calls=300, domain_id=None, progress=print, seed=0):
+    """The planner node (as the cell starts it): rows (label, p50 ms, p99 ms, p50 ratio)."""
+    def body(node):
+        from orienter_interfaces.srv import PlanOrientation
+        from std_srvs.srv import Trigger
+        plan = node.create_client(PlanOrientation, '/plan_orientation')
+        ping = node.create_client(Trigger, '/planner/ping')
+        rng = np.random.default_rng(1)
+        cases = {TRIVIAL: (ping, lambda i: Trigger.Request())}
+        for n in sizes:
+            fresh, same = _random_requests(n, calls + 20, rng), _random_requests(n, 1, rng)[0]
+            cases[f'plan_orientation {n}-gon, new part'] = (plan, fresh.__getitem__)
+            cases[f'plan_orientation {n}-gon, same part'] = (plan, lambda i, r=same: r)
+        return time_rounds(node, cases, calls, seed, progress)
+    return _with_server(('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml'),
+                        domain_id, body)
+
+
+def measure_message_floor(n=32, calls=300, domain_id=None, progress=print, seed=0):
+    """Trivial, a PlanOrientation handler that does nothing, and the real service, in one
+    process (bench/message_floor_server.py): rows as ``measure``. The second row is what rclpy's
+    message conversion costs; the third minus the second is the planner's share."""
+    def body(node):
+        from orienter_interfaces.srv import PlanOrientation
+        from std_srvs.srv import Trigger
+        fresh = _random_requests(n, calls + 20, np.random.default_rng(2))
+        cases = {
+            TRIVIAL: (node.create_client(Trigger, '/null_ping'), lambda i: Trigger.Request()),
+            f'PlanOrientation {n}-gon, handler does nothing': (
+                node.create_client(PlanOrientation, '/null_plan_orientation'), fresh.__getitem__),
+            f'plan_orientation {n}-gon, new part': (
+                node.create_client(PlanOrientation, '/plan_orientation'), fresh.__getitem__),
+        }
+        return time_rounds(node, cases, calls, seed, progress)
+    return _with_server(('planner', 'bench.message_floor_server', 'config/planner.yaml'),
+                        domain_id, body)
 
 
 def table(rows) -> str:
@@ -105,9 +142,11 @@ def main(argv=None) -> int:
     parser.add_argument('--calls', type=int, default=300, help='timed calls per service')
     parser.add_argument('--sizes', type=int, nargs='+', default=[8, 32, 128],
                         help='part sizes (hull vertices) to time')
+    parser.add_argument('--seed', type=int, default=0, help='seed of the call order')
     parser.add_argument('--out', default=str(ROOT / 'bench' / 'results' / 'dds_latency.md'))
     args = parser.parse_args(argv)
-    text = table(measure(tuple(args.sizes), args.calls))
+    text = (table(measure(tuple(args.sizes), args.calls, seed=args.seed)) + '\n\n'
+            + table(measure_message_floor(32, args.calls, seed=args.seed)))
     print(text)
     pathlib.Path(args.out).write_text(text + '\n')
     return 0

@@ -5,7 +5,9 @@ Sections (each a function returning a Markdown section; add more, e.g. the DDS s
 by appending to ``SECTIONS``):
 
 * ``hull_sizes``: in-process ``plan_orientation`` on random convex n-gons, n = 4, 8, ..., 1024
-  (whole pipeline: hull, d, Gamma, symmetry, Algorithm A, plan recovery);
+  (whole pipeline: hull, d, Gamma, symmetry, Algorithm A, plan recovery), the Python reference
+  beside ``plan_outline`` (the service's path: the compiled kernel up to
+  ``KERNEL_MAX_POINTS`` points, the reference beyond);
 * ``point_clouds``: the same on 10^3, 10^4, 10^5 uniform random points in a square;
 * ``service_latency``: round trip of ``/plan_orientation`` through DDS (planner node in its own
   process) beside the trivial ``/planner/ping`` (std_srvs/Trigger) in the same run
@@ -28,6 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from orienter_nodes.geometry import shapes  # noqa: E402
 from orienter_nodes.geometry.hull import convex_hull  # noqa: E402
+from orienter_nodes.planning.fast_plan import plan_outline  # noqa: E402
 from orienter_nodes.planning.orient import plan_orientation  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / 'results' / 'plan_orientation.md'
@@ -48,17 +51,28 @@ def time_calls(fn, repeats: int) -> tuple[float, float]:
 
 
 def table(title: str, rows: list[dict], size_label: str) -> str:
-    """Markdown table: size, median, p95, ratio of the median to the previous size's, extras."""
+    """Markdown table: size, reference median and p95, ratio of the median to the previous
+    size's, the compiled path's median and its speed-up, hull size, plan length."""
     lines = [f'### {title}', '',
-             f'| {size_label} | median (ms) | p95 (ms) | ratio to previous | hull | plan length |',
-             '|---:|---:|---:|---:|---:|---:|']
+             f'| {size_label} | reference median (ms) | reference p95 (ms) | ratio to previous '
+             '| compiled median (ms) | speed-up | hull | plan length |',
+             '|---:|---:|---:|---:|---:|---:|---:|---:|']
     previous = None
     for row in rows:
         ratio = '' if previous is None else f"{row['median'] / previous:.2f}"
         lines.append(f"| {row['size']} | {row['median']:.3f} | {row['p95']:.3f} | {ratio} | "
+                     f"{row['compiled']:.4f} | {row['median'] / row['compiled']:.2g}x | "
                      f"{row['hull']} | {row['length']} |")
         previous = row['median']
     return '\n'.join(lines) + '\n'
+
+
+def compiled_time(points, repeats: int) -> float:
+    """Median ms of ``plan_outline`` (the service's path) on ``points`` given as coordinate lists:
+    the compiled kernel up to ``KERNEL_MAX_POINTS`` points, beyond it the reference plus the
+    conversion of the lists to an array (which the service does for any outline)."""
+    xs, ys = np.asarray(points)[:, 0].tolist(), np.asarray(points)[:, 1].tolist()
+    return time_calls(lambda: plan_outline(xs, ys), repeats)[0]
 
 
 def hull_sizes(args) -> tuple[str, dict]:
@@ -70,8 +84,9 @@ def hull_sizes(args) -> tuple[str, dict]:
         samples = [time_calls(lambda p=p: plan_orientation(p), args.repeats) for p in polys]
         median = statistics.median(s[0] for s in samples)
         p95 = statistics.median(s[1] for s in samples)
+        compiled = statistics.median(compiled_time(p, args.repeats) for p in polys)
         lengths = sorted({plan_orientation(p).length for p in polys})
-        rows.append({'size': n, 'median': median, 'p95': p95, 'hull': n,
+        rows.append({'size': n, 'median': median, 'p95': p95, 'compiled': compiled, 'hull': n,
                      'length': '-'.join(map(str, (lengths[0], lengths[-1])))
                      if len(lengths) > 1 else lengths[0]})
         medians[('hull_sizes', n)] = median
@@ -87,7 +102,9 @@ def point_clouds(args) -> tuple[str, dict]:
     for m in args.points:
         cloud = rng.random((m, 2)) * 0.04
         median, p95 = time_calls(lambda: plan_orientation(cloud), args.repeats)
-        rows.append({'size': m, 'median': median, 'p95': p95, 'hull': len(convex_hull(cloud)),
+        rows.append({'size': m, 'median': median, 'p95': p95,
+                     'compiled': compiled_time(cloud, args.repeats),
+                     'hull': len(convex_hull(cloud)),
                      'length': plan_orientation(cloud).length})
         medians[('point_clouds', m)] = median
     text = table(f'In-process plan time by input size (uniform random points, {args.repeats} '
@@ -96,21 +113,33 @@ def point_clouds(args) -> tuple[str, dict]:
 
 
 def service_latency(args) -> tuple[str, dict]:
-    """DDS round trip of the plan service against a trivial service, same node, same run."""
+    """DDS round trip of the plan service against a trivial service, same node, same run; then
+    the message floor: the same request answered by a handler that does nothing."""
     if args.no_dds:
         return '', {}
     import dds_latency
     rows = dds_latency.measure(sizes=(8, 32, 128), calls=args.dds_calls, progress=None)
+    floor = dds_latency.measure_message_floor(32, calls=args.dds_calls, progress=None)
     ratios = {}
     for label, _, _, ratio in rows:
         if label.startswith('plan_orientation'):
             n = int(label.split()[1].split('-')[0])
             kind = 'new_part' if label.endswith('new part') else 'same_part'
             ratios[(f'service_p50_ratio_{kind}', n)] = ratio
+    (_, base, _, _), (_, null, _, null_ratio), (_, real, _, real_ratio) = floor
     text = ('### Service round trip through DDS (planner node in its own process)\n\n'
             'New part: every call plans a different random part (the planner computes every '
             'plan). Same part: one part asked for again, answered from the plan cache '
-            '(parameter plan_cache_size).\n\n' + dds_latency.table(rows) + '\n')
+            '(parameter plan_cache_size). Every round calls each case once, in a shuffled '
+            'order.\n\n' + dds_latency.table(rows) + '\n\n'
+            '### Message floor (bench/message_floor_server.py: three services in one process)\n\n'
+            'The same PlanOrientation request answered by a handler that never reads it: what '
+            'rclpy spends converting a 32-point geometry_msgs/Polygon (one Python Point32 per '
+            'vertex) and the response, before any planning.\n\n' + dds_latency.table(floor)
+            + f'\n\nMessage conversion: {null_ratio - 1:.2f}x of the trivial round trip '
+            f'({null - base:.3f} ms); the planner\'s share: {real_ratio - null_ratio:.2f}x '
+            f'({real - null:.3f} ms).\n')
+    ratios[('message_floor_ratio', 32)] = null_ratio
     return text, ratios
 
 

@@ -7,7 +7,8 @@
 #     (tools/fix_ros_wheel_cmake.py) and catkin_pkg's maintainer e-mail check (package.xml files
 #     carry a valid address);
 #  4. msg_schemas/ (ament_cmake package orienter_interfaces) built and installed into .venv;
-#  5. orienter_nodes installed (editable) into .venv.
+#  5. orienter_nodes installed (editable) into .venv, which compiles its one C extension (the
+#     planner kernel, orienter_nodes/planning/_squeeze_kernel.c) with the system gcc.
 # Each step is skipped when the inputs it depends on have not changed (stamp files hold hashes), so
 # a second run takes a few seconds.
 set -euo pipefail
@@ -69,8 +70,9 @@ if ! up_to_date interfaces "$iface_hash"; then
   mark interfaces "$iface_hash"
 fi
 
-# 5. the ament_python package itself (editable: source changes need no reinstall)
-pkg_hash=$(cd "$root" && hash_of setup.py package.xml)
+# 5. the ament_python package itself (editable: Python changes need no reinstall; the compiled
+#    planner kernel is rebuilt whenever its C source changes)
+pkg_hash=$(cd "$root" && hash_of setup.py package.xml orienter_nodes/planning/_squeeze_kernel.c)
 if ! up_to_date package "$pkg_hash"; then
   say 'installing orienter_nodes (editable)'
   "$py" -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation \

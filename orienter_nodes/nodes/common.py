@@ -127,14 +127,20 @@ def fail(response, message: str):
     return response
 
 
-def polygon_to_array(polygon, what: str = 'outline', max_points: int | None = None) -> np.ndarray:
-    """Convert a ``geometry_msgs/Polygon`` to an (n, 2) float64 array, bounding its size first."""
-    n = len(polygon.points)
+def polygon_coordinates(polygon, what: str = 'outline',
+                        max_points: int | None = None) -> tuple[list[float], list[float]]:
+    """The x and y coordinates of a ``geometry_msgs/Polygon`` as lists, bounding its size first."""
+    points = polygon.points
+    n = len(points)
     if max_points is not None and n > max_points:
         raise InputError(f'the {what} has {n} points; at most {max_points} are accepted '
                          '(parameter max_outline_points)')
-    points = polygon.points
-    return np.array([[p.x for p in points], [p.y for p in points]], dtype=np.float64).T.copy()
+    return [p.x for p in points], [p.y for p in points]
+
+
+def polygon_to_array(polygon, what: str = 'outline', max_points: int | None = None) -> np.ndarray:
+    """Convert a ``geometry_msgs/Polygon`` to an (n, 2) float64 array, bounding its size first."""
+    return np.array(polygon_coordinates(polygon, what, max_points), dtype=np.float64).T.copy()
 
 
 def check_finite(value: float, name: str, low: float = -math.inf, high: float = math.inf) -> float:

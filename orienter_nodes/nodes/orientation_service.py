@@ -1,4 +1,9 @@
-"""The ``plan_orientation`` service: a thin wrapper around ``planning.orient.plan_orientation``."""
+"""The ``plan_orientation`` service: a thin wrapper around ``planning.fast_plan.plan_outline``.
+
+``plan_outline`` is ``planning.orient.plan_orientation`` on the outline's hull, answered by the
+compiled kernel for outlines of up to ``KERNEL_MAX_POINTS`` (1024) points (by the reference
+pipeline otherwise, and for every request it must refuse with a reason).
+"""
 
 from __future__ import annotations
 
@@ -8,11 +13,9 @@ import math
 from orienter_interfaces.srv import PlanOrientation
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.hull import convex_hull
 from orienter_nodes.nodes.common import (
-    check_finite, fail, guarded, LruCache, Param, polygon_to_array, ServiceHandler)
-from orienter_nodes.planning.orient import plan_orientation
-from orienter_nodes.planning.squeeze import SqueezeFunction
+    check_finite, fail, guarded, LruCache, Param, polygon_coordinates, ServiceHandler)
+from orienter_nodes.planning.fast_plan import plan_outline
 
 PARAMS = (
     Param('max_outline_points', 100_000,
@@ -44,11 +47,11 @@ class _OrientationHandler(ServiceHandler):
         super().__init__(node, params)
         self.cache = LruCache(params['plan_cache_size'])
 
-    def _plan(self, points, tol):
-        hull = convex_hull(points, max_points=self.params['max_outline_points'],
-                           max_vertices=self.params['max_hull_vertices'])
-        squeeze = SqueezeFunction(hull, symmetry_tol=self.params['symmetry_tolerance'])
-        return plan_orientation(squeeze, angle_tolerance=tol), len(hull)
+    def _plan(self, xs, ys, tol):
+        return plan_outline(xs, ys, angle_tolerance=tol,
+                            symmetry_tol=self.params['symmetry_tolerance'],
+                            max_points=self.params['max_outline_points'],
+                            max_vertices=self.params['max_hull_vertices'])
 
     @guarded(fail)
     def handle(self, request, response):
@@ -60,11 +63,12 @@ class _OrientationHandler(ServiceHandler):
                              + ', '.join(repr(a) for a in SUPPORTED_ACTIONS))
         tol = check_finite(request.angular_tolerance, 'angular_tolerance',
                            0.0, self.params['max_angular_tolerance'])
-        points = polygon_to_array(request.part.outline, f"outline of part '{request.part.name}'",
-                                  self.params['max_outline_points'])
+        xs, ys = polygon_coordinates(request.part.outline,
+                                     f"outline of part '{request.part.name}'",
+                                     self.params['max_outline_points'])
         # Refusals are not cached: the InputError propagates before anything is stored.
         plan, hull_vertices = self.cache.get_or_compute(
-            (points.tobytes(), tol), lambda: self._plan(points, tol))
+            (tuple(xs), tuple(ys), tol), lambda: self._plan(xs, ys, tol))
         # The plan's fields are already Python floats (OrientationPlan); array('d') is what the
         # message stores, so the setters take it as it is.
         response.success = True

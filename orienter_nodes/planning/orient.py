@@ -6,13 +6,15 @@ An interval Phi = [b, c) is a run of consecutive steps of Gamma; its image Gamma
 1. Phi_1 <- the widest single step;
 2. while |Phi_i| < T: Phi_{i+1} <- the widest interval with |Gamma(Phi_{i+1})| < |Phi_i|;
 
+(widths within ANGLE_TOL of the widest tie, and the first such interval is taken)
+
 and it is complete and optimal (its plan is the shortest; rao.md 3.1, Thm 14 for A').  A run of
 more than the m steps of one period has an image of at least T, so runs are at most m long and
 Phi_N, m steps wide, is exactly T.
 
 Each iteration is vectorised: the image of the run from step i to step j is A[j] - A[i] with A the
 unwrapped fixed points, so for every start i the furthest admissible end is one ``searchsorted``
-of A[i] + |Phi_i| in A; the widest run is then an ``argmax``.
+of A[i] + |Phi_i| in A; the widest run is then one ``argmax`` (``_widest``).
 
 Plan recovery is eq. 3.1 [Gol92], with phi_j the left end of Phi_j:
 beta_N = 0,
@@ -173,7 +175,7 @@ def _algorithm_a(steps: _StepArrays, tol: float) -> list[tuple[int, int]] | None
     a_ext, c_ext = steps.fixed_ext, steps.ends_ext
     period = steps.period
     need = max(2.0 * tol, STRICT_SLACK)
-    first = int(np.argmax(c - b))
+    first = _widest(c - b)
     stages = [(first, first)]
     width = c[first] - b[first]
     while width < period - ANGLE_TOL:
@@ -182,12 +184,22 @@ def _algorithm_a(steps: _StepArrays, tol: float) -> list[tuple[int, int]] | None
         end = np.searchsorted(a_ext, a + (width - need), side='right') - 1
         np.minimum(end, steps.last_in_period, out=end)
         widths = c_ext[end] - b
-        best = int(np.argmax(widths))
+        best = _widest(widths)
         if widths[best] <= width + ANGLE_TOL:
             return None
         stages.append((best, int(end[best])))
         width = widths[best]
     return stages
+
+
+def _widest(widths: np.ndarray) -> int:
+    """Index of the widest entry; entries within ``ANGLE_TOL`` of it tie and the first wins.
+
+    A symmetric part has exactly equal widths, which round-off orders at random; reading them as
+    ties makes the plan independent of the last bit of the transcendental functions (numpy's and
+    libm's, used by the compiled kernel, differ there).
+    """
+    return int(np.argmax(widths >= widths.max() - ANGLE_TOL))
 
 
 def _recover_plan(steps: _StepArrays, stages: list[tuple[int, int]],

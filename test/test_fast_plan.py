@@ -1,0 +1,175 @@
+"""The compiled planner (``planning.fast_plan`` / ``_squeeze_kernel``) against the reference.
+
+``plan_outline`` must give the reference pipeline's plan (convex_hull -> SqueezeFunction ->
+plan_orientation) on every input, and the reference's worded ``InputError`` wherever the kernel
+declines.  The kernel's transcendental functions are libm's, not numpy's, so floats agree to
+round-off, not bit for bit: angles are compared modulo 2 pi within 1e-9 rad (an angle of
+2 pi - 1e-15 from one side is 0.0 from the other), everything discrete exactly.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry import shapes
+from orienter_nodes.planning import _squeeze_kernel
+from orienter_nodes.planning.fast_plan import KERNEL_MAX_POINTS, plan_outline, reference_plan
+from orienter_nodes.planning.orient import apply_plan
+from orienter_nodes.planning.squeeze import SqueezeFunction
+
+TWO_PI = 2 * math.pi
+ANGLE_ATOL = 1e-9
+FLOAT32_SYMMETRY_TOL = 1e-5      # the planner node's default symmetry_tolerance
+
+grid_outlines = st.lists(st.tuples(st.integers(-5, 5), st.integers(-5, 5)), min_size=3,
+                         max_size=40)
+
+
+def as_float32(points):
+    """An outline as it arrives in a geometry_msgs/Polygon (Point32: float32)."""
+    return np.asarray(points, dtype=np.float32).astype(np.float64)
+
+
+def both_ways(points, **kw):
+    """(kernel answer, reference answer): each (plan, hull vertices) or the InputError text."""
+    pts = np.asarray(points, dtype=np.float64)
+    out = []
+    for planner in (lambda: plan_outline(pts[:, 0].tolist(), pts[:, 1].tolist(), **kw),
+                    lambda: reference_plan(pts, **kw)):
+        try:
+            out.append(planner())
+        except InputError as exc:
+            out.append(str(exc))
+    return out
+
+
+def assert_angles_close(a, b):
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    assert a.shape == b.shape
+    gap = np.abs(np.remainder(a - b + math.pi, TWO_PI) - math.pi)
+    assert (gap <= ANGLE_ATOL).all(), (a, b)
+
+
+def assert_same_plan(fast, reference):
+    if isinstance(fast, str) or isinstance(reference, str):
+        assert fast == reference
+        return
+    (plan, hull_vertices), (expected, expected_vertices) = fast, reference
+    assert hull_vertices == expected_vertices
+    assert plan.length == expected.length
+    assert plan.period == pytest.approx(expected.period, abs=1e-12)
+    assert_angles_close(plan.gripper_angles, expected.gripper_angles)
+    assert_angles_close(plan.final_orientations, expected.final_orientations)
+    assert plan.final_width == pytest.approx(expected.final_width, rel=1e-12)
+    assert plan.margins[0] == expected.margins[0] == math.inf
+    np.testing.assert_allclose(plan.margins[1:], expected.margins[1:], atol=ANGLE_ATOL)
+    assert_angles_close(plan.intervals, expected.intervals)
+    assert_angles_close(plan.images, expected.images)
+    assert plan.angle_tolerance == expected.angle_tolerance
+
+
+@settings(max_examples=200)
+@given(st.integers(3, 64), st.integers(0, 2**32 - 1), st.booleans())
+def test_kernel_equals_reference_on_random_parts(n, seed, float32):
+    poly = shapes.random_convex_polygon(n, np.random.default_rng(seed), 0.03)
+    points = as_float32(poly) if float32 else poly
+    tol = FLOAT32_SYMMETRY_TOL if float32 else 1e-9
+    fast, reference = both_ways(points, symmetry_tol=tol)
+    assert not isinstance(fast, str), fast
+    assert_same_plan(fast, reference)
+
+
+@settings(max_examples=200)
+@given(grid_outlines, st.sampled_from([1.0, 1e-3, -7.0]))
+def test_kernel_equals_reference_on_degenerate_grids(points, scale):
+    """Repeats, collinear runs, zero area, symmetric and unilaterally unstable parts."""
+    assert_same_plan(*both_ways(np.asarray(points, dtype=np.float64) * scale))
+
+
+@pytest.mark.parametrize('m', [10, 100, 1000, KERNEL_MAX_POINTS])
+def test_kernel_equals_reference_on_point_clouds(m):
+    rng = np.random.default_rng(m)
+    for _ in range(10):
+        assert_same_plan(*both_ways(rng.random((m, 2)) * 0.04))
+
+
+@pytest.mark.parametrize('name, outline', sorted(shapes.default_part_set().items()))
+def test_kernel_equals_reference_on_default_parts(name, outline):
+    assert_same_plan(*both_ways(as_float32(outline), symmetry_tol=FLOAT32_SYMMETRY_TOL))
+
+
+@pytest.mark.parametrize('k', range(3, 17))
+def test_regular_polygons_one_squeeze_from_the_kernel(k):
+    """Exact ties (all steps equally wide) resolve the same way in both (``orient._widest``)."""
+    fast, reference = both_ways(as_float32(shapes.regular_polygon(k, 0.02)),
+                                symmetry_tol=FLOAT32_SYMMETRY_TOL)
+    assert fast[0].length == 1
+    assert fast[0].period == pytest.approx(TWO_PI / (k * (1 + k % 2)))
+    assert_same_plan(fast, reference)
+
+
+@settings(max_examples=60)
+@given(st.integers(3, 16), st.integers(0, 2**32 - 1), st.floats(0.0, 0.2))
+def test_kernel_equals_reference_with_angle_tolerance(n, seed, tol):
+    """Feasible tolerances give the same plan; infeasible ones the reference's worded refusal."""
+    poly = shapes.random_convex_polygon(n, np.random.default_rng(seed), 0.03)
+    assert_same_plan(*both_ways(poly, angle_tolerance=tol))
+
+
+@settings(max_examples=60)
+@given(st.integers(3, 32), st.integers(0, 2**32 - 1))
+def test_kernel_plan_orients_from_every_start(n, seed):
+    """The kernel's plan, executed on the reference Gamma, leaves one orientation mod T."""
+    poly = as_float32(shapes.random_convex_polygon(n, np.random.default_rng(seed), 0.03))
+    plan, _ = plan_outline(poly[:, 0].tolist(), poly[:, 1].tolist(),
+                           symmetry_tol=FLOAT32_SYMMETRY_TOL)
+    squeeze = SqueezeFunction.from_outline(poly, symmetry_tol=FLOAT32_SYMMETRY_TOL)
+    starts = np.linspace(0.0, TWO_PI, 720, endpoint=False)
+    final = np.mod(apply_plan(squeeze, plan.gripper_angles, starts) - plan.gripper_angles[-1],
+                   TWO_PI)
+    assert_angles_close(np.remainder(final - final[0] + plan.period / 2, plan.period),
+                        np.full(len(final), plan.period / 2))
+
+
+@pytest.mark.parametrize('xs, ys, reason', [
+    ([], [], 'only 0 point'),
+    ([0.0, 1.0], [0.0, 1.0], 'only 2 point'),
+    ([0.0, 1.0, 2.0], [0.0, 1.0, 2.0], 'lie on one line'),
+    ([0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 0.0], 'distinct point'),
+    ([0.0, 1.0, math.nan], [0.0, 0.0, 1.0], 'not finite'),
+    ([0.0, 1.0, 0.0], [0.0, 0.0, math.inf], 'not finite'),
+    ([0.0, 1.0, 0.0], [0.0, 0.0], '3 x but 2 y'),
+])
+def test_bad_outlines_get_the_reference_reason(xs, ys, reason):
+    if len(xs) == len(ys) >= 3:
+        assert _squeeze_kernel.plan(xs, ys, 1e-9, 0.0, 1024) is None     # the kernel declines
+    with pytest.raises(InputError, match=reason):
+        plan_outline(xs, ys)
+
+
+def test_limits_are_the_reference_limits():
+    poly = shapes.random_convex_polygon(40, np.random.default_rng(3), 0.03)
+    xs, ys = poly[:, 0].tolist(), poly[:, 1].tolist()
+    with pytest.raises(InputError, match='at most 16 are allowed'):
+        plan_outline(xs, ys, max_vertices=16)
+    with pytest.raises(InputError, match='at most 20 are allowed'):
+        plan_outline(xs, ys, max_points=20)
+
+
+def test_infeasible_tolerance_is_worded_by_the_reference():
+    rect = np.array(shapes.rectangle(2.0, 1.0), dtype=np.float64)
+    assert _squeeze_kernel.plan(rect[:, 0].tolist(), rect[:, 1].tolist(), 1e-9, 0.5, 1024) is None
+    with pytest.raises(InputError, match='largest tolerance that works'):
+        plan_outline(rect[:, 0].tolist(), rect[:, 1].tolist(), angle_tolerance=0.5)
+
+
+def test_non_numbers_are_refused_with_a_reason():
+    with pytest.raises(TypeError):
+        _squeeze_kernel.plan([0.0, 1.0, 'x'], [0.0, 0.0, 1.0], 1e-9, 0.0, 1024)
+    with pytest.raises(TypeError):
+        _squeeze_kernel.plan(None, [0.0], 1e-9, 0.0, 1024)
+    with pytest.raises(InputError, match='could not be read as numbers'):
+        plan_outline([0.0, 1.0, 'x'], [0.0, 0.0, 1.0])
