@@ -11,6 +11,9 @@
   <maintainer email="maintainers@orienter.dev">orienter maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- the planner kernel (orienter_nodes/planning/_squeeze_kernel.c) is a C extension -->
+  <build_depend>python3-dev</build_depend>
+
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
