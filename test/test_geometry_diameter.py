@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import given, reject, settings, strategies as st
 
 from orienter_nodes.geometry import shapes
 from orienter_nodes.geometry.diameter import DiameterFunction
@@ -24,11 +24,12 @@ def brute_width(vertices, phi):
     return y.max(axis=1) - y.min(axis=1)
 
 
-def hull_or_none(points):
+def grid_hull(points):
+    """The hull of a grid draw; degenerate draws (no hull) are discarded, not counted as passes."""
     try:
         return convex_hull(points)
     except ValueError:
-        return None
+        reject()
 
 
 def symmetrization(hull):
@@ -52,9 +53,7 @@ def test_exact_pieces_equal_brute_force_projection(poly):
 @settings(max_examples=60)
 @given(grid_hulls)
 def test_exact_pieces_on_degenerate_grid_polygons(points):
-    hull = hull_or_none(points)
-    assume(hull is not None)   # degenerate draws are discarded, not counted as passes
-    d = DiameterFunction(hull)
+    d = DiameterFunction(grid_hull(points))
     np.testing.assert_allclose(d(PHI), brute_width(points, PHI), rtol=0, atol=1e-11)
 
 
@@ -100,7 +99,8 @@ def local_extrema_by_dense_scan(d, samples=200_000):
 def test_extrema_alternate_and_match_a_dense_scan(poly):
     d = DiameterFunction(convex_hull(poly))
     mins, maxs = d.minima(), d.maxima()
-    assert 1 <= len(mins) == len(maxs) <= len(poly)
+    assert len(mins) == len(maxs), 'as many minima as maxima'
+    assert len(mins) >= 1 and len(mins) <= len(poly), 'at least one, at most n minima'
     both = np.sort(np.concatenate([mins, maxs]))
     kinds = np.isin(both, mins)
     assert np.all(kinds[1:] != kinds[:-1]), 'minima and maxima alternate'
@@ -155,8 +155,7 @@ def test_lemma2_minima_plus_kinks(name, outline, n_minus_p):
 @settings(max_examples=60)
 @given(grid_hulls)
 def test_lemma2_on_grid_polygons(points):
-    hull = hull_or_none(points)
-    assume(hull is not None)   # degenerate draws are discarded, not counted as passes
+    hull = grid_hull(points)
     d = DiameterFunction(hull)
     assert len(d.minima()) + len(d.kinks()) == len(hull) - parallel_pairs(hull)
 

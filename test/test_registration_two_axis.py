@@ -32,7 +32,8 @@ def test_pose_bound_centring_and_stability(seed, n, beta, alpha):
     centre = rng.normal(size=2)
     grasp = two_axis_poses(part, beta, alpha, centre=centre)
     poses = grasp.pose_array()
-    assert 1 <= len(poses) <= 4 * n                            # App. B bound
+    assert len(poses) >= 1, 'a grasp ends in at least one pose'
+    assert len(poses) <= 4 * n                                 # App. B bound
     assert len(poses) <= 2 * n                                 # this model: one per step
     assert sum(p.fraction for p in grasp.poses) == pytest.approx(1.0)
     psi = poses[:, 2]

@@ -157,16 +157,24 @@ def _segments_cross(p1, p2, q1, q2) -> np.ndarray:
             & (orient(q1, q2, p1) * orient(q1, q2, p2) < 0))
 
 
+def _finite_rows(values, columns: int, expected: str, not_finite: str) -> np.ndarray:
+    """``values`` as a float (n, columns) array of finite numbers, else InputError: ``expected``
+    (with the shape when it is the wrong one) or ``not_finite``."""
+    try:
+        arr = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(expected) from None
+    if arr.ndim != 2 or arr.shape[1] != columns:
+        raise InputError(f'{expected}; got shape {arr.shape}')
+    if not np.all(np.isfinite(arr)):
+        raise InputError(not_finite)
+    return arr
+
+
 def validate_outline(outline, *, max_vertices: int = MAX_VERTICES) -> np.ndarray:
     """Check a part outline (simple polygon, any winding) and return it as a CCW (n, 2) array."""
-    try:
-        pts = np.asarray(outline, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError('the outline must be a list of (x, y) points') from None
-    if pts.ndim != 2 or pts.shape[1] != 2:
-        raise InputError(f'the outline must be a list of (x, y) points; got shape {pts.shape}')
-    if not np.all(np.isfinite(pts)):
-        raise InputError('the outline contains a NaN or infinite coordinate')
+    pts = _finite_rows(outline, 2, 'the outline must be a list of (x, y) points',
+                       'the outline contains a NaN or infinite coordinate')
     if len(pts) > max_vertices:
         raise InputError(f'the outline has {len(pts)} vertices; at most {max_vertices} allowed')
     scale = float(np.ptp(pts, axis=0).max()) if len(pts) else 0.0
@@ -191,14 +199,8 @@ def validate_outline(outline, *, max_vertices: int = MAX_VERTICES) -> np.ndarray
 
 def validate_poses(poses, *, max_poses: int = MAX_POSES, scale: float = 1.0) -> np.ndarray:
     """Check k poses (rows x, y, psi); refuse fewer than 2, more than max_poses, or duplicates."""
-    try:
-        arr = np.asarray(poses, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError('the poses must be a list of (x, y, psi) triples') from None
-    if arr.ndim != 2 or arr.shape[1] != 3:
-        raise InputError(f'the poses must be a list of (x, y, psi) triples; got shape {arr.shape}')
-    if not np.all(np.isfinite(arr)):
-        raise InputError('a pose contains a NaN or infinite value')
+    arr = _finite_rows(poses, 3, 'the poses must be a list of (x, y, psi) triples',
+                       'a pose contains a NaN or infinite value')
     if len(arr) < 2:
         raise InputError(f'{len(arr)} pose given; a registration mark needs at least 2 poses '
                          'to tell apart')
