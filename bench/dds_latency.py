@@ -112,14 +112,14 @@ def measure(sizes=(8, 32, 128), calls=300, domain_id=None, progress=print, seed=
 
 def measure_message_floor(n=32, calls=300, domain_id=None, progress=print, seed=0):
     """Trivial, a PlanOrientation handler that does nothing, and the real service, in one
-    process (bench/message_floor_server.py): rows as ``measure``. The second row is what rclpy's
-    message conversion costs; the third minus the second is the planner's share."""
+    planner node (bench/message_floor_server.py): rows as ``measure``. The second row is what
+    rclpy's message conversion costs; the third minus the second is the planner's share."""
     def body(node):
         from orienter_interfaces.srv import PlanOrientation
         from std_srvs.srv import Trigger
         fresh = _random_requests(n, calls + 20, np.random.default_rng(2))
         cases = {
-            TRIVIAL: (node.create_client(Trigger, '/null_ping'), lambda i: Trigger.Request()),
+            TRIVIAL: (node.create_client(Trigger, '/planner/ping'), lambda i: Trigger.Request()),
             f'PlanOrientation {n}-gon, handler does nothing': (
                 node.create_client(PlanOrientation, '/null_plan_orientation'), fresh.__getitem__),
             f'plan_orientation {n}-gon, new part': (

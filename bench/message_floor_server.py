@@ -1,13 +1,12 @@
 #!/usr/bin/env python3
 """Bench-only node: what a PlanOrientation round trip costs before any planning.
 
-Hosts, in one process and on one executor (as the planner node does):
+The planner node itself (``PlannerNode``: ``/plan_orientation``, ``/planner/ping`` and the other
+plan services, parameters from ``config/planner.yaml``) plus one more service on the same
+executor:
 
-* ``/plan_orientation``: the real service (``orientation_service.register``, its parameters from
-  ``config/planner.yaml``);
 * ``/null_plan_orientation``: the same request and response types, answered with a fixed plan
-  without reading the request: the cost of rclpy converting the messages and nothing else;
-* ``/null_ping`` (std_srvs/Trigger): the trivial service.
+  without reading the request: the cost of rclpy converting the messages and nothing else.
 
 Started by ``bench/dds_latency.py`` (section "message floor"); Ctrl-C stops it.
 """
@@ -20,21 +19,17 @@ import sys
 from array import array
 
 from orienter_interfaces.srv import PlanOrientation
-from rclpy.node import Node
-from std_srvs.srv import Trigger
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 
-from orienter_nodes.nodes import orientation_service  # noqa: E402
-from orienter_nodes.nodes.common import declare_parameters, spin_node  # noqa: E402
+from orienter_nodes.nodes.common import spin_node  # noqa: E402
+from orienter_nodes.nodes.planner_node import PlannerNode  # noqa: E402
 
 
-class MessageFloorNode(Node):
+class MessageFloorNode(PlannerNode):
     def __init__(self) -> None:
-        super().__init__('planner')          # the planner's name: config/planner.yaml applies
-        orientation_service.register(self, declare_parameters(self, orientation_service.PARAMS))
+        super().__init__()
         self.create_service(PlanOrientation, 'null_plan_orientation', self._null_plan)
-        self.create_service(Trigger, 'null_ping', self._ping)
 
     @staticmethod
     def _null_plan(request, response):
@@ -48,12 +43,6 @@ class MessageFloorNode(Node):
         response.step_margins = array('d', [math.inf, 0.1])
         response.hull_vertices = 32
         response.message = "part '32-gon': 2 squeeze(s), period 180.00 deg, final width 0.0231 m"
-        return response
-
-    @staticmethod
-    def _ping(request, response):
-        response.success = True
-        response.message = 'planner ready'
         return response
 
 

@@ -14,7 +14,8 @@ by appending to ``SECTIONS``):
   (``bench/dds_latency.py``).
 
 Targets (issue 2 acceptance): a 64-vertex hull in under 1 ms, a 10^5-point input in under 100 ms
-(medians), and the service's p50 for a 32-vertex part within 1.5x the trivial service's.  The exit status is 1 when a target is missed (``--no-check`` to report only).
+(medians), and the service's p50 for a 32-vertex part within 1.5x the trivial service's. The
+exit status is 1 when a target is missed (``--no-check`` to report only).
 Writes the tables to ``bench/results/plan_orientation.md``.
 """
 
@@ -132,7 +133,8 @@ def service_latency(args) -> tuple[str, dict]:
             'plan). Same part: one part asked for again, answered from the plan cache '
             '(parameter plan_cache_size). Every round calls each case once, in a shuffled '
             'order.\n\n' + dds_latency.table(rows) + '\n\n'
-            '### Message floor (bench/message_floor_server.py: three services in one process)\n\n'
+            '### Message floor (bench/message_floor_server.py: the planner node plus a no-op '
+            'service)\n\n'
             'The same PlanOrientation request answered by a handler that never reads it: what '
             'rclpy spends converting a 32-point geometry_msgs/Polygon (one Python Point32 per '
             'vertex) and the response, before any planning.\n\n' + dds_latency.table(floor)
