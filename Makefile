@@ -19,8 +19,12 @@ demo: setup  ## run the whole cell on the default config (config/cell.yaml)
 test: setup  ## run every test (unit, property, integration over DDS)
 	$(PY) -m pytest
 
+# The benchmark scripts; bench/dds_latency.py (run by plan_orientation.py) and
+# bench/message_floor_server.py (a node it starts) are parts of them, not benchmarks of their own.
+BENCHES := plan_orientation gripper_sim recognition registration swarm swarm_heuristics
+
 bench: setup  ## run the benchmarks; tables go to bench/results/
-	@for b in bench/*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+	@for b in $(BENCHES); do echo "== bench/$$b.py"; $(PY) bench/$$b.py || exit 1; done
 
 clean:  ## remove the build tree (keeps .venv)
 	rm -rf build out .pytest_cache
