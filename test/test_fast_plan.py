@@ -15,6 +15,8 @@ from hypothesis import given, settings, strategies as st
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry import shapes
+from orienter_nodes.geometry.hull import MAX_VERTICES
+from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.planning import _squeeze_kernel
 from orienter_nodes.planning.fast_plan import KERNEL_MAX_POINTS, plan_outline, reference_plan
 from orienter_nodes.planning.orient import apply_plan
@@ -34,15 +36,24 @@ def as_float32(points):
 
 
 def both_ways(points, **kw):
-    """(kernel answer, reference answer): each (plan, hull vertices) or the InputError text."""
+    """(kernel answer, reference answer): each (plan, hull vertices) or the InputError text.
+
+    Up to ``KERNEL_MAX_POINTS`` points the compiled kernel must answer exactly where the
+    reference plans (``plan_outline`` would hide a kernel that declines by falling back).
+    """
     pts = np.asarray(points, dtype=np.float64)
+    xs, ys = pts[:, 0].tolist(), pts[:, 1].tolist()
     out = []
-    for planner in (lambda: plan_outline(pts[:, 0].tolist(), pts[:, 1].tolist(), **kw),
-                    lambda: reference_plan(pts, **kw)):
+    for planner in (lambda: plan_outline(xs, ys, **kw), lambda: reference_plan(pts, **kw)):
         try:
             out.append(planner())
         except InputError as exc:
             out.append(str(exc))
+    if len(xs) <= KERNEL_MAX_POINTS:
+        answered = _squeeze_kernel.plan(xs, ys, kw.get('symmetry_tol', ANGLE_TOL),
+                                        kw.get('angle_tolerance', 0.0), MAX_VERTICES)
+        assert (answered is not None) == (not isinstance(out[1], str)), \
+            'the kernel answers exactly where the reference plans'
     return out
 
 

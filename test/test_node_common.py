@@ -1,40 +1,14 @@
-"""The shared node glue: LRU plan cache, parameter descriptors, polygon conversion."""
+"""The shared node glue: parameter descriptors, polygon conversion; the orientation service's
+plan cache."""
 
 import numpy as np
 import pytest
+from orienter_interfaces.srv import PlanOrientation
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.nodes.common import LruCache, Param, polygon_msg, polygon_to_array
-
-
-def test_lru_cache_computes_once_and_evicts_the_least_recent():
-    calls = []
-    cache = LruCache(2)
-
-    def get(key):
-        return cache.get_or_compute(key, lambda: calls.append(key) or key * 10)
-
-    assert [get(1), get(2), get(1)] == [10, 20, 10]
-    assert calls == [1, 2]
-    get(3)                        # evicts 2, the least recently used
-    assert get(1) == 10 and calls == [1, 2, 3]
-    get(2)
-    assert calls == [1, 2, 3, 2]
-    assert (cache.hits, cache.misses) == (2, 4)
-
-
-def test_lru_cache_of_size_zero_always_computes_and_errors_are_not_stored():
-    cache = LruCache(0)
-    assert [cache.get_or_compute('k', lambda: object()) is not None for _ in range(2)] == [True] * 2
-    failing = LruCache(4)
-
-    def boom():
-        raise InputError('bad part')
-
-    for _ in range(2):
-        with pytest.raises(InputError):
-            failing.get_or_compute('k', boom)
-    assert failing.misses == 2 and failing.hits == 0
+from orienter_nodes.geometry import shapes
+from orienter_nodes.nodes import orientation_service
+from orienter_nodes.nodes.common import Param, part_msg, polygon_msg, polygon_to_array
 
 
 def test_polygon_round_trip_and_size_bound():
@@ -53,3 +27,55 @@ def test_parameter_descriptors_carry_ranges():
     i = Param('n', 3, 'count', 1, 9).descriptor()
     assert (i.integer_range[0].from_value, i.integer_range[0].to_value) == (1, 9)
     assert not Param('flag', True, 'b', 0, 1).descriptor().integer_range
+
+
+class _SilentNode:
+    """Stands in for the rclpy node: the handler only asks it for a logger."""
+
+    def get_logger(self):
+        return self
+
+    def debug(self, message):
+        pass
+
+    warning = error = debug
+
+
+def _orientation_handler(cache_size):
+    params = {p.name: p.default for p in orientation_service.PARAMS}
+    params['plan_cache_size'] = cache_size
+    return orientation_service._OrientationHandler(_SilentNode(), params)
+
+
+def _plan_request(outline):
+    return PlanOrientation.Request(part=part_msg('part', outline))
+
+
+def test_plan_cache_answers_a_repeated_part_and_stores_no_refusal():
+    handler = _orientation_handler(2)
+    rect, tri = shapes.rectangle(0.04, 0.02), shapes.triangle_345(0.01)
+    answers = [handler.handle(_plan_request(p), PlanOrientation.Response())
+               for p in (rect, tri, rect)]
+    assert [a.success for a in answers] == [True] * 3
+    assert list(answers[2].gripper_angles) == list(answers[0].gripper_angles)
+    info = handler.cached_plan.cache_info()
+    assert (info.hits, info.misses, info.currsize) == (1, 2, 2)
+    refused = handler.handle(_plan_request([(0, 0), (1, 1), (2, 2)]),
+                             PlanOrientation.Response())
+    assert not refused.success and 'one line' in refused.message
+    assert handler.cached_plan.cache_info().currsize == 2       # the refusal is not stored
+
+
+def test_plan_cache_of_size_zero_plans_every_time():
+    handler = _orientation_handler(0)
+    for _ in range(2):
+        assert handler.handle(_plan_request(shapes.rectangle(0.04, 0.02)),
+                              PlanOrientation.Response()).success
+    info = handler.cached_plan.cache_info()
+    assert (info.hits, info.misses, info.currsize) == (0, 2, 0)
+
+
+def test_refusals_name_the_parameter_that_bounds_them():
+    big = polygon_msg(shapes.regular_polygon(8, 0.02))
+    with pytest.raises(InputError, match=r'at most 5 are accepted \(parameter recognition_max'):
+        polygon_to_array(big, 'outline', 5, 'recognition_max_outline_points')

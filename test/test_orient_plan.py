@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, reject, settings, strategies as st
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry import shapes
@@ -95,7 +95,7 @@ def test_plan_on_degenerate_grid_polygons(points):
     try:
         squeeze = SqueezeFunction.from_outline(points)
     except InputError:
-        return
+        reject()              # degenerate draws are discarded, not counted as passes
     plan = plan_orientation(squeeze)
     assert_orients(squeeze, plan)
     assert plan.length <= 2 * len(squeeze.hull) - 1

@@ -123,7 +123,8 @@ def test_online_recognizer_narrows_the_candidate_set():
         run.observe(gripper(run.next_rotation))
         sizes.append(len(run.candidates))
     assert sizes[0] == plan.n_vertices
-    assert all(b <= a for a, b in zip(sizes[1:], sizes[2:]))
+    assert all(b <= a for a, b in zip(sizes, sizes[1:])), sizes
+    assert sizes[-1] < sizes[0], 'the readings narrow the candidates'
     assert run.result().part == 'part2' and run.next_rotation is None
 
 

@@ -57,7 +57,8 @@ def _base_type(ros_type: str) -> tuple[str, bool]:
     return t, is_seq
 
 
-def _convert(value: Any, base: str, prototype: Any, path: str):
+def _convert(value: Any, base: str, msg_class: type | None, path: str):
+    """``value`` as the field type ``base``: a primitive, or a ``msg_class`` message."""
     if base in _PRIMITIVE:
         py = _PRIMITIVE[base]
         if py is float and isinstance(value, (int, float)) and not isinstance(value, bool):
@@ -71,15 +72,14 @@ def _convert(value: Any, base: str, prototype: Any, path: str):
         if py is bytes:
             return bytes([value]) if isinstance(value, int) else bytes(value)
         raise FieldError(f"field '{path}' expects {base}, got {value!r}")
-    # Nested message: instantiate the field's type from the prototype value.
     if not isinstance(value, dict):
         raise FieldError(f"field '{path}' is a message ({base}); give a mapping, got {value!r}")
-    msg = type(prototype)()
+    msg = msg_class()
     set_message_fields(msg, value, path)
     return msg
 
 
-def _nested_class(msg, field: str, base: str):
+def _nested_class(base: str):
     """The Python class of a nested field type like 'geometry_msgs/Point32'."""
     pkg, name = base.split('/')
     module = importlib.import_module(f'{pkg}.msg')
@@ -99,21 +99,20 @@ def set_message_fields(msg, values: dict | None, path: str = '') -> None:
             raise FieldError(f"'{type(msg).__name__}' has no field '{where}'; fields: "
                              + ', '.join(types))
         base, is_seq = _base_type(types[key])
-        current = getattr(msg, key)
         if is_seq:
             if not isinstance(value, (list, tuple)):
                 raise FieldError(f"field '{where}' is a sequence; give a list, got {value!r}")
             if base in _PRIMITIVE:
                 items = [_convert(v, base, None, f'{where}[{i}]') for i, v in enumerate(value)]
             else:
-                cls = _nested_class(msg, key, base)
-                items = [_convert(v, base, cls(), f'{where}[{i}]') for i, v in enumerate(value)]
+                cls = _nested_class(base)
+                items = [_convert(v, base, cls, f'{where}[{i}]') for i, v in enumerate(value)]
             try:
                 setattr(msg, key, items)
             except (TypeError, ValueError, AssertionError) as exc:
                 raise FieldError(f"field '{where}': {exc}") from None
         else:
-            converted = _convert(value, base, current, where)
+            converted = _convert(value, base, type(getattr(msg, key)), where)
             try:
                 setattr(msg, key, converted)
             except (TypeError, ValueError, AssertionError) as exc:
@@ -132,10 +131,9 @@ def _to_plain(value, truncate):
     if hasattr(value, 'get_fields_and_field_types'):
         return message_to_ordered_dict(value, truncate)
     if isinstance(value, (list, tuple, array.array, np.ndarray)):
-        items = [_to_plain(v, truncate) for v in list(value)]
-        if truncate is not None and len(items) > truncate:
-            return items[:truncate] + ['...']
-        return items
+        cut = truncate is not None and len(value) > truncate
+        items = [_to_plain(v, truncate) for v in (value[:truncate] if cut else value)]
+        return items + ['...'] if cut else items
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, bytes):
@@ -152,7 +150,7 @@ _Dumper.add_representer(
         'tag:yaml.org,2002:map', data.items()))
 
 
-def message_to_yaml(msg, truncate: int | None = 128, flow_style: bool = False) -> str:
+def message_to_yaml(msg, truncate: int | None = 128) -> str:
     """Block YAML of a message, as ``ros2 topic echo`` prints it."""
     return yaml.dump(message_to_ordered_dict(msg, truncate), Dumper=_Dumper,
-                     default_flow_style=flow_style, allow_unicode=True, sort_keys=False)
+                     default_flow_style=False, allow_unicode=True, sort_keys=False)

@@ -143,7 +143,7 @@ class CameraNode(Node):
     @guarded(fail)
     def _on_set_mark(self, request, response):
         mark = (check_finite(request.mark.x, 'mark.x'), check_finite(request.mark.y, 'mark.y'))
-        poses = poses_from_msgs(request.poses, self.params['max_poses'])
+        poses = poses_from_msgs(request.poses, self.params['max_poses'], 'max_poses')
         if len(poses) == 0:
             raise InputError('no poses given; the camera needs the k >= 1 known poses to tell '
                              'apart')

@@ -6,7 +6,6 @@ the ROS-free core and convert back. The pieces every node needs live here once.
 
 from __future__ import annotations
 
-import collections
 from dataclasses import dataclass
 import functools
 import math
@@ -72,31 +71,6 @@ class ServiceHandler:
         return self.node.get_logger()
 
 
-class LruCache:
-    """A small least-recently-used cache (``maxsize`` 0 disables it)."""
-
-    def __init__(self, maxsize: int) -> None:
-        self.maxsize = int(maxsize)
-        self._items: 'collections.OrderedDict' = collections.OrderedDict()
-        self.hits = self.misses = 0
-
-    def get_or_compute(self, key, compute: Callable[[], Any]):
-        if self.maxsize <= 0:
-            return compute()
-        try:
-            value = self._items[key]
-        except KeyError:
-            self.misses += 1
-            value = compute()
-            self._items[key] = value
-            if len(self._items) > self.maxsize:
-                self._items.popitem(last=False)
-            return value
-        self.hits += 1
-        self._items.move_to_end(key)
-        return value
-
-
 def guarded(fill_failure: Callable[[Any, str], Any]):
     """Wrap a service callback so that no request can crash the node.
 
@@ -127,20 +101,23 @@ def fail(response, message: str):
     return response
 
 
-def polygon_coordinates(polygon, what: str = 'outline',
-                        max_points: int | None = None) -> tuple[list[float], list[float]]:
-    """The x and y coordinates of a ``geometry_msgs/Polygon`` as lists, bounding its size first."""
+def polygon_coordinates(polygon, what: str = 'outline', max_points: int | None = None,
+                        param: str = 'max_outline_points') -> tuple[list[float], list[float]]:
+    """The x and y coordinates of a ``geometry_msgs/Polygon`` as lists, bounding its size first
+    (``max_points``, the value of the node parameter named ``param``)."""
     points = polygon.points
     n = len(points)
     if max_points is not None and n > max_points:
         raise InputError(f'the {what} has {n} points; at most {max_points} are accepted '
-                         '(parameter max_outline_points)')
+                         f'(parameter {param})')
     return [p.x for p in points], [p.y for p in points]
 
 
-def polygon_to_array(polygon, what: str = 'outline', max_points: int | None = None) -> np.ndarray:
+def polygon_to_array(polygon, what: str = 'outline', max_points: int | None = None,
+                     param: str = 'max_outline_points') -> np.ndarray:
     """Convert a ``geometry_msgs/Polygon`` to an (n, 2) float64 array, bounding its size first."""
-    return np.array(polygon_coordinates(polygon, what, max_points), dtype=np.float64).T.copy()
+    return np.array(polygon_coordinates(polygon, what, max_points, param),
+                    dtype=np.float64).T.copy()
 
 
 def check_finite(value: float, name: str, low: float = -math.inf, high: float = math.inf) -> float:

@@ -8,13 +8,14 @@ pipeline otherwise, and for every request it must refuse with a reason).
 from __future__ import annotations
 
 from array import array
+import functools
 import math
 
 from orienter_interfaces.srv import PlanOrientation
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.common import (
-    check_finite, fail, guarded, LruCache, Param, polygon_coordinates, ServiceHandler)
+    check_finite, fail, guarded, Param, polygon_coordinates, ServiceHandler)
 from orienter_nodes.planning.fast_plan import plan_outline
 
 PARAMS = (
@@ -45,9 +46,10 @@ def register(node, params):
 class _OrientationHandler(ServiceHandler):
     def __init__(self, node, params) -> None:
         super().__init__(node, params)
-        self.cache = LruCache(params['plan_cache_size'])
+        # A refusal is not cached: lru_cache stores nothing when the call raises.
+        self.cached_plan = functools.lru_cache(params['plan_cache_size'])(self._plan)
 
-    def _plan(self, xs, ys, tol):
+    def _plan(self, xs: tuple, ys: tuple, tol: float):
         return plan_outline(xs, ys, angle_tolerance=tol,
                             symmetry_tol=self.params['symmetry_tolerance'],
                             max_points=self.params['max_outline_points'],
@@ -66,9 +68,7 @@ class _OrientationHandler(ServiceHandler):
         xs, ys = polygon_coordinates(request.part.outline,
                                      f"outline of part '{request.part.name}'",
                                      self.params['max_outline_points'])
-        # Refusals are not cached: the InputError propagates before anything is stored.
-        plan, hull_vertices = self.cache.get_or_compute(
-            (tuple(xs), tuple(ys), tol), lambda: self._plan(xs, ys, tol))
+        plan, hull_vertices = self.cached_plan(tuple(xs), tuple(ys), tol)
         # The plan's fields are already Python floats (OrientationPlan); array('d') is what the
         # message stores, so the setters take it as it is.
         response.success = True

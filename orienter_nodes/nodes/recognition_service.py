@@ -66,7 +66,8 @@ def parts_from_msgs(parts: Sequence, params) -> list[tuple[str, object]]:
         raise InputError(f'{len(parts)} parts requested; the limit is max_parts={limit} '
                          f'(parameter {PREFIX}max_parts)')
     return [(p.name, polygon_to_array(p.outline, f"outline of part '{p.name}'",
-                                      params[PREFIX + 'max_outline_points'])) for p in parts]
+                                      params[PREFIX + 'max_outline_points'],
+                                      PREFIX + 'max_outline_points')) for p in parts]
 
 
 def outline_width_resolution(outlines: Sequence[np.ndarray]) -> float:

@@ -42,11 +42,12 @@ def register(node, params):
     return node.create_service(PlanRegistrationMark, 'plan_registration_mark', handler.handle)
 
 
-def poses_from_msgs(poses, max_poses: int) -> np.ndarray:
-    """(k, 3) array of (x, y, theta) from ``geometry_msgs/Pose2D[]``, bounded and finite."""
+def poses_from_msgs(poses, max_poses: int, param: str) -> np.ndarray:
+    """(k, 3) array of (x, y, theta) from ``geometry_msgs/Pose2D[]``, finite and at most
+    ``max_poses`` (the value of the node parameter named ``param``)."""
     if len(poses) > max_poses:
         raise InputError(f'{len(poses)} poses given; at most {max_poses} are accepted '
-                         '(parameter registration_max_poses)')
+                         f'(parameter {param})')
     arr = np.array([(p.x, p.y, p.theta) for p in poses], dtype=float).reshape(-1, 3)
     bad = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))
     if len(bad):
@@ -65,14 +66,15 @@ class _RegistrationHandler(ServiceHandler):
         p = self.params
         name = request.part.name
         outline = polygon_to_array(request.part.outline, f"outline of part '{name}'",
-                                   p['registration_max_vertices'])
+                                   p['registration_max_vertices'], 'registration_max_vertices')
         accuracy = check_finite(request.sensor_accuracy, 'sensor_accuracy', 0.0,
                                 p['registration_max_sensor_accuracy'])
         radius = check_finite(request.mark_radius, 'mark_radius', 0.0,
                               p['registration_max_mark_radius'])
         fractions: list[float] = []
         if request.poses:
-            poses = poses_from_msgs(request.poses, p['registration_max_poses'])
+            poses = poses_from_msgs(request.poses, p['registration_max_poses'],
+                                    'registration_max_poses')
             source = f'{len(poses)} given poses'
         else:
             beta = check_finite(request.gripper_angle, 'gripper_angle')

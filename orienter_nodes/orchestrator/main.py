@@ -105,11 +105,10 @@ def main(argv=None) -> int:
             except (ChildDied, KeyboardInterrupt):
                 raise
             except Exception as exc:  # noqa: B902 - one broken scenario must not hide the rest
-                cell.check()          # a dead node explains the failure better than its symptom
                 result = scenario_registry.ScenarioResult(
                     name, False, [f'scenario raised {type(exc).__name__}: {exc}'],
                     'the scenario did not finish')
-            cell.check()
+            cell.check()              # a dead node explains a failure better than its symptom
             results.append(result)
             for line in result.lines:
                 print(f'  {line}')

@@ -8,7 +8,6 @@ import pathlib
 import signal
 import subprocess
 import threading
-import time
 
 LOG_TAIL_LINES = 40
 
@@ -73,9 +72,3 @@ class ManagedProcess:
             os.killpg(self.proc.pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
-
-    def wait(self, timeout: float) -> int | None:
-        end = time.monotonic() + timeout
-        while time.monotonic() < end and self.proc.poll() is None:
-            time.sleep(0.05)
-        return self.proc.poll()
