@@ -97,18 +97,19 @@ def test_ctrl_c_stops_the_cell_and_its_nodes(tmp_path):
         os.kill(pids[0], 0)
 
 
-@pytest.mark.parametrize('module, prog_param', [
-    ('orienter_nodes.nodes.planner_node', 'max_hull_vertices'),
-    ('orienter_nodes.nodes.gripper_node', 'publish_rate'),
-    ('orienter_nodes.nodes.camera_node', 'max_residual'),
-    ('orienter_nodes.nodes.recognizer_node', 'max_grasps'),
-    ('orienter_nodes.nodes.hex_world_node', 'round_timeout'),
-    ('orienter_nodes.nodes.hex_module_node', 'first-id'),
+@pytest.mark.parametrize('module, listed', [   # listed: parameters/options --help shows
+    ('orienter_nodes.nodes.planner_node', ('max_hull_vertices', 'recognition_max_parts')),
+    ('orienter_nodes.nodes.gripper_node', ('publish_rate',)),
+    ('orienter_nodes.nodes.camera_node', ('max_residual',)),
+    ('orienter_nodes.nodes.recognizer_node', ('max_grasps', 'recognition_max_outline_points')),
+    ('orienter_nodes.nodes.hex_world_node', ('round_timeout',)),
+    ('orienter_nodes.nodes.hex_module_node', ('first-id',)),
 ])
-def test_every_node_executable_has_help_and_refuses_unknown_arguments(module, prog_param):
+def test_every_node_executable_has_help_and_refuses_unknown_arguments(module, listed):
     helped = subprocess.run([sys.executable, '-m', module, '--help'], capture_output=True,
                             text=True, timeout=30)
-    assert helped.returncode == 0 and 'usage:' in helped.stdout and prog_param in helped.stdout
+    assert helped.returncode == 0 and 'usage:' in helped.stdout
+    assert all(name in helped.stdout for name in listed), listed
     bad = subprocess.run([sys.executable, '-m', module, '--no-such-option'],
                          capture_output=True, text=True, timeout=30)
     assert bad.returncode == 2 and 'unrecognized arguments' in bad.stderr

@@ -137,6 +137,11 @@ def test_bad_angles_and_plans_are_refused():
         sim.execute_plan([0.0, float('nan')])
     with pytest.raises(InputError, match='number'):
         sim.execute_plan(['left'])
+    with pytest.raises(InputError, match='at most 1000 are accepted'):
+        sim.start_plan([0.0] * 1001)
+    assert sim.start_plan([0.0] * 1500, max_length=2000) is not None   # the caller's bound holds
+    with pytest.raises(InputError, match='at most 3 are accepted'):
+        sim.start_plan([0.0] * 4, max_length=3)
     with pytest.raises(InputError, match='reach'):
         sim.place_part(RECT, (0.09, 0.0, 0.0))               # out of the jaws' reach
 

@@ -77,7 +77,7 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import (
     declare_parameters, fail, guarded, Param, polygon_to_array, spin_node)
-from orienter_nodes.sim import GripperConfig, GripperSim, check_plan
+from orienter_nodes.sim import GripperConfig, GripperSim
 
 JOINT_NAMES = ('left_jaw_joint', 'right_jaw_joint')
 SQUEEZE = ExecutePlan.Goal.ACTION_SQUEEZE
@@ -398,8 +398,7 @@ class GripperNode(Node):
         if goal.action != SQUEEZE:
             raise InputError(f"unknown action kind '{goal.action}'; the gripper knows "
                              f"'{SQUEEZE}' ('{PUSH_GRASP}' is not supported yet)")
-        angles = check_plan(list(goal.gripper_angles), self.params['max_plan_length'])
-        run = self.sim.start_plan(angles)
+        run = self.sim.start_plan(list(goal.gripper_angles), self.params['max_plan_length'])
 
         def send(state) -> None:
             self._check_running()
@@ -416,7 +415,8 @@ class GripperNode(Node):
         result.final_pose = self._pose_changed()
         unsettled = [i for i, s in enumerate(execution.squeezes) if not s.settled]
         pose = execution.final_pose
-        summary = (f'{len(angles)} squeeze(s) in {execution.sim_time:.2f} s simulated; widths '
+        summary = (f'{len(goal.gripper_angles)} squeeze(s) in {execution.sim_time:.2f} s '
+                   'simulated; widths '
                    + ', '.join(f'{w * 1000:.3f}' for w in execution.widths)
                    + f' mm; final pose ({pose.x:.4f}, {pose.y:.4f}) m, '
                    f'{math.degrees(pose.psi):.2f} deg')

@@ -36,7 +36,6 @@ from __future__ import annotations
 import math
 import threading
 import time
-import traceback
 
 from geometry_msgs.msg import Pose2D
 from orienter_interfaces.action import ExecutePlan, RecognizePart
@@ -50,7 +49,7 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
 from orienter_nodes.nodes import recognition_service
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import declare_parameters, Param, spin_node
+from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
 from orienter_nodes.planning.recognition import OnlineRecognizer
 
 PARAMS = (
@@ -77,6 +76,9 @@ PARAMS = (
           'orientations).', 1, 10_000),
 )
 
+NODE_PARAMS = recognition_service.PARAMS + PARAMS
+"""Every parameter the node declares: the recognition planner's and its own."""
+
 
 
 class GraspFailed(InputError):
@@ -98,7 +100,7 @@ class RecognizerNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('recognizer', **kwargs)
-        self.params = declare_parameters(self, recognition_service.PARAMS + PARAMS)
+        self.params = declare_parameters(self, NODE_PARAMS)
         self.group = ReentrantCallbackGroup()
         self.gripper_angle = float(wrap(self.params['initial_gripper_angle']))
         self._busy = threading.Lock()
@@ -130,15 +132,7 @@ class RecognizerNode(Node):
     def _execute(self, goal_handle):
         result = RecognizePart.Result()
         with self._busy:
-            try:
-                self._recognize(goal_handle, result)
-            except InputError as exc:
-                self.get_logger().warning(f'recognition failed: {exc}')
-                result.success, result.message = False, str(exc)
-            except Exception as exc:  # noqa: B902 - a node must never die on one goal
-                self.get_logger().error(f'internal error: {exc}\n{traceback.format_exc()}')
-                result.success = False
-                result.message = f'internal error: {type(exc).__name__}: {exc}'
+            self._recognize(goal_handle, result)     # guarded: a failure fills the result
         if goal_handle.is_cancel_requested and not result.success:
             goal_handle.canceled()
         elif result.success:
@@ -148,6 +142,7 @@ class RecognizerNode(Node):
         return result
 
     # ------------------------------------------------------------------ the on-line walk
+    @guarded(fail)
     def _recognize(self, goal_handle, result) -> None:
         goal = goal_handle.request
         plan = recognition_service.plan_from_msgs(goal.parts, goal.sensor_tolerance,
@@ -251,7 +246,7 @@ class RecognizerNode(Node):
 def main(args=None) -> int:
     """Entry point of the ``recognizer`` executable."""
     return spin_node(RecognizerNode, args, lambda: MultiThreadedExecutor(num_threads=4),
-                     doc=__doc__, params=PARAMS)
+                     doc=__doc__, params=NODE_PARAMS)
 
 
 if __name__ == '__main__':

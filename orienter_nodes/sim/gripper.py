@@ -123,6 +123,10 @@ class SimRun:
         return self.result
 
 
+MAX_PLAN_LENGTH = 1000
+"""Default bound on the gripper angles of one plan (``check_plan``)."""
+
+
 class GripperSim:
     """Top-down pymunk world with a parallel-jaw gripper and one part (issue 3, Deliver 1).
 
@@ -226,16 +230,19 @@ class GripperSim:
         """Open the jaws until they clear the part's circle about the gripper centre."""
         return self.start_release().run(on_step)
 
-    def start_plan(self, gripper_angles: Sequence[float]) -> SimRun:
-        """Validate a plan and return the run that squeezes and releases at each angle."""
-        angles = check_plan(gripper_angles)
+    def start_plan(self, gripper_angles: Sequence[float],
+                   max_length: int = MAX_PLAN_LENGTH) -> SimRun:
+        """Validate a plan (``check_plan``) and return the run that squeezes and releases at
+        each angle."""
+        angles = check_plan(gripper_angles, max_length)
         self._require_part()
         return SimRun(self._plan_steps(angles))
 
     def execute_plan(self, gripper_angles: Sequence[float],
-                     on_step: Callable[[SimState], None] | None = None) -> PlanExecution:
+                     on_step: Callable[[SimState], None] | None = None,
+                     max_length: int = MAX_PLAN_LENGTH) -> PlanExecution:
         """Squeeze and release at each gripper angle in order; return widths and final pose."""
-        return self.start_plan(gripper_angles).run(on_step)
+        return self.start_plan(gripper_angles, max_length).run(on_step)
 
     def start_two_axis(self, gripper_angle: float, axis_angle: float | None = None) -> SimRun:
         """Return the run of one two-axis grasp (rao.md App. B); ``axis_angle`` defaults to the
@@ -524,7 +531,8 @@ class GripperSim:
                              sim_time=self.time - t0, steps=self.steps - n0)
 
 
-def check_plan(gripper_angles: Sequence[float], max_length: int = 1000) -> list[float]:
+def check_plan(gripper_angles: Sequence[float],
+               max_length: int = MAX_PLAN_LENGTH) -> list[float]:
     """Validate a plan: a non-empty sequence of at most ``max_length`` finite angles (rad)."""
     if isinstance(gripper_angles, (str, bytes)):
         raise InputError('a plan is a sequence of gripper angles in radians, not a string')
