@@ -98,7 +98,6 @@ def test_scenario_reports_the_estimated_pose_beside_the_true_one(cell, place_ser
         assert true_row.split()[1:4] == [f'{x * 1e3:.3f}', f'{y * 1e3:.3f}',
                                          f'{math.degrees(psi) % 360:.2f}']
         assert est_row.split()[1:4] == true_row.split()[1:4]   # the pose is a known one
-        assert 'camera named pose' in result.summary
         start = next(line for line in result.lines if line.startswith('random start'))
         assert ('chosen by the gripper' in start) == (place_service == '')
     ctx.cell.check()

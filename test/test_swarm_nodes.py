@@ -146,8 +146,10 @@ def test_killed_module_process_is_detected_and_reported(ros_node, swarm):
                                   feedback_callback=lambda m: rounds.append(m.feedback.round))
     rclpy.spin_until_future_complete(ros_node, send, timeout_sec=10.0)
     future = send.result().get_result_async()
-    while not rounds or rounds[-1] < 5:
+    deadline = time.monotonic() + 60.0
+    while (not rounds or rounds[-1] < 5) and time.monotonic() < deadline:
         rclpy.spin_once(ros_node, timeout_sec=0.05)
+    assert rounds and rounds[-1] >= 5, f'no feedback up to round 5 within 60 s: {rounds}'
     swarm.processes[victim.name].kill()
     killed_at = time.monotonic()
     swarm.processes[victim.name].expected_exit = True

@@ -18,7 +18,7 @@ from orienter_nodes.swarm.world import World
 EX1 = [(k, -k) for k in range(6)]
 
 
-def _assert_clean(result, goal):
+def _assert_clean(result):
     assert result.complete, result.outcome
     assert result.violations == 0 and not result.stalled
     assert result.max_idle_streak <= 2          # at most the longest delay
@@ -35,7 +35,7 @@ def _assert_clean(result, goal):
 def test_worked_examples_reach_the_goal_with_the_digest_regression_counts(goal, rounds, moves):
     """hex.md 6 [S] regression values (the digest's timing conventions, not the paper's)."""
     result = simulate(goal, record=True)
-    _assert_clean(result, goal)
+    _assert_clean(result)
     assert sorted(result.frames[-1]) == sorted(goal)
     assert (result.rounds, result.moves) == (rounds, moves)
 
@@ -75,7 +75,7 @@ def test_random_admissible_goals_reconfigure_with_every_heuristic():
         done += 1
         for name in HEURISTICS:
             result = simulate(goal, name)
-            _assert_clean(result, goal)
+            _assert_clean(result)
 
 
 def test_event_driven_run_equals_polling_every_module():
@@ -152,7 +152,7 @@ def test_rendering_ascii_and_contact_sheet(tmp_path):
 def test_large_band_goal_reconfigures_cleanly():
     from orienter_nodes.swarm.goals import band_goal
     goal = band_goal(150, random.Random(4))
-    _assert_clean(simulate(goal), goal)
+    _assert_clean(simulate(goal))
 
 
 def test_the_checks_can_fail_one_unidirectional_ablation(monkeypatch):

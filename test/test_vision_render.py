@@ -12,12 +12,17 @@ from orienter_nodes.vision.render import (
     CameraModel, RenderSettings, blur, disc_coverage, polygon_coverage, render_part)
 
 
-@pytest.mark.parametrize('seed', range(5))
-def test_polygon_coverage_sums_to_the_area(seed):
-    rng = np.random.default_rng(seed)
-    poly = random_convex_polygon(int(rng.integers(3, 15)), rng, radius=60.0) + [320, 240]
-    if seed % 2:
-        poly = l_shape(120.0, 90.0, 30.0) + [300, 200]            # non-convex
+def _coverage_case(case):
+    """A random convex polygon (seed ``case``), or the non-convex L-shape."""
+    if case == 'l_shape':
+        return l_shape(120.0, 90.0, 30.0) + [300, 200]
+    rng = np.random.default_rng(case)
+    return random_convex_polygon(int(rng.integers(3, 15)), rng, radius=60.0) + [320, 240]
+
+
+@pytest.mark.parametrize('case', [*range(5), 'l_shape'])
+def test_polygon_coverage_sums_to_the_area(case):
+    poly = _coverage_case(case)
     _, _, cov = polygon_coverage(poly, 640, 480, 8)
     assert np.all((cov >= -1e-12) & (cov <= 1 + 1e-12))
     # Exact along x; along y the midpoint rule over 8 lines per row errs at slanted edges only.
