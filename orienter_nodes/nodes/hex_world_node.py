@@ -57,11 +57,11 @@ from orienter_interfaces.srv import CheckAdmissible
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
 from orienter_nodes.nodes.hex_common import cells_from_msg, cells_to_msg, GoalRefused, \
-    prepare_goal
+    INVALID_REQUEST, prepare_goal
 from orienter_nodes.swarm.controller import Move
 from orienter_nodes.swarm.goals import chain_cells
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
-from orienter_nodes.swarm.simulate import ROUND_LIMIT_BASE, ROUND_LIMIT_PER_MODULE
+from orienter_nodes.swarm.simulate import default_round_limit
 from orienter_nodes.swarm.world import STALL_ROUNDS, World
 
 PARAMS = (
@@ -96,7 +96,7 @@ def _fail_check(response, message: str):
     fail(response, message)
     response.admissible = False
     response.refusal_case = 'internal_error' if message.startswith('internal') else \
-        'invalid_request'
+        INVALID_REQUEST
     return response
 
 
@@ -144,9 +144,7 @@ class HexWorldNode(Node):
                                     request.n, heuristic, self.params['max_modules'],
                                     admissible_only=False)
         except GoalRefused as exc:
-            response.success = False
-            response.message = str(exc)
-            response.admissible = False
+            _fail_check(response, str(exc))
             response.refusal_case = exc.case
             return response
         result = prepared.admissibility
@@ -189,10 +187,8 @@ class HexWorldNode(Node):
         c = self.collect
         if c is None or msg.run != c.run or msg.round != c.round:
             return                                   # stale, early or from another run
-        if msg.module_id >= c.n:
-            c.extra.append(msg)                      # unknown module: a violation
-        elif msg.module_id in c.intents:
-            c.extra.append(msg)                      # second intent: a violation
+        if msg.module_id >= c.n or msg.module_id in c.intents:
+            c.extra.append(msg)                      # unknown module or second intent: a violation
         else:
             c.intents[msg.module_id] = msg
             if len(c.intents) == c.n:
@@ -249,7 +245,7 @@ class HexWorldNode(Node):
             goal_handle.abort()
             return result
         n, placement = prepared.n, prepared.placement
-        max_rounds = request.max_rounds or ROUND_LIMIT_PER_MODULE * n + ROUND_LIMIT_BASE
+        max_rounds = request.max_rounds or default_round_limit(n)
         run = self.next_run
         self.next_run = self.next_run % (2 ** 32 - 1) + 1
         world = World(dict(enumerate(chain_cells(n))), prepared.goal,
@@ -305,7 +301,6 @@ class HexWorldNode(Node):
         log.info(f'run {run}: all {n} modules ready after {time.monotonic() - started:.2f} s')
         self._publish_sensing(run, 1, world, n)
         logged = 0
-        done = 0
         while True:
             r = world.round + 1
             self.tick_pub.publish(SwarmRound(run=run, round=r, n=n, moves=world.moves,

@@ -20,10 +20,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from orienter_nodes.swarm.goals import C11, validate_goal
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC, ChoiceContext, get_heuristic
 from orienter_nodes.swarm.lattice import N, NE, S, SE, Cell, direction_between
 
-C11: Cell = (0, 0)
 C10: Cell = (0, 1)
 
 #: Offsets of the IsAdmissible labels from the tail u of a candidate vertical edge (hex.md 2.6).
@@ -74,7 +74,6 @@ class Admissibility:
     admissible: bool
     path: tuple[Cell, ...] = ()
     refusal: Refusal | None = None
-    rejections: tuple[Refusal, ...] = ()
 
     @property
     def substrate(self) -> tuple[Cell, ...]:
@@ -200,11 +199,9 @@ def _unmarked_refusal(graph: SubstrateGraph) -> Refusal:
 def find_path(graph: SubstrateGraph, heuristic: str = DEFAULT_HEURISTIC) -> Admissibility:
     """Algorithm Find Path (Fig. 11, hex.md 2.7) on a graph built by ``direct_edges``."""
     choose = get_heuristic(heuristic)
-    rejections = tuple(graph.rejections)
     if not graph.onpath.get(C10):
-        return Admissibility(False, refusal=_unmarked_refusal(graph), rejections=rejections)
+        return Admissibility(False, refusal=_unmarked_refusal(graph))
     onpath = dict(graph.onpath)
-    onpath[C10] = True
     columns = graph.columns
     m = graph.last_column
     path = [C10, C11]
@@ -212,6 +209,9 @@ def find_path(graph: SubstrateGraph, heuristic: str = DEFAULT_HEURISTIC) -> Admi
         onpath[graph.remove[C10]] = False
     balance = 0
     cell = C11
+    # The path only moves N, S or east, so its cells in the current column are its tail: their
+    # y extent is kept as it grows instead of being read off the whole path at every east step.
+    run_top, run_bottom = C10[1], C11[1]
     while cell[0] < m:
         x, y = cell
         edges = graph.edges.get(cell, ())
@@ -219,8 +219,7 @@ def find_path(graph: SubstrateGraph, heuristic: str = DEFAULT_HEURISTIC) -> Admi
         east = [h for h in east if onpath.get(h)]
         if east:
             top, bottom = columns[x]
-            ys = [c[1] for c in path if c[0] == x]
-            balance += (top - max(ys)) - (min(ys) - bottom)
+            balance += (top - run_top) - (run_bottom - bottom)
             if len(east) == 2:
                 nxt = choose(east[0], east[1], ChoiceContext(columns, path, balance))
             else:
@@ -231,13 +230,17 @@ def find_path(graph: SubstrateGraph, heuristic: str = DEFAULT_HEURISTIC) -> Admi
             if not vertical:
                 return Admissibility(False, refusal=Refusal(
                     'stuck', cell, f'Find Path reached {cell} and no marked neighbour is '
-                    'reachable along a directed edge'), rejections=rejections)
+                    'reachable along a directed edge'))
             nxt = vertical[0]
             if cell in graph.remove:                                   # lines 8-9, Lemma 2
                 onpath[graph.remove[cell]] = False
+        if nxt[0] == x:
+            run_top, run_bottom = max(run_top, nxt[1]), min(run_bottom, nxt[1])
+        else:
+            run_top = run_bottom = nxt[1]
         path.append(nxt)
         cell = nxt
-    return Admissibility(True, path=tuple(path), rejections=rejections)
+    return Admissibility(True, path=tuple(path))
 
 
 def check_admissible(goal, n: int | None = None,
@@ -247,11 +250,10 @@ def check_admissible(goal, n: int | None = None,
     Raises InputError for malformed input (duplicates, wrong size, disconnected, overlap with the
     chain); returns an ``Admissibility`` with a ``Refusal`` for a well-formed inadmissible goal.
     """
-    from orienter_nodes.swarm.goals import validate_goal
     cells = validate_goal(goal, n)
     columns = goal_columns(cells)
     if isinstance(columns, Refusal):
-        return Admissibility(False, refusal=columns, rejections=(columns,))
+        return Admissibility(False, refusal=columns)
     return find_path(direct_edges(cells, columns), heuristic)
 
 

@@ -42,7 +42,7 @@ from functools import lru_cache
 from typing import NamedTuple
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.swarm.admissibility import C11, check_admissible
+from orienter_nodes.swarm.admissibility import C11, check_admissible, goal_columns
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
 from orienter_nodes.swarm.lattice import Cell, direction_between, lattice_distance, neighbour
 from orienter_nodes.swarm.rules import (CCW, CW, arc_count, arc_end, has_contact,
@@ -55,7 +55,6 @@ BIDIRECTIONAL_CCW_DELAY = 0
 FIRST_MOVER_DELAY = 0
 
 WAITING, DELAYED, MOVING, DONE = range(4)
-PHASE_NAMES = ('waiting', 'delayed', 'moving', 'done')
 
 
 class Move(NamedTuple):
@@ -105,15 +104,13 @@ def goal_ordering(goal: frozenset[Cell], heuristic: str = DEFAULT_HEURISTIC) -> 
     runs: dict[int, list[int]] = {}
     for x, y in result.path[1:]:
         runs.setdefault(x, []).append(y)
-    by_x: dict[int, list[int]] = {}
-    for x, y in goal:
-        by_x.setdefault(x, []).append(y)
+    columns = goal_columns(goal)           # {x: (top, bottom)}; admissible goals are contiguous
     north: list[Cell] = []
     south: list[Cell] = []
-    for x in sorted(by_x, reverse=True):
-        ys = by_x[x]
-        north.extend((x, y) for y in range(max(runs[x]) + 1, max(ys) + 1))
-        south.extend((x, y) for y in range(min(runs[x]) - 1, min(ys) - 1, -1))
+    for x in sorted(columns, reverse=True):
+        top, bottom = columns[x]
+        north.extend((x, y) for y in range(max(runs[x]) + 1, top + 1))
+        south.extend((x, y) for y in range(min(runs[x]) - 1, bottom - 1, -1))
     return GoalOrdering(result.substrate, tuple(north), tuple(south))
 
 
@@ -124,19 +121,18 @@ def module_plan(position: int, ordering: GoalOrdering, n: int) -> ModulePlan:
     if position == n:
         return ModulePlan(position, C11, CW, 0)
     path, north, south = ordering.path, ordering.north, ordering.south
-    if position <= len(path):
-        delay = FIRST_MOVER_DELAY if position == 1 else UNIDIRECTIONAL_DELAY
-        return ModulePlan(position, path[position - 1], CW, delay)
     q = position - len(path)
     k = min(len(north), len(south))
-    if q <= 2 * k:
+    if q <= 0:
+        target, sense, delay = path[position - 1], CW, UNIDIRECTIONAL_DELAY
+    elif q <= 2 * k:
         if q % 2:
             target, sense, delay = south[q // 2], CCW, BIDIRECTIONAL_CCW_DELAY
         else:
             target, sense, delay = north[q // 2 - 1], CW, BIDIRECTIONAL_CW_DELAY
     else:
         longer, sense = (north, CW) if len(north) > len(south) else (south, CCW)
-        target = longer[k + q - 2 * k - 1]
+        target = longer[q - k - 1]
         delay = UNIDIRECTIONAL_DELAY
     if position == 1:
         delay = FIRST_MOVER_DELAY
@@ -191,7 +187,7 @@ class ModuleController:
             if start is not None and not has_contact(contacts, start):
                 start = None
         if start is None:
-            if arc_count(contacts) != 1 or contacts == 0:
+            if arc_count(contacts) != 1:                      # arc_count(0) == 0
                 return None
             start = next(k for k in range(6) if has_contact(contacts, k))
         pivot_direction = arc_end(contacts, start, plan.sense)

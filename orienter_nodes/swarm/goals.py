@@ -35,8 +35,6 @@ C11: Cell = (0, 0)
 MAX_LISTED = 5
 #: Default tries of rejection sampling before ``random_admissible_goal`` falls back.
 ADMISSIBLE_TRIES = 200
-#: Cells the final south segment of I forbids (x, y, z of c11, hex.md 2.3).
-FORBIDDEN_BY_CHAIN = frozenset({(1, 0), (2, 0), (3, 0)})
 
 
 def chain_cells(n: int) -> tuple[Cell, ...]:

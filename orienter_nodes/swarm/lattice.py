@@ -16,7 +16,6 @@ Cell = tuple[int, int]
 
 NE, N, NW, SW, S, SE = range(6)
 DIRECTION_COUNT = 6
-DIRECTION_NAMES = ('NE', 'N', 'NW', 'SW', 'S', 'SE')
 OFFSETS: tuple[Cell, ...] = ((1, 0), (0, 1), (-1, 1), (-1, 0), (0, -1), (1, -1))
 _OFFSET_INDEX = {offset: k for k, offset in enumerate(OFFSETS)}
 

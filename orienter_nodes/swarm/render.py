@@ -1,4 +1,4 @@
-"""Rendering of rounds: ASCII lattice and matplotlib contact sheet / animation frames.
+"""Rendering of rounds: ASCII lattice and matplotlib contact sheet.
 
 ASCII layout: column x of the lattice is text column 2(x - x_min); a cell (x, y) is on text row
 r_max - (2y + x), so neighbouring columns are offset by half a cell as on the hex lattice
@@ -69,7 +69,8 @@ def _draw(ax, modules: Sequence[Cell], goal: set[Cell], moved: set[Cell],
     ax.axis('off')
 
 
-def _moved(frames: Sequence[Sequence[Cell]], k: int) -> set[Cell]:
+def moved_cells(frames: Sequence[Sequence[Cell]], k: int) -> set[Cell]:
+    """The cells modules entered in round k (none in round 0)."""
     if k == 0:
         return set()
     return {b for a, b in zip(frames[k - 1], frames[k]) if a != b}
@@ -94,7 +95,7 @@ def contact_sheet(frames: Sequence[Sequence[Cell]], goal: Iterable[Cell], path: 
     for ax in axes.flat:
         ax.axis('off')
     for ax, k in zip(axes.flat, picks):
-        _draw(ax, frames[k], goal, _moved(frames, k), limits)
+        _draw(ax, frames[k], goal, moved_cells(frames, k), limits)
         ax.set_title(f'round {k}', fontsize=8)
     fig.tight_layout()
     path = Path(path)
@@ -102,27 +103,3 @@ def contact_sheet(frames: Sequence[Sequence[Cell]], goal: Iterable[Cell], path: 
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
-
-
-def animation_frames(frames: Sequence[Sequence[Cell]], goal: Iterable[Cell],
-                     directory: str | Path, every: int = 1) -> list[Path]:
-    """Save one PNG per ``every``-th round into ``directory`` (round_0000.png, ...)."""
-    if every < 1:
-        raise InputError(f'every is {every}; it must be at least 1')
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    goal = set(goal)
-    limits = _limits(frames, goal)
-    saved = []
-    for k in range(0, len(frames), every):
-        fig, ax = plt.subplots(figsize=(4, 4))
-        _draw(ax, frames[k], goal, _moved(frames, k), limits)
-        ax.set_title(f'round {k}')
-        path = directory / f'round_{k:04d}.png'
-        fig.savefig(path, dpi=80)
-        plt.close(fig)
-        saved.append(path)
-    return saved

@@ -24,7 +24,6 @@ from orienter_nodes.swarm.lattice import DIRECTION_COUNT, Cell, direction_betwee
 
 CW = 0
 CCW = 1
-ROTATION_NAMES = ('CW', 'CCW')
 FULL_MASK = (1 << DIRECTION_COUNT) - 1
 _STEP = {CW: 1, CCW: -1}
 

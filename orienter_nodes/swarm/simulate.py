@@ -15,8 +15,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.swarm.admissibility import check_admissible
-from orienter_nodes.swarm.controller import InadmissibleGoal, ModuleController
+from orienter_nodes.swarm.controller import goal_ordering, ModuleController
 from orienter_nodes.swarm.goals import chain_cells, validate_goal
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
 from orienter_nodes.swarm.lattice import Cell
@@ -50,12 +49,18 @@ class SimulationResult:
         return 'complete' if self.complete else 'stalled' if self.stalled else 'round limit'
 
 
+def default_round_limit(n: int) -> int:
+    """The round limit of a run of n modules when the caller gives none."""
+    return ROUND_LIMIT_PER_MODULE * n + ROUND_LIMIT_BASE
+
+
 def prepare(goal, heuristic: str = DEFAULT_HEURISTIC) -> frozenset[Cell]:
-    """Validate the goal and refuse it (InadmissibleGoal) unless it is admissible."""
+    """Validate the goal and refuse it (InadmissibleGoal) unless it is admissible.
+
+    ``goal_ordering`` does the check and caches its result for the module controllers.
+    """
     cells = validate_goal(goal)
-    result = check_admissible(cells, len(cells), heuristic)
-    if not result.admissible:
-        raise InadmissibleGoal(result.refusal)
+    goal_ordering(cells, heuristic)
     return cells
 
 
@@ -70,7 +75,7 @@ def simulate(goal, heuristic: str = DEFAULT_HEURISTIC, max_rounds: int | None = 
     cells = prepare(goal, heuristic)
     n = len(cells)
     if max_rounds is None:
-        max_rounds = ROUND_LIMIT_PER_MODULE * n + ROUND_LIMIT_BASE
+        max_rounds = default_round_limit(n)
     if max_rounds < 1:
         raise InputError(f'max_rounds is {max_rounds}; it must be at least 1')
     start = chain_cells(n)

@@ -27,7 +27,7 @@ from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, ru
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.swarm.goals import band_goal, chain_cells, default_goal
-from orienter_nodes.swarm.render import ascii_frame, contact_sheet
+from orienter_nodes.swarm.render import ascii_frame, contact_sheet, moved_cells
 
 DESCRIPTION = 'hex-module swarm: straight chain to the goal shape, one ROS node per module'
 DEFAULTS = {'config': 'config/swarm.yaml', 'goal': 'default', 'n': 12, 'seed': 6,
@@ -166,7 +166,7 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
                                             for m in result.accepted_moves], result.rounds)
     consistent = list(frames[-1]) == final
     for r in _ascii_picks(result.rounds, int(cfg['ascii_rounds'])):
-        moved = {b for a, b in zip(frames[r - 1], frames[r]) if a != b} if r else set()
+        moved = moved_cells(frames, r)
         lines.append(f'round {r}:')
         lines.extend('  ' + row for row in ascii_frame(frames[r], goal, moved).splitlines())
     if ctx.plots:
