@@ -33,9 +33,16 @@ def percentile_ms(samples, q):
 
 
 TRIVIAL = 'trivial (std_srvs/Trigger)'
+WARMUP = 20
+"""Untimed first rounds: they warm up discovery and allocation."""
 
 
-def time_rounds(node, cases, calls: int, seed: int, progress, warmup: int = 20) -> list[tuple]:
+def plan_label(n: int, kind: str) -> str:
+    """Row label of /plan_orientation for an n-gon; ``kind`` is 'new part' or 'same part'."""
+    return f'plan_orientation {n}-gon, {kind}'
+
+
+def time_rounds(node, cases, calls: int, seed: int, progress) -> list[tuple]:
     """Round trips of every case, one call per case and round, in a seeded shuffled order.
 
     ``cases`` maps a label to (client, request for round i); the first label is the trivial
@@ -44,17 +51,17 @@ def time_rounds(node, cases, calls: int, seed: int, progress, warmup: int = 20) 
     from orienter_nodes.orchestrator.ros_client import call_service
     samples = {label: [] for label in cases}
     order = random.Random(seed)
-    for i in range(calls + warmup):   # the first rounds warm up discovery and allocation
+    for i in range(calls + WARMUP):
         jobs = list(cases.items())
         order.shuffle(jobs)   # no case always follows the same one (caches, allocator)
         for label, (client, request) in jobs:
             t = time.perf_counter()
             response = call_service(node, client, request(i))
-            if i >= warmup:
+            if i >= WARMUP:
                 samples[label].append(time.perf_counter() - t)
             assert response.success, response.message
         if progress and (i + 1) % 100 == 0:
-            progress(f'  {i + 1}/{calls + warmup} rounds')
+            progress(f'  {i + 1}/{calls + WARMUP} rounds')
     base = percentile_ms(samples[next(iter(cases))], 50)
     return [(label, percentile_ms(s, 50), percentile_ms(s, 99), percentile_ms(s, 50) / base)
             for label, s in samples.items()]
@@ -102,9 +109,10 @@ def measure(sizes=(8, 32, 128), calls=300, domain_id=None, progress=print, seed=
         rng = np.random.default_rng(1)
         cases = {TRIVIAL: (ping, lambda i: Trigger.Request())}
         for n in sizes:
-            fresh, same = _random_requests(n, calls + 20, rng), _random_requests(n, 1, rng)[0]
-            cases[f'plan_orientation {n}-gon, new part'] = (plan, fresh.__getitem__)
-            cases[f'plan_orientation {n}-gon, same part'] = (plan, lambda i, r=same: r)
+            fresh = _random_requests(n, calls + WARMUP, rng)
+            same = _random_requests(n, 1, rng)[0]
+            cases[plan_label(n, 'new part')] = (plan, fresh.__getitem__)
+            cases[plan_label(n, 'same part')] = (plan, lambda i, r=same: r)
         return time_rounds(node, cases, calls, seed, progress)
     return _with_server(('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml'),
                         domain_id, body)
@@ -117,12 +125,12 @@ def measure_message_floor(n=32, calls=300, domain_id=None, progress=print, seed=
     def body(node):
         from orienter_interfaces.srv import PlanOrientation
         from std_srvs.srv import Trigger
-        fresh = _random_requests(n, calls + 20, np.random.default_rng(2))
+        fresh = _random_requests(n, calls + WARMUP, np.random.default_rng(2))
         cases = {
             TRIVIAL: (node.create_client(Trigger, '/planner/ping'), lambda i: Trigger.Request()),
             f'PlanOrientation {n}-gon, handler does nothing': (
                 node.create_client(PlanOrientation, '/null_plan_orientation'), fresh.__getitem__),
-            f'plan_orientation {n}-gon, new part': (
+            plan_label(n, 'new part'): (
                 node.create_client(PlanOrientation, '/plan_orientation'), fresh.__getitem__),
         }
         return time_rounds(node, cases, calls, seed, progress)

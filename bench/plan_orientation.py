@@ -119,14 +119,13 @@ def service_latency(args) -> tuple[str, dict]:
     if args.no_dds:
         return '', {}
     import dds_latency
-    rows = dds_latency.measure(sizes=(8, 32, 128), calls=args.dds_calls, progress=None)
+    sizes = (8, 32, 128)
+    rows = dds_latency.measure(sizes=sizes, calls=args.dds_calls, progress=None)
     floor = dds_latency.measure_message_floor(32, calls=args.dds_calls, progress=None)
-    ratios = {}
-    for label, _, _, ratio in rows:
-        if label.startswith('plan_orientation'):
-            n = int(label.split()[1].split('-')[0])
-            kind = 'new_part' if label.endswith('new part') else 'same_part'
-            ratios[(f'service_p50_ratio_{kind}', n)] = ratio
+    ratio_of = {label: ratio for label, _, _, ratio in rows}
+    ratios = {(f"service_p50_ratio_{kind.replace(' ', '_')}", n):
+              ratio_of[dds_latency.plan_label(n, kind)]
+              for n in sizes for kind in ('new part', 'same part')}
     (_, base, _, _), (_, null, _, null_ratio), (_, real, _, real_ratio) = floor
     text = ('### Service round trip through DDS (planner node in its own process)\n\n'
             'New part: every call plans a different random part (the planner computes every '

@@ -40,19 +40,19 @@ def study(sizes: list[int], count: int, seed: int, max_tries: int) -> list[dict]
     rows = []
     for size in sizes:
         goals = sample_goals(size, count, rng, max_tries)
-        baseline = {}
+        baseline: list[int] = []
         for name in sorted(HEURISTICS, key=lambda h: h != 'prefer_se'):   # baseline first
             start = time.perf_counter()
             results = [simulate(g, name) for g in goals]
             rounds = [r.rounds for r in results]
             if name == 'prefer_se':
-                baseline = dict(zip(range(len(goals)), rounds))
+                baseline = rounds
             rows.append({
                 'size': size, 'heuristic': name, 'goals': len(goals),
                 'rounds': statistics.fmean(rounds) if rounds else float('nan'),
                 'moves': statistics.fmean(r.moves for r in results) if results else float('nan'),
                 'failures': sum(not r.complete or r.violations > 0 for r in results),
-                'differs': sum(rounds[i] != baseline.get(i, rounds[i]) for i in range(len(goals))),
+                'differs': sum(a != b for a, b in zip(rounds, baseline)),
                 'seconds': time.perf_counter() - start,
             })
     return rows

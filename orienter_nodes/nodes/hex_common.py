@@ -44,7 +44,6 @@ class PreparedGoal:
     placement: Placement
     goal: frozenset[Cell]
     n: int
-    heuristic: str
     admissibility: Admissibility
 
     def substrate_path_user(self) -> tuple[Cell, ...]:
@@ -108,7 +107,7 @@ def prepare_goal(goal: Iterable, chain: Iterable = (), n: int = 0, heuristic: st
     if admissible_only and not result.admissible:
         refusal = result.refusal
         raise GoalRefused(refusal.case, refusal.message(), placement.to_user(refusal.cell))
-    return PreparedGoal(placement, cells, n, heuristic, result)
+    return PreparedGoal(placement, cells, n, result)
 
 
 def replay_frames(start: Sequence[Cell], moves: Iterable[tuple[int, int, int]],

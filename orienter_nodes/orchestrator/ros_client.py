@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 
 import rclpy
 
@@ -35,9 +34,7 @@ def run_action(node, client, goal, timeout: float = 60.0, on_feedback=None):
     if not handle.accepted:
         return False, None
     result_future = handle.get_result_async()
-    deadline = time.monotonic() + timeout
-    while not result_future.done() and time.monotonic() < deadline:
-        rclpy.spin_once(node, timeout_sec=0.1)
+    rclpy.spin_until_future_complete(node, result_future, timeout_sec=timeout)
     if not result_future.done():
         raise CallTimeout(f'the action did not finish within {timeout:g} s')
     return True, result_future.result().result

@@ -97,17 +97,16 @@ def normalise(chain: Iterable[Cell], goal: Iterable[Cell]) -> tuple[Placement, t
         raise InputError('the chain is not straight: its cells must lie in one line of '
                          'consecutive cells along a lattice axis')
     unmirrored = Placement(end, (N - k) % DIRECTION_COUNT, False)
-    beyond = [c for c in goal_cells if unmirrored.to_canonical(c)[0] == 0
-              and unmirrored.to_canonical(c)[1] > 0]
+    unmirrored_cells = tuple(unmirrored.to_canonical(c) for c in goal_cells)
+    beyond = [u for u, (x, y) in zip(goal_cells, unmirrored_cells) if x == 0 and y > 0]
     if beyond:
         raise InputError(f'goal cells {beyond[:MAX_LISTED]} lie on the line of the chain beyond '
                          'its far end; the goal must lie to one side of the chain')
     sides = []
-    for mirrored in (False, True):
-        kk = (5 - k) % DIRECTION_COUNT if mirrored else k
-        placement = Placement(end, (N - kk) % DIRECTION_COUNT, mirrored)
-        canonical = tuple(placement.to_canonical(c) for c in goal_cells)
-        west = [placement.to_user(c) for c in canonical if not _is_east(c)]
+    mirrored = Placement(end, (N - (5 - k) % DIRECTION_COUNT) % DIRECTION_COUNT, True)
+    for placement, canonical in ((unmirrored, unmirrored_cells),
+                                 (mirrored, tuple(mirrored.to_canonical(c) for c in goal_cells))):
+        west = [u for u, c in zip(goal_cells, canonical) if not _is_east(c)]
         if not west:
             return placement, canonical
         sides.append(west)

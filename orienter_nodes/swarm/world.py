@@ -29,7 +29,7 @@ from typing import Iterable, Mapping
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.swarm.controller import Move
-from orienter_nodes.swarm.lattice import Cell, neighbour, neighbours
+from orienter_nodes.swarm.lattice import Cell, neighbours
 from orienter_nodes.swarm.rules import contact_mask, rotation_of, static_violation
 
 #: Consecutive idle rounds that count as a stall (design choice, hex.md 3.7 is missing).
@@ -103,9 +103,10 @@ class World:
         self.round += 1
         report = RoundReport(self.round)
         occupant, position = self.occupant, self.position
-        candidates: dict[int, tuple[Move, Cell, Cell]] = {}
+        candidates: dict[int, tuple[Move, Cell, Cell, Cell]] = {}   # move, old cell, C1, C2
         for move in intents:
             move = Move(*move)
+            move = move._replace(pivot=tuple(move.pivot))
             if move.module_id not in position:
                 self._reject(report, move, 'unknown module')
                 continue
@@ -113,43 +114,41 @@ class World:
                 self._reject(report, move, 'second intent of one module in a round')
                 continue
             cell = position[move.module_id]
-            reason = static_violation(occupant, cell, move.direction, tuple(move.pivot))
+            reason = static_violation(occupant, cell, move.direction, move.pivot)
             if reason:
                 self._reject(report, move, reason)
                 continue
-            _, c1, c2 = rotation_of(cell, move.direction, tuple(move.pivot))
-            candidates[move.module_id] = (move, c1, c2)
-        entering = Counter(c1 for _, c1, _ in candidates.values())
+            _, c1, c2 = rotation_of(cell, move.direction, move.pivot)
+            candidates[move.module_id] = (move, cell, c1, c2)
+        entering = Counter(c1 for _, _, c1, _ in candidates.values())
         accepted = []
-        for move, c1, c2 in candidates.values():
-            if occupant[tuple(move.pivot)] in candidates:
+        for move, old, c1, c2 in candidates.values():
+            if occupant[move.pivot] in candidates:
                 self._reject(report, move, 'the pivot module moves in the same round')
             elif entering[c1] > 1:
                 self._reject(report, move, 'another module enters the same cell')
             elif c2 in entering:
                 self._reject(report, move, 'another module enters the swept cell C2')
             else:
-                accepted.append((move, c1))
+                accepted.append((move, old, c1))
         goal = self.goal
-        for move, _ in accepted:
-            old = position[move.module_id]
+        for move, old, _ in accepted:
             del occupant[old]
             if goal is not None and old in goal:
                 self.on_goal -= 1
-        for move, c1 in accepted:
+        for move, _, c1 in accepted:
             occupant[c1] = move.module_id
             position[move.module_id] = c1
             if goal is not None and c1 in goal:
                 self.on_goal += 1
         touched = report.touched
-        for move, c1 in accepted:
+        for move, old, c1 in accepted:
             touched.add(move.module_id)
-            old = neighbour(c1, (move.direction + 3) % 6)
             for cell in neighbours(c1) + neighbours(old):
                 other = occupant.get(cell)
                 if other is not None:
                     touched.add(other)
-        report.accepted = [m for m, _ in accepted]
+        report.accepted = [m for m, _, _ in accepted]
         self.moves += len(accepted)
         if accepted:
             self.idle_streak = 0

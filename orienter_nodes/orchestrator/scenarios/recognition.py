@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.orchestrator.ros_client import call_service, run_action
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 
@@ -39,8 +40,7 @@ def centred_pose(outline: np.ndarray, psi: float) -> tuple[float, float, float]:
 def orientation_error(recognised: float, true_psi: float, gripper_angle: float,
                       period: float) -> float:
     """|recognised - (psi - beta)| modulo ``period``, in [0, period / 2] (rad)."""
-    off = (true_psi - gripper_angle - recognised) % period
-    return min(off, period - off)
+    return abs(float(wrap_signed(true_psi - gripper_angle - recognised, period)))
 
 
 def judge(result, name: str, tolerance: float) -> tuple[bool, str]:
