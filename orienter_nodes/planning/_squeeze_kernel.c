@@ -283,8 +283,8 @@ static Py_ssize_t build_diameter(const Point *v, Py_ssize_t n, Squeeze *s, doubl
     for (Py_ssize_t i = 0; i < n; i++)
         if (i == 0 || sorted_phi[i] - sorted_phi[i - 1] > ANGLE_TOL)
             s->breakpoints[z++] = sorted_phi[i];
-    s->z = z;                                 /* z >= 1: n >= 3 edges */
-    if (z < 1)
+    s->z = z;
+    if (z < 1)              /* never (n >= 3 edges); tells the compiler z > 0 for the memset */
         return -1;
     double *b = s->breakpoints, *c = s->piece_ends;
     for (Py_ssize_t k = 0; k + 1 < z; k++)
