@@ -1,5 +1,6 @@
 """Bad requests are refused with a reason; the admissible region {M > d_s} (rao.md 3.7, 3.6.4)."""
 
+import itertools
 import math
 
 import numpy as np
@@ -7,8 +8,7 @@ import pytest
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import l_shape
-from orienter_nodes.planning.registration import (
-    distance_functions, place_registration_mark, points_in_polygon)
+from orienter_nodes.planning.registration import place_registration_mark
 from orienter_nodes.planning.rod_mark import place_rod_mark
 
 SQUARE = [(0, 0), (1, 0), (1, 1), (0, 1)]
@@ -61,23 +61,39 @@ def test_bad_rods():
         place_registration_mark([(1, 1), (1, 1)], POSES)
 
 
+def brute_envelope(points, poses):
+    """min over pose pairs of |T_i p - T_j p|^2, straight from T p = R(psi) p + (x, y)."""
+    px, py = points[:, 0], points[:, 1]
+    images = [np.column_stack([x + math.cos(psi) * px - math.sin(psi) * py,
+                               y + math.sin(psi) * px + math.cos(psi) * py])
+              for x, y, psi in poses]
+    return np.min([((a - b) ** 2).sum(axis=1) for a, b in itertools.combinations(images, 2)],
+                  axis=0)
+
+
 def test_admissible_region_predicate_and_area():
-    part = l_shape(1.0, 1.0, 0.4)                       # non-convex part
-    f = distance_functions(np.array(POSES, dtype=float))
+    thickness = 0.4
+    part = l_shape(1.0, 1.0, thickness)                 # non-convex part
     rng = np.random.default_rng(0)
     pts = rng.uniform(-0.6, 0.6, (4000, 2))
-    inside = points_in_polygon(pts, part)
-    values = f.envelope(pts)
+    # Inside the L, by hand: its bounding box minus the square beyond the inner corner.
+    lo, hi = part.min(axis=0), part.max(axis=0)
+    corner = lo + thickness
+    inside = np.all((pts > lo) & (pts < hi), axis=1) & ~np.all(pts > corner, axis=1)
+    values = brute_envelope(pts, POSES)
     best = place_registration_mark(part, POSES).min_separation
     areas = []
     for accuracy in (0.0, 0.5 * best, 0.9 * best, 1.01 * best):
         r = place_registration_mark(part, POSES, sensor_accuracy=accuracy, region_resolution=200)
-        assert np.array_equal(r.region.contains(pts), inside & (values > accuracy ** 2))
+        expected = inside & (values > accuracy ** 2)
+        clear = np.abs(values - accuracy ** 2) > 1e-9   # round-off cannot flip these points
+        assert np.count_nonzero(~clear) <= 2
+        assert np.array_equal(r.region.contains(pts)[clear], expected[clear])
         assert r.admissible == (accuracy < best)
         areas.append(r.region.area)
         # Monte Carlo estimate of the same area agrees within the raster's stated error.
         box = 1.2 * 1.2
-        mc = box * np.count_nonzero(inside & (values > accuracy ** 2)) / len(pts)
+        mc = box * np.count_nonzero(expected) / len(pts)
         assert abs(r.region.area - mc) < 0.05
     assert areas[0] == pytest.approx(1.0 - 0.6 * 0.6, abs=4 * 4 * r.region.cell_size)
     assert areas == sorted(areas, reverse=True) and areas[-1] == 0.0

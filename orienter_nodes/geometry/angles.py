@@ -16,6 +16,12 @@ def wrap(angle, period: float = TWO_PI):
     return reduced.dtype.type(0.0) if reduced >= period else reduced
 
 
+def wrapped(angle: float, period: float = TWO_PI) -> float:
+    """``wrap`` of one Python float (``%`` is numpy's mod for floats: fmod, sign of divisor)."""
+    reduced = angle % period
+    return 0.0 if reduced >= period else reduced
+
+
 def wrap_signed(angle, period: float = TWO_PI):
     """Reduce ``angle`` into [-period / 2, period / 2)."""
     return wrap(np.asarray(angle, dtype=np.float64) + 0.5 * period, period) - 0.5 * period

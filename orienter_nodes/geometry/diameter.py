@@ -107,19 +107,20 @@ class DiameterFunction:
                 phi = phi + HALF_TURN                   # before b_0: the last piece, wrapped
             wx, wy = self.chords[k]
             return wx * np.sin(phi) + wy * np.cos(phi)
-        phi = wrap(np.asarray(phi, dtype=np.float64), HALF_TURN)
-        k = np.searchsorted(self.breakpoints, phi, side='right') - 1
-        phi = np.where(k < 0, phi + HALF_TURN, phi)     # before b_0: the last piece, wrapped
-        w = self.chords[k]
+        phi, w = self._piece(phi)
         return (w[..., 0] * np.sin(phi) + w[..., 1] * np.cos(phi))[()]
 
     def derivative(self, phi):
         """d'(phi) (right derivative at a breakpoint), scalar or array."""
+        phi, w = self._piece(phi)
+        return (w[..., 0] * np.cos(phi) - w[..., 1] * np.sin(phi))[()]
+
+    def _piece(self, phi):
+        """(phi mod pi, moved into its piece [b_k, b_{k+1}), and that piece's chord w), arrays."""
         phi = wrap(np.asarray(phi, dtype=np.float64), HALF_TURN)
         k = np.searchsorted(self.breakpoints, phi, side='right') - 1
-        phi = np.where(k < 0, phi + HALF_TURN, phi)
-        w = self.chords[k]
-        return (w[..., 0] * np.cos(phi) - w[..., 1] * np.sin(phi))[()]
+        phi = np.where(k < 0, phi + HALF_TURN, phi)     # before b_0: the last piece, wrapped
+        return phi, self.chords[k]
 
     def minima(self) -> np.ndarray:
         """Local minima in [0, pi), sorted: the stable orientations (edge flush, Thm 3)."""

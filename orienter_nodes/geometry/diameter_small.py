@@ -15,16 +15,10 @@ from bisect import bisect_right
 
 import numpy as np
 
+from orienter_nodes.geometry.angles import TWO_PI, wrapped
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
 
 HALF_TURN = math.pi
-TWO_PI = 2.0 * math.pi
-
-
-def wrapped(x: float, period: float) -> float:
-    """``angles.wrap`` of one float: x mod period in [0, period)."""
-    r = x % period
-    return 0.0 if r >= period else r
 
 
 def transition_orientations(gamma: list[float]) -> list[float]:

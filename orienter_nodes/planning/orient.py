@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.angles import TWO_PI, wrap
+from orienter_nodes.geometry.angles import TWO_PI, wrap, wrapped
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.planning.squeeze import SqueezeFunction
 
@@ -142,12 +142,6 @@ def _checked_tolerance(angle_tolerance) -> float:
     return tol
 
 
-def _wrapped(angle: float) -> float:
-    """``wrap(angle)`` for one float (``%`` is numpy's mod for floats: fmod, sign of divisor)."""
-    reduced = angle % TWO_PI
-    return 0.0 if reduced >= TWO_PI else reduced
-
-
 class _StepArrays:
     """The step arrays Algorithm A and plan recovery share, built once per plan.
 
@@ -220,9 +214,9 @@ def _recover_plan(steps: _StepArrays, stages: list[tuple[int, int]],
     period = steps.period
     copies = round(TWO_PI / period)
     final_fixed = a[stages[0][0]]
-    final = sorted(_wrapped(final_fixed + period * k) for k in range(copies))
+    final = sorted(wrapped(final_fixed + period * k) for k in range(copies))
     return OrientationPlan(
-        gripper_angles=tuple(_wrapped(beta) for beta in betas),
+        gripper_angles=tuple(wrapped(beta) for beta in betas),
         final_orientations=tuple(final),
         period=float(period),
         final_width=float(steps.squeeze.diameter(final_fixed)),

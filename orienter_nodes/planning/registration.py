@@ -63,6 +63,7 @@ from typing import Sequence
 import numpy as np
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import wrap, wrap_signed
 from orienter_nodes.geometry.hull import polygon_area
 from orienter_nodes.geometry.tolerances import ANGLE_TOL, LENGTH_RTOL
 
@@ -207,9 +208,9 @@ def validate_poses(poses, *, max_poses: int = MAX_POSES, scale: float = 1.0) -> 
     if len(arr) > max_poses:
         raise InputError(f'{len(arr)} poses given; at most {max_poses} are allowed')
     arr = arr.copy()
-    arr[:, 2] = np.mod(arr[:, 2], 2.0 * math.pi)
+    arr[:, 2] = wrap(arr[:, 2])
     i, j = np.triu_indices(len(arr), k=1)
-    dpsi = np.abs(np.angle(np.exp(1j * (arr[i, 2] - arr[j, 2]))))
+    dpsi = np.abs(wrap_signed(arr[i, 2] - arr[j, 2]))
     dpos = np.hypot(arr[i, 0] - arr[j, 0], arr[i, 1] - arr[j, 1])
     size = max(scale, float(np.abs(arr[:, :2]).max()))
     same = (dpsi <= ANGLE_TOL) & (dpos <= LENGTH_RTOL * size)
@@ -217,6 +218,15 @@ def validate_poses(poses, *, max_poses: int = MAX_POSES, scale: float = 1.0) -> 
         a, b = int(i[same][0]), int(j[same][0])
         raise InputError(f'poses {a} and {b} are the same; no mark can tell them apart')
     return arr
+
+
+def validate_sensor_accuracy(sensor_accuracy) -> float:
+    """The sensor accuracy as a float; InputError unless it is a finite distance >= 0."""
+    if not (isinstance(sensor_accuracy, (int, float)) and math.isfinite(sensor_accuracy)
+            and sensor_accuracy >= 0):
+        raise InputError(f'the sensor accuracy must be a finite distance >= 0; got '
+                         f'{sensor_accuracy!r}')
+    return float(sensor_accuracy)
 
 
 # --------------------------------------------------------------------------------------------
@@ -258,9 +268,10 @@ def _solve_quadratic(a: np.ndarray, b: np.ndarray, c: np.ndarray):
     return r1, r2
 
 
-def _pair_differences(coeffs: np.ndarray):
+def _pair_differences(coeffs: np.ndarray) -> np.ndarray:
+    """d_a - d_b for every pair a < b of the rows of ``coeffs``."""
     ia, ib = np.triu_indices(len(coeffs), k=1)
-    return ia, ib, coeffs[ia] - coeffs[ib]
+    return coeffs[ia] - coeffs[ib]
 
 
 def _edge_candidates(diffs: np.ndarray, vertices: np.ndarray) -> np.ndarray:
@@ -340,21 +351,25 @@ def _triple_candidates(diffs_ab: np.ndarray, diffs_ac: np.ndarray) -> np.ndarray
     return np.concatenate(out)
 
 
-def _triple_points(coeffs: np.ndarray) -> np.ndarray:
-    """Type 3 candidates: every finite point where three distance functions are equal."""
-    n = len(coeffs)
-    if n < 3:
-        return np.empty((0, 2))
+def _triples(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Indices (a, b, c) of every triple a < b < c of n items, in lexicographic order."""
     a, b, c = (idx.ravel() for idx in np.meshgrid(*(np.arange(n),) * 3, indexing='ij'))
     keep = (a < b) & (b < c)
-    a, b, c = a[keep], b[keep], c[keep]
+    return a[keep], b[keep], c[keep]
+
+
+def _triple_points(coeffs: np.ndarray) -> np.ndarray:
+    """Type 3 candidates: every finite point where three distance functions are equal."""
+    if len(coeffs) < 3:
+        return np.empty((0, 2))
+    a, b, c = _triples(len(coeffs))
     pts = _triple_candidates(coeffs[a] - coeffs[b], coeffs[a] - coeffs[c])
     return pts[np.all(np.isfinite(pts), axis=1)]
 
 
 def _all_candidates(coeffs: np.ndarray, vertices: np.ndarray) -> np.ndarray:
     """Every candidate maximiser of M on the closed polygon (normalised coordinates)."""
-    _, _, diffs = _pair_differences(coeffs)
+    diffs = _pair_differences(coeffs)
     boundary = [vertices, _edge_candidates(diffs, vertices)]
     inner = _triple_points(coeffs)
     inner = inner[points_in_polygon(inner, vertices)] if len(inner) else inner
@@ -380,22 +395,22 @@ def boundary_distance(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
 def eroded_boundary(vertices: np.ndarray, inset: float):
     """Pieces bounding the eroded polygon {p in P : dist(p, boundary) >= inset} (CCW input).
 
-    Returns (starts, directions) of the inward offset segments (edge i moved by ``inset`` along
-    its inward normal) and the reflex vertices, centres of the arcs of radius ``inset``.
+    Returns (starts, directions, inward unit normals) of the offset segments (edge i moved by
+    ``inset`` along its inward normal) and the reflex vertices, centres of the arcs of radius
+    ``inset``.
     """
     w = np.roll(vertices, -1, axis=0) - vertices
     normals = np.stack([-w[:, 1], w[:, 0]], axis=1) / np.hypot(w[:, 0], w[:, 1])[:, None]
     w_prev = np.roll(w, 1, axis=0)
     turn = w_prev[:, 0] * w[:, 1] - w_prev[:, 1] * w[:, 0]
-    return vertices + inset * normals, w, vertices[turn < 0]
+    return vertices + inset * normals, w, normals, vertices[turn < 0]
 
 
-def _as_circles(starts: np.ndarray, directions: np.ndarray, centres: np.ndarray,
+def _as_circles(starts: np.ndarray, normals: np.ndarray, centres: np.ndarray,
                 radius: float) -> np.ndarray:
-    """The offset lines and the arc circles as rows (alpha, lx, ly, phi) of alpha|p|^2 + ... ."""
-    n = np.stack([-directions[:, 1], directions[:, 0]], axis=1)
-    n /= np.hypot(n[:, 0], n[:, 1])[:, None]
-    lines = np.column_stack([np.zeros(len(n)), n, -(n * starts).sum(axis=1)])
+    """The offset lines (through ``starts``, unit ``normals``) and the arc circles as rows
+    (alpha, lx, ly, phi) of alpha|p|^2 + ... ."""
+    lines = np.column_stack([np.zeros(len(normals)), normals, -(normals * starts).sum(axis=1)])
     circles = np.column_stack([np.ones(len(centres)), -2.0 * centres,
                                (centres * centres).sum(axis=1) - radius * radius])
     return np.concatenate([lines, circles])
@@ -405,9 +420,9 @@ def _eroded_candidates(coeffs: np.ndarray, vertices: np.ndarray, inset: float,
                        tol: float) -> np.ndarray:
     """Every candidate maximiser of M on the eroded polygon (normalised coordinates; module
     docstring): its vertices, crossings on its boundary pieces, triple points inside it."""
-    _, _, diffs = _pair_differences(coeffs)
-    starts, directions, reflex = eroded_boundary(vertices, inset)
-    pieces = _as_circles(starts, directions, reflex, inset)
+    diffs = _pair_differences(coeffs)
+    starts, directions, normals, reflex = eroded_boundary(vertices, inset)
+    pieces = _as_circles(starts, normals, reflex, inset)
     ia, ib = np.triu_indices(len(pieces), k=1)
     corners = _triple_candidates(pieces[ia], pieces[ib])
     raw = np.concatenate([starts, starts + directions, corners[np.all(np.isfinite(corners),
@@ -457,9 +472,7 @@ def diagram_vertices(poses) -> tuple[np.ndarray, np.ndarray]:
     n = len(norm)
     if n < 3:
         return np.empty((0, 2)), np.empty(0)
-    a, b, c = (idx.ravel() for idx in np.meshgrid(*(np.arange(n),) * 3, indexing='ij'))
-    keep = (a < b) & (b < c)
-    a, b, c = a[keep], b[keep], c[keep]
+    a, b, c = _triples(n)
     pts = _triple_candidates(norm[a] - norm[b], norm[a] - norm[c])
     reps = len(pts) // len(a)
     a, b, c = np.tile(a, reps), np.tile(b, reps), np.tile(c, reps)
@@ -579,10 +592,7 @@ def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
     if not (isinstance(inset, (int, float)) and math.isfinite(inset) and inset >= 0):
         raise InputError(f'the inset (mark radius) must be a finite distance >= 0; got '
                          f'{inset!r}')
-    if not (isinstance(sensor_accuracy, (int, float)) and math.isfinite(sensor_accuracy)
-            and sensor_accuracy >= 0):
-        raise InputError(f'the sensor accuracy must be a finite distance >= 0; got '
-                         f'{sensor_accuracy!r}')
+    sensor_accuracy = validate_sensor_accuracy(sensor_accuracy)
     if int(region_resolution) < 1:
         raise InputError('the region resolution must be at least 1 cell')
     pts = np.asarray(outline, dtype=float) if _looks_like_rod(outline) else None
@@ -603,26 +613,35 @@ def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
     poses = validate_poses(poses, max_poses=max_poses, scale=scale)
     functions = distance_functions(poses)
     norm = _normalise(functions.coefficients, origin, scale)
-    unique = _unique_rows(norm)
+    norm = norm[_unique_rows(norm)]
     local = (vertices - origin) / scale
     if inset > 0:
-        candidates = _eroded_candidates(norm[unique], local, inset / scale, INSET_RTOL)
+        candidates = _eroded_candidates(norm, local, inset / scale, INSET_RTOL)
         if len(candidates) == 0:
             raise InputError(f'no point of the part is {inset:.6g} or more from its edge; a '
                              f'mark of radius {inset:.6g} does not fit on it')
     else:
-        candidates = _all_candidates(norm[unique], local)
-    q, _ = _best_candidate(norm[unique], candidates)
+        candidates = _all_candidates(norm, local)
+    q, _ = _best_candidate(norm, candidates)
     point = origin + scale * q
-    values = functions(point[None, :])[0]
+    m, separation, closest = mark_separation(functions(point[None, :])[0], functions.pairs,
+                                             scale)
+    region = AdmissibleRegion(vertices, functions, sensor_accuracy, region_resolution)
+    return MarkPlacement((float(point[0]), float(point[1])), separation, m, poses, closest,
+                         sensor_accuracy, separation > sensor_accuracy, region, len(candidates))
+
+
+def mark_separation(values: np.ndarray, pairs: np.ndarray, scale: float
+                    ) -> tuple[float, float, tuple[tuple[int, int], ...]]:
+    """(M, its square root, the closest pairs) from ``values`` (N,), every d_ij at the mark.
+
+    A pair is closest when its value is within 1e-9 of M, relative to max(|M|, 1e-6 scale^2)
+    (``scale``: the part's size).
+    """
     m = float(values.min())
     tol = 1e-9 * max(abs(m), scale * scale * 1e-6)
-    closest = tuple((int(a), int(b)) for a, b in functions.pairs[values <= m + tol])
-    separation = math.sqrt(max(m, 0.0))
-    region = AdmissibleRegion(vertices, functions, float(sensor_accuracy), region_resolution)
-    return MarkPlacement((float(point[0]), float(point[1])), separation, m, poses, closest,
-                         float(sensor_accuracy), separation > sensor_accuracy, region,
-                         len(candidates))
+    closest = tuple((int(a), int(b)) for a, b in pairs[values <= m + tol])
+    return m, math.sqrt(max(m, 0.0)), closest
 
 
 def _looks_like_rod(outline) -> bool:

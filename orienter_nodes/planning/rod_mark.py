@@ -27,7 +27,8 @@ import numpy as np
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.planning.registration import (
-    MAX_POSES, MarkPlacement, validate_poses)
+    MAX_POSES, MarkPlacement, distance_functions, mark_separation, transform_points,
+    validate_poses, validate_sensor_accuracy)
 
 LENGTH_TOL = 1e-12
 """Relative tolerance (fraction of the rod length) below which breakpoints are merged."""
@@ -43,16 +44,13 @@ class Piece:
 
 
 def rod_parabolas(poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Coefficients (N, 3) of C0 x^2 + C1 x + C2 for every pose pair, and the pairs (N, 2)."""
-    poses = np.asarray(poses, dtype=float)
-    i, j = np.triu_indices(len(poses), k=1)
-    da, db = poses[i, 0] - poses[j, 0], poses[i, 1] - poses[j, 1]
-    dc = np.cos(poses[i, 2]) - np.cos(poses[j, 2])
-    ds = np.sin(poses[i, 2]) - np.sin(poses[j, 2])
-    c0 = 2.0 * (1.0 - np.cos(poses[i, 2] - poses[j, 2]))
-    c1 = 2.0 * (da * dc + db * ds)
-    c2 = da * da + db * db
-    return np.stack([c0, c1, c2], axis=1), np.stack([i, j], axis=1)
+    """Coefficients (N, 3) of C0 x^2 + C1 x + C2 for every pose pair, and the pairs (N, 2).
+
+    These are the distance functions A |p|^2 + D x + E y + F of ``registration`` on the line
+    y = 0: (C0, C1, C2) = (A, D, F).
+    """
+    functions = distance_functions(poses)
+    return functions.coefficients[:, [0, 1, 3]], functions.pairs
 
 
 def _value(coeffs: np.ndarray, index: int, x: float) -> float:
@@ -136,8 +134,8 @@ def place_rod_mark(length: float, poses, *, sensor_accuracy: float = 0.0,
     """Exact registration mark on a rod [0, length] along its x-axis (rao.md 3.7, Thm 21).
 
     ``poses`` rows (x, y, psi) place the rod's end A at (x, y) with direction psi.  The returned
-    point is (x*, 0) in the rod frame.  ``region`` is None: on a rod the admissible set is the
-    union of envelope pieces above the threshold, available from `admissible_intervals`.
+    point is (x*, 0) in the rod frame.  ``region`` is None: no admissible region is built for
+    a rod.
     """
     if not (isinstance(length, (int, float)) and math.isfinite(length) and length > 0):
         raise InputError(f'the rod length must be a positive finite number; got {length!r}')
@@ -155,16 +153,11 @@ def place_rod_mark_between(a: Sequence[float], b: Sequence[float], poses, *,
     length = float(np.hypot(*(b - a)))
     if length <= 0:
         raise InputError('the rod end points coincide; a rod needs a positive length')
-    if not (isinstance(sensor_accuracy, (int, float)) and math.isfinite(sensor_accuracy)
-            and sensor_accuracy >= 0):
-        raise InputError(f'the sensor accuracy must be a finite distance >= 0; got '
-                         f'{sensor_accuracy!r}')
+    sensor_accuracy = validate_sensor_accuracy(sensor_accuracy)
     poses = validate_poses(poses, max_poses=max_poses, scale=length)
     # Express the poses in the rod's own frame (A at the origin, rod along +x).
     theta = math.atan2(b[1] - a[1], b[0] - a[0])
-    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    rod_poses = np.stack([poses[:, 0] + c * a[0] - s * a[1], poses[:, 1] + s * a[0] + c * a[1],
-                          poses[:, 2] + theta], axis=1)
+    rod_poses = np.column_stack([transform_points(poses, a), poses[:, 2] + theta])
     coeffs, pairs = rod_parabolas(rod_poses)
     pieces = lower_envelope(coeffs, length)
     ends = np.array([p.start for p in pieces] + [pieces[-1].end])
@@ -175,28 +168,7 @@ def place_rod_mark_between(a: Sequence[float], b: Sequence[float], poses, *,
     direction = (b - a) / length
     point = a + x * direction
     all_values = (coeffs[:, 0] * x + coeffs[:, 1]) * x + coeffs[:, 2]
-    m = float(all_values.min())
-    tol = 1e-9 * max(abs(m), length * length * 1e-6)
-    closest = tuple((int(i), int(j)) for i, j in pairs[all_values <= m + tol])
-    separation = math.sqrt(max(m, 0.0))
+    m, separation, closest = mark_separation(all_values, pairs, length)
     return MarkPlacement((float(point[0]), float(point[1])), separation, m, poses, closest,
-                         float(sensor_accuracy), separation > sensor_accuracy, None, len(ends))
-
-
-def admissible_intervals(coeffs: np.ndarray, pieces: list[Piece],
-                         sensor_accuracy: float) -> list[tuple[float, float]]:
-    """Exact sub-intervals of the rod where the envelope exceeds sensor_accuracy^2 (Sec. 3.6.4)."""
-    thr = sensor_accuracy ** 2
-    out: list[tuple[float, float]] = []
-    for p in pieces:
-        c0, c1, c2 = coeffs[p.index]
-        bounds = [p.start] + _crossings(np.array([[c0, c1, c2 - thr], [0.0, 0.0, 0.0]]), 0, 1,
-                                        p.start, p.end) + [p.end]
-        for lo, hi in zip(bounds[:-1], bounds[1:]):
-            if _value(coeffs, p.index, 0.5 * (lo + hi)) > thr:
-                if out and abs(out[-1][1] - lo) <= LENGTH_TOL * max(1.0, hi):
-                    out[-1] = (out[-1][0], hi)
-                else:
-                    out.append((lo, hi))
-    return out
+                         sensor_accuracy, separation > sensor_accuracy, None, len(ends))
 

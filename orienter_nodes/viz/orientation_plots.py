@@ -39,9 +39,10 @@ def plot_diameter_and_squeeze(squeeze, path, plan=None) -> Path:
     ax_d.set_title(f'{len(squeeze.hull)}-vertex hull: {len(squeeze.step_starts)} steps over '
                    f'360 deg, period {math.degrees(squeeze.period):.2f} deg')
     ax_d.legend(loc='upper right', fontsize=8)
-    jumps = np.flatnonzero(np.abs(np.diff(squeeze(phi))) > 1e-6) + 1
+    gamma = squeeze(phi)
+    jumps = np.flatnonzero(np.abs(np.diff(gamma)) > 1e-6) + 1
     for segment in np.split(np.arange(_SAMPLES), jumps):
-        ax_g.plot(deg(phi[segment]), deg(squeeze(phi[segment])), color='tab:red', lw=1.8)
+        ax_g.plot(deg(phi[segment]), deg(gamma[segment]), color='tab:red', lw=1.8)
     ax_g.plot([0, 360], [0, 360], color='0.8', lw=0.8, ls=':')
     if plan is not None:
         _draw_plan(ax_g, plan)

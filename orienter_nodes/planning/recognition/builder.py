@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Callable, Sequence
 
+from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.planning.recognition.moves import Candidates, Move
 from orienter_nodes.planning.recognition.sensor import HALF_TURN
 from orienter_nodes.planning.recognition.stable_graph import StableDiameterGraph
@@ -14,7 +15,7 @@ Policy = Callable[[Candidates], Move | None]
 
 def shortest_rotation(delta: float) -> float:
     """The rotation in [-pi/2, pi/2) equivalent to ``delta`` (grasp outcomes repeat every pi)."""
-    return float((delta + HALF_TURN / 2) % HALF_TURN - HALF_TURN / 2)
+    return float(wrap_signed(delta, HALF_TURN))
 
 
 def branch_ranges(graph: StableDiameterGraph, groups: Sequence[Candidates]
@@ -54,10 +55,8 @@ class TreeBuilder:
 
     def build(self) -> RecognitionTree:
         """Root = the first, arbitrary grasp; its readings select the components of G_eps."""
-        every = tuple(range(self.graph.n_vertices))
-        groups = tuple(tuple(c) for c in self.graph.clusters(every))
-        root = self._new(0.0, HALF_TURN / 2, every)
-        self._branch(root, groups)
+        root = self._new(0.0, HALF_TURN / 2, range(self.graph.n_vertices))
+        self._branch(root, self.graph.components)
         return RecognitionTree(self.nodes)
 
     def _new(self, rotate_by: float, margin: float, state: Sequence[int]) -> int:
@@ -67,11 +66,14 @@ class TreeBuilder:
 
     def _branch(self, index: int, groups: Sequence[Candidates]) -> None:
         for (lo, hi), group in zip(branch_ranges(self.graph, groups), groups):
-            child = self._subtree(group)
-            node = self.nodes[index]
-            node.branch_lo.append(lo)
-            node.branch_hi.append(hi)
-            node.branch_child.append(child)
+            self._add_branch(index, lo, hi, self._subtree(group))
+
+    def _add_branch(self, index: int, lo: float, hi: float, child: int) -> None:
+        """Give node ``index`` the branch [lo, hi) -> ``child``."""
+        node = self.nodes[index]
+        node.branch_lo.append(lo)
+        node.branch_hi.append(hi)
+        node.branch_child.append(child)
 
     def _subtree(self, state: Candidates) -> int:
         move = self.policy(state) if len(state) > 1 else None
@@ -83,10 +85,7 @@ class TreeBuilder:
         if move.via is not None:
             second = self._new(shortest_rotation(move.rotations[1]), move.margins[1], move.via)
             (lo, hi), = branch_ranges(self.graph, [move.via])
-            node = self.nodes[index]
-            node.branch_lo.append(lo)
-            node.branch_hi.append(hi)
-            node.branch_child.append(second)
+            self._add_branch(index, lo, hi, second)
             index_last = second
         else:
             index_last = index

@@ -130,22 +130,18 @@ def run_plan(tree: RecognitionTree, grasp: Callable[[float], float]) -> Identifi
 class AnalyticGripper:
     """Reference executor for a part with a known squeeze function, in the world frame."""
 
-    def __init__(self, squeeze, psi: float, beta: float = 0.0) -> None:
-        """``squeeze`` has ``squeeze(phi)`` = Gamma(phi) and ``squeeze.diameter(phi)`` = d(phi)."""
+    def __init__(self, squeeze, psi: float, beta: float = 0.0, *, diameter=None) -> None:
+        """``squeeze`` has ``squeeze(phi)`` = Gamma(phi) and ``squeeze.diameter(phi)`` = d(phi);
+        ``diameter``, when given, is read instead of ``squeeze.diameter``."""
         self.transfer = squeeze
-        self.diameter = squeeze.diameter
+        self.diameter = squeeze.diameter if diameter is None else diameter
         self.psi = float(psi) % FULL_TURN
         self.beta = float(beta) % FULL_TURN
 
     @classmethod
     def from_sensor(cls, sensor, psi: float, beta: float = 0.0) -> 'AnalyticGripper':
         """Executor for a ``SensorFunction`` (steps only); sigma = d at stable orientations."""
-        gripper = cls.__new__(cls)
-        gripper.transfer = sensor.transfer
-        gripper.diameter = sensor
-        gripper.psi = float(psi) % FULL_TURN
-        gripper.beta = float(beta) % FULL_TURN
-        return gripper
+        return cls(sensor.transfer, psi, beta, diameter=sensor)
 
     @property
     def relative(self) -> float:

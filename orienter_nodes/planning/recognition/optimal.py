@@ -28,7 +28,7 @@ class OptimalPlanner:
 
     def __init__(self, graph: StableDiameterGraph, max_clique: int = OPTIMAL_MAX_CLIQUE,
                  max_states: int = OPTIMAL_MAX_STATES) -> None:
-        q = max(len(c) for c in graph.clusters(range(graph.n_vertices)))
+        q = max(len(c) for c in graph.components)
         if q > max_clique:
             raise InputError(
                 f'the optimal planner is exponential in the largest set of stable orientations '

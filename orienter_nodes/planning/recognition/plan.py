@@ -54,7 +54,7 @@ class RecognitionPlan:
     @property
     def largest_clique(self) -> int:
         """q: the largest set of stable orientations one first reading leaves."""
-        return max(len(c) for c in self.graph.clusters(range(self.graph.n_vertices)))
+        return max(len(c) for c in self.graph.components)
 
 
 def _groups_from_leaves(tree: RecognitionTree, exact: list[IndistinguishableGroup]

@@ -73,7 +73,8 @@ class SensorFunction:
     # ----------------------------------------------------------------- construction
     @classmethod
     def from_squeeze(cls, squeeze, class_tol: float = 0.0) -> 'SensorFunction':
-        """Build from an analytic ``SqueezeFunction``: its ``steps``, ``diameter``, ``period``.
+        """Build from an analytic ``SqueezeFunction``: its steps (``step_starts``,
+        ``step_fixed``), ``diameter`` and ``period``.
 
         ``class_tol`` (rad): stable orientations that agree within it modulo the period are
         snapped to one before they are grouped into classes (which merge within ANGLE_TOL only).
@@ -81,11 +82,7 @@ class SensorFunction:
         noise, so a regular hexagon would otherwise keep three classes instead of one; build
         the squeeze function with a matching ``symmetry_tol``.
         """
-        starts = np.array([float(s.start) for s in squeeze.steps])
-        fixed = np.array([float(s.fixed) for s in squeeze.steps])
-        if not starts.size:
-            raise InputError('the part has constant width (no squeeze steps); a grasp cannot '
-                             'sense anything about it (rao.md 1.5)')
+        starts, fixed = squeeze.step_starts, squeeze.step_fixed
         widths = np.asarray(squeeze.diameter(fixed), dtype=float)
         period = float(squeeze.period)
         if class_tol > 0.0:
@@ -114,9 +111,7 @@ class SensorFunction:
         b = starts_a % HALF_TURN
         order = np.argsort(b, kind='stable')
         b, rel, w = b[order], rel[order], w[order]
-        keep = np.concatenate([[True], np.diff(b) > ANGLE_TOL])
-        if b.size > 1 and b[-1] - b[0] > HALF_TURN - ANGLE_TOL:
-            keep[-1] = False                            # b and b + pi are the same break
+        keep = distinct_breaks(b)
         b, rel, w = b[keep], rel[keep], w[keep]
         fixed_u = b + rel
         T = _symmetry_period(period)
@@ -180,6 +175,16 @@ class SensorFunction:
             return np.empty(0)
         changes = self.piece_class != np.roll(self.piece_class, 1)
         return np.sort(wrap(self.class_orientation[cls] - b[changes], HALF_TURN))
+
+
+def distinct_breaks(b: np.ndarray) -> np.ndarray:
+    """Mask of the distinct angles mod pi among sorted, non-empty ``b`` in [0, pi): a break
+    within ANGLE_TOL of the previous one, or the last one within ANGLE_TOL of b[0] + pi (b and
+    b + pi are the same break), is a repeat."""
+    keep = np.concatenate([[True], np.diff(b) > ANGLE_TOL])
+    if b.size > 1 and b[-1] - b[0] > HALF_TURN - ANGLE_TOL:
+        keep[-1] = False
+    return keep
 
 
 def _snapped_offsets(rep: np.ndarray, period: float, tol: float) -> np.ndarray:

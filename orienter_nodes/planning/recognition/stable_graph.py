@@ -15,12 +15,13 @@ sensor functions (here: the *elementary intervals* of the merged break lists).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Sequence
 
 import numpy as np
 
-from orienter_nodes.geometry.tolerances import ANGLE_TOL
-from orienter_nodes.planning.recognition.sensor import HALF_TURN, WIDTH_REL_TOL, SensorFunction
+from orienter_nodes.planning.recognition.sensor import (
+    HALF_TURN, WIDTH_REL_TOL, SensorFunction, distinct_breaks)
 
 
 @dataclass(frozen=True)
@@ -164,15 +165,10 @@ class StableDiameterGraph:
         cut = np.flatnonzero(np.diff(w[order]) >= self.resolution) + 1
         return [sorted(set(int(x) for x in v[g])) for g in np.split(order, cut)]
 
-    def edges(self) -> list[tuple[int, int]]:
-        """All edges of G_eps (pairs in one component whose widths differ by less than eps)."""
-        out = []
-        for comp in self.clusters(range(self.n_vertices)):
-            for i, u in enumerate(comp):
-                for v in comp[i + 1:]:
-                    if abs(self.width[u] - self.width[v]) < self.resolution:
-                        out.append((u, v))
-        return out
+    @cached_property
+    def components(self) -> tuple[tuple[int, ...], ...]:
+        """``clusters`` of all the vertices: the components of G_eps, computed once."""
+        return tuple(tuple(c) for c in self.clusters(range(self.n_vertices)))
 
     def migrate(self, vertex: int, delta) -> np.ndarray:
         """Vertex reached from ``vertex`` by rotating the gripper by ``delta`` and squeezing."""
@@ -185,10 +181,7 @@ class StableDiameterGraph:
         brk = [self.sensors[self.part[v]].delta_breaks(int(self.cls[v])) for v in vs]
         allb = np.sort(np.concatenate(brk)) if brk else np.empty(0)
         if allb.size:                    # breaks closer than ANGLE_TOL are one break
-            keep = np.concatenate([[True], np.diff(allb) > ANGLE_TOL])
-            if allb.size > 1 and allb[-1] - allb[0] > HALF_TURN - ANGLE_TOL:
-                keep[-1] = False
-            allb = allb[keep]
+            allb = allb[distinct_breaks(allb)]
         if allb.size == 0:
             lo, hi = np.array([0.0]), np.array([HALF_TURN])
         else:

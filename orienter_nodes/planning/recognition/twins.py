@@ -22,7 +22,6 @@ from typing import Sequence
 import numpy as np
 
 from orienter_nodes.geometry.angles import wrap_signed
-from orienter_nodes.geometry.hull import convex_hull
 from orienter_nodes.geometry.tolerances import ANGLE_TOL, LENGTH_RTOL
 from orienter_nodes.planning.recognition.sensor import HALF_TURN
 from orienter_nodes.planning.recognition.stable_graph import IntervalSet, StableDiameterGraph
@@ -42,9 +41,8 @@ class EdgeData:
         return float(np.sum(self.partials))
 
 
-def edge_data(outline) -> EdgeData:
-    """ANGLES and PARTIALS of the convex hull of ``outline`` (rao.md 2.1.2)."""
-    hull = convex_hull(outline)
+def edge_data(hull: np.ndarray) -> EdgeData:
+    """ANGLES and PARTIALS of a convex hull (``convex_hull``'s output, rao.md 2.1.2)."""
     e = np.roll(hull, -1, axis=0) - hull
     length = np.hypot(e[:, 0], e[:, 1])
     ang = np.arctan2(e[:, 1], e[:, 0]) % HALF_TURN
@@ -77,7 +75,7 @@ def diameter_rotation(p: EdgeData, q: EdgeData) -> float | None:
         rho = (q.angles[k] - p.angles[0]) % HALF_TURN
         qa = np.roll(q.angles, -k)
         qp = np.roll(q.partials, -k)
-        da = (qa - p.angles - rho + HALF_TURN / 2) % HALF_TURN - HALF_TURN / 2
+        da = wrap_signed(qa - p.angles - rho, HALF_TURN)
         if np.all(np.abs(da) < ANGLE_TOL * 10) and np.all(np.abs(qp - p.partials) <= tol):
             return float(wrap_signed(rho, HALF_TURN))
     return None
@@ -92,9 +90,11 @@ class IndistinguishableGroup:
     exact: bool
 
 
-def true_twin_groups(names: Sequence[str], outlines: Sequence) -> list[IndistinguishableGroup]:
-    """Groups of parts with identical diameter functions (Theorem 4), found exactly."""
-    data = [edge_data(o) for o in outlines]
+def true_twin_groups(names: Sequence[str], hulls: Sequence[np.ndarray]
+                     ) -> list[IndistinguishableGroup]:
+    """Groups of parts with identical diameter functions (Theorem 4), found exactly from their
+    convex hulls (as ``validate_request`` returns them)."""
+    data = [edge_data(h) for h in hulls]
     root = list(range(len(names)))
     rot: dict[tuple[int, int], float] = {}
 
@@ -133,8 +133,14 @@ def true_twin_groups(names: Sequence[str], outlines: Sequence) -> list[Indisting
 # --------------------------------------------------------------------------- R2 (Sec. 2.2.6)
 def migration_range(graph: StableDiameterGraph, u: int, w: int) -> IntervalSet:
     """M(u, w): gripper rotations that send vertex u to vertex w (one step of Gamma_u)."""
+    return _migration_ranges(graph, u, [w])[0]
+
+
+def _migration_ranges(graph: StableDiameterGraph, u: int,
+                      targets: Sequence[int]) -> list[IntervalSet]:
+    """M(u, w) for every w in ``targets``, from one scan of u's breaks."""
     ei = graph.elementary_intervals([u])
-    return IntervalSet.from_mask(ei.lo, ei.hi, ei.outcome[0] == w)
+    return [IntervalSet.from_mask(ei.lo, ei.hi, ei.outcome[0] == w) for w in targets]
 
 
 @dataclass(frozen=True)
@@ -161,13 +167,15 @@ class SecondGraspSet:
 def second_grasp_breaking_set(graph: StableDiameterGraph, u: int, v: int) -> SecondGraspSet:
     """R2((u, v)) by edge migrations (Sec. 2.2.6, 'Computation of the R2(e)')."""
     pu, pv = int(graph.part[u]), int(graph.part[v])
+    ws = range(graph.offset[pu], graph.offset[pu + 1])
+    xs = range(graph.offset[pv], graph.offset[pv + 1])
+    from_v = _migration_ranges(graph, v, xs)             # M(v, x): the same for every w
     products = []
-    for w in range(graph.offset[pu], graph.offset[pu + 1]):
-        muw = migration_range(graph, u, w)
+    for w, muw in zip(ws, _migration_ranges(graph, u, ws)):
         if muw.empty:
             continue
-        for x in range(graph.offset[pv], graph.offset[pv + 1]):
-            m = muw.intersect(migration_range(graph, v, x))
+        for x, mvx in zip(xs, from_v):
+            m = muw.intersect(mvx)
             if m.empty or w == x:
                 continue
             r = graph.breaking_set(w, x)
@@ -195,7 +203,7 @@ class PseudoTwinPair:
 def pseudo_twin_pairs(graph: StableDiameterGraph, names: Sequence[str]) -> list[PseudoTwinPair]:
     """Every witnessing pair (Lemma 6: R(e) = {}), with an R2 separation where one exists."""
     out = []
-    for comp in graph.clusters(range(graph.n_vertices)):
+    for comp in graph.components:
         for i, u in enumerate(comp):
             for v in comp[i + 1:]:
                 if graph.part[u] == graph.part[v] or not graph.breaking_set(u, v).empty:
