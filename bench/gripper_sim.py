@@ -100,7 +100,7 @@ def speed(parts: dict, repeats: int, seed: int, modified: GripperConfig
     modified_median = statistics.median(modified_factors)
     lines += ['', f'Median real-time factor of one squeeze: **{median:.0f}x**, of one modified '
               f'squeeze: **{modified_median:.0f}x** (target >= {TARGET_REAL_TIME_FACTOR:.0f}x); '
-              f'time step {GripperSim().config.time_step * 1e3:.1f} ms.', '']
+              f'time step {GripperConfig().time_step * 1e3:.1f} ms.', '']
     return '\n'.join(lines), median, modified_median
 
 

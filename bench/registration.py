@@ -84,11 +84,11 @@ def ros_camera_rows(frames, seconds, seed):
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     import tempfile
     import rclpy
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from geometry_msgs.msg import Point, Pose2D
     from orienter_interfaces.msg import PartShape, PoseEstimate
     from orienter_interfaces.srv import CapturePose, SetRegistrationMark
     from sensor_msgs.msg import Image
+    from orienter_nodes.nodes import qos
     from orienter_nodes.nodes.common import part_msg
     from orienter_nodes.orchestrator.ros_client import call_service
     from orienter_nodes.orchestrator.supervisor import Cell, NodeSpec, wait_until_ready
@@ -101,9 +101,7 @@ def ros_camera_rows(frames, seconds, seed):
     domain = int(os.environ['ROS_DOMAIN_ID'])
     rclpy.init(args=[], domain_id=domain)
     node = rclpy.create_node('bench_registration')
-    shape_pub = node.create_publisher(PartShape, '/gripper/part_shape', QoSProfile(
-        depth=1, reliability=ReliabilityPolicy.RELIABLE,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    shape_pub = node.create_publisher(PartShape, '/gripper/part_shape', qos.PART_SHAPE)
     pose_pub = node.create_publisher(Pose2D, '/gripper/part_pose', 10)
     results = {}
     try:

@@ -43,13 +43,11 @@ def camera(ros_node, start_nodes):
     from geometry_msgs.msg import Pose2D
     from orienter_interfaces.msg import PartShape
     from orienter_interfaces.srv import CapturePose, SetRegistrationMark
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from orienter_nodes.nodes import qos
     cell = start_nodes(CAMERA)
-    shape_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
     class Sim:
-        shape_pub = ros_node.create_publisher(PartShape, '/gripper/part_shape', shape_qos)
+        shape_pub = ros_node.create_publisher(PartShape, '/gripper/part_shape', qos.PART_SHAPE)
         pose_pub = ros_node.create_publisher(Pose2D, '/gripper/part_pose', 10)
         capture_client = ros_node.create_client(CapturePose, '/camera/capture')
         mark_client = ros_node.create_client(SetRegistrationMark, '/camera/set_mark')

@@ -61,12 +61,11 @@ class Gripper:
         self.ns = ns
 
     def place(self, outline, pose, name='part'):
-        from geometry_msgs.msg import Point32, Pose2D
-        from orienter_interfaces.msg import PartShape
+        from geometry_msgs.msg import Pose2D
         from orienter_interfaces.srv import PlacePart
-        shape = PartShape(name=name)
-        shape.outline.points = [Point32(x=float(x), y=float(y)) for x, y in outline]
-        request = PlacePart.Request(part=shape, pose=Pose2D(x=pose[0], y=pose[1], theta=pose[2]))
+        from orienter_nodes.nodes.common import part_msg
+        request = PlacePart.Request(part=part_msg(name, outline),
+                                    pose=Pose2D(x=pose[0], y=pose[1], theta=pose[2]))
         return call_service(self.node, self.place_client, request, timeout=10.0)
 
     def goal(self, angles, action='squeeze'):

@@ -32,15 +32,14 @@ def cell(ros_node, start_nodes, tmp_path_factory):
     from geometry_msgs.msg import Pose2D
     from orienter_interfaces.msg import PartShape
     from orienter_interfaces.srv import GraspTwoAxis, PlacePart
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from orienter_nodes.nodes import qos
     from orienter_nodes.nodes.common import part_msg
+    from orienter_nodes.orchestrator.scenarios.registration import pair_widths
     running = start_nodes(*NODES)
     cfg = cell_config.load(REPO_ROOT / 'config' / 'cell.yaml')
     name = cfg.sections['registration']['part']
     outline = np.asarray(cfg.parts[name], dtype=np.float32).astype(float)
-    qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    shape_pub = ros_node.create_publisher(PartShape, '/gripper/part_shape', qos)
+    shape_pub = ros_node.create_publisher(PartShape, '/gripper/part_shape', qos.PART_SHAPE)
     pose_pub = ros_node.create_publisher(Pose2D, '/gripper/part_pose', 10)
     shape_pub.publish(part_msg(name, outline))
     gripper = {'rng': np.random.default_rng(7), 'refuse': '', 'grasps': [], 'placed': []}
@@ -62,11 +61,7 @@ def cell(ros_node, start_nodes, tmp_path_factory):
         x, y, psi = grasp_two_axis(outline, start, request.gripper_angle,
                                    request.axis_angle)[0]
         pose_pub.publish(Pose2D(x=x, y=y, theta=psi))
-        c, s = math.cos(psi), math.sin(psi)
-        pts = np.column_stack([x + c * outline[:, 0] - s * outline[:, 1],
-                               y + s * outline[:, 0] + c * outline[:, 1]])
-        widths = [float(np.ptp(pts @ (-math.sin(a), math.cos(a))))
-                  for a in (request.gripper_angle, request.gripper_angle + request.axis_angle)]
+        widths = pair_widths(outline, (x, y, psi), request.gripper_angle, request.axis_angle)
         response.success, response.message = True, 'grasped'
         response.first_pair_width, response.second_pair_width = widths
         response.final_pose = Pose2D(x=x, y=y, theta=psi)

@@ -21,6 +21,7 @@ from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim import GripperConfig, GripperSim
+from orienter_nodes.sim.part import _minimum_width
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -41,11 +42,7 @@ def _draw_part(rng: np.random.Generator, config: GripperConfig) -> np.ndarray:
     while True:
         outline = random_convex_polygon(int(rng.integers(3, 13)), rng,
                                         float(rng.uniform(0.01, 0.025)))
-        edges = np.roll(outline, -1, axis=0) - outline
-        normals = np.stack([-edges[:, 1], edges[:, 0]], 1) / np.hypot(*edges.T)[:, None]
-        thickness = np.abs(np.einsum('evk,ek->ev', outline[None] - outline[:, None],
-                                     normals)).max(1).min()
-        if thickness >= max(MIN_THICKNESS, config.min_part_width):
+        if _minimum_width(outline) >= max(MIN_THICKNESS, config.min_part_width):
             return outline
 
 

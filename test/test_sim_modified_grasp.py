@@ -18,6 +18,7 @@ from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.shapes import default_part_set, rectangle, regular_polygon
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim import GripperConfig, GripperSim
+from test_sim_fidelity import _initial_orientation
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -25,7 +26,6 @@ TRIANGLE = default_part_set()['triangle_345']
 CELL = GripperConfig.from_params_file(REPO_ROOT / 'config' / 'gripper.yaml')
 ANGLE_TOL = math.radians(1.0)
 WIDTH_RTOL = 0.005
-UNSTABLE_MARGIN = math.radians(2.0)
 STARTS = 200
 REQUIRED_RATE = 0.99
 SEED = 345
@@ -55,10 +55,7 @@ def _random_starts(config: GripperConfig, starts: int) -> float:
     sim = GripperSim(config)
     good = 0
     for _ in range(starts):
-        while True:
-            phi0 = float(rng.uniform(0.0, 2.0 * math.pi))
-            if np.abs(wrap_signed(squeeze.unstable_orientations - phi0)).min() >= UNSTABLE_MARGIN:
-                break
+        phi0 = _initial_orientation(rng, squeeze)
         beta = float(rng.uniform(0.0, 2.0 * math.pi))
         offset = rng.uniform(-0.003, 0.003, 2)
         sim.place_part(TRIANGLE, (offset[0], offset[1], beta + phi0))

@@ -156,8 +156,9 @@ class CameraNode(Node):
 
     # ---- frames ---------------------------------------------------------------------------
 
-    def frame(self) -> tuple[PoseEstimate, tuple[float, float, float]]:
-        """Render, publish and identify one frame; InputError says why there is no estimate."""
+    def frame(self) -> PoseEstimate:
+        """Render, publish and identify one frame; return the estimate (InputError says why
+        there is none)."""
         if self.outline is None:
             raise InputError('no part: no outline received on /gripper/part_shape yet')
         if self.pose is None:
@@ -185,7 +186,7 @@ class CameraNode(Node):
             mark=mark, pose_count=len(self.poses), mark_pixels=blob.pixels,
             mark_contrast=float(blob.contrast))
         self.estimate_pub.publish(estimate)
-        return estimate, pose
+        return estimate
 
     def _image_msg(self, image: np.ndarray, stamp, frame_id: str) -> Image:
         msg = Image(header=_header(stamp, frame_id), height=image.shape[0],
@@ -206,7 +207,7 @@ class CameraNode(Node):
     def _on_capture(self, request, response):
         if self.pose is not None:        # also on a refusal: which pose the frame showed
             response.rendered_pose = Pose2D(x=self.pose[0], y=self.pose[1], theta=self.pose[2])
-        estimate, _ = self.frame()
+        estimate = self.frame()
         response.success = True
         response.estimate = estimate
         response.message = (f'pose {estimate.pose_index} of {estimate.pose_count}: residual '

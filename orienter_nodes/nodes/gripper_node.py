@@ -147,12 +147,6 @@ def sim_params() -> tuple[Param, ...]:
                  for f in fields(GripperConfig))
 
 
-def gripper_config(values: dict) -> GripperConfig:
-    """The validated ``GripperConfig`` from the declared parameter values (InputError if bad)."""
-    names = {f.name for f in fields(GripperConfig)}
-    return GripperConfig().replace(**{k: v for k, v in values.items() if k in names})
-
-
 def pose_msg(pose) -> Pose2D:
     """``geometry_msgs/Pose2D`` from a (x, y, psi) pose."""
     return Pose2D(x=float(pose[0]), y=float(pose[1]), theta=float(pose[2]))
@@ -171,7 +165,8 @@ class GripperNode(Node):
         self._stopping = threading.Event()
         self.params = p = declare_parameters(self, PARAMS + sim_params())
         try:
-            self.sim = GripperSim(gripper_config(p), centre=(p['centre_x'], p['centre_y']))
+            self.sim = GripperSim(GripperConfig.from_values(p),
+                                  centre=(p['centre_x'], p['centre_y']))
         except InputError:
             self.destroy_node()
             raise

@@ -106,6 +106,26 @@ def _outline_points(outline) -> np.ndarray:
     return pts
 
 
+def check_axis_angle(alpha: float, detail: str = '', *, subject: str | None = None) -> None:
+    """Raise InputError if jaw pairs ``alpha`` apart are (nearly) parallel: |sin| < MIN_AXIS_SINE.
+
+    The message is '<subject> rad makes the two jaw pairs (nearly) parallel' followed by
+    ``detail``; ``subject`` defaults to 'the axis angle <alpha to 6 decimals>'.
+    """
+    if abs(math.sin(alpha)) < MIN_AXIS_SINE:
+        if subject is None:
+            subject = f'the axis angle {alpha:.6f}'
+        raise InputError(f'{subject} rad makes the two jaw pairs (nearly) parallel{detail}')
+
+
+def _grasp_inputs(gripper_angle, axis_angle, centre, outline, parallel_detail: str = ''):
+    """(beta, alpha, centre, outline points) of a grasp, checked in this order (InputError)."""
+    beta = _check_angle('gripper angle', gripper_angle)
+    alpha = _check_angle('axis angle', axis_angle)
+    check_axis_angle(alpha, parallel_detail)
+    return beta, alpha, _check_centre(centre), _outline_points(outline)
+
+
 def jaw_normal(angle: float) -> np.ndarray:
     """Unit closing direction (gripper y-axis) of a jaw pair at ``angle``: (-sin, cos)."""
     return np.array([-math.sin(angle), math.cos(angle)])
@@ -130,20 +150,6 @@ def centred_position(points: np.ndarray, psi: np.ndarray, beta: float, alpha: fl
     return np.linalg.solve(normals, rhs.T).T
 
 
-def _steps_over_circle(g: SqueezeFunction) -> list[tuple[float, float, float]]:
-    """Steps (start, fixed, end) of Gamma covering one full turn, replicated by the period."""
-    steps = [(float(st.start), float(st.fixed), float(st.end)) for st in g.steps]
-    if not steps:
-        raise InputError('the part has constant width (no steps): a squeeze leaves every '
-                         'orientation unchanged, so a grasp does not fix its pose')
-    covered = sum(e - b for b, _, e in steps)
-    copies = TWO_PI / covered
-    if abs(copies - round(copies)) > MATCH_TOL or round(copies) < 1:
-        raise InputError('the squeeze function steps do not tile the circle')  # pragma: no cover
-    return [(b + m * covered, a + m * covered, e + m * covered)
-            for m in range(int(round(copies))) for b, a, e in steps]
-
-
 def two_axis_poses(outline, gripper_angle: float = 0.0, axis_angle: float = math.pi / 2, *,
                    centre: Sequence[float] = (0.0, 0.0)) -> TwoAxisGrasp:
     """Every final pose of the part after one two-axis grasp, from every initial orientation.
@@ -152,21 +158,15 @@ def two_axis_poses(outline, gripper_angle: float = 0.0, axis_angle: float = math
     ``axis_angle`` is alpha, the second pair's angle relative to the first (rao.md App. B).  The
     initial orientations are enumerated by the steps of Gamma, one pose per step.
     """
-    beta = _check_angle('gripper angle', gripper_angle)
-    alpha = _check_angle('axis angle', axis_angle)
-    if abs(math.sin(alpha)) < MIN_AXIS_SINE:
-        raise InputError(f'the axis angle {alpha:.6f} rad makes the two jaw pairs (nearly) '
-                         'parallel; the second pair must be at least 0.001 rad off the first '
-                         '(mod pi)')
-    c = _check_centre(centre)
-    pts = _outline_points(outline)
-    g = SqueezeFunction.from_outline(pts)
-    steps = _steps_over_circle(g)
-    psi = wrap(beta + np.array([a for _, a, _ in steps]))
+    beta, alpha, c, pts = _grasp_inputs(
+        gripper_angle, axis_angle, centre, outline,
+        '; the second pair must be at least 0.001 rad off the first (mod pi)')
+    g = SqueezeFunction.from_outline(pts)        # its steps cover [0, 2 pi) once
+    psi = wrap(beta + g.step_fixed)
     psi = np.where(psi >= TWO_PI - ANGLE_TOL, 0.0, psi)
     pos = centred_position(pts, psi, beta, alpha, c)
-    poses = [TwoAxisPose(float(p[0]), float(p[1]), float(q), beta + b, beta + e)
-             for p, q, (b, _, e) in zip(pos, psi, steps)]
+    poses = [TwoAxisPose(float(p[0]), float(p[1]), float(q), beta + float(b), beta + float(e))
+             for p, q, b, e in zip(pos, psi, g.step_starts, g.step_ends)]
     poses.sort(key=lambda p: p.psi)
     return TwoAxisGrasp(beta, alpha, (float(c[0]), float(c[1])), tuple(poses))
 
@@ -175,13 +175,7 @@ def grasp_two_axis(outline, initial_psi, gripper_angle: float = 0.0,
                    axis_angle: float = math.pi / 2, *,
                    centre: Sequence[float] = (0.0, 0.0)) -> np.ndarray:
     """Final poses (m, 3) from initial orientations ``initial_psi`` (vectorised; App. B model)."""
-    beta = _check_angle('gripper angle', gripper_angle)
-    alpha = _check_angle('axis angle', axis_angle)
-    if abs(math.sin(alpha)) < MIN_AXIS_SINE:
-        raise InputError(f'the axis angle {alpha:.6f} rad makes the two jaw pairs (nearly) '
-                         'parallel')
-    c = _check_centre(centre)
-    pts = _outline_points(outline)
+    beta, alpha, c, pts = _grasp_inputs(gripper_angle, axis_angle, centre, outline)
     psi0 = np.atleast_1d(np.asarray(initial_psi, dtype=float))
     if not np.all(np.isfinite(psi0)):
         raise InputError('the initial orientations must be finite angles')

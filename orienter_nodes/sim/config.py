@@ -12,7 +12,7 @@ import math
 from pathlib import Path
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.planning.two_axis import MIN_AXIS_SINE
+from orienter_nodes.planning.two_axis import check_axis_angle, MIN_AXIS_SINE
 
 MAX_MODIFIED_GRASP_DELTA = math.radians(5.0)
 """rad: largest accepted ``modified_grasp_delta``; larger ones would skip over the stable
@@ -128,9 +128,8 @@ class GripperConfig:
             if getattr(self, name) < 0:
                 raise InputError(f'gripper parameter {name} must be >= 0, '
                                  f'got {getattr(self, name)!r}')
-        if abs(math.sin(self.second_axis_angle)) < MIN_AXIS_SINE:
-            raise InputError(f'second_axis_angle {self.second_axis_angle} rad makes the two jaw '
-                             f'pairs (nearly) parallel; |sin| must be at least {MIN_AXIS_SINE}')
+        check_axis_angle(self.second_axis_angle, f'; |sin| must be at least {MIN_AXIS_SINE}',
+                         subject=f'second_axis_angle {self.second_axis_angle}')
         if self.min_part_size >= self.max_part_size:
             raise InputError('min_part_size must be smaller than max_part_size')
         if self.max_part_size + 2 * self.open_margin > self.jaw_length / 2:
@@ -164,8 +163,17 @@ class GripperConfig:
         except (OSError, yaml.YAMLError, KeyError, TypeError) as exc:
             raise InputError(f'cannot read the ros__parameters of node {node!r} from {path}: '
                              f'{exc}') from None
+        return cls.from_values(params)
+
+    @classmethod
+    def from_values(cls, values) -> 'GripperConfig':
+        """The validated config from a mapping of parameter values (e.g. a node's parameters).
+
+        Keeps the entries named like fields and ignores the others; fields the mapping does not
+        set keep their defaults.
+        """
         names = {f.name for f in fields(cls)}
-        return cls().replace(**{k: v for k, v in params.items() if k in names})
+        return cls().replace(**{k: v for k, v in values.items() if k in names})
 
     def replace(self, **changes) -> 'GripperConfig':
         """Return a validated copy with some parameters changed."""

@@ -25,7 +25,7 @@ import pymunk
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
-from orienter_nodes.planning.two_axis import MIN_AXIS_SINE
+from orienter_nodes.planning.two_axis import check_axis_angle, MIN_AXIS_SINE
 from orienter_nodes.sim.config import GripperConfig
 from orienter_nodes.sim.jaws import Drive, JawPair
 from orienter_nodes.sim.part import (PartPose, build_part_body, check_angle, check_pose,
@@ -168,11 +168,11 @@ class GripperSim:
         The jaws open far enough to clear the part.  Raises InputError for a degenerate or
         out-of-bounds outline, a non-finite pose, or a part out of the jaws' reach.
         """
-        points, hull = part_outline(outline, self.config)
+        points, hull, size = part_outline(outline, self.config)
         pose = check_pose(pose)
         if self._part is not None:
             self.space.remove(self._part, self._part_shape)
-        body, shape = build_part_body(points, hull, pose, self.config)
+        body, shape = build_part_body(points, hull, size, pose, self.config)
         self._part, self._part_shape = body, shape
         self.space.add(body, shape)
         try:
@@ -266,9 +266,7 @@ class GripperSim:
         beta = check_angle(gripper_angle, 'the gripper angle')
         alpha = self.config.second_axis_angle if axis_angle is None else check_angle(
             axis_angle, 'the axis angle')
-        if abs(math.sin(alpha)) < MIN_AXIS_SINE:
-            raise InputError(f'the axis angle {alpha:.6f} rad makes the two jaw pairs (nearly) '
-                             f'parallel; |sin(axis_angle)| must be at least {MIN_AXIS_SINE}')
+        check_axis_angle(alpha, f'; |sin(axis_angle)| must be at least {MIN_AXIS_SINE}')
         self._require_part()
         return SimRun(self._two_axis_steps(beta, alpha))
 
@@ -276,12 +274,6 @@ class GripperSim:
                        on_step: Callable[[SimState], None] | None = None) -> TwoAxisResult:
         """One two-axis grasp to the end (see ``start_two_axis``)."""
         return self.start_two_axis(gripper_angle, axis_angle).run(on_step)
-
-    def second_width(self) -> float:
-        """Reading of the second pair's width, m (InputError if it is not in use)."""
-        if self.second is None or self.second.low.space is None:
-            raise InputError('the second jaw pair is not in use: make a two-axis grasp first')
-        return self._read(self.second.width())
 
     # Internals ----------------------------------------------------------------------------
 
@@ -294,7 +286,7 @@ class GripperSim:
         centred = yield from self._carry_steps(jaws, 0)
         second = self._attach_second(alpha)
         second.command(Drive.CLOSE)
-        closed = yield from self._press_until_rest(second, 'close', 1)
+        closed = yield from self._press_until_rest(second, 1)
         second.lock()
         closed &= yield from self._carry_steps(second, 1)
         return TwoAxisResult(
@@ -445,18 +437,17 @@ class GripperSim:
         t0, n0 = self.time, self.steps
         jaws = self.jaws
         jaws.command(Drive.CLOSE)
-        settled = yield from self._press_until_rest(jaws, 'close', step_index)
+        settled = yield from self._press_until_rest(jaws, step_index)
         self._closed = True
         return SqueezeResult(gripper_angle=beta, width=self.jaw_width(),
                              true_width=jaws.width(), pose=self.part_pose(),
                              sim_time=self.time - t0, steps=self.steps - n0, settled=settled)
 
-    def _press_until_rest(self, pair: JawPair, phase: str, step_index: int,
-                          done: Callable[[], bool] | None = None) -> Iterator[SimState]:
+    def _press_until_rest(self, pair: JawPair, step_index: int) -> Iterator[SimState]:
         """Step until ``pair`` presses the part at rest (see ``_single_squeeze_steps``); settled?
 
-        ``done`` (optional) must also hold at the end of the window.  The states carry the
-        reading of the primary pair (the instrumented one).  ``max_squeeze_time`` bounds it.
+        The states (phase 'close') carry the reading of the primary pair (the instrumented
+        one).  ``max_squeeze_time`` bounds it.
         """
         cfg = self.config
         max_steps = int(math.ceil(cfg.max_squeeze_time / cfg.time_step))
@@ -470,14 +461,13 @@ class GripperSim:
             sa += body.angle
             sw += width
             reading = width if pair is self.jaws else self.jaws.width()
-            yield SimState(self.time, phase, self._read(reading), step_index)
+            yield SimState(self.time, 'close', self._read(reading), step_index)
             if n % window:
                 continue
             position = body.position
             current = (position.x, position.y, sa / window, sw / window, pair.presses(body))
             sa = sw = 0.0
-            if (previous is not None and self._came_to_rest(previous, current)
-                    and (done is None or done())):
+            if previous is not None and self._came_to_rest(previous, current):
                 return True
             previous = current
         return False

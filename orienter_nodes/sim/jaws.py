@@ -53,16 +53,11 @@ class JawPair:
                  axis_offset: float = 0.0) -> None:
         self.config = config
         self.frame = frame
-        self.axis_offset = float(axis_offset)
+        self._set_axis(axis_offset)
         half = config.jaw_length / 2
         t = config.jaw_thickness
-        c, s = math.cos(self.axis_offset), math.sin(self.axis_offset)
-        self._axis_local = (-s, c)         # the pair's closing axis in the frame
-        groove = config.jaw_length         # reaches past any open position
-        self.low = self._make_jaw(space, [(-half, 0.0), (half, 0.0), (half, -t), (-half, -t)],
-                                  groove)
-        self.high = self._make_jaw(space, [(-half, 0.0), (-half, t), (half, t), (half, 0.0)],
-                                   groove)
+        self.low = self._make_jaw(space, [(-half, 0.0), (half, 0.0), (half, -t), (-half, -t)])
+        self.high = self._make_jaw(space, [(-half, 0.0), (-half, t), (half, t), (half, 0.0)])
         self.servo = pymunk.PinJoint(self.low, self.high, (0, 0), (0, 0))
         self.servo.max_force = config.squeeze_force
         self.servo.max_bias = config.closing_speed
@@ -71,17 +66,28 @@ class JawPair:
         self._play = 0.0           # m, separation still to add on the next ``carry``
         self.place(config.jaw_length / 4)
 
-    def _make_jaw(self, space: pymunk.Space, box, groove: float) -> pymunk.Body:
+    def _make_jaw(self, space: pymunk.Space, box) -> pymunk.Body:
         body = pymunk.Body(self.config.jaw_mass, math.inf)
         shape = pymunk.Poly(body, box)
         shape.friction = self.config.contact_friction
         shape.elasticity = 0.0
         shape.filter = pymunk.ShapeFilter(group=JAW_GROUP)
-        ax, ay = self._axis_local
-        joint = pymunk.GrooveJoint(self.frame, body, (-groove * ax, -groove * ay),
-                                   (groove * ax, groove * ay), (0, 0))
+        joint = pymunk.GrooveJoint(self.frame, body, *self._groove_ends(), (0, 0))
         space.add(body, shape, joint)
         return body
+
+    def _set_axis(self, axis_offset: float) -> None:
+        """Set ``axis_offset`` and the pair's closing axis in the frame, (-sin, cos) of it."""
+        self.axis_offset = float(axis_offset)
+        c, s = math.cos(self.axis_offset), math.sin(self.axis_offset)
+        self._axis_local = (-s, c)
+
+    def _groove_ends(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """Ends of each jaw's groove in the frame: +-jaw_length along the axis (past any open
+        position)."""
+        ax, ay = self._axis_local
+        groove = self.config.jaw_length
+        return (-groove * ax, -groove * ay), (groove * ax, groove * ay)
 
     # Geometry -------------------------------------------------------------------------------
 
@@ -210,17 +216,8 @@ class JawPair:
 
     def set_axis_offset(self, axis_offset: float, half_gap: float) -> None:
         """Turn the open pair to ``axis_offset`` in the frame and place it at +-half_gap."""
-        self.axis_offset = float(axis_offset)
-        c, s = math.cos(self.axis_offset), math.sin(self.axis_offset)
-        self._axis_local = (-s, c)
-        groove = self.config.jaw_length
-        for jaw in (self.low, self.high):
-            for joint in jaw.constraints:
-                if isinstance(joint, pymunk.GrooveJoint):
-                    joint.groove_a = (groove * s, -groove * c)
-                    joint.groove_b = (-groove * s, groove * c)
+        self._set_axis(axis_offset)
+        ends = self._groove_ends()
+        for joint in self._grooves():
+            joint.groove_a, joint.groove_b = ends
         self.place(half_gap)
-
-    def contact_force(self) -> float:
-        """Force the servo exerted during the last step, N (equals squeeze_force when blocked)."""
-        return self.servo.impulse / self.config.time_step

@@ -54,8 +54,9 @@ def check_pose(pose: Sequence[float]) -> PartPose:
     return PartPose(values[0], values[1], float(wrap(values[2])))
 
 
-def part_outline(outline, config: GripperConfig) -> tuple[np.ndarray, np.ndarray]:
-    """Validate an outline (part frame, metres); return it as an (n, 2) array and its hull.
+def part_outline(outline, config: GripperConfig) -> tuple[np.ndarray, np.ndarray, float]:
+    """Validate an outline (part frame, metres); return it as an (n, 2) array, its hull and the
+    hull's diameter (m, the part's size).
 
     Accepts anything ``convex_hull`` reads as (n, 2), or an object with an ``outline``,
     ``points`` or ``vertices`` attribute holding one (a ``PartShape``).  Refuses, with
@@ -78,17 +79,19 @@ def part_outline(outline, config: GripperConfig) -> tuple[np.ndarray, np.ndarray
     if thinnest < config.min_part_width:
         raise InputError(f'the part is only {thinnest:.4g} m thick at its thinnest; the jaws '
                          f'need at least {config.min_part_width} m (parameter min_part_width)')
-    return points, hull
+    return points, hull, size
 
 
-def build_part_body(points: np.ndarray, hull: np.ndarray, pose: PartPose,
+def build_part_body(points: np.ndarray, hull: np.ndarray, size: float, pose: PartPose,
                     config: GripperConfig) -> tuple[pymunk.Body, pymunk.Poly]:
     """Make the dynamic pymunk body and hull shape of a validated outline at ``pose``.
+
+    ``points``, ``hull`` and ``size`` are what ``part_outline`` returns.
 
     The body origin is the part-frame origin, so ``body.position`` and ``body.angle`` are the
     pose (x, y, psi) of the conventions; the centre of gravity is the outline's centroid.
     """
-    polygon = _mass_polygon(points, hull)
+    polygon = _mass_polygon(points, hull, size)
     mass = config.areal_density * abs(polygon_area(polygon))
     centroid = _centroid(polygon)
     moment = pymunk.moment_for_poly(mass, [tuple(p) for p in polygon],
@@ -120,11 +123,14 @@ def table_drag(drag_time: float):
     return drag
 
 
-def _mass_polygon(points: np.ndarray, hull: np.ndarray) -> np.ndarray:
-    """The polygon whose area carries the mass: the outline if it is simple, else its hull."""
-    if len(points) < 3 or _self_intersects(points):
+def _mass_polygon(points: np.ndarray, hull: np.ndarray, size: float) -> np.ndarray:
+    """The polygon whose area carries the mass: the outline if it is simple, else its hull.
+
+    ``size`` is the hull's diameter (m); it scales the test for an outline of (near) zero area.
+    """
+    if _self_intersects(points):
         return hull
-    if abs(polygon_area(points)) <= AREA_RTOL * _diameter(hull) ** 2:
+    if abs(polygon_area(points)) <= AREA_RTOL * size ** 2:
         return hull
     return points
 

@@ -16,13 +16,16 @@ settings are the ``registration:`` section of cell.yaml.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 
 import numpy as np
 
+from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
+from orienter_nodes.orchestrator.scenarios.recognition import centred_pose
 from orienter_nodes.planning.two_axis import jaw_normal
 from orienter_nodes.vision.render import pose_points
 
@@ -50,31 +53,45 @@ def settings(ctx: ScenarioContext) -> dict:
     return {**DEFAULTS, **(ctx.config.sections.get('registration') or {})}
 
 
-def angle_diff(a: float, b: float) -> float:
-    """Signed a - b wrapped to (-pi, pi]."""
-    return math.remainder(a - b, 2 * math.pi)
-
-
 def pair_widths(outline: np.ndarray, pose, beta: float, alpha: float) -> tuple[float, float]:
     """Extent (m) of the part in ``pose`` across the first and second jaw pairs (rao.md App. B)."""
     pts = pose_points(outline, pose)
     return tuple(float(np.ptp(pts @ jaw_normal(a))) for a in (beta, beta + alpha))
 
 
-def _call(ctx, srv_type, name: str, request, timeout: float = 10.0):
+@contextlib.contextmanager
+def _client(ctx, srv_type, name: str):
+    """A client of service ``name`` on the scenario's node, destroyed on leaving."""
     client = ctx.node.create_client(srv_type, name)
     try:
-        if not client.wait_for_service(timeout_sec=SERVICE_WAIT):
-            raise ScenarioFailed(f'service {name} is not available')
-        try:
-            response = call_service(ctx.node, client, request, timeout=timeout)
-        except CallTimeout as exc:
-            raise ScenarioFailed(str(exc)) from None
+        yield client
     finally:
         ctx.node.destroy_client(client)
+
+
+def _request(ctx, client, name: str, request, timeout: float = 10.0):
+    """One call of service ``name`` through ``client``; ScenarioFailed if it is not available
+    within SERVICE_WAIT s or does not answer within ``timeout`` s."""
+    if not client.wait_for_service(timeout_sec=SERVICE_WAIT):
+        raise ScenarioFailed(f'service {name} is not available')
+    try:
+        return call_service(ctx.node, client, request, timeout=timeout)
+    except CallTimeout as exc:
+        raise ScenarioFailed(str(exc)) from None
+
+
+def _succeeded(name: str, response):
+    """``response`` of service ``name`` if it reports success, else ScenarioFailed."""
     if not response.success:
         raise ScenarioFailed(f'{name} refused: {response.message}')
     return response
+
+
+def _call(ctx, srv_type, name: str, request, timeout: float = 10.0):
+    """One successful call of service ``name`` (``_request``, ``_succeeded``)."""
+    with _client(ctx, srv_type, name) as client:
+        response = _request(ctx, client, name, request, timeout)
+    return _succeeded(name, response)
 
 
 def _camera_mark_radius(ctx, cfg) -> float:
@@ -82,17 +99,9 @@ def _camera_mark_radius(ctx, cfg) -> float:
     if cfg.get('mark_radius') is not None:
         return float(cfg['mark_radius'])
     from rcl_interfaces.srv import GetParameters
-    client = ctx.node.create_client(GetParameters, '/camera/get_parameters')
-    try:
-        if not client.wait_for_service(timeout_sec=SERVICE_WAIT):
-            raise ScenarioFailed('service /camera/get_parameters is not available')
-        try:
-            response = call_service(ctx.node, client, GetParameters.Request(
-                names=['mark_radius']))
-        except CallTimeout as exc:
-            raise ScenarioFailed(str(exc)) from None
-    finally:
-        ctx.node.destroy_client(client)
+    name = '/camera/get_parameters'
+    with _client(ctx, GetParameters, name) as client:
+        response = _request(ctx, client, name, GetParameters.Request(names=['mark_radius']))
     if len(response.values) != 1 or not math.isfinite(response.values[0].double_value):
         raise ScenarioFailed('the camera did not report its mark_radius parameter')
     return float(response.values[0].double_value)
@@ -106,11 +115,9 @@ def _place(ctx, cfg, name, outline, rng) -> tuple[float, float, float] | None:
     from orienter_interfaces.srv import PlacePart
     from orienter_nodes.nodes.common import part_msg
     psi = float(rng.uniform(0.0, 2 * math.pi))
-    centroid = outline.mean(axis=0)
     offset = rng.uniform(-1.0, 1.0, 2) * float(cfg['start_offset'])
-    c, s = math.cos(psi), math.sin(psi)
-    x, y = (np.asarray(cfg['gripper_centre'], dtype=float) + offset
-            - (c * centroid[0] - s * centroid[1], s * centroid[0] + c * centroid[1]))
+    cx, cy, _ = centred_pose(outline, psi)
+    x, y = np.asarray(cfg['gripper_centre'], dtype=float) + offset + (cx, cy)
     request = PlacePart.Request(part=part_msg(name, outline),
                                 pose=Pose2D(x=float(x), y=float(y), theta=psi))
     _call(ctx, PlacePart, cfg['place_service'], request)
@@ -120,20 +127,22 @@ def _place(ctx, cfg, name, outline, rng) -> tuple[float, float, float] | None:
 def _capture_after(ctx, truth) -> object:
     """camera/capture until the frame shows ``truth`` (the pose the grasp reported)."""
     from orienter_interfaces.srv import CapturePose
+    name = '/camera/capture'
     deadline = time.monotonic() + SYNC_TIMEOUT
-    while True:
-        response = _call(ctx, CapturePose, '/camera/capture', CapturePose.Request())
-        shown = response.rendered_pose
-        if (math.hypot(shown.x - truth.x, shown.y - truth.y) <= SYNC_POSITION_TOL
-                and abs(angle_diff(shown.theta, truth.theta)) <= SYNC_ANGLE_TOL):
-            return response
-        if time.monotonic() > deadline:
-            raise ScenarioFailed(
-                f'the camera still shows the part at ({shown.x:.4f}, {shown.y:.4f}, '
-                f'{shown.theta:.3f}) {SYNC_TIMEOUT:g} s after the grasp reported '
-                f'({truth.x:.4f}, {truth.y:.4f}, {truth.theta:.3f}); is /gripper/part_pose '
-                'published?')
-        time.sleep(0.05)
+    with _client(ctx, CapturePose, name) as client:
+        while True:
+            response = _succeeded(name, _request(ctx, client, name, CapturePose.Request()))
+            shown = response.rendered_pose
+            if (math.hypot(shown.x - truth.x, shown.y - truth.y) <= SYNC_POSITION_TOL
+                    and abs(wrap_signed(shown.theta - truth.theta)) <= SYNC_ANGLE_TOL):
+                return response
+            if time.monotonic() > deadline:
+                raise ScenarioFailed(
+                    f'the camera still shows the part at ({shown.x:.4f}, {shown.y:.4f}, '
+                    f'{shown.theta:.3f}) {SYNC_TIMEOUT:g} s after the grasp reported '
+                    f'({truth.x:.4f}, {truth.y:.4f}, {truth.theta:.3f}); is '
+                    '/gripper/part_pose published?')
+            time.sleep(0.05)
 
 
 def run(ctx: ScenarioContext) -> ScenarioResult:
@@ -186,7 +195,7 @@ def _run(ctx, cfg, lines) -> ScenarioResult:
     est = capture.estimate
     # The known pose the part is in: the nearest in orientation (the poses' orientations are
     # distinct, one per step of the squeeze function, rao.md App. B).
-    nearest = int(np.argmin([abs(angle_diff(t, truth.theta)) for t in poses[:, 2]]))
+    nearest = int(np.argmin(np.abs(wrap_signed(poses[:, 2] - truth.theta))))
     predicted = pair_widths(outline, poses[nearest], beta, alpha)
     lines += [
         f"{'':<10} {'x (mm)':>9} {'y (mm)':>9} {'theta (deg)':>12}  pose index",
@@ -195,7 +204,7 @@ def _run(ctx, cfg, lines) -> ScenarioResult:
         f"{'estimated':<10} {est.pose.x * 1e3:>9.3f} {est.pose.y * 1e3:>9.3f} "
         f'{math.degrees(est.pose.theta) % 360:>12.2f}  {est.pose_index}',
         f'error: {math.hypot(est.pose.x - truth.x, est.pose.y - truth.y) * 1e3:.3f} mm, '
-        f'{math.degrees(abs(angle_diff(est.pose.theta, truth.theta))):.2f}°; mark residual '
+        f'{math.degrees(abs(wrap_signed(est.pose.theta - truth.theta))):.2f}°; mark residual '
         f'{est.residual * 1e3:.3f} mm, margin {est.margin * 1e3:.2f} mm',
         f'jaw widths: first pair {grasp.first_pair_width * 1e3:.3f} mm (predicted '
         f'{predicted[0] * 1e3:.3f}), second pair {grasp.second_pair_width * 1e3:.3f} mm '
