@@ -200,7 +200,8 @@ def test_a_two_axis_grasp_reports_both_widths_and_the_model_pose(ros_node, fast)
     pose = response.final_pose
     assert math.hypot(pose.x - x, pose.y - y) < 1e-4
     assert abs(float(wrap_signed(pose.theta - psi))) < ANGLE_TOL
-    assert 0 < response.first_pair_width < response.second_pair_width < 0.08
+    assert response.first_pair_width > 0
+    assert response.first_pair_width < response.second_pair_width < 0.08
 
 
 # ------------------------------------------------------------------------------ plan execution
