@@ -2,7 +2,7 @@
 
 ``rosidl_runtime_py`` (behind ``ros2 service call`` and ``ros2 topic echo``) is not on PyPI, so
 the two conversions the CLI needs live here: ``set_message_fields`` fills a message from the dict
-that ``yaml.safe_load`` makes of a request string, and ``message_to_ordered_dict`` /
+that ``values_from_yaml`` makes of a request string, and ``message_to_ordered_dict`` /
 ``message_to_yaml`` print a message as block YAML.
 """
 
@@ -40,6 +40,15 @@ def import_type(type_name: str, kind: str):
         return getattr(module, parts[2])
     except (ImportError, AttributeError) as exc:
         raise FieldError(f"unknown {kind} type '{type_name}': {exc}") from None
+
+
+def values_from_yaml(text: str | None) -> Any:
+    """The field values of a request string such as ``"{part: {name: a}}"`` (empty: none)."""
+    try:
+        values = yaml.safe_load(text) if text else {}
+    except yaml.YAMLError as exc:
+        raise FieldError(f'the values are not valid YAML: {exc}') from None
+    return values or {}
 
 
 def _base_type(ros_type: str) -> tuple[str, bool]:
