@@ -14,16 +14,25 @@
   <!-- the planner kernel (orienter_nodes/planning/_squeeze_kernel.c) is a C extension -->
   <build_depend>python3-dev</build_depend>
 
+  <!-- ROS packages the nodes, the orchestrator and the CLI import -->
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>orienter_interfaces</exec_depend>
+  <!-- Python libraries, by rosdep key (test/test_package_manifest.py maps imports to keys) -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- pymunk (the gripper simulator) is on PyPI only and has no rosdep rule in rosdistro; the
+       key follows rosdistro's convention for pip packages and needs a local rosdep source -->
+  <exec_depend>python3-pymunk-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
