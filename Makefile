@@ -1,11 +1,12 @@
-# orienter: the two commands a newcomer needs are `make demo` and `make test`.
+# orienter: the two commands a newcomer needs are `make demo` and `make test`;
+# `make check` is the quick run while changing code.
 .DEFAULT_GOAL := help
 VENV   := .venv
 PY     := $(VENV)/bin/python
 # Each run gets its own DDS domain and stays on this host (see test/conftest.py).
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 
-.PHONY: help setup demo test bench clean
+.PHONY: help setup demo test check bench clean
 
 help:  ## list the targets
 	@grep -E '^[a-z]+:.*##' $(MAKEFILE_LIST) | sed 's/:.*## /\t/'
@@ -16,8 +17,11 @@ setup:  ## create .venv, install pinned dependencies, build the interfaces (idem
 demo: setup  ## run the whole cell on the default config (config/cell.yaml)
 	$(VENV)/bin/orienter_cell --config config/cell.yaml
 
-test: setup  ## run every test (unit, property, integration over DDS)
+test: setup  ## run every test (unit, property, integration over DDS); what CI runs
 	$(PY) -m pytest
+
+check: setup  ## the quick tests: all but those marked ros or slow (see pytest.ini)
+	$(PY) -m pytest -m "not ros and not slow"
 
 # The benchmark scripts; bench/dds_latency.py (run by plan_orientation.py) and
 # bench/message_floor_server.py (a node it starts) are parts of them, not benchmarks of their own.
