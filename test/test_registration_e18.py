@@ -1,14 +1,14 @@
-"""The dissertation's registration-mark experiment (rao.md 3.8, E18, Figs. 3.29-3.33)."""
+"""The dissertation's registration-mark experiment (Rao 1993, Sec. 3.6.6, Figs. 3.29-3.33)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from orienter_nodes.planning.registration import (
-    diagram_vertices, distance_functions, place_registration_mark)
+from orienter_nodes.planning.mark_placement import distance_functions
+from orienter_nodes.planning.registration import diagram_vertices, place_registration_mark
 
-# rao.md 3.8: (X, Y, theta), T p = R(theta) p + (X, Y).
+# Rao 1993, Sec. 3.6.6: (X, Y, theta), T p = R(theta) p + (X, Y).
 T123 = np.array([[0.5, 0.5, 0.0], [-0.5, 0.5, math.pi / 2],
                  [-0.25, -11.0, math.pi / 4 - math.pi / 36]])
 T1234 = np.vstack([T123, [-2.0, 25.0, math.pi]])
@@ -45,7 +45,7 @@ def test_distance_functions_match_the_printed_table():
 def test_three_circles_meet_at_the_printed_points():
     points, values = diagram_vertices(T123)
     assert points == pytest.approx(np.array(PRINTED_TRIPLE_POINTS), abs=1e-3)
-    assert values == pytest.approx([310.49, 119.25], abs=0.01)   # rao.md 3.8 [verified]
+    assert values == pytest.approx([310.49, 119.25], abs=0.01)   # M at the printed points
 
 
 def test_three_pose_triple_points_are_not_local_maxima_erratum():
@@ -95,7 +95,7 @@ def test_four_pose_optimum_is_at_least_as_good_as_the_printed_mark(region):
     best = place_registration_mark(part, T1234)
     printed = distance_functions(T1234).envelope([(6.15, 6.83)])[0]
     assert best.min_squared_separation >= printed
-    # The optimum is the local maximum a local search finds from (6.15, 6.83) (rao.md 3.8).
+    # The optimum is the local maximum a local search finds from (6.15, 6.83) (Sec. 3.6.6).
     assert best.point == pytest.approx((6.27, 6.96), abs=0.01)
     assert best.min_squared_separation == pytest.approx(127.56, abs=0.01)
     assert best.min_separation == pytest.approx(math.sqrt(best.min_squared_separation))
@@ -104,7 +104,7 @@ def test_four_pose_optimum_is_at_least_as_good_as_the_printed_mark(region):
 
 def test_bad_mark_images_nearly_coincide_and_good_ones_do_not():
     """Images C and D: the (0, 0) mark's images of T1 and T2 are 1 apart, the good ones >= 11."""
-    from orienter_nodes.planning.registration import transform_points
+    from orienter_nodes.geometry.transforms import transform_points
 
     def min_gap(point):
         img = transform_points(T1234, point)

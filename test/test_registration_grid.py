@@ -1,4 +1,5 @@
-"""Exact placement against dense grid search on random polygons and pose sets (rao.md 3.7)."""
+"""Exact placement against dense grid search on random polygons and pose sets (Rao 1993,
+Sec. 3.6)."""
 
 import math
 
@@ -6,8 +7,8 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 
 from orienter_nodes.geometry.shapes import random_convex_polygon
-from orienter_nodes.planning.registration import (
-    distance_functions, place_registration_mark, points_in_polygon)
+from orienter_nodes.planning.mark_placement import distance_functions, points_in_polygon
+from orienter_nodes.planning.registration import place_registration_mark
 from support import random_poses, star_polygon, zoom_grid_search
 
 GRID = 121

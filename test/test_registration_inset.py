@@ -1,4 +1,5 @@
-"""Printed marks: exact placement over the outline eroded by the mark radius (rao.md 3.7)."""
+"""Printed marks: exact placement over the outline eroded by the mark radius (Rao 1993,
+Sec. 3.6)."""
 
 import math
 
@@ -8,8 +9,8 @@ from hypothesis import given, settings, strategies as st
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import random_convex_polygon
-from orienter_nodes.planning.registration import (
-    distance_functions, place_registration_mark, points_in_polygon)
+from orienter_nodes.planning.mark_placement import distance_functions, points_in_polygon
+from orienter_nodes.planning.registration import place_registration_mark
 from support import random_poses, star_polygon, zoom_grid_search
 
 GRID = 101

@@ -1,4 +1,5 @@
-"""Bad requests are refused with a reason; the admissible region {M > d_s} (rao.md 3.7, 3.6.4)."""
+"""Bad requests are refused with a reason; the admissible region {M > d_s} (Rao 1993,
+Sec. 3.6.4)."""
 
 import itertools
 import math

@@ -1,4 +1,4 @@
-"""Rod registration mark by parabola envelopes (rao.md 3.7 Sec. 3.6.1, Lemmas 24-25, Thm 21)."""
+"""Rod registration mark by parabola envelopes (Rao 1993, Sec. 3.6.1, Lemmas 24-25, Thm 21)."""
 
 import math
 
@@ -47,7 +47,8 @@ def test_envelope_is_exact_and_small(seed, k, length):
 
 
 def test_merge_handles_two_crossings():
-    """Two parabolas that cross twice: the envelope is g, f, g (rao.md 8 erratum to Lemma 25)."""
+    """Two parabolas that cross twice: the envelope is g, f, g (Lemma 25's merge assumes one
+    crossing)."""
     coeffs = np.array([[1.0, -4.0, 4.0], [0.2, -0.8, 1.8]])   # (x-2)^2 and 0.2 (x-2)^2 + 1
     pieces = merge_envelopes(coeffs, [Piece(0, 4, 0)], [Piece(0, 4, 1)], 1e-12)
     assert [p.index for p in pieces] == [1, 0, 1]

@@ -1,4 +1,4 @@
-"""Final poses after one two-axis grasp (rao.md App. B, E20)."""
+"""Final poses after one two-axis grasp (Rao 1993, App. B, Fig. B.1)."""
 
 import math
 

@@ -7,8 +7,8 @@ import pytest
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import random_convex_polygon
-from orienter_nodes.planning.registration import (
-    place_registration_mark, poses_from_two_axis_grasp, transform_points)
+from orienter_nodes.geometry.transforms import transform_points
+from orienter_nodes.planning.registration import place_registration_mark, poses_from_two_axis_grasp
 from orienter_nodes.vision.pose_id import PoseNotIdentified, identify_from_image, identify_pose
 from orienter_nodes.vision.render import CameraModel, RenderSettings, render_part
 

@@ -1,6 +1,6 @@
 """Registration-mark placement: the point of a part whose images under k poses lie farthest apart.
 
-rao.md 3.7 (dissertation Sec. 3.6, Eqs. 3.2-3.3): given rigid poses T_1..T_k, find
+Rao 1993, Sec. 3.6, Eqs. 3.2-3.3: given rigid poses T_1..T_k, find
 
     p0 = argmax_{p in P} M(p),   M(p) = min_{i<j} d_ij(p),   d_ij(p) = |T_i p - T_j p|^2.
 
@@ -50,25 +50,29 @@ lies in E (to INSET_RTOL of the part's size), so the candidates are feasible and
 ones above; the best is the exact optimum over E.  No candidate in E means E is empty.
 
 Rods (two-point outlines) are solved by parabola envelopes in `orienter_nodes.planning.rod_mark`.
-The admissible region {M > sensor accuracy} (Sec. 3.6.4) is returned as an exact predicate plus
-a raster estimate of its area at a stated resolution (`AdmissibleRegion`).
+Both solvers take the distance functions, the pose checks and the result type from
+`orienter_nodes.planning.mark_placement`; the admissible region {M > sensor accuracy}
+(Sec. 3.6.4) is returned as an exact predicate plus a raster estimate of its area at a stated
+resolution (`AdmissibleRegion`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 import math
 from typing import Sequence
 
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.angles import wrap, wrap_signed
 from orienter_nodes.geometry.hull import polygon_area
-from orienter_nodes.geometry.tolerances import ANGLE_TOL, LENGTH_RTOL
+from orienter_nodes.geometry.tolerances import LENGTH_RTOL
+from orienter_nodes.planning.mark_placement import (
+    AdmissibleRegion, DEFAULT_REGION_RESOLUTION, distance_functions, evaluate_functions,
+    finite_rows, mark_separation, MarkPlacement, MAX_POSES, points_in_polygon, validate_poses,
+    validate_sensor_accuracy)
+from orienter_nodes.planning.rod_mark import place_rod_mark_between
+from orienter_nodes.planning.two_axis import two_axis_poses
 
-MAX_POSES = 16
-"""Default upper bound on k; the candidate count grows like k^6 / 48 (triples of pairs)."""
 MAX_VERTICES = 500
 """Default upper bound on the outline's vertex count (simplicity check is O(n^2))."""
 COEFF_TOL = 1e-12
@@ -77,78 +81,11 @@ CHUNK = 1 << 16
 """Candidates evaluated per block when computing the envelope (bounds memory)."""
 INSET_RTOL = 1e-9
 """Relative tolerance (of the part's size) on 'at least inset from the boundary'."""
-DEFAULT_REGION_RESOLUTION = 128
-"""Raster cells along the longer side of the part's bounding box for the admissible region."""
-
-
-@dataclass(frozen=True)
-class DistanceFunctions:
-    """The N = k(k-1)/2 squared distance functions d_ij = A|p|^2 + D x + E y + F (rao.md 3.7).
-
-    ``coefficients`` has one row (A, D, E, F) per pair; ``pairs`` the pose indices (i, j), i < j.
-    """
-
-    coefficients: np.ndarray
-    pairs: np.ndarray
-
-    def __call__(self, points: np.ndarray) -> np.ndarray:
-        """Evaluate every function at ``points`` (m, 2); returns an (m, N) array."""
-        return _evaluate(self.coefficients, np.asarray(points, dtype=float).reshape(-1, 2))
-
-    def envelope(self, points: np.ndarray) -> np.ndarray:
-        """Lower envelope M(p) = min_ij d_ij(p) (squared distances) at ``points`` (m, 2)."""
-        return self(points).min(axis=1)
-
-
-def distance_functions(poses: np.ndarray) -> DistanceFunctions:
-    """Coefficients of d_ij for poses (k, 3) of rows (x, y, psi): T p = R(psi) p + (x, y).
-
-    With R_i - R_j applied to p, |(R_i - R_j) p|^2 = 2 (1 - cos(psi_i - psi_j)) |p|^2 and the
-    cross term is 2 ((R_i - R_j)^T (t_i - t_j)) . p (rao.md 3.7, Sec. 3.6.2).
-    """
-    poses = np.asarray(poses, dtype=float)
-    i, j = np.triu_indices(len(poses), k=1)
-    ci, si = np.cos(poses[i, 2]), np.sin(poses[i, 2])
-    cj, sj = np.cos(poses[j, 2]), np.sin(poses[j, 2])
-    dc, ds = ci - cj, si - sj
-    tx, ty = poses[i, 0] - poses[j, 0], poses[i, 1] - poses[j, 1]
-    a = 2.0 * (1.0 - np.cos(poses[i, 2] - poses[j, 2]))
-    # (R_i - R_j) = [[dc, -ds], [ds, dc]]; its transpose applied to t gives the linear term.
-    d = 2.0 * (dc * tx + ds * ty)
-    e = 2.0 * (-ds * tx + dc * ty)
-    f = tx * tx + ty * ty
-    return DistanceFunctions(np.stack([a, d, e, f], axis=1), np.stack([i, j], axis=1))
-
-
-def _evaluate(coeffs: np.ndarray, points: np.ndarray) -> np.ndarray:
-    x, y = points[:, 0:1], points[:, 1:2]
-    return coeffs[:, 0] * (x * x + y * y) + coeffs[:, 1] * x + coeffs[:, 2] * y + coeffs[:, 3]
-
-
-def transform_points(poses: np.ndarray, point: Sequence[float]) -> np.ndarray:
-    """Images T_i p of one part-frame point under every pose (k, 3); returns (k, 2)."""
-    poses = np.asarray(poses, dtype=float)
-    px, py = float(point[0]), float(point[1])
-    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    return np.stack([poses[:, 0] + c * px - s * py, poses[:, 1] + s * px + c * py], axis=1)
 
 
 # --------------------------------------------------------------------------------------------
 # Polygon helpers
 # --------------------------------------------------------------------------------------------
-
-def points_in_polygon(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
-    """Even-odd test of ``points`` (m, 2) against a simple polygon; boundary points undefined."""
-    points = np.asarray(points, dtype=float).reshape(-1, 2)
-    px, py = points[:, 0:1], points[:, 1:2]
-    ax, ay = vertices[:, 0], vertices[:, 1]
-    bx, by = np.roll(ax, -1), np.roll(ay, -1)
-    straddles = (ay > py) != (by > py)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        x_cross = ax + (py - ay) * (bx - ax) / (by - ay)
-    crossings = straddles & (px < x_cross)
-    return (np.count_nonzero(crossings, axis=1) % 2) == 1
-
 
 def _segments_cross(p1, p2, q1, q2) -> np.ndarray:
     def orient(a, b, c):
@@ -158,24 +95,10 @@ def _segments_cross(p1, p2, q1, q2) -> np.ndarray:
             & (orient(q1, q2, p1) * orient(q1, q2, p2) < 0))
 
 
-def _finite_rows(values, columns: int, expected: str, not_finite: str) -> np.ndarray:
-    """``values`` as a float (n, columns) array of finite numbers, else InputError: ``expected``
-    (with the shape when it is the wrong one) or ``not_finite``."""
-    try:
-        arr = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(expected) from None
-    if arr.ndim != 2 or arr.shape[1] != columns:
-        raise InputError(f'{expected}; got shape {arr.shape}')
-    if not np.all(np.isfinite(arr)):
-        raise InputError(not_finite)
-    return arr
-
-
 def validate_outline(outline, *, max_vertices: int = MAX_VERTICES) -> np.ndarray:
     """Check a part outline (simple polygon, any winding) and return it as a CCW (n, 2) array."""
-    pts = _finite_rows(outline, 2, 'the outline must be a list of (x, y) points',
-                       'the outline contains a NaN or infinite coordinate')
+    pts = finite_rows(outline, 2, 'the outline must be a list of (x, y) points',
+                      'the outline contains a NaN or infinite coordinate')
     if len(pts) > max_vertices:
         raise InputError(f'the outline has {len(pts)} vertices; at most {max_vertices} allowed')
     scale = float(np.ptp(pts, axis=0).max()) if len(pts) else 0.0
@@ -198,39 +121,8 @@ def validate_outline(outline, *, max_vertices: int = MAX_VERTICES) -> np.ndarray
     return pts if area > 0 else pts[::-1].copy()
 
 
-def validate_poses(poses, *, max_poses: int = MAX_POSES, scale: float = 1.0) -> np.ndarray:
-    """Check k poses (rows x, y, psi); refuse fewer than 2, more than max_poses, or duplicates."""
-    arr = _finite_rows(poses, 3, 'the poses must be a list of (x, y, psi) triples',
-                       'a pose contains a NaN or infinite value')
-    if len(arr) < 2:
-        raise InputError(f'{len(arr)} pose given; a registration mark needs at least 2 poses '
-                         'to tell apart')
-    if len(arr) > max_poses:
-        raise InputError(f'{len(arr)} poses given; at most {max_poses} are allowed')
-    arr = arr.copy()
-    arr[:, 2] = wrap(arr[:, 2])
-    i, j = np.triu_indices(len(arr), k=1)
-    dpsi = np.abs(wrap_signed(arr[i, 2] - arr[j, 2]))
-    dpos = np.hypot(arr[i, 0] - arr[j, 0], arr[i, 1] - arr[j, 1])
-    size = max(scale, float(np.abs(arr[:, :2]).max()))
-    same = (dpsi <= ANGLE_TOL) & (dpos <= LENGTH_RTOL * size)
-    if np.any(same):
-        a, b = int(i[same][0]), int(j[same][0])
-        raise InputError(f'poses {a} and {b} are the same; no mark can tell them apart')
-    return arr
-
-
-def validate_sensor_accuracy(sensor_accuracy) -> float:
-    """The sensor accuracy as a float; InputError unless it is a finite distance >= 0."""
-    if not (isinstance(sensor_accuracy, (int, float)) and math.isfinite(sensor_accuracy)
-            and sensor_accuracy >= 0):
-        raise InputError(f'the sensor accuracy must be a finite distance >= 0; got '
-                         f'{sensor_accuracy!r}')
-    return float(sensor_accuracy)
-
-
 # --------------------------------------------------------------------------------------------
-# Exact candidate set (rao.md 3.7, Sec. 3.6.2)
+# Exact candidate set (Rao 1993, Sec. 3.6.2)
 # --------------------------------------------------------------------------------------------
 
 def _normalise(coeffs: np.ndarray, origin: np.ndarray, scale: float) -> np.ndarray:
@@ -446,7 +338,7 @@ def _best_candidate(coeffs: np.ndarray, candidates: np.ndarray) -> tuple[np.ndar
     best_value, best_point = -math.inf, candidates[0]
     for start in range(0, len(candidates), CHUNK):
         block = candidates[start:start + CHUNK]
-        values = _evaluate(coeffs, block).min(axis=1)
+        values = evaluate_functions(coeffs, block).min(axis=1)
         k = int(np.argmax(values))
         if values[k] > best_value:
             best_value, best_point = float(values[k]), block[k]
@@ -458,10 +350,11 @@ VERTEX_RTOL = 1e-7
 
 
 def diagram_vertices(poses) -> tuple[np.ndarray, np.ndarray]:
-    """Vertices of the minimization diagram over the whole plane (rao.md 3.7, Lemma 26, Fig. 3.29).
+    """Vertices of the minimization diagram over the whole plane (Rao 1993, Lemma 26, Fig. 3.29).
 
     A vertex is a point where three distinct distance functions are equal and attain M.  Returns
-    (points (m, 2), M at them); the E18 transforms T1..T3 give the two printed triple points.
+    (points (m, 2), M at them); the transforms T1..T3 of Sec. 3.6.6 give the two printed triple
+    points.
     """
     poses = validate_poses(poses)
     functions = distance_functions(poses)
@@ -478,7 +371,7 @@ def diagram_vertices(poses) -> tuple[np.ndarray, np.ndarray]:
     a, b, c = np.tile(a, reps), np.tile(b, reps), np.tile(c, reps)
     ok = np.all(np.isfinite(pts), axis=1)
     pts, a, b, c = pts[ok], a[ok], b[ok], c[ok]
-    values = _evaluate(norm, pts)
+    values = evaluate_functions(norm, pts)
     m = values.min(axis=1)
     rows = np.arange(len(pts))
     tol = VERTEX_RTOL * np.maximum(np.abs(m), 1.0)
@@ -495,89 +388,14 @@ def diagram_vertices(poses) -> tuple[np.ndarray, np.ndarray]:
 
 
 # --------------------------------------------------------------------------------------------
-# Results
+# The optimum
 # --------------------------------------------------------------------------------------------
-
-class AdmissibleRegion:
-    """The admissible region {p in P : M(p) > d_s^2} of rao.md 3.7 (Sec. 3.6.4).
-
-    ``contains`` is the exact predicate.  ``area``, ``fraction`` and ``raster`` come from a
-    raster of square cells of side ``cell_size`` (the longer side of the part's bounding box over
-    ``resolution``), each cell classified by its centre; the area estimate is therefore exact up
-    to the cells cut by the region's boundary (error below perimeter * cell_size).
-    """
-
-    def __init__(self, vertices: np.ndarray, functions: DistanceFunctions, threshold: float,
-                 resolution: int = DEFAULT_REGION_RESOLUTION):
-        self.vertices = vertices
-        self.functions = functions
-        self.sensor_accuracy = threshold
-        self.resolution = int(resolution)
-        lo, hi = vertices.min(axis=0), vertices.max(axis=0)
-        self.cell_size = float((hi - lo).max()) / self.resolution
-        self._origin = lo
-        self._raster: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-
-    def contains(self, points) -> np.ndarray:
-        """True where a point lies inside the part and M there exceeds the sensor accuracy^2."""
-        pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        inside = points_in_polygon(pts, self.vertices)
-        return inside & (self.functions.envelope(pts) > self.sensor_accuracy ** 2)
-
-    def raster(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(mask[rows, cols], x of column centres, y of row centres) over the bounding box."""
-        if self._raster is None:
-            span = self.vertices.max(axis=0) - self._origin
-            nx, ny = (np.maximum(1, np.ceil(span / self.cell_size - 1e-9))).astype(int)
-            xs = self._origin[0] + (np.arange(nx) + 0.5) * self.cell_size
-            ys = self._origin[1] + (np.arange(ny) + 0.5) * self.cell_size
-            gx, gy = np.meshgrid(xs, ys)
-            mask = self.contains(np.stack([gx.ravel(), gy.ravel()], axis=1)).reshape(gx.shape)
-            self._raster = (mask, xs, ys)
-        return self._raster
-
-    @property
-    def area(self) -> float:
-        """Raster estimate of the region's area (part units squared)."""
-        return float(np.count_nonzero(self.raster()[0])) * self.cell_size ** 2
-
-    @property
-    def fraction(self) -> float:
-        """Estimated share of the part's area that is admissible."""
-        return self.area / abs(polygon_area(self.vertices))
-
-
-@dataclass(frozen=True)
-class MarkPlacement:
-    """Optimal registration mark (rao.md 3.7): the point, its separations, and the poses.
-
-    ``min_separation`` is the distance between the two closest images of the mark (metres when
-    the inputs are metres); ``min_squared_separation`` is M at the point (the dissertation's
-    squared convention, e.g. M(0, 0) = 1 in E18).  ``closest_pairs`` lists the pose pairs (i, j)
-    at that separation.  ``admissible`` is min_separation > sensor_accuracy.
-    """
-
-    point: tuple[float, float]
-    min_separation: float
-    min_squared_separation: float
-    poses: np.ndarray
-    closest_pairs: tuple[tuple[int, int], ...]
-    sensor_accuracy: float
-    admissible: bool
-    region: AdmissibleRegion | None = field(default=None, repr=False)
-    candidates: int = 0
-
-    @property
-    def mark_images(self) -> np.ndarray:
-        """World positions T_i p0 of the mark in every pose, (k, 2)."""
-        return transform_points(self.poses, self.point)
-
 
 def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
                             max_poses: int = MAX_POSES, max_vertices: int = MAX_VERTICES,
                             region_resolution: int = DEFAULT_REGION_RESOLUTION,
                             inset: float = 0.0) -> MarkPlacement:
-    """Optimal registration mark on a part for k poses (rao.md 3.7, Eqs. 3.2-3.3, Thm 20).
+    """Optimal registration mark on a part for k poses (Rao 1993, Sec. 3.6, Eqs. 3.2-3.3, Thm 20).
 
     ``outline`` is the part in its own frame: a simple polygon (convex or not, any winding), or
     two points for a rod (solved by `place_rod_mark`, Thm 21).  ``poses`` are rows (x, y, psi)
@@ -597,7 +415,6 @@ def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
         raise InputError('the region resolution must be at least 1 cell')
     pts = np.asarray(outline, dtype=float) if _looks_like_rod(outline) else None
     if pts is not None:
-        from orienter_nodes.planning.rod_mark import place_rod_mark_between
         length = float(np.hypot(*(pts[1] - pts[0])))
         if inset > 0:
             if not length > 2.0 * inset:
@@ -631,19 +448,6 @@ def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
                          sensor_accuracy, separation > sensor_accuracy, region, len(candidates))
 
 
-def mark_separation(values: np.ndarray, pairs: np.ndarray, scale: float
-                    ) -> tuple[float, float, tuple[tuple[int, int], ...]]:
-    """(M, its square root, the closest pairs) from ``values`` (N,), every d_ij at the mark.
-
-    A pair is closest when its value is within 1e-9 of M, relative to max(|M|, 1e-6 scale^2)
-    (``scale``: the part's size).
-    """
-    m = float(values.min())
-    tol = 1e-9 * max(abs(m), scale * scale * 1e-6)
-    closest = tuple((int(a), int(b)) for a, b in pairs[values <= m + tol])
-    return m, math.sqrt(max(m, 0.0)), closest
-
-
 def _looks_like_rod(outline) -> bool:
     try:
         pts = np.asarray(outline, dtype=float)
@@ -654,6 +458,5 @@ def _looks_like_rod(outline) -> bool:
 
 def poses_from_two_axis_grasp(outline, gripper_angle: float, axis_angle: float, *,
                               centre: Sequence[float] = (0.0, 0.0)) -> np.ndarray:
-    """All final poses (k, 3) of a part after one two-axis grasp (rao.md App. B)."""
-    from orienter_nodes.planning.two_axis import two_axis_poses
+    """All final poses (k, 3) of a part after one two-axis grasp (Rao 1993, App. B)."""
     return two_axis_poses(outline, gripper_angle, axis_angle, centre=centre).pose_array()

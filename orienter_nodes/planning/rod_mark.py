@@ -1,8 +1,8 @@
-"""Registration mark on a rod by the lower envelope of parabolas (rao.md 3.7, Sec. 3.6.1).
+"""Registration mark on a rod by the lower envelope of parabolas (Rao 1993, Sec. 3.6.1).
 
 A rod of length l has end A at the origin of its frame and lies along the frame's x-axis.  Pose
 T_i puts A at (a_i, b_i) with angle t_i, so the point at distance x goes to
-(a_i + x cos t_i, b_i + x sin t_i) and (rao.md 3.7, with the OCR's missing factor 2 restored)
+(a_i + x cos t_i, b_i + x sin t_i) and, expanding the square,
 
     d_ij^2(x) = C0 x^2 + C1 x + C2,   C0 = 2 (1 - cos(t_i - t_j)),
     C1 = 2 [(a_i - a_j)(cos t_i - cos t_j) + (b_i - b_j)(sin t_i - sin t_j)],
@@ -12,9 +12,9 @@ The lower envelope of the N upward parabolas on [0, l] has at most 2N - 1 pieces
 lambda_2(N) = 2N - 1, App. C).  It is built by divide and conquer: sort by vertex abscissa,
 recurse on halves, and merge the two sub-envelopes in linear time (Lemma 25).  The dissertation's
 merge assumes a single crossing; two parabolas can cross twice, so the merge here is a sweep over
-the union of breakpoints that splits each elementary interval at the (at most two) crossings
-(rao.md 8, erratum).  Every piece is convex or constant, so the envelope's maximum lies at a
-piece endpoint (Thm 21: O(k^2 log k)).
+the union of breakpoints that splits each elementary interval at the (at most two) crossings.
+Every piece is convex or constant, so the envelope's maximum lies at a piece endpoint (Thm 21:
+O(k^2 log k)).
 """
 
 from __future__ import annotations
@@ -26,9 +26,10 @@ from typing import Sequence
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.planning.registration import (
-    MAX_POSES, MarkPlacement, distance_functions, mark_separation, transform_points,
-    validate_poses, validate_sensor_accuracy)
+from orienter_nodes.geometry.transforms import transform_points
+from orienter_nodes.planning.mark_placement import (
+    MAX_POSES, MarkPlacement, distance_functions, mark_separation, validate_poses,
+    validate_sensor_accuracy)
 
 LENGTH_TOL = 1e-12
 """Relative tolerance (fraction of the rod length) below which breakpoints are merged."""
@@ -46,7 +47,7 @@ class Piece:
 def rod_parabolas(poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Coefficients (N, 3) of C0 x^2 + C1 x + C2 for every pose pair, and the pairs (N, 2).
 
-    These are the distance functions A |p|^2 + D x + E y + F of ``registration`` on the line
+    These are the distance functions A |p|^2 + D x + E y + F of ``mark_placement`` on the line
     y = 0: (C0, C1, C2) = (A, D, F).
     """
     functions = distance_functions(poses)
@@ -131,7 +132,7 @@ def lower_envelope(coeffs: np.ndarray, length: float) -> list[Piece]:
 
 def place_rod_mark(length: float, poses, *, sensor_accuracy: float = 0.0,
                    max_poses: int = MAX_POSES) -> MarkPlacement:
-    """Exact registration mark on a rod [0, length] along its x-axis (rao.md 3.7, Thm 21).
+    """Exact registration mark on a rod [0, length] along its x-axis (Rao 1993, Thm 21).
 
     ``poses`` rows (x, y, psi) place the rod's end A at (x, y) with direction psi.  The returned
     point is (x*, 0) in the rod frame.  ``region`` is None: no admissible region is built for

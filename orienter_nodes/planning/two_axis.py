@@ -1,10 +1,10 @@
 """Final poses of a polygonal part after one grasp by a two-axis frictionless gripper.
 
-rao.md App. B (dissertation App. B, Fig. B.1): two jaw pairs, (H1, L1) at gripper angle beta and
+Rao 1993, App. B, Fig. B.1: two jaw pairs, (H1, L1) at gripper angle beta and
 (H2, L2) at beta + alpha, both close symmetrically toward the gripper centre C.  H1 L1 closes as
 far as it can first, then H2 L2 closes.  The model implemented here:
 
-1. The first pair is a single-axis squeeze (rao.md 1.3, Fact 1): the part's orientation
+1. The first pair is a single-axis squeeze (Rao 1993, Sec. 1.4.1, Fact 1): the part's orientation
    psi goes to beta + Gamma(psi - beta), a stable orientation (a strict local minimum of the
    diameter function), and the part's extent across the first jaws is centred on C.
 2. The first pair then holds its separation d(Gamma(phi)).  Because that width is a strict local
@@ -29,12 +29,11 @@ import numpy as np
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import TWO_PI, wrap
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.geometry.transforms import check_axis_angle
 from orienter_nodes.planning.squeeze import SqueezeFunction
 
 MATCH_TOL = 1e-6
 """Largest orientation difference (rad) at which `TwoAxisGrasp.index_of` still matches a pose."""
-MIN_AXIS_SINE = 1e-3
-"""Smallest |sin(alpha)| accepted: nearly parallel axes leave the position ill-conditioned."""
 
 
 @dataclass(frozen=True)
@@ -106,18 +105,6 @@ def _outline_points(outline) -> np.ndarray:
     return pts
 
 
-def check_axis_angle(alpha: float, detail: str = '', *, subject: str | None = None) -> None:
-    """Raise InputError if jaw pairs ``alpha`` apart are (nearly) parallel: |sin| < MIN_AXIS_SINE.
-
-    The message is '<subject> rad makes the two jaw pairs (nearly) parallel' followed by
-    ``detail``; ``subject`` defaults to 'the axis angle <alpha to 6 decimals>'.
-    """
-    if abs(math.sin(alpha)) < MIN_AXIS_SINE:
-        if subject is None:
-            subject = f'the axis angle {alpha:.6f}'
-        raise InputError(f'{subject} rad makes the two jaw pairs (nearly) parallel{detail}')
-
-
 def _grasp_inputs(gripper_angle, axis_angle, centre, outline, parallel_detail: str = ''):
     """(beta, alpha, centre, outline points) of a grasp, checked in this order (InputError)."""
     beta = _check_angle('gripper angle', gripper_angle)
@@ -136,7 +123,7 @@ def centred_position(points: np.ndarray, psi: np.ndarray, beta: float, alpha: fl
     """Translation(s) t centring the part at orientation(s) psi between both jaw pairs.
 
     Solves n_k . t = n_k . C - (max_i n_k . R(psi) v_i + min_i n_k . R(psi) v_i) / 2 for the
-    normals n_1 (angle beta) and n_2 (angle beta + alpha); rao.md App. B.  Returns (m, 2).
+    normals n_1 (angle beta) and n_2 (angle beta + alpha); Rao 1993, App. B.  Returns (m, 2).
     """
     psi = np.atleast_1d(np.asarray(psi, dtype=float))
     normals = np.stack([jaw_normal(beta), jaw_normal(beta + alpha)])        # (2, 2)
@@ -155,7 +142,7 @@ def two_axis_poses(outline, gripper_angle: float = 0.0, axis_angle: float = math
     """Every final pose of the part after one two-axis grasp, from every initial orientation.
 
     ``outline`` is the part in its own frame; ``gripper_angle`` is beta of the first jaw pair and
-    ``axis_angle`` is alpha, the second pair's angle relative to the first (rao.md App. B).  The
+    ``axis_angle`` is alpha, the second pair's angle relative to the first (Rao 1993, App. B).  The
     initial orientations are enumerated by the steps of Gamma, one pose per step.
     """
     beta, alpha, c, pts = _grasp_inputs(

@@ -12,7 +12,7 @@ import math
 from pathlib import Path
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.planning.two_axis import check_axis_angle, MIN_AXIS_SINE
+from orienter_nodes.geometry.transforms import check_axis_angle, MIN_AXIS_SINE
 
 MAX_MODIFIED_GRASP_DELTA = math.radians(5.0)
 """rad: largest accepted ``modified_grasp_delta``; larger ones would skip over the stable

@@ -25,7 +25,7 @@ import pymunk
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
-from orienter_nodes.planning.two_axis import check_axis_angle, MIN_AXIS_SINE
+from orienter_nodes.geometry.transforms import check_axis_angle, MIN_AXIS_SINE
 from orienter_nodes.sim.config import GripperConfig
 from orienter_nodes.sim.jaws import Drive, JawPair
 from orienter_nodes.sim.part import (PartPose, build_part_body, check_angle, check_pose,

@@ -16,7 +16,7 @@ from typing import Sequence
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.planning.registration import transform_points
+from orienter_nodes.geometry.transforms import transform_points
 from orienter_nodes.vision.blob import Blob, DEFAULT_BLUR, find_mark
 from orienter_nodes.vision.render import CameraModel
 
