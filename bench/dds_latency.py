@@ -94,7 +94,7 @@ def _random_requests(n, count, rng):
     from orienter_interfaces.srv import PlanOrientation
 
     from orienter_nodes.geometry.shapes import random_convex_polygon
-    from orienter_nodes.nodes.common import part_msg
+    from orienter_nodes.nodes.conversions import part_msg
     return [PlanOrientation.Request(part=part_msg(f'{n}-gon', random_convex_polygon(n, rng, 0.03)))
             for _ in range(count)]
 

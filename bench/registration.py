@@ -89,7 +89,7 @@ def ros_camera_rows(frames, seconds, seed):
     from orienter_interfaces.srv import CapturePose, SetRegistrationMark
     from sensor_msgs.msg import Image
     from orienter_nodes.nodes import qos
-    from orienter_nodes.nodes.common import part_msg
+    from orienter_nodes.nodes.conversions import part_msg
     from orienter_nodes.orchestrator.ros_client import call_service
     from orienter_nodes.orchestrator.supervisor import Cell, NodeSpec, wait_until_ready
 

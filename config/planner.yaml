@@ -12,7 +12,7 @@ planner:
     registration_region_resolution: 128      # raster cells across the part for the region area
     registration_max_sensor_accuracy: 1.0    # m, largest sensor_accuracy a request may give
     registration_max_mark_radius: 1.0        # m, largest printed-mark radius (inset) accepted
-    # plan_recognition (orienter_nodes.nodes.recognition_service); the recognizer node plans
+    # plan_recognition (orienter_nodes.nodes.recognition_params); the recognizer node plans
     # with the same limits (config/recognizer.yaml)
     recognition_max_parts: 50                # candidate parts in one request
     recognition_max_faces: 64                # convex-hull edges of one part

@@ -1,7 +1,7 @@
 # The hex-module swarm scenario (orienter_cell --scenario swarm) and its module host processes.
 #
-# goal:      'default' = the core's default_goal() (12 modules, hex.md 6 #9, with north and south
-#            lists), 'band' = a seeded admissible band_goal of n modules, or an explicit list of
+# goal:      'default' = the core's default_goal() (12 modules, with north and south lists),
+#            'band' = a seeded admissible band_goal of n modules, or an explicit list of
 #            [x, y] cells (any placement; see CheckAdmissible).
 # n:         module count (must match an explicit goal; 12 for 'default').
 # processes: module host processes; the n module nodes are spread evenly over them.

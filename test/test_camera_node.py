@@ -1,4 +1,4 @@
-"""Integration: the camera node in its own process, over DDS (issue 5).
+"""Integration: the camera node in its own process, over DDS.
 
 The test process plays the simulator: it publishes the part's outline on /gripper/part_shape and
 its ground-truth pose on /gripper/part_pose, the final poses of two-axis grasps from random starts
@@ -88,13 +88,13 @@ def camera(ros_node, start_nodes):
 
 @pytest.fixture(scope='module')
 def grasp():
-    """The two-axis grasp's poses and the optimal mark for them (rao.md App. B, 3.7)."""
+    """The two-axis grasp's poses and the optimal mark for them (Rao 1993, App. B, Sec. 3.6)."""
     g = two_axis_poses(PART, BETA, ALPHA)
     return g, place_registration_mark(PART, g.pose_array(), inset=CONFIG['mark_radius'])
 
 
 def test_refusals_with_reasons_in_the_order_a_cell_comes_up(camera, grasp, ros_node):
-    from orienter_nodes.nodes.common import part_msg
+    from orienter_nodes.nodes.conversions import part_msg
     g, placement = grasp
     response = camera.capture()
     assert not response.success and 'no outline' in response.message

@@ -19,7 +19,7 @@ import pytest
 from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.shapes import default_part_set, regular_polygon
 from orienter_nodes.orchestrator.ros_client import call_service, run_action
-from orienter_nodes.orchestrator.scenarios.recognition import centred_pose
+from orienter_nodes.geometry.transforms import centred_pose
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.planning.orient import plan_orientation
 
@@ -63,7 +63,7 @@ class Gripper:
     def place(self, outline, pose, name='part'):
         from geometry_msgs.msg import Pose2D
         from orienter_interfaces.srv import PlacePart
-        from orienter_nodes.nodes.common import part_msg
+        from orienter_nodes.nodes.conversions import part_msg
         request = PlacePart.Request(part=part_msg(name, outline),
                                     pose=Pose2D(x=pose[0], y=pose[1], theta=pose[2]))
         return call_service(self.node, self.place_client, request, timeout=10.0)

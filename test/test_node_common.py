@@ -8,7 +8,8 @@ from orienter_interfaces.srv import PlanOrientation
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry import shapes
 from orienter_nodes.nodes import orientation_service
-from orienter_nodes.nodes.common import Param, part_msg, polygon_msg, polygon_to_array
+from orienter_nodes.nodes.common import Param
+from orienter_nodes.nodes.conversions import part_msg, polygon_msg, polygon_to_array
 
 
 def test_polygon_round_trip_and_size_bound():

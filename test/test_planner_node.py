@@ -29,7 +29,7 @@ def planner(ros_node, start_nodes):
 
     def plan(outline=None, points=None, **fields):
         from geometry_msgs.msg import Point32
-        from orienter_nodes.nodes.common import part_msg
+        from orienter_nodes.nodes.conversions import part_msg
         request = PlanOrientation.Request(part=part_msg('p', outline if outline is not None
                                                         else np.zeros((0, 2))), **fields)
         if points is not None:
@@ -68,7 +68,8 @@ def test_random_part_plan_orients_from_every_start(planner):
     finals = apply_plan(squeeze, list(response.gripper_angles),
                         np.linspace(0, 2 * math.pi, 720, endpoint=False))
     rel = np.mod(finals - response.gripper_angles[-1], response.period)
-    spread = np.ptp(np.unwrap(rel * 2 * math.pi / response.period)) * response.period / (2 * math.pi)
+    spread = (np.ptp(np.unwrap(rel * 2 * math.pi / response.period))
+              * response.period / (2 * math.pi))
     assert spread < 1e-5
     assert len(response.step_margins) == response.plan_length
     assert all(m > 0 for m in response.step_margins)

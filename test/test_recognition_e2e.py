@@ -48,8 +48,8 @@ def random_part_set(seed, n=5):
 def place(ros_node, name, outline, psi):
     from geometry_msgs.msg import Pose2D
     from orienter_interfaces.srv import PlacePart
-    from orienter_nodes.nodes.common import part_msg
-    from orienter_nodes.orchestrator.scenarios.recognition import centred_pose
+    from orienter_nodes.nodes.conversions import part_msg
+    from orienter_nodes.geometry.transforms import centred_pose
     client = ros_node.create_client(PlacePart, '/gripper/place_part')
     x, y, theta = centred_pose(outline, psi)
     response = call_service(ros_node, client, PlacePart.Request(

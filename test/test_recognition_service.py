@@ -21,7 +21,7 @@ pytestmark = pytest.mark.ros
 
 PLANNER = NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
                    ready_services=('/plan_recognition',))
-D1, D2 = 0.010, 0.015      # m: rao.md E8 widths
+D1, D2 = 0.010, 0.015      # m: the widths d1, d2 of Rao 1993, Figs. 2.7, 2.9-2.10
 ORIENTATION_TOL = 1e-7     # rad
 
 
@@ -32,7 +32,7 @@ def plan(ros_node, start_nodes):
     client = ros_node.create_client(PlanRecognition, '/plan_recognition')
 
     def call(parts, **fields):
-        from orienter_nodes.nodes.common import part_msg
+        from orienter_nodes.nodes.conversions import part_msg
         request = PlanRecognition.Request(
             parts=[part_msg(n, np.asarray(o, dtype=float).reshape(-1, 2)) for n, o in parts],
             **fields)
@@ -65,7 +65,7 @@ def test_e8_set_gets_a_depth_two_tree_that_identifies_every_start(plan):
     assert sum(n.is_leaf for n in response.nodes) == 4
     root = response.nodes[0]
     assert root.rotate_by == 0.0 and len(root.branch_child) == 2
-    for child in root.branch_child:    # rao.md E8: grasp, rotate 90 deg, grasp
+    for child in root.branch_child:    # Fig. 2.10: grasp, rotate 90 deg, grasp
         node = response.nodes[child]
         assert abs(math.remainder(node.rotate_by - math.pi / 2, math.pi)) < node.margin
     for name, outline in parts.items():
@@ -162,7 +162,7 @@ def test_float32_outlines_keep_their_classes_with_the_class_tolerance():
     for sides in (3, 4, 5, 6, 8):
         hull = convex_hull(regular_polygon(sides, 0.02).astype(np.float32).astype(float))
         sensor = float32_sensor(hull, 1e-5)
-        period = 2 * math.pi / sides if sides % 2 == 0 else math.pi / sides   # rao.md E12
+        period = 2 * math.pi / sides if sides % 2 == 0 else math.pi / sides   # Rao 1993, Sec. 3.1
         assert sensor.n_classes == 1 and sensor.period == pytest.approx(period)
         if sides == 6:   # without the class tolerance the float32 noise splits the classes
             unsnapped = SensorFunction.from_squeeze(SqueezeFunction(hull, symmetry_tol=1e-5))

@@ -27,7 +27,7 @@ def recognizer_spec(*ros_args):
 
 def goal(parts, **fields):
     from orienter_interfaces.action import RecognizePart
-    from orienter_nodes.nodes.common import part_msg
+    from orienter_nodes.nodes.conversions import part_msg
     return RecognizePart.Goal(parts=[part_msg(n, o) for n, o in parts], **fields)
 
 

@@ -1,4 +1,4 @@
-"""Integration: the ``registration`` scenario against real planner and camera processes (issue 5).
+"""Integration: the ``registration`` scenario against real planner and camera processes.
 
 Until the gripper node offers ``/gripper/grasp_two_axis``, the test process plays the gripper: it
 serves ``/gripper/place_part`` and ``/gripper/grasp_two_axis`` with the App. B model (one grasp
@@ -33,7 +33,7 @@ def cell(ros_node, start_nodes, tmp_path_factory):
     from orienter_interfaces.msg import PartShape
     from orienter_interfaces.srv import GraspTwoAxis, PlacePart
     from orienter_nodes.nodes import qos
-    from orienter_nodes.nodes.common import part_msg
+    from orienter_nodes.nodes.conversions import part_msg
     from orienter_nodes.orchestrator.scenarios.registration import pair_widths
     running = start_nodes(*NODES)
     cfg = cell_config.load(REPO_ROOT / 'config' / 'cell.yaml')

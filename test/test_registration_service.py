@@ -1,7 +1,7 @@
-"""Integration: ``/plan_registration_mark`` on the planner node, called over DDS (issue 5).
+"""Integration: ``/plan_registration_mark`` on the planner node, called over DDS.
 
-The dissertation's four-pose experiment (rao.md 3.8, E18) through the service, a two-axis grasp
-request checked against the App. B model and a grid search, and refusals with reasons after
+The dissertation's four-pose experiment (Rao 1993, Sec. 3.6.6) through the service, a two-axis
+grasp request checked against the App. B model and a grid search, and refusals with reasons after
 which the node still answers.
 """
 
@@ -18,8 +18,8 @@ pytestmark = pytest.mark.ros
 
 PLANNER = NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
                    ready_services=('/plan_registration_mark',))
-# rao.md 3.8: (X, Y, theta), T p = R(theta) p + (X, Y); the part is the square [0, 10]^2 of
-# Fig. 3.33 (units taken as metres here).
+# Rao 1993, Sec. 3.6.6: (X, Y, theta), T p = R(theta) p + (X, Y); the part is the square
+# [0, 10]^2 of Fig. 3.33 (units taken as metres here).
 T1234 = [(0.5, 0.5, 0.0), (-0.5, 0.5, math.pi / 2), (-0.25, -11.0, math.pi / 4 - math.pi / 36),
          (-2.0, 25.0, math.pi)]
 SQUARE_10 = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)]
@@ -59,7 +59,7 @@ def plan(ros_node, start_nodes):
 
     def call(outline, poses=None, centre=(0.0, 0.0), **fields):
         from geometry_msgs.msg import Point, Pose2D
-        from orienter_nodes.nodes.common import part_msg
+        from orienter_nodes.nodes.conversions import part_msg
         request = PlanRegistrationMark.Request(part=part_msg('p', np.zeros((0, 2))), **fields)
         from geometry_msgs.msg import Point32
         request.part.outline.points = [Point32(x=float(x), y=float(y)) for x, y in outline]
@@ -77,7 +77,7 @@ def test_e18_four_poses_mark_beats_the_printed_one(plan):
     assert response.success, response.message
     mark = (response.mark.x, response.mark.y)
     assert inside(mark, SQUARE_10)
-    # rao.md 3.8: M(0, 0) = 1 and M(6.15, 6.83) ~ 126.4 (squared distances).
+    # Sec. 3.6.6: M(0, 0) = 1 and M(6.15, 6.83) ~ 126.4 (squared distances).
     assert min_gap(T1234, (0.0, 0.0)) ** 2 == pytest.approx(1.0)
     printed = min_gap(T1234, (6.15, 6.83))
     assert printed ** 2 == pytest.approx(126.4, abs=0.05)

@@ -3,30 +3,13 @@
 Each frame is rendered from the simulator's ground truth (the placed part's outline and its
 current pose) by ``vision.render.render_part``; the mark is found by ``vision.blob.find_mark``
 (sub-pixel centroid) and assigned to the nearest of the k known poses by
-``vision.pose_id.identify_pose`` (rao.md 3.7, App. B).  The node only converts messages.
+``vision.pose_id.identify_pose`` (Rao 1993, Sec. 3.6, App. B).  The node only converts messages.
 
-Subscriptions (absolute names: the gripper node owns them):
-
-* ``/gripper/part_shape`` (orienter_interfaces/msg/PartShape), QoS reliable + transient_local,
-  depth 1: the placed part's outline (part frame, m); a late-joining camera still gets it.
-* ``/gripper/part_pose`` (geometry_msgs/msg/Pose2D), QoS reliable + volatile, depth 1: the
-  ground-truth part pose (world frame); the latest one is rendered.
-
-Publications (relative names, under ``camera/``), QoS reliable + volatile, depth 5, one message
-each per frame (``rate`` Hz while a part is present, and once per ``capture``):
-
-* ``camera/image`` (sensor_msgs/msg/Image, mono8): the rendered frame (if ``publish_image``).
-* ``camera/mark`` (geometry_msgs/msg/PointStamped): the mark found, world frame, m.
-* ``camera/pose_estimate`` (orienter_interfaces/msg/PoseEstimate): the identified pose, its
-  index and distance margin; published only when a known pose is within ``max_residual``.
-
-Services:
-
-* ``camera/set_mark`` (orienter_interfaces/srv/SetRegistrationMark): the mark point (part frame)
-  and the k known poses to tell apart.
-* ``camera/capture`` (orienter_interfaces/srv/CapturePose): one fresh frame now; the estimate,
-  or ``success: false`` with the reason (no part, no mark set, mark not found, no pose within
-  ``max_residual``).
+Interfaces: the rows of node ``camera`` in the README's "Interfaces" table (it subscribes to the
+gripper's ``/gripper/part_shape`` and ``/gripper/part_pose``, publishes and serves under
+``camera/``; QoS from ``nodes.qos``).  It publishes one frame, mark and estimate at ``rate`` Hz
+while a part is present and once per ``camera/capture``; an estimate only when a known pose is
+within ``max_residual``.
 """
 
 from __future__ import annotations
@@ -44,8 +27,8 @@ from sensor_msgs.msg import Image
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import (
-    check_finite, declare_parameters, fail, guarded, Param, polygon_to_array, spin_node)
-from orienter_nodes.nodes.registration_service import poses_from_msgs
+    check_finite, declare_parameters, fail, guarded, Param, spin_node)
+from orienter_nodes.nodes.conversions import polygon_to_array, poses_from_msgs
 from orienter_nodes.vision.blob import find_mark
 from orienter_nodes.vision.pose_id import identify_pose
 from orienter_nodes.vision.render import CameraModel, render_part, RenderSettings
@@ -83,7 +66,6 @@ PARAMS = (
 )
 
 
-
 class CameraNode(Node):
     """Renders, detects and identifies; all vision happens in ``orienter_nodes.vision``."""
 
@@ -108,7 +90,8 @@ class CameraNode(Node):
         self.create_subscription(Pose2D, '/gripper/part_pose', self._on_pose, qos.PART_POSE)
         self.image_pub = self.create_publisher(Image, 'camera/image', qos.CAMERA_OUTPUT)
         self.mark_pub = self.create_publisher(PointStamped, 'camera/mark', qos.CAMERA_OUTPUT)
-        self.estimate_pub = self.create_publisher(PoseEstimate, 'camera/pose_estimate', qos.CAMERA_OUTPUT)
+        self.estimate_pub = self.create_publisher(PoseEstimate, 'camera/pose_estimate',
+                                                  qos.CAMERA_OUTPUT)
         self.set_mark_srv = self.create_service(SetRegistrationMark, 'camera/set_mark',
                                                 self._on_set_mark)
         self.capture_srv = self.create_service(CapturePose, 'camera/capture', self._on_capture)

@@ -1,7 +1,8 @@
 """Glue shared by every node: parameter declaration, guarded service callbacks, main().
 
-Nodes stay thin: they declare parameters (with descriptors), convert messages to core types, call
-the ROS-free core and convert back. The pieces every node needs live here once.
+Nodes stay thin: they declare parameters (with descriptors), convert messages to core types
+(``conversions``), call the ROS-free core and convert back. The pieces every node needs live here
+once.
 """
 
 from __future__ import annotations
@@ -14,7 +15,6 @@ import sys
 import traceback
 from typing import Any, Callable, Iterable
 
-import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 import rclpy
 import rclpy.executors
@@ -101,25 +101,6 @@ def fail(response, message: str):
     return response
 
 
-def polygon_coordinates(polygon, what: str = 'outline', max_points: int | None = None,
-                        param: str = 'max_outline_points') -> tuple[list[float], list[float]]:
-    """The x and y coordinates of a ``geometry_msgs/Polygon`` as lists, bounding its size first
-    (``max_points``, the value of the node parameter named ``param``)."""
-    points = polygon.points
-    n = len(points)
-    if max_points is not None and n > max_points:
-        raise InputError(f'the {what} has {n} points; at most {max_points} are accepted '
-                         f'(parameter {param})')
-    return [p.x for p in points], [p.y for p in points]
-
-
-def polygon_to_array(polygon, what: str = 'outline', max_points: int | None = None,
-                     param: str = 'max_outline_points') -> np.ndarray:
-    """Convert a ``geometry_msgs/Polygon`` to an (n, 2) float64 array, bounding its size first."""
-    return np.array(polygon_coordinates(polygon, what, max_points, param),
-                    dtype=np.float64).T.copy()
-
-
 def check_finite(value: float, name: str, low: float = -math.inf, high: float = math.inf) -> float:
     """Raise InputError unless ``low <= value <= high`` and finite."""
     if not math.isfinite(value):
@@ -184,15 +165,3 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
-
-
-def polygon_msg(points):
-    """``geometry_msgs/Polygon`` from an (n, 2) array of metres."""
-    from geometry_msgs.msg import Point32, Polygon
-    return Polygon(points=[Point32(x=float(x), y=float(y), z=0.0) for x, y in points])
-
-
-def part_msg(name: str, points):
-    """``orienter_interfaces/PartShape`` from a name and an outline (metres, part frame)."""
-    from orienter_interfaces.msg import PartShape
-    return PartShape(name=name, outline=polygon_msg(points))

@@ -75,8 +75,8 @@ from std_msgs.msg import Float64
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import (
-    declare_parameters, fail, guarded, Param, polygon_to_array, spin_node)
+from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
+from orienter_nodes.nodes.conversions import polygon_to_array
 from orienter_nodes.sim import GripperConfig, GripperSim
 
 JOINT_NAMES = ('left_jaw_joint', 'right_jaw_joint')

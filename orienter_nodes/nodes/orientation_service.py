@@ -14,8 +14,8 @@ import math
 from orienter_interfaces.srv import PlanOrientation
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.nodes.common import (
-    check_finite, fail, guarded, Param, polygon_coordinates, ServiceHandler)
+from orienter_nodes.nodes.common import check_finite, fail, guarded, Param, ServiceHandler
+from orienter_nodes.nodes.conversions import polygon_coordinates
 from orienter_nodes.planning.fast_plan import plan_outline
 
 PARAMS = (

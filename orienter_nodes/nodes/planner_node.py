@@ -1,17 +1,13 @@
 """Node ``planner``: the cell's plan services.
 
-Services (relative names, so a namespace or remap moves them):
-
-* ``plan_orientation`` (orienter_interfaces/srv/PlanOrientation): sensorless orienting plan.
-* ``plan_registration_mark`` (orienter_interfaces/srv/PlanRegistrationMark): registration mark
-  for k poses or a two-axis grasp.
-* ``plan_recognition`` (orienter_interfaces/srv/PlanRecognition): decision tree of grasps that
-  identifies a part of a known set and its orientation from jaw widths.
-* ``~/ping`` (std_srvs/srv/Trigger): health check for cell software; answers at once.
+Interfaces: the rows of node ``planner`` in the README's "Interfaces" table (``plan_orientation``,
+``plan_registration_mark``, ``plan_recognition`` and the health check ``~/ping``; relative names,
+so a namespace or remap moves them).
 
 Each service lives in its own module (``orientation_service`` ...) exposing
 ``PARAMS`` (its parameters) and ``register(node, params)``; this node only declares the parameters
-and registers the services, so adding a service is one line in ``SERVICE_MODULES``.
+and registers the services, so adding a service is one line in ``SERVICE_MODULES``.  It is the
+one node module that imports ``*_service`` modules (the import contracts in ``.importlinter``).
 """
 
 from __future__ import annotations

@@ -1,20 +1,16 @@
 """Node ``recognizer``: identify the part in the simulated gripper from its jaw widths.
 
-Action server (relative name):
+Interfaces: the rows of node ``recognizer`` in the README's "Interfaces" table (it serves the
+``recognize_part`` action and uses the gripper's ``gripper/execute_plan`` action and
+``jaw_width`` topic, relative names; QoS from ``nodes.qos``).
 
-* ``recognize_part`` (orienter_interfaces/action/RecognizePart): plan a recognition tree for the
-  goal's candidate parts with the ROS-free core (``planning.recognition``, rao.md 2.2; the same
-  limits as the planner's ``plan_recognition``), then run it on-line (rao.md 2.2.4): for each
-  grasp node rotate the gripper by the node's ``rotate_by`` (the recognizer keeps the absolute
-  gripper angle: beta += rotate_by), squeeze through the gripper's ``ExecutePlan`` action (one
-  angle per goal), read the width and narrow the candidates with ``OnlineRecognizer``.  One goal
-  at a time (the gripper holds one part); a second goal is rejected while one runs.  Cancelable
-  between grasps.
-
-Uses (relative names; the gripper node's contract):
-
-* action client ``gripper/execute_plan`` (orienter_interfaces/action/ExecutePlan);
-* subscription ``jaw_width`` (std_msgs/Float64, m), QoS reliable + volatile, depth 10.
+A goal's candidate parts get a recognition tree from the ROS-free core
+(``planning.recognition``, Rao 1993, Sec. 2.2; the same ``recognition_*`` limits as the planner's
+``plan_recognition``), which then runs on-line (Rao 1993, Sec. 2.2.4): for each grasp node rotate
+the gripper by the node's ``rotate_by`` (the recognizer keeps the absolute gripper angle:
+beta += rotate_by), squeeze through the gripper's ``ExecutePlan`` action (one angle per goal),
+read the width and narrow the candidates with ``OnlineRecognizer``.  One goal at a time (the
+gripper holds one part); a second goal is rejected while one runs.  Cancelable between grasps.
 
 **Which width is read.** The width of a grasp is the ``measured_widths[0]`` of that grasp's
 ``ExecutePlan`` result: the gripper's own reading at the end of the squeeze, once the jaws and
@@ -47,9 +43,9 @@ from std_msgs.msg import Float64
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
-from orienter_nodes.nodes import recognition_service
-from orienter_nodes.nodes import qos
+from orienter_nodes.nodes import qos, recognition_params
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
+from orienter_nodes.nodes.conversions import recognition_plan_from_msgs, recognition_plan_summary
 from orienter_nodes.planning.recognition import OnlineRecognizer
 
 PARAMS = (
@@ -76,9 +72,8 @@ PARAMS = (
           'orientations).', 1, 10_000),
 )
 
-NODE_PARAMS = recognition_service.PARAMS + PARAMS
+NODE_PARAMS = recognition_params.PARAMS + PARAMS
 """Every parameter the node declares: the recognition planner's and its own."""
-
 
 
 class GraspFailed(InputError):
@@ -145,9 +140,9 @@ class RecognizerNode(Node):
     @guarded(fail)
     def _recognize(self, goal_handle, result) -> None:
         goal = goal_handle.request
-        plan = recognition_service.plan_from_msgs(goal.parts, goal.sensor_tolerance,
-                                                  goal.planner, self.params)
-        self.get_logger().info(recognition_service.summary(plan))
+        plan = recognition_plan_from_msgs(goal.parts, goal.sensor_tolerance, goal.planner,
+                                          self.params)
+        self.get_logger().info(recognition_plan_summary(plan))
         run = OnlineRecognizer(plan.tree)
         confirmed = 0
         pose = Pose2D()

@@ -1,22 +1,22 @@
 """The ``plan_registration_mark`` service: a thin wrapper around the mark-placement core.
 
 The poses come from the request, or from one two-axis grasp
-(``planning.two_axis.two_axis_poses``, rao.md App. B); the mark is
-``planning.registration.place_registration_mark`` (rao.md 3.7, Eqs. 3.2-3.3), exact for polygons
-and for rods (two-point outlines), with the centre kept ``mark_radius`` from the outline's edge.
+(``planning.two_axis.two_axis_poses``, Rao 1993, App. B); the mark is
+``planning.registration.place_registration_mark`` (Rao 1993, Sec. 3.6, Eqs. 3.2-3.3), exact for
+polygons and for rods (two-point outlines), with the centre kept ``mark_radius`` from the
+outline's edge.
 """
 
 from __future__ import annotations
 
 import math
 
-from geometry_msgs.msg import Point, Pose2D
+from geometry_msgs.msg import Point
 from orienter_interfaces.srv import PlanRegistrationMark
-import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.nodes.common import (
-    check_finite, fail, guarded, Param, polygon_to_array, ServiceHandler)
+from orienter_nodes.nodes.common import check_finite, fail, guarded, Param, ServiceHandler
+from orienter_nodes.nodes.conversions import polygon_to_array, pose_msgs, poses_from_msgs
 from orienter_nodes.planning.registration import place_registration_mark
 from orienter_nodes.planning.two_axis import two_axis_poses
 
@@ -40,24 +40,6 @@ def register(node, params):
     """Create the service on ``node``; returns it."""
     handler = _RegistrationHandler(node, params)
     return node.create_service(PlanRegistrationMark, 'plan_registration_mark', handler.handle)
-
-
-def poses_from_msgs(poses, max_poses: int, param: str) -> np.ndarray:
-    """(k, 3) array of (x, y, theta) from ``geometry_msgs/Pose2D[]``, finite and at most
-    ``max_poses`` (the value of the node parameter named ``param``)."""
-    if len(poses) > max_poses:
-        raise InputError(f'{len(poses)} poses given; at most {max_poses} are accepted '
-                         f'(parameter {param})')
-    arr = np.array([(p.x, p.y, p.theta) for p in poses], dtype=float).reshape(-1, 3)
-    bad = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))
-    if len(bad):
-        raise InputError(f'poses[{int(bad[0])}] must have a finite x, y (m) and theta (rad)')
-    return arr
-
-
-def pose_msgs(poses: np.ndarray) -> list[Pose2D]:
-    """``geometry_msgs/Pose2D[]`` from rows (x, y, theta)."""
-    return [Pose2D(x=float(x), y=float(y), theta=float(t)) for x, y, t in poses]
 
 
 class _RegistrationHandler(ServiceHandler):

@@ -1,16 +1,16 @@
 """Scenario ``gripper``: the simulated gripper executes each default part's orienting plan.
 
 Each part of ``config.parts`` is placed (vertex centroid at the gripper centre) at a random
-orientation through ``/gripper/place_part``; ``/plan_orientation`` gives its plan (rao.md 3.1) and
-``/gripper/execute_plan`` runs it, physics deciding every squeeze (issue 3, Deliver 3).  The report
-puts the final orientation relative to the last gripper angle, modulo the period, beside the
-predicted one (the nearest of the plan's ``final_orientations``), and the measured jaw widths
+orientation through ``/gripper/place_part``; ``/plan_orientation`` gives its plan (Algorithm A,
+Rao 1993, Sec. 3.1.1) and ``/gripper/execute_plan`` runs it, physics deciding every squeeze.  The
+report puts the final orientation relative to the last gripper angle, modulo the period, beside
+the predicted one (the nearest of the plan's ``final_orientations``), and the measured jaw widths
 beside the predicted final width.  A part passes when both agree within the ``gripper:``
 section's ``orientation_tolerance`` and ``width_rtol``.
 
 No exception is made for zero-torque stops: the cell's gripper (config/gripper.yaml,
-``modified_grasp_delta``) runs Rao's modified grasp (rao.md App. A.1), which moves a part off a
-unilaterally unstable orientation (rao.md 1.6, e.g. ``triangle_345`` with a leg flush) as Gamma
+``modified_grasp_delta``) runs Rao's modified grasp (Rao 1993, App. A.1), which moves a part off
+a unilaterally unstable orientation (Sec. 1.4.2, e.g. ``triangle_345`` with a leg flush) as Gamma
 predicts, so such a stop is a failure like any other.
 """
 
@@ -18,12 +18,11 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from orienter_nodes.geometry.angles import wrap, wrap_signed
+from orienter_nodes.geometry.transforms import centred_pose
+from orienter_nodes.nodes.conversions import part_msg
 from orienter_nodes.orchestrator.ros_client import call_service, run_action
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
-from orienter_nodes.orchestrator.scenarios.recognition import centred_pose
 
 DESCRIPTION = ('each default part dropped at a random orientation is oriented by the simulated '
                'gripper executing its /plan_orientation plan')
@@ -50,7 +49,6 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     from orienter_interfaces.action import ExecutePlan
     from orienter_interfaces.srv import PlacePart, PlanOrientation
     from rclpy.action import ActionClient
-    from orienter_nodes.nodes.common import part_msg
 
     cfg = {**DEFAULTS, **(ctx.config.sections.get('gripper') or {})}
     rng = ctx.rng   # this scenario's own stream (orchestrator main)

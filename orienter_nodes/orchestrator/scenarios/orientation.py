@@ -1,7 +1,8 @@
 """Scenario ``orientation``: plan every default part through ``/plan_orientation``.
 
 Each plan is checked against the analytic model: applied to 720 initial orientations it must leave
-one final orientation modulo the period (the acceptance criterion of Algorithm A, rao.md 3.1).
+one final orientation modulo the period (the acceptance criterion of Algorithm A, Rao 1993,
+Sec. 3.1.1).
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import math
 
 import numpy as np
 
+from orienter_nodes.nodes.conversions import part_msg
 from orienter_nodes.orchestrator.ros_client import call_service
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.planning.orient import apply_plan
@@ -34,7 +36,6 @@ def _min_margin(margins) -> str:
 
 def run(ctx: ScenarioContext) -> ScenarioResult:
     from orienter_interfaces.srv import PlanOrientation
-    from orienter_nodes.nodes.common import part_msg
 
     client = ctx.node.create_client(PlanOrientation, '/plan_orientation')
     lines = [f"{'part':<20} {'hull':>4} {'steps':>5}  {'gripper angles (deg, in order)':<34} "

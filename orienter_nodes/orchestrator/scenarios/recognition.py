@@ -3,7 +3,7 @@
 Each trial draws a part from ``config.parts`` and an orientation uniformly in [0, 2 pi), places
 the part (centroid at the gripper centre) through ``/gripper/place_part``, and sends the whole
 default set as candidates to ``/recognize_part``: the recognizer plans a recognition tree and runs
-it with the simulated gripper, reading the jaw widths (rao.md 2.2.4).  The report gives, per
+it with the simulated gripper, reading the jaw widths (Rao 1993, Sec. 2.2.4).  The report gives, per
 trial, the identity, the orientation, the number of grasps and whether both match the truth.
 
 The truth is the part drawn and its orientation after the last grasp, taken from the gripper's
@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from orienter_nodes.geometry.angles import wrap_signed
+from orienter_nodes.geometry.transforms import centred_pose
+from orienter_nodes.nodes.conversions import part_msg
 from orienter_nodes.orchestrator.ros_client import call_service, run_action
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 
@@ -28,13 +28,6 @@ DESCRIPTION = ('a random default part at a random orientation, identified on-lin
 DEFAULTS = {'trials': 5, 'sensor_tolerance': 1e-4, 'planner': 'suboptimal',
             'orientation_tolerance': 0.01, 'place_service': '/gripper/place_part',
             'timeout': 120.0}
-
-
-def centred_pose(outline: np.ndarray, psi: float) -> tuple[float, float, float]:
-    """Pose (x, y, psi) that puts the outline's vertex centroid at the origin after rotation."""
-    c = np.mean(np.asarray(outline, dtype=float), axis=0)
-    cos, sin = math.cos(psi), math.sin(psi)
-    return (-(cos * c[0] - sin * c[1]), -(sin * c[0] + cos * c[1]), psi)
 
 
 def orientation_error(recognised: float, true_psi: float, gripper_angle: float,
@@ -65,7 +58,6 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     from orienter_interfaces.action import RecognizePart
     from orienter_interfaces.srv import PlacePart
     from rclpy.action import ActionClient
-    from orienter_nodes.nodes.common import part_msg
 
     cfg = {**DEFAULTS, **(ctx.config.sections.get('recognition') or {})}
     parts = ctx.config.parts

@@ -1,12 +1,13 @@
 """Scenario ``registration``: one two-axis grasp from a random start; the camera reads the mark.
 
 1. ``/plan_registration_mark`` places the mark for the configured part and two-axis grasp
-   (rao.md 3.7, App. B), fully on the part for the camera's printed-mark radius (the camera's
-   ``mark_radius`` parameter, or ``mark_radius`` in the section), and lists the k poses the
-   grasp can leave the part in;
+   (Rao 1993, Sec. 3.6, App. B), fully on the part for the camera's printed-mark radius (the
+   camera's ``mark_radius`` parameter, or ``mark_radius`` in the section), and lists the k poses
+   the grasp can leave the part in;
 2. ``/camera/set_mark`` tells the camera the mark and the poses;
 3. the part is placed at a random orientation near the gripper centre (``place_service``, the
-   gripper's ``PlacePart`` service; skipped when empty) and ``/gripper/grasp_two_axis`` grasps it once;
+   gripper's ``PlacePart`` service; skipped when empty) and ``/gripper/grasp_two_axis`` grasps it
+   once;
 4. ``/camera/capture`` reads one fresh frame (retried until the frame shows the pose after the
    grasp); the report puts the estimated pose beside the true one.
 
@@ -23,9 +24,10 @@ import time
 import numpy as np
 
 from orienter_nodes.geometry.angles import wrap_signed
+from orienter_nodes.geometry.transforms import centred_pose
+from orienter_nodes.nodes.conversions import part_msg
 from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
-from orienter_nodes.orchestrator.scenarios.recognition import centred_pose
 from orienter_nodes.planning.two_axis import jaw_normal
 from orienter_nodes.vision.render import pose_points
 
@@ -54,7 +56,8 @@ def settings(ctx: ScenarioContext) -> dict:
 
 
 def pair_widths(outline: np.ndarray, pose, beta: float, alpha: float) -> tuple[float, float]:
-    """Extent (m) of the part in ``pose`` across the first and second jaw pairs (rao.md App. B)."""
+    """Extent (m) of the part in ``pose`` across the first and second jaw pairs (Rao 1993,
+    App. B)."""
     pts = pose_points(outline, pose)
     return tuple(float(np.ptp(pts @ jaw_normal(a))) for a in (beta, beta + alpha))
 
@@ -113,7 +116,6 @@ def _place(ctx, cfg, name, outline, rng) -> tuple[float, float, float] | None:
         return None
     from geometry_msgs.msg import Pose2D
     from orienter_interfaces.srv import PlacePart
-    from orienter_nodes.nodes.common import part_msg
     psi = float(rng.uniform(0.0, 2 * math.pi))
     offset = rng.uniform(-1.0, 1.0, 2) * float(cfg['start_offset'])
     cx, cy, _ = centred_pose(outline, psi)
@@ -159,7 +161,6 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
 def _run(ctx, cfg, lines) -> ScenarioResult:
     from geometry_msgs.msg import Point
     from orienter_interfaces.srv import GraspTwoAxis, PlanRegistrationMark, SetRegistrationMark
-    from orienter_nodes.nodes.common import part_msg
 
     name = cfg['part']
     if name not in ctx.config.parts:
@@ -194,7 +195,7 @@ def _run(ctx, cfg, lines) -> ScenarioResult:
     capture = _capture_after(ctx, truth)
     est = capture.estimate
     # The known pose the part is in: the nearest in orientation (the poses' orientations are
-    # distinct, one per step of the squeeze function, rao.md App. B).
+    # distinct, one per step of the squeeze function, Rao 1993, App. B).
     nearest = int(np.argmin(np.abs(wrap_signed(poses[:, 2] - truth.theta))))
     predicted = pair_widths(outline, poses[nearest], beta, alpha)
     lines += [
