@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark of sensorless orienting plans (issue 2, Deliver 8).
+"""Benchmark of sensorless orienting plans (Goldberg 1993; Rao 1993, Sec. 3.1.1).
 
 Sections (each a function returning a Markdown section; add more, e.g. the DDS service latency,
 by appending to ``SECTIONS``):
@@ -13,9 +13,10 @@ by appending to ``SECTIONS``):
   process) beside the trivial ``/planner/ping`` (std_srvs/Trigger) in the same run
   (``bench/dds_latency.py``).
 
-Targets (issue 2 acceptance): a 64-vertex hull in under 1 ms, a 10^5-point input in under 100 ms
-(medians), and the service's p50 for a 32-vertex part within 1.5x the trivial service's. The
-exit status is 1 when a target is missed (``--no-check`` to report only).
+Targets (the planner's performance requirements, ``TARGETS_MS``): a 64-vertex hull in under
+1 ms, a 10^5-point input in under 100 ms (medians), and the service's p50 for a 32-vertex part
+within 1.5x the trivial service's. The exit status is 1 when a target is missed
+(``--no-check`` to report only).
 Writes the tables to ``bench/results/plan_orientation.md``.
 """
 

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Benchmark the recognition planners (rao.md 2.2): time against parts and faces, depth sub vs opt.
+"""Benchmark the recognition planners (Rao 1993, Sec. 2.2): time by parts and faces, depth sub/opt.
 
 Part sets are random convex polygons (Valtr).  In the *hard* family every part is scaled so that
 its smallest stable width is 1: the first reading then leaves one clique holding every part, the
 worst case for the planners.  The *random* family keeps the polygons' own sizes.
 
-Acceptance (issue 4): the suboptimal planner plans for 20 parts of 12 edges in under 100 ms.
+Target (the planner's performance requirement, ``ACCEPT_MS``): the suboptimal planner plans for
+20 parts of 12 edges in under 100 ms.
 Times are the best of ``--repeats`` runs of the whole ``plan_recognition`` call (validation,
 hulls, squeeze functions, Theorem-4 check, graph, tree, pseudo-twin report).
 

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Benchmark: exact registration-mark placement vs k and n, and the camera pipeline frame time.
 
-Issue 5 acceptance: exact placement for k <= 8 poses on a polygon of up to 20 vertices under
-100 ms, and render + detect + identify at 640 x 480 at >= 30 frames per second.  Prints a table
-and writes it to bench/results/registration.md.
+Targets (the performance requirements of the registration planner and the camera,
+``PLACEMENT_LIMIT_S`` and ``FRAME_RATE_MIN``): exact placement for k <= 8 poses on a polygon of
+up to 20 vertices under 100 ms, and render + detect + identify at 640 x 480 at >= 30 frames per
+second.  Prints a table and writes it to bench/results/registration.md.
 
 The last section runs the camera node (orienter_nodes.nodes.camera_node) in its own process and
 measures it through ROS: the camera/capture round trip from this process, and the rate at which
@@ -180,7 +181,7 @@ def main(argv=None):
 
     lines = ['# Registration-mark placement and camera pipeline', '',
              f'numpy {np.__version__}; median of {args.repeats} runs; seed {args.seed}.', '',
-             '## Exact placement (rao.md 3.7): time vs k poses and n vertices', '',
+             '## Exact placement (Rao 1993, Sec. 3.6): time vs k poses and n vertices', '',
              '| k | n | N = k(k-1)/2 | candidates | median ms | max ms | ratio to limit |',
              '|---|---|---|---|---|---|---|']
     ok_placement = True

@@ -1,4 +1,7 @@
-"""Diameter function: exactness, period, Cauchy, symmetrization (E21), E3 and Lemma 2 counts."""
+"""Diameter function (Rao 1993, Sec. 1.4.1): exactness, period, Cauchy, symmetrization, counts.
+
+Counts: minima and kinks of an obtuse triangle and n - p = m + k (Sec. 2.1.2, Lemma 2).
+"""
 
 import math
 
@@ -33,7 +36,10 @@ def grid_hull(points):
 
 
 def symmetrization(hull):
-    """(P + (-P)) / 2: the zonogon with edges +-e_j / 2 sorted by direction (rao.md E21)."""
+    """(P + (-P)) / 2: the zonogon with edges +-e_j / 2 sorted by direction.
+
+    It has the ANGLES and PARTIALS of P, hence the same d (Rao 1993, Sec. 2.1.2, Thm 4).
+    """
     e = np.roll(hull, -1, axis=0) - hull
     edges = np.concatenate([e, -e]) / 2.0
     edges = edges[np.argsort(np.arctan2(edges[:, 1], edges[:, 0]))]
@@ -108,7 +114,7 @@ def test_extrema_alternate_and_match_a_dense_scan(poly):
     assert len(scan_min) == len(mins) and len(scan_max) == len(maxs)
     np.testing.assert_allclose(scan_min, mins, atol=1e-4)
     np.testing.assert_allclose(scan_max, maxs, atol=1e-4)
-    # minima are breakpoints (Thm 3) and d' changes sign there
+    # minima are breakpoints (Rao 1993, Sec. 2.1.1, Thm 3) and d' changes sign there
     assert np.all(np.isin(mins, d.breakpoints))
     assert np.all(d.derivative(mins) > 0) and np.all(d.derivative(mins - 1e-6) < 0)
 
@@ -120,7 +126,8 @@ def parallel_pairs(hull):
     return sum(1 for i in range(len(g)) for j in range(i + 1, len(g)) if abs(g[i] - g[j]) < 1e-9)
 
 
-def test_e3_obtuse_triangle_one_minimum_two_kinks():
+def test_obtuse_triangle_one_minimum_two_kinks():
+    """Rao 1993, Sec. 2.1.2: an obtuse triangle has one minimum (long side flush), two kinks."""
     tri = np.array([(0.0, 0.0), (4.0, 0.0), (5.0, 1.0)])   # obtuse at (4, 0); long side 0 -> 2
     d = DiameterFunction(convex_hull(tri))
     assert len(d.minima()) == 1 and len(d.kinks()) == 2
@@ -130,7 +137,7 @@ def test_e3_obtuse_triangle_one_minimum_two_kinks():
 
 
 def test_right_triangle_legs_are_kinks_not_minima():
-    """3-4-5 triangle: with a leg flush the opposite vertex is over its end (rao.md 1.6)."""
+    """3-4-5 triangle: a leg flush has the opposite vertex over its end (Rao 1993, Sec. 1.4.4)."""
     d = DiameterFunction(convex_hull(shapes.triangle_345(1.0)))
     assert len(d.minima()) == 1 and len(d.kinks()) == 2
     assert d(d.minima()[0]) == pytest.approx(12.0 / 5.0)
@@ -146,6 +153,7 @@ def test_right_triangle_legs_are_kinks_not_minima():
     ('regular pentagon', shapes.regular_polygon(5), 5),
 ])
 def test_lemma2_minima_plus_kinks(name, outline, n_minus_p):
+    """Rao 1993, Sec. 2.1.2, Lemma 2: an (n, p)-gon has m + k = n - p."""
     hull = convex_hull(outline)
     d = DiameterFunction(hull)
     assert len(hull) - parallel_pairs(hull) == n_minus_p

@@ -1,4 +1,8 @@
-"""Algorithm A (rao.md 3.1): E11, regular k-gons, one final orientation, optimality, tolerance."""
+"""Algorithm A (Goldberg 1993; Rao 1993, Sec. 3.1.1) and its plans.
+
+The rectangle's two-stage plan (Rao 1993, Sec. 3.1, Fig. 3.1), regular k-gons, one final
+orientation, optimality, tolerance.
+"""
 
 import math
 
@@ -44,7 +48,7 @@ def assert_orients(squeeze, plan):
     assert plan.final_width == pytest.approx(float(squeeze.diameter(rel[0])), rel=1e-12)
 
 
-def test_e11_rectangle_two_steps():
+def test_fig_3_1_rectangle_two_steps():
     squeeze = SqueezeFunction.from_outline(shapes.rectangle(2.0, 1.0))
     plan = plan_orientation(squeeze)
     assert plan.length == 2
@@ -86,7 +90,7 @@ def test_plan_collapses_720_orientations(poly):
     plan = plan_orientation(squeeze)
     assert_orients(squeeze, plan)
     assert plan.length <= 2 * len(squeeze.hull) - 1
-    assert len(squeeze.step_starts) <= 2 * len(squeeze.hull)              # Thm 1
+    assert len(squeeze.step_starts) <= 2 * len(squeeze.hull)              # Rao 1993, Thm 1
 
 
 @settings(max_examples=120)
@@ -216,7 +220,7 @@ def test_bad_angle_tolerance_is_refused(tol, reason):
 
 def test_impossible_tolerance_reports_the_largest():
     squeeze = SqueezeFunction.from_outline(shapes.rectangle(2.0, 1.0))
-    expected = 0.5 * (2 * math.atan(2.0) - math.pi / 2)     # the only transition of E11
+    expected = 0.5 * (2 * math.atan(2.0) - math.pi / 2)     # the only transition of Fig. 3.1
     assert largest_angle_tolerance(squeeze) == pytest.approx(expected, abs=1e-9)
     with pytest.raises(InputError) as info:
         plan_orientation(squeeze, angle_tolerance=0.5)

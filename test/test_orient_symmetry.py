@@ -1,4 +1,4 @@
-"""Exact symmetry (rao.md 3, E12) and the period of Gamma."""
+"""Exact symmetry and the period of Gamma (T_r = 2 pi / (r (1 + r mod 2)): Rao 1993, Ch. 3)."""
 
 import math
 
@@ -25,7 +25,7 @@ def alternating(r, long=1.3, short=0.7):
 
 @pytest.mark.parametrize('r, period', [(1, math.pi), (2, math.pi), (3, math.pi / 3),
                                        (4, math.pi / 2), (5, math.pi / 5), (6, math.pi / 3)])
-def test_e12_squeeze_period(r, period):
+def test_ch3_squeeze_period(r, period):
     assert squeeze_period(r) == pytest.approx(period)
 
 
@@ -43,7 +43,7 @@ def test_non_regular_r_fold_polygons(r):
     assert squeeze.period == pytest.approx(squeeze_period(r), abs=1e-12)
     phi = np.random.default_rng(r).uniform(0, 2 * math.pi, 500)
     shifted = squeeze(phi + squeeze.period) - squeeze(phi) - squeeze.period
-    assert np.abs(np.angle(np.exp(1j * shifted))).max() < 1e-9, 'Eq. 1.1'
+    assert np.abs(np.angle(np.exp(1j * shifted))).max() < 1e-9, 'Rao 1993, Eq. 1.1'
 
 
 @pytest.mark.parametrize('name', ['rectangle_2to1', 'triangle_345', 'l_shape',
@@ -62,10 +62,11 @@ def test_slightly_perturbed_square_is_not_symmetric():
 
 
 def test_d_with_more_symmetry_than_the_part():
-    """A 12-gon with r = 1 whose d is that of a regular 12-gon (rao.md Thm 4, E4, E21).
+    """A 12-gon with r = 1 whose d is that of a regular 12-gon (Rao 1993, Sec. 2.1.2, Thm 4).
 
     Edge directions every 30 deg with L_j + L_{j+6} = 2: same ANGLES and PARTIALS as the regular
-    12-gon, so the same d; the differences delta_j = L_j - L_{j+6} close the polygon.
+    12-gon, so the same d (the construction of Sec. 2.1.3, Thm 5: move length between parallel
+    edges); the differences delta_j = L_j - L_{j+6} close the polygon.
     """
     directions = np.arange(12) * math.pi / 6
     e = np.stack([np.cos(directions[:6]), np.sin(directions[:6])])

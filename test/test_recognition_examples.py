@@ -1,4 +1,9 @@
-"""The dissertation's recognition examples (rao.md 5: E4, E5, E8, E10) on the recognition core."""
+"""The dissertation's recognition examples on the recognition core.
+
+Rao 1993: the triangle, house and square of Sec. 2.2 (Figs. 2.7, 2.9, 2.10), the pseudo-twins of
+Sec. 2.2.6 (Fig. 2.11), the triangle and hexagon with one diameter function of Sec. 2.1.3
+(Figs. 2.2-2.3) and the two minimal polygons of Sec. 2.1.4 (Thm 6, Fig. 2.5).
+"""
 
 import math
 
@@ -41,8 +46,8 @@ def ends_in_right_leaf(plan, outlines, initial):
             assert min(min(o, period - o) for o in off) < 1e-7, (name, psi, off)
 
 
-# ----------------------------------------------------------------------------------------- E8
-def test_e8_triangle_house_square_grasp_rotate_90_grasp():
+# ------------------------------------------------------------- Sec. 2.2, Figs. 2.7, 2.9, 2.10
+def test_fig_2_7_triangle_house_square_grasp_rotate_90_grasp():
     parts = e8_parts(D1, D2)
     plan = plan_recognition(parts)
     tree = plan.tree
@@ -64,22 +69,26 @@ def test_e8_triangle_house_square_grasp_rotate_90_grasp():
     ends_in_right_leaf(plan, parts, lambda g: np.linspace(0, 2 * math.pi, 37))
 
 
-def test_e8_optimal_planner_gives_the_same_depth():
+def test_fig_2_7_optimal_planner_gives_the_same_depth():
     plan = plan_recognition(e8_parts(D1, D2), planner='optimal')
     assert plan.depth == 2
     assert identify(plan.tree, [D1, D1]).part == 'triangle'
     assert identify(plan.tree, [D2, D1]).part == 'house'
 
 
-# ---------------------------------------------------------------------------------------- E10
+# ------------------------------------------------------------------------ Sec. 2.2.6, Fig. 2.11
 A_WIDTH, B_WIDTH = 1.0, 1.3
 
 
-def e10_sensors():
-    """E10 (Fig. 2.11), the digest's reading: no polygon is given, so the step functions are used.
+def fig_2_11_sensors():
+    """Our reading of Rao 1993, Sec. 2.2.6, Fig. 2.11: no polygon is given, so step functions.
 
+    The caption prints the fixed points ({0, 90, 130} and {0, 60, 120} deg) and the text the
+    migration ranges M(u, w) = [20, 110), M(v, x) = [20, 90), M(u, u) = [-20, 20), which fix
     Gamma_1: [-20, 20) -> 0, [20, 110) -> 90, [110, 160) -> 130; Gamma_2: [-20, 20) -> 0,
-    [20, 90) -> 60, [90, 160) -> 120 (degrees, period 180); d(0) = A, every other step reads B.
+    [20, 90) -> 60, [90, 160) -> 120 (degrees, period 180).  The widths are not printed; the
+    caption's 4-clique makes the four other stable orientations share one: d(0) = A, every other
+    step reads B.
     """
     p1 = SensorFunction.from_steps(np.array([20, 110, 160]) * DEG, np.array([90, 130, 180]) * DEG,
                                    [B_WIDTH, B_WIDTH, A_WIDTH])
@@ -92,8 +101,8 @@ def class_at(sensor, degrees):
     return int(np.argmin(np.abs(sensor.class_orientation - (degrees * DEG) % math.pi)))
 
 
-def test_e10_pseudo_twins_and_migration_ranges():
-    p1, p2 = e10_sensors()
+def test_fig_2_11_pseudo_twins_and_migration_ranges():
+    p1, p2 = fig_2_11_sensors()
     g = StableDiameterGraph([p1, p2])
     u, v = g.vertex(0, class_at(p1, 0)), g.vertex(1, class_at(p2, 0))
     w, x = g.vertex(0, class_at(p1, 90)), g.vertex(1, class_at(p2, 60))
@@ -113,8 +122,8 @@ def test_e10_pseudo_twins_and_migration_ranges():
     assert not r2.contains(from_rao_angle(10 * DEG), from_rao_angle(75 * DEG))  # stays at 0, 0
 
 
-def test_e10_sequence_80_then_75_separates_u_and_v():
-    p1, p2 = e10_sensors()
+def test_fig_2_11_sequence_80_then_75_separates_u_and_v():
+    p1, p2 = fig_2_11_sensors()
     readings = []
     for sensor in (p1, p2):
         gripper = AnalyticGripper.from_sensor(sensor, psi=0.0)
@@ -124,8 +133,8 @@ def test_e10_sequence_80_then_75_separates_u_and_v():
 
 
 @pytest.mark.parametrize('planner', ['suboptimal', 'optimal'])
-def test_e10_plan_separates_the_pseudo_twins_with_two_grasps(planner):
-    p1, p2 = e10_sensors()
+def test_fig_2_11_plan_separates_the_pseudo_twins_with_two_grasps(planner):
+    p1, p2 = fig_2_11_sensors()
     plan = plan_from_sensors(['P1', 'P2'], [p1, p2], planner=planner)
     assert plan.groups == []
     assert [(t.part_a, t.part_b, t.separable) for t in plan.pseudo_twins] == [('P1', 'P2', True)]
@@ -144,9 +153,9 @@ def test_e10_plan_separates_the_pseudo_twins_with_two_grasps(planner):
             assert abs((gripper.relative - result.orientation + 1) % math.pi - 1) < 1e-9
 
 
-# --------------------------------------------------------------------------------- E4 and E5
+# ------------------------------------------------ Sec. 2.1.3, Figs. 2.2-2.3; Sec. 2.1.4, Fig. 2.5
 def triangle_and_hexagon(x):
-    """E4 (Fig. 2.3): triangle ABC and hexagon BDECGF with |DE| = x|BC|, |FG| = (1 - x)|BC|."""
+    """Rao 1993, Fig. 2.3: triangle ABC, hexagon BDECGF with |DE| = x|BC|, |FG| = (1 - x)|BC|."""
     a, b, c = np.array([0.35, 1.1]), np.array([0.0, 0.0]), np.array([1.4, 0.0])
     d, e = a + x * (b - a), a + x * (c - a)
     h = b + c - a
@@ -162,7 +171,7 @@ def assert_indistinguishable(plan, names):
 
 
 @pytest.mark.parametrize('x', [0.15, 0.4, 0.5, 0.85])
-def test_e4_triangle_and_hexagon_are_indistinguishable(x):
+def test_fig_2_3_triangle_and_hexagon_are_indistinguishable(x):
     tri, hexagon = triangle_and_hexagon(x)
     plan = plan_recognition({'triangle': tri, 'hexagon': hexagon})
     assert_indistinguishable(plan, ['triangle', 'hexagon'])
@@ -170,7 +179,7 @@ def test_e4_triangle_and_hexagon_are_indistinguishable(x):
                        lambda g: np.linspace(0, 2 * math.pi, 19) + 0.01)
 
 
-def test_e4_hexagon_is_not_confused_with_a_perturbed_triangle():
+def test_fig_2_3_hexagon_is_not_confused_with_a_perturbed_triangle():
     tri, hexagon = triangle_and_hexagon(0.4)
     other = tri.copy()
     other[0, 0] += 0.05
@@ -178,7 +187,12 @@ def test_e4_hexagon_is_not_confused_with_a_perturbed_triangle():
     assert plan.groups == []
 
 
-def test_e5_minimal_hexagons_are_indistinguishable():
+def test_fig_2_5_minimal_hexagons_are_indistinguishable():
+    """Our reading of Rao 1993, Sec. 2.1.4, Thm 6, Fig. 2.5.
+
+    The figure's seven labelled points plus two it leaves unlabelled, (-1, 1) and (8, 6), give two
+    minimal hexagons with the same edge directions and the same d.
+    """
     p = [(-4, 9), (-1, 1), (0, 0), (3, 2), (7, 7), (0, 10)]
     q = [(-3, 8), (0, 0), (4, 1), (8, 6), (7, 7), (0, 10)]
     plan = plan_recognition({'P': p, 'Q': q})

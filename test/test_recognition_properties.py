@@ -1,4 +1,4 @@
-"""Properties of recognition plans on random part sets (rao.md 2.2, Thm 9, Sec. 2.2.4-2.2.5)."""
+"""Properties of recognition plans on random part sets (Rao 1993, Secs. 2.2.4-2.2.5, Thm 9)."""
 
 import json
 import math

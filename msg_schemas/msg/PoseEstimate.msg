@@ -1,5 +1,5 @@
 # The camera's estimate of a grasped part's pose: which of the k known poses (set through
-# camera/set_mark) the registration mark says the part is in (rao.md 3.7, App. B).
+# camera/set_mark) the registration mark says the part is in (Rao 1993, Sec. 3.6, App. B).
 #
 # header: stamp of the frame the estimate comes from; frame_id is the world frame.
 std_msgs/Header header

@@ -1,4 +1,4 @@
-# One node of a recognition decision tree (rao.md 2.2, Fig. 2.10), as returned by
+# One node of a recognition decision tree (Rao 1993, Sec. 2.2.5, Fig. 2.10), as returned by
 # PlanRecognition.srv in a flat array; node 0 is the root, children are indices into that array.
 #
 # How to walk the tree: put the part in the gripper (any orientation, gripper at any angle beta)

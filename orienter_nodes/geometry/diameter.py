@@ -1,4 +1,4 @@
-"""The exact diameter function of a convex polygon as piecewise sinusoids (rao.md 1.2).
+"""The exact diameter function of a convex polygon as piecewise sinusoids (Rao 1993, Sec. 1.4.1).
 
 Convention (docs/conventions.md): phi is the part's orientation relative to the gripper, the
 part's vertices in the gripper frame are R(phi) v, and d(phi) is the y-extent of R(phi) v, i.e.
@@ -7,16 +7,18 @@ direction gamma is flush with the jaws at phi = -gamma (mod pi).
 
 Between consecutive *transition orientations* (breakpoints, where an edge is flush) the contacts
 are one antipodal vertex pair (top, bottom) and d(phi) = w.u(phi) = |w| cos(phi - atan2(w_x, w_y))
-with w = v_top - v_bottom (rao.md 1.2).  The pairs are found by rotating calipers done as a
-binary search of the polygon's sorted outward-normal angles, O(n log n) and vectorised.
+with w = v_top - v_bottom (Rao 1993, Sec. 1.4.1: d is piecewise sinusoidal).  The pairs are found
+by rotating calipers done as a binary search of the polygon's sorted outward-normal angles,
+O(n log n) and vectorised.
 
 At a breakpoint the slope of d jumps up by the length of the flush edge(s) (d + d'' is a positive
 measure), and inside a piece the slope decreases.  So local minima are breakpoints where the slope
 turns from negative to positive, every other breakpoint is a kink, and local maxima lie inside
-pieces (Thm 3: MIN is a subset of the breakpoints, MAX avoids them).  Slopes within ``ANGLE_TOL``
-of zero (an edge flush with the opposite vertex projecting exactly onto its end, e.g. a leg of a
-right triangle: 'unilaterally unstable', rao.md 1.6) count as neither sign, and the extrema are
-read off the sign changes of the cyclic slope sequence, so minima and maxima always alternate.
+pieces (Rao 1993, Sec. 2.1.1, Thm 3: MIN is a subset of the breakpoints, MAX avoids them).
+Slopes within ``ANGLE_TOL`` of zero (an edge flush with the opposite vertex projecting exactly
+onto its end, e.g. a leg of a right triangle: 'unilaterally unstable', Rao 1993, Sec. 1.4.4)
+count as neither sign, and the extrema are read off the sign changes of the cyclic slope
+sequence, so minima and maxima always alternate.
 
 The edge vectors and directions are computed once and shared by the breakpoints and the antipodal
 pairs; hulls of at most ``_SMALL_HULL_VERTICES`` vertices are built by ``diameter_small`` (the
@@ -40,7 +42,8 @@ Python), where numpy's per-call overhead would dominate."""
 
 
 class DiameterFunction:
-    """d(phi) of a convex polygon, exact, period pi (rao.md 1.2; Cauchy: integral = perimeter).
+    """d(phi) of a convex polygon, exact, period pi (Rao 1993, Sec. 1.4.1; Cauchy: integral =
+    perimeter).
 
     Attributes (all over one period [0, pi)):
 
@@ -87,7 +90,7 @@ class DiameterFunction:
             extrema = small.classify_extrema(b, ends, chords)
         except ValueError:
             raise InputError('the polygon has a constant diameter function; it cannot be '
-                             'oriented by squeezing (rao.md 1.5)') from None
+                             'oriented by squeezing (Rao 1993, Sec. 1.4.3)') from None
         if extrema is None:
             return False
         self.breakpoints, self._piece_ends = np.array(b), np.array(ends)
@@ -131,7 +134,7 @@ class DiameterFunction:
         return self._maxima.copy()
 
     def kinks(self) -> np.ndarray:
-        """Breakpoints in [0, pi) that are not minima (rao.md 2.1, 'Kinks and counts')."""
+        """Breakpoints in [0, pi) that are not minima (Rao 1993, Sec. 2.1.2: kinks, Lemma 2)."""
         return self.breakpoints[~self._is_minimum].copy()
 
     def _classify_extrema(self) -> None:
@@ -150,7 +153,7 @@ class DiameterFunction:
         where = np.flatnonzero((slopes > ANGLE_TOL) | (slopes < -ANGLE_TOL))
         if len(where) == 0:
             raise InputError('the polygon has a constant diameter function; it cannot be '
-                             'oriented by squeezing (rao.md 1.5)')
+                             'oriented by squeezing (Rao 1993, Sec. 1.4.3)')
         positive = slopes[where] > 0.0                              # sign of each nonzero slope
         change = positive != np.concatenate((positive[1:], positive[:1]))
         # A rise (min) happens at the first breakpoint after a negative slope: that is the start
@@ -174,7 +177,7 @@ def _transition_orientations(gamma: np.ndarray) -> np.ndarray:
     ``gamma`` holds the edge directions (rad).
     """
     phi = np.mod(-gamma, HALF_TURN)
-    phi[phi > HALF_TURN - ANGLE_TOL] = 0.0              # pi (mod pi) is 0 (rao.md 8); wrap's guard
+    phi[phi > HALF_TURN - ANGLE_TOL] = 0.0              # pi (mod pi) is 0: wrap's guard
     phi.sort()
     fresh = np.empty(len(phi), dtype=bool)
     fresh[0] = True

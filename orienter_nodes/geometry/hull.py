@@ -1,7 +1,7 @@
 """Validated convex hull of a planar outline.
 
-A rigid part between parallel jaws behaves as its convex hull (rao.md 1.1, assumption 2), so every
-planner starts here.  The hull is Andrew's monotone chain, vectorised with numpy: after an
+A rigid part between parallel jaws behaves as its convex hull (Rao 1993, Sec. 1.4, assumption 2),
+so every planner starts here.  The hull is Andrew's monotone chain, vectorised with numpy: after an
 Akl-Toussaint prefilter (points strictly inside the polygon of 8 extreme points cannot be hull
 vertices), each pass removes, all at once, every chain vertex that does not turn strictly left.
 Each removed point lies on or above the segment between two other input points, so it is not a

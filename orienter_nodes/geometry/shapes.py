@@ -1,4 +1,4 @@
-"""Part outlines: the default part set of issue 2 and random convex polygons (metres).
+"""Part outlines: the default part set and random convex polygons (metres).
 
 Outlines are (n, 2) float64 arrays in the part frame, counter-clockwise, centred on the centroid
 of their vertices.  ``l_shape`` is the one non-convex outline (the planners use its hull).
@@ -109,7 +109,11 @@ def _valtr_polygon(n: int, rng: np.random.Generator) -> np.ndarray:
 
 
 def default_part_set(size: float = DEFAULT_PART_SIZE) -> dict[str, np.ndarray]:
-    """The nine default parts of issue 2, longest dimension about ``size`` metres."""
+    """The nine default parts, longest dimension about ``size`` metres.
+
+    Asymmetric, rotationally symmetric (r = 2 to 6), non-convex and random shapes: the fixtures
+    the orienting, simulator and gripper tests and the gripper benchmark share.
+    """
     _positive(size=size)
     half = 0.5 * size
     return {

@@ -1,6 +1,11 @@
 """Planners on top of ``orienter_nodes.geometry``, free of ROS imports.
 
-* ``squeeze``: the squeeze transfer function Gamma and its steps (rao.md 1.3).
-* ``symmetry``: exact rotational symmetry and the squeeze period (rao.md 3, E12).
-* ``orient``: Goldberg's Algorithm A with plan recovery (rao.md 3.1, eq. 3.1).
+* ``squeeze``: the squeeze transfer function Gamma and its steps (Rao 1993, Sec. 1.4.1).
+* ``symmetry``: exact rotational symmetry and the squeeze period (Rao 1993, Ch. 3 intro).
+* ``orient``: Goldberg's Algorithm A with plan recovery (Goldberg 1993; Rao 1993, Sec. 3.1.1,
+  Eq. 3.1).
+* ``fast_plan``: the same plan in one compiled call (``_squeeze_kernel``), for the service.
+* ``recognition``: recognising a part from jaw widths (Rao 1993, Sec. 2.2).
+* ``registration``, ``rod_mark``, ``two_axis``: registration marks and the two-axis grasp
+  (Rao 1993, Sec. 3.6, App. B).
 """

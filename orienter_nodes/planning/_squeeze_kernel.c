@@ -5,13 +5,17 @@
  * It is the reference Python pipeline, step for step and with the same tolerances:
  *
  *   convex_hull          geometry/hull.py, hull_small.py (monotone chain in passes, then the
- *                        simplification passes; rao.md 1.1, assumption 2: a part acts as its hull)
- *   DiameterFunction     geometry/diameter.py (breakpoints, antipodal pairs, extrema; rao.md 1.2,
- *                        Thm 3: minima are breakpoints, maxima lie inside pieces)
- *   SqueezeFunction      planning/squeeze.py (steps of Gamma, rao.md 1.3, Thm 1; the period read
- *                        off the step sequence, never by sampling: rao.md 3, E12)
- *   _algorithm_a         planning/orient.py (Goldberg's Algorithm A, rao.md 3.1)
- *   _recover_plan        planning/orient.py (gripper angles by eq. 3.1, margins, final width)
+ *                        simplification passes; a part acts as its hull: Rao 1993, Sec. 1.4,
+ *                        assumption 2)
+ *   DiameterFunction     geometry/diameter.py (breakpoints, antipodal pairs, extrema; Rao 1993,
+ *                        Sec. 1.4.1 and Sec. 2.1.1, Thm 3: minima are breakpoints, maxima lie
+ *                        inside pieces)
+ *   SqueezeFunction      planning/squeeze.py (steps of Gamma, Rao 1993, Sec. 1.4.1, Thm 1; the
+ *                        period read off the step sequence, never by sampling: Rao 1993, Ch. 3
+ *                        intro)
+ *   _algorithm_a         planning/orient.py (Goldberg 1993, Algorithm A; Rao 1993, Sec. 3.1.1)
+ *   _recover_plan        planning/orient.py (gripper angles by Rao 1993, Eq. 3.1, margins, final
+ *                        width)
  *
  * Every comparison against a tolerance is the reference's.  The arithmetic is the same IEEE
  * double arithmetic in the same order; only the transcendental functions (atan2, sin, cos,
@@ -573,8 +577,9 @@ static PyObject *plan(PyObject *self, PyObject *args)
         Py_RETURN_NONE;
     }
     /* Work space, sized by the m input points: a hull has h <= m vertices, d has z <= h
-     * pieces and Gamma 2 m' <= 2 z steps; Algorithm A takes at most 2 h - 1 stages (rao.md
-     * 3.1), 2 m + 2 leave room (more and the reference decides). */
+     * pieces and Gamma 2 m' <= 2 z steps; Algorithm A takes at most 2 h - 1 stages (N < 2 n:
+     * Rao 1993, Sec. 3.1.1, after Chen and Ierardi), 2 m + 2 leave room (more and the reference
+     * decides). */
     Py_ssize_t max_stages = 2 * m + 2;
     Point *pts = PyMem_Malloc((size_t)(4 * m + 3) * sizeof(Point));
     double *d = PyMem_Malloc((size_t)(28 * m + 1) * sizeof(double));

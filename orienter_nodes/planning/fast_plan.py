@@ -1,13 +1,13 @@
 """The service's hot path: an outline's squeeze plan in one compiled call, else the reference.
 
 ``plan_outline`` gives the same ``OrientationPlan`` as the reference pipeline
-(``convex_hull`` -> ``SqueezeFunction`` -> ``plan_orientation``, rao.md 1.1-1.3, 3.1) for an
-outline given as coordinate sequences, the form in which a ``geometry_msgs/Polygon`` arrives.
-Outlines of at most ``KERNEL_MAX_POINTS`` points go to ``_squeeze_kernel`` (C, the same steps and
-tolerances, see its header), which answers in a few microseconds where the Python pipeline takes
-a few hundred: most of a service call for a small part.  The kernel takes only the happy path;
-whenever it declines (bad or degenerate input, a tolerance no plan absorbs) the reference
-pipeline runs and raises its worded ``InputError``.  The kernel's floats agree with the
+(``convex_hull`` -> ``SqueezeFunction`` -> ``plan_orientation``: Rao 1993, Secs. 1.4, 1.4.1 and
+3.1.1) for an outline given as coordinate sequences, the form in which a ``geometry_msgs/Polygon``
+arrives.  Outlines of at most ``KERNEL_MAX_POINTS`` points go to ``_squeeze_kernel`` (C, the same
+steps and tolerances, see its header), which answers in a few microseconds where the Python
+pipeline takes a few hundred: most of a service call for a small part.  The kernel takes only the
+happy path; whenever it declines (bad or degenerate input, a tolerance no plan absorbs) the
+reference pipeline runs and raises its worded ``InputError``.  The kernel's floats agree with the
 reference's to round-off (libm's atan2, sin and cos instead of numpy's); test/test_fast_plan.py
 checks the two against each other.
 """

@@ -1,22 +1,23 @@
-"""Goldberg's Algorithm A with plan recovery: the shortest sensorless squeeze plan (rao.md 3.1).
+"""Goldberg's Algorithm A with plan recovery: the shortest sensorless squeeze plan.
 
-An interval Phi = [b, c) is a run of consecutive steps of Gamma; its image Gamma(Phi) is the arc
-[first fixed point, last fixed point].  Algorithm A (rao.md 3.1):
+Goldberg 1993 (Algorithmica 10), as restated in Rao 1993, Sec. 3.1.1.  An interval Phi = [b, c)
+is a run of consecutive steps of Gamma; its image Gamma(Phi) is the arc [first fixed point, last
+fixed point].  Algorithm A:
 
 1. Phi_1 <- the widest single step;
 2. while |Phi_i| < T: Phi_{i+1} <- the widest interval with |Gamma(Phi_{i+1})| < |Phi_i|;
 
 (widths within ANGLE_TOL of the widest tie, and the first such interval is taken)
 
-and it is complete and optimal (its plan is the shortest; rao.md 3.1, Thm 14 for A').  A run of
-more than the m steps of one period has an image of at least T, so runs are at most m long and
-Phi_N, m steps wide, is exactly T.
+and it is complete and optimal (its plan is the shortest: Goldberg 1993; Rao 1993, Sec. 3.2.2,
+Thms 13-14 prove both for the generalisation A').  A run of more than the m steps of one period
+has an image of at least T, so runs are at most m long and Phi_N, m steps wide, is exactly T.
 
 Each iteration is vectorised: the image of the run from step i to step j is A[j] - A[i] with A the
 unwrapped fixed points, so for every start i the furthest admissible end is one ``searchsorted``
 of A[i] + |Phi_i| in A; the widest run is then one ``argmax`` (``_widest``).
 
-Plan recovery is eq. 3.1 [Gol92], with phi_j the left end of Phi_j:
+Plan recovery is Rao 1993, Eq. 3.1 (from Goldberg 1993), with phi_j the left end of Phi_j:
 beta_N = 0,
 beta_j = Gamma(Phi_{j+1})_left - phi_j - (|Phi_j| - |Gamma(Phi_{j+1})|) / 2 + beta_{j+1},
 which centres the image of each stage inside the next interval; beta_N is executed first.  A
@@ -53,11 +54,10 @@ class OrientationPlan:
       plan, every symmetric copy in [0, 2 pi), sorted (spaced by ``period``).
     * ``period``: T of Gamma (rad); the part ends in one orientation modulo T.
     * ``final_width``: d at the final orientation: the jaw width read after the last squeeze.
-    * ``margins``: per executed step (aligned with ``gripper_angles``), the slack of eq. 3.1,
+    * ``margins``: per executed step (aligned with ``gripper_angles``), the slack of Eq. 3.1,
       (|Phi_j| - |Gamma(Phi_{j+1})|) / 2: how far (rad) the gripper may rotate off the plan,
-      relative
-      to the previous squeeze, before that step can fail.  The first step acts on an unknown
-      orientation, so no error can hurt it: its margin is ``math.inf``.
+      relative to the previous squeeze, before that step can fail.  The first step acts on an
+      unknown orientation, so no error can hurt it: its margin is ``math.inf``.
     * ``intervals``: Phi_1, ..., Phi_N of Algorithm A as (start, end) in rad, relative to the
       gripper of that stage (``intervals[::-1]`` is aligned with ``gripper_angles``).
     * ``images``: Gamma(Phi_j) as (first fixed point, last fixed point), same order as intervals.
@@ -198,7 +198,7 @@ def _widest(widths: np.ndarray) -> int:
 
 def _recover_plan(steps: _StepArrays, stages: list[tuple[int, int]],
                   tol: float) -> OrientationPlan:
-    """Gripper angles by eq. 3.1, the final orientations and the margins."""
+    """Gripper angles by Eq. 3.1, the final orientations and the margins."""
     b, a = steps.starts.tolist(), steps.fixed.tolist()
     a_ext, c_ext = steps.fixed_ext, steps.ends_ext
     intervals = [(b[i], float(c_ext[j])) for i, j in stages]

@@ -1,16 +1,17 @@
-"""The squeeze transfer function Gamma of a convex polygon and its steps (rao.md 1.3, Thm 1).
+"""The squeeze transfer function Gamma of a convex polygon and its steps (Rao 1993, Sec. 1.4.1).
 
 A squeeze sends phi to the nearest local minimum of d reached by moving in the direction of
-decreasing d (Fact 1).  So Gamma is a step function: for consecutive local maxima b < c of d with
-the minimum a between them, Gamma = a on the step [b, c), left-closed and right-open (the
-'modified grasp' of rao.md App. A.1).  Over [0, 2 pi) there are 2 m steps, m = number of minima of
-d in [0, pi) (at most n, Thm 1).
+decreasing d (Rao 1993, Sec. 1.4.1, Fact 1 and the proof of Thm 2).  So Gamma is a step function:
+for consecutive local maxima b < c of d with the minimum a between them, Gamma = a on the step
+[b, c), left-closed and right-open (the 'modified grasp' of Rao 1993, App. A.1).  Over [0, 2 pi)
+there are 2 m steps, m = number of minima of d in [0, pi) (at most n: Rao 1993, Sec. 1.4.1,
+Thm 1, after Goldberg 1993).
 
-The period T (Gamma(phi + T) = Gamma(phi) + T, Eq. 1.1) is read exactly off the cyclic sequence of
-steps (width, offset of the fixed point), never by sampling.  For an r-fold symmetric part it is
-``squeeze_period(r)`` (E12); it is shorter only for the rare parts whose d has more symmetry than
-the part itself (a hexagon with the d of a regular triangle, rao.md E4), and that shorter period is
-the one a squeeze plan can reach.
+The period T (Gamma(phi + T) = Gamma(phi) + T, Rao 1993, Eq. 1.1) is read exactly off the cyclic
+sequence of steps (width, offset of the fixed point), never by sampling.  For an r-fold symmetric
+part it is ``squeeze_period(r)`` (Rao 1993, Ch. 3 intro); it is shorter only for the rare parts
+whose d has more symmetry than the part itself (a hexagon with the d of a regular triangle, Rao
+1993, Sec. 2.1.3, Figs. 2.2-2.3), and that shorter period is the one a squeeze plan can reach.
 """
 
 import math
@@ -90,7 +91,7 @@ class SqueezeFunction:
         return wrap(self.step_fixed[k])
 
     def sensor(self, phi):
-        """The jaw width read after a squeeze from phi: d(Gamma(phi)) (rao.md 2.2)."""
+        """The jaw width read after a squeeze from phi: d(Gamma(phi)) (Rao 1993, Sec. 2.2.1)."""
         return self.diameter(self(phi))
 
     @cached_property
@@ -118,5 +119,5 @@ class SqueezeFunction:
 
     @property
     def symmetry_period(self) -> float:
-        """``squeeze_period(symmetry_order)`` (E12); a multiple of ``period``."""
+        """``squeeze_period(symmetry_order)`` (Rao 1993, Ch. 3 intro); a multiple of ``period``."""
         return squeeze_period(self.symmetry_order)

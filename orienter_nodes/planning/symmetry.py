@@ -1,4 +1,7 @@
-"""Exact rotational symmetry of a polygon and the period of its squeeze function (rao.md 3, E12).
+"""Exact rotational symmetry of a polygon and the period of its squeeze function.
+
+The period of an r-fold symmetric part is T_r = 2 pi / (r (1 + r mod 2)) (Rao 1993, Ch. 3
+intro, 'Orienting up to symmetry in transfer function').
 
 Symmetry is read from cyclic sequences, never by sampling: a convex polygon is r-fold
 rotationally symmetric iff its cyclic sequence of (edge length, turning angle) is invariant under
@@ -77,7 +80,7 @@ def rotational_symmetry_order(hull: np.ndarray, *, length_rtol: float = LENGTH_R
 
 
 def squeeze_period(r: int) -> float:
-    """Period of the squeeze function of an r-fold symmetric part: 2 pi / (r (1 + r mod 2)) (E12).
+    """Period of the squeeze function of an r-fold symmetric part: 2 pi / (r (1 + r mod 2)).
 
     d always has period pi, so an odd r gives pi / r and an even r gives 2 pi / r.
     """

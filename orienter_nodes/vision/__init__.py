@@ -1,5 +1,6 @@
 """Synthetic camera pipeline: render a mono8 image, find the registration mark, identify the pose.
 
 Pure numpy, no ROS: `render` draws the part and its mark, `blob` finds the mark's sub-pixel
-centroid, `pose_id` tells which of the k known poses (rao.md 3.7, App. B) the part is in.
+centroid, `pose_id` tells which of the k known poses (Rao 1993, Sec. 3.6, App. B) the part is
+in.
 """

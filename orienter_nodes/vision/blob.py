@@ -19,10 +19,10 @@ its *local* surround, and must not count part pixels.  Steps:
    (j + 0.5, i + 0.5), and R = sqrt(sum w / pi).
 
 On the mark's plateau w = 1 whatever lies beneath, so the part's brightness only enters through
-the rim pixels where the part's edge crosses the rim.  Validated to 0.25 px for marks on the
-part, across its edges and on its vertices, with blur up to 1 px and the default noise
-(test/test_vision_blob.py); the old window-border base (biased ~3 px toward the part at an
-edge) is gone.
+the rim pixels where the part's edge crosses the rim (a single base level for the whole window,
+e.g. read off its border, would pull the centroid about 3 px toward the part when the mark sits at
+an edge).  Validated to 0.25 px for marks on the part, across its edges and on its vertices, with
+blur up to 1 px and the default noise (test/test_vision_blob.py).
 
 Coordinates follow `orienter_nodes.vision.render`: u along columns, v along rows.
 """

@@ -11,7 +11,7 @@ Rendering is exact area coverage along x and supersampled along y: each pixel ro
 points (even-odd rule), and every span adds its exact overlap with each pixel.  The mark is a
 disc painted over the part.  Blur is a separable Gaussian, noise is additive Gaussian in grey
 levels, and the result is rounded and clipped to uint8.  This stands in for the Sony camera and
-SRI Image-Calc chain of rao.md 3.8 (3x3 Gaussian smoothing there).
+SRI Image-Calc chain of Rao 1993, Sec. 3.6.6 (3x3 Gaussian smoothing there).
 """
 
 from __future__ import annotations

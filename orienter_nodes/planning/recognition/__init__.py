@@ -1,4 +1,4 @@
-"""Part recognition with the jaw-width sensor (rao.md ch. 2, SHAPE): ROS-free core.
+"""Part recognition with the jaw-width sensor (Rao 1993, Ch. 2, SHAPE): ROS-free core.
 
 ``plan_recognition`` builds a decision tree of grasps that identifies a part from a known set and
 its orientation; ``online`` walks it with measured widths.  Modules: ``sensor``

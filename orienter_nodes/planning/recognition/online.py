@@ -1,4 +1,4 @@
-"""On-line strategy (rao.md 2.2.4, 'Grasp Strategy'): walk the plan with measured widths.
+"""On-line strategy (Rao 1993, Sec. 2.2.4, 'Grasp Strategy'): walk the plan with measured widths.
 
 Each reading narrows the candidate set to the child whose width range holds it; the walk ends at
 a leaf, which gives the part's identity (or its indistinguishable group) and orientation.  Each

@@ -1,4 +1,4 @@
-"""OPT_GRASP: the shortest plan over good partitions (rao.md 2.2.5, Lemma 9, Eq. 2.4).
+"""OPT_GRASP: the shortest plan over good partitions (Rao 1993, Sec. 2.2.5, Lemma 9, Eq. 2.4).
 
 h(T) = 0 for a set nothing shrinks, else h(T) = min over good partitions T_1..T_l of
 1 + max_r h(T_r), where a partition is good iff one grasp generates it, i.e. some elementary arc of

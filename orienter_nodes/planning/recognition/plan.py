@@ -1,4 +1,4 @@
-"""Top-level entry: ``plan_recognition`` (rao.md 2.2) and the plan it returns."""
+"""Top-level entry: ``plan_recognition`` (Rao 1993, Sec. 2.2) and the plan it returns."""
 
 from __future__ import annotations
 
@@ -79,7 +79,8 @@ def plan_from_sensors(names: Sequence[str], sensors: Sequence[SensorFunction], *
                       max_states: int = OPTIMAL_MAX_STATES,
                       twins: Sequence[IndistinguishableGroup] = (),
                       report_pseudo_twins: bool = True) -> RecognitionPlan:
-    """Plan from sensor functions (e.g. step functions known only by their steps, rao.md E10)."""
+    """Plan from sensor functions (e.g. step functions known only by their steps, as those of
+    Rao 1993, Sec. 2.2.6, Fig. 2.11)."""
     if planner not in PLANNERS:
         raise InputError(f'unknown planner {planner!r}; choose one of {", ".join(PLANNERS)}')
     if not math.isfinite(tolerance) or tolerance < 0:
@@ -110,7 +111,7 @@ def plan_recognition(parts: PartsArg | Mapping[str, object], *, tolerance: float
                      max_states: int = OPTIMAL_MAX_STATES,
                      report_pseudo_twins: bool = True, symmetry_tol: float = ANGLE_TOL,
                      class_tol: float = 0.0) -> RecognitionPlan:
-    """Plan how to recognise a part from a known set with the jaw-width sensor (rao.md 2.2).
+    """Plan how to recognise a part of a known set by its jaw widths (Rao 1993, Sec. 2.2).
 
     ``parts`` maps names to outlines (points in the part frame, any order; the hull is used), or is
     a list of (name, outline) pairs.  ``tolerance`` is the sensor resolution eps of Sec. 2.2.3:

@@ -1,6 +1,6 @@
 """Sensor function sigma = d o Gamma of one part, reduced to what recognition needs.
 
-rao.md 2.2.1 (Sec. 2.2.1 of the dissertation): a grasp squeezes the part to a stable orientation
+Rao 1993, Sec. 2.2.1: a grasp squeezes the part to a stable orientation
 Gamma(phi) and the instrumented gripper reads the jaw width d(Gamma(phi)).  For a polygon sigma is
 a step function with at most |Gamma| steps (Thm 1), and so is the map "pre-grasp orientation ->
 stable orientation".
@@ -98,7 +98,8 @@ class SensorFunction:
         The steps may cover [0, pi) or [0, 2 pi) (they are reduced mod pi, where d and Gamma
         repeat); ``widths`` is a sequence parallel to ``fixed`` or a function of the fixed
         orientations.
-        Used for transfer functions given only as step functions (rao.md E10, Fig. 2.11).
+        Used for transfer functions given only as step functions (Rao 1993, Sec. 2.2.6,
+        Fig. 2.11).
         """
         starts_a = np.asarray(starts, dtype=float)
         fixed_a = np.asarray(fixed, dtype=float)
@@ -151,7 +152,7 @@ class SensorFunction:
         return np.where(i < 0, self.breaks.size - 1, i)
 
     def transfer(self, phi) -> np.ndarray:
-        """Gamma(phi) in [0, 2 pi), vectorised (rao.md 1.3)."""
+        """Gamma(phi) in [0, 2 pi), vectorised (Rao 1993, Sec. 1.4.1)."""
         phi = np.asarray(phi, dtype=float)
         x = wrap(phi, HALF_TURN)
         i = np.searchsorted(self.breaks, x, side='right') - 1
@@ -161,7 +162,7 @@ class SensorFunction:
         return wrap(phi - x + self.fixed[i])
 
     def __call__(self, phi) -> np.ndarray:
-        """sigma(phi) = d(Gamma(phi)), vectorised (rao.md 2.2.1)."""
+        """sigma(phi) = d(Gamma(phi)), vectorised (Rao 1993, Sec. 2.2.1)."""
         return self.class_width[self.piece_class[self.piece_index(phi)]]
 
     def grasp_class(self, cls: int, delta) -> np.ndarray:

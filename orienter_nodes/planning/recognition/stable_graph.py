@@ -1,4 +1,4 @@
-"""Graph of stable diameters and breaking sets R(e) (rao.md 2.2.3: Lemma 6, Theorem 8).
+"""Graph of stable diameters and breaking sets R(e) (Rao 1993, Sec. 2.2.3: Lemma 6, Theorem 8).
 
 Vertices are the stable orientations of every part, taken modulo each part's symmetry period (the
 dissertation counts them in [0, pi); symmetric copies are indistinguishable by construction, so
@@ -28,8 +28,8 @@ from orienter_nodes.planning.recognition.sensor import (
 class IntervalSet:
     """A union of open arcs (lo_i, hi_i) of the circle R / pi Z, with lo_i in [0, pi), hi_i > lo_i.
 
-    Endpoints are excluded on purpose: a plan only ever uses interior angles (rao.md 2.2: pick
-    alpha in the middle of its admissible range to tolerate control error).
+    Endpoints are excluded on purpose: a plan only ever uses interior angles (Rao 1993, Sec. 2.2:
+    pick alpha in the middle of its admissible range to tolerate control error).
     """
 
     lo: np.ndarray

@@ -1,4 +1,4 @@
-"""SUBOPTIMAL off-line planner, O(n^2 log n) (rao.md 2.2.4), with the R2 extension (2.2.6).
+"""SUBOPTIMAL off-line planner, O(n^2 log n) (Rao 1993, Sec. 2.2.4), with R2 (Sec. 2.2.6).
 
 Each candidate set is split by one grasp at a cutting orientation taken from R(e) of a cutting
 edge found at a single vertex (Lemma 8); Lemma 7 guarantees a split.  When every R(e) in the set

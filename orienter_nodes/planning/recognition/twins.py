@@ -1,14 +1,15 @@
 """Parts a plan cannot (or can only just) tell apart.
 
-* **Pseudo-twins** (rao.md 2.2.1, Lemma 6): vertices u, v of different parts with R((u, v)) = {};
-  u and v witness that the parts are sigma-equivalent, and no single grasp separates them there.
-  Sec. 2.2.6 separates them with two grasps when R2((u, v)) is not empty:
+* **Pseudo-twins** (Rao 1993, Sec. 2.2.1, Lemma 6): vertices u, v of different parts with
+  R((u, v)) = {}; u and v witness that the parts are sigma-equivalent, and no single grasp
+  separates them there.  Sec. 2.2.6 separates them with two grasps when R2((u, v)) is not empty:
   R2 = union over migrations of M(u, w, v, x) x R((w, x)), with the vertex migration range
   M(u, w) = the rotations that send u to w (one step of Gamma_u) and M(u, w, v, x) =
   M(u, w) intersected with M(v, x).
-* **True twins** (Theorem 4): parts with the same diameter function up to a rotation, i.e. the same
-  cyclic ANGLES and PARTIALS.  Every grasp reads the same width on both from matching orientations,
-  so no plan of any length can separate them.  Detected exactly from the hull edges.
+* **True twins** (Sec. 2.1.2, Theorem 4): parts with the same diameter function up to a
+  rotation, i.e. the same cyclic ANGLES and PARTIALS.  Every grasp reads the same width on both
+  from matching orientations, so no plan of any length can separate them.  Detected exactly from
+  the hull edges.
 
 Angles are gripper rotations delta in our convention (alpha_rao = -delta, see ``sensor``).
 """
@@ -42,7 +43,7 @@ class EdgeData:
 
 
 def edge_data(hull: np.ndarray) -> EdgeData:
-    """ANGLES and PARTIALS of a convex hull (``convex_hull``'s output, rao.md 2.1.2)."""
+    """ANGLES and PARTIALS of a convex hull (``convex_hull``'s output, Rao 1993, Sec. 2.1.2)."""
     e = np.roll(hull, -1, axis=0) - hull
     length = np.hypot(e[:, 0], e[:, 1])
     ang = np.arctan2(e[:, 1], e[:, 0]) % HALF_TURN
@@ -249,7 +250,7 @@ def leaf_reason(graph: StableDiameterGraph, names: Sequence[str],
                  if graph.part[u] != graph.part[v]]
         if all(graph.breaking_set(u, v).empty for u, v in pairs):
             return ('pseudo-twins at their witnessing orientations: R(e) is empty for every '
-                    'pair and no two-grasp sequence (R2, rao.md 2.2.6) separates them')
+                    'pair and no two-grasp sequence (R2, Rao 1993, Sec. 2.2.6) separates them')
         return (f'every grasp and two-grasp sequence reads widths that chain within the sensor '
                 f'tolerance {graph.resolution:.3g} across them')
 
