@@ -15,7 +15,7 @@ from bisect import bisect_right
 
 import numpy as np
 
-from orienter_nodes.geometry.angles import TWO_PI, wrapped
+from orienter_nodes.geometry.angles import TWO_PI, wrap_float
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
 
 HALF_TURN = math.pi
@@ -32,7 +32,7 @@ def antipodal_pairs(gamma: list[float], breakpoints: list[float],
                     ends: list[float]) -> list[tuple[int, int]]:
     """``diameter._antipodal_pairs`` on lists: (top, bottom) vertex indices per piece."""
     n = len(gamma)
-    turn = [wrapped(b - a, TWO_PI) for a, b in zip(gamma, gamma[1:] + gamma[:1])]
+    turn = [wrap_float(b - a, TWO_PI) for a, b in zip(gamma, gamma[1:] + gamma[:1])]
     offset = gamma[0] - 0.5 * math.pi
     normal = [offset + 0.0]
     total = None
@@ -42,7 +42,7 @@ def antipodal_pairs(gamma: list[float], breakpoints: list[float],
     base = normal[0]
 
     def support(direction: float) -> int:
-        return bisect_right(normal, base + wrapped(direction - base, TWO_PI)) % n
+        return bisect_right(normal, base + wrap_float(direction - base, TWO_PI)) % n
 
     pairs = []
     for b, c in zip(breakpoints, ends):
@@ -87,8 +87,8 @@ def classify_extrema(breakpoints: list[float], ends: list[float], chords: np.nda
     for k, t in zip(max_pieces, tops):
         lo, hi = breakpoints[k], ends[k]
         mid = 0.5 * (lo + hi)
-        top = mid + (wrapped(t - mid + math.pi, TWO_PI) - math.pi)
+        top = mid + (wrap_float(t - mid + math.pi, TWO_PI) - math.pi)
         top = min(max(top, lo), hi)
-        maxima.append(wrapped(top, HALF_TURN))
+        maxima.append(wrap_float(top, HALF_TURN))
     maxima.sort()
     return min_pieces, maxima

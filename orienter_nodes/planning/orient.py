@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.angles import TWO_PI, wrap, wrapped
+from orienter_nodes.geometry.angles import TWO_PI, wrap, wrap_float
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.planning.squeeze import SqueezeFunction
 
@@ -152,12 +152,12 @@ class _StepArrays:
 
     def __init__(self, squeeze: SqueezeFunction):
         self.squeeze = squeeze
-        b, a, c = squeeze.step_starts, squeeze.step_fixed, squeeze.step_ends
-        self.starts, self.fixed, self.ends = b, a, c
+        starts, fixed, ends = squeeze.step_starts, squeeze.step_fixed, squeeze.step_ends
+        self.starts, self.fixed, self.ends = starts, fixed, ends
         self.period = squeeze.period
-        n = len(b)
-        self.fixed_ext = np.concatenate((a, a + TWO_PI))
-        self.ends_ext = np.concatenate((c, c + TWO_PI))
+        n = len(starts)
+        self.fixed_ext = np.concatenate((fixed, fixed + TWO_PI))
+        self.ends_ext = np.concatenate((ends, ends + TWO_PI))
         self.per_period = max(1, round(n * self.period / TWO_PI))
         self.last_in_period = np.arange(self.per_period - 1, n + self.per_period - 1)
         """For each start i, the last step i + per_period - 1 a run from i may reach."""
@@ -165,19 +165,19 @@ class _StepArrays:
 
 def _algorithm_a(steps: _StepArrays, tol: float) -> list[tuple[int, int]] | None:
     """Stages (i, j) of Algorithm A: Phi = steps i..j (j unwrapped), or None if tol blocks it."""
-    b, a, c = steps.starts, steps.fixed, steps.ends
-    a_ext, c_ext = steps.fixed_ext, steps.ends_ext
+    starts, fixed, ends = steps.starts, steps.fixed, steps.ends
+    fixed_ext, ends_ext = steps.fixed_ext, steps.ends_ext
     period = steps.period
     need = max(2.0 * tol, STRICT_SLACK)
-    first = _widest(c - b)
+    first = _widest(ends - starts)
     stages = [(first, first)]
-    width = c[first] - b[first]
+    width = ends[first] - starts[first]
     while width < period - ANGLE_TOL:
         if width < need:
             return None
-        end = np.searchsorted(a_ext, a + (width - need), side='right') - 1
+        end = np.searchsorted(fixed_ext, fixed + (width - need), side='right') - 1
         np.minimum(end, steps.last_in_period, out=end)
-        widths = c_ext[end] - b
+        widths = ends_ext[end] - starts
         best = _widest(widths)
         if widths[best] <= width + ANGLE_TOL:
             return None
@@ -199,10 +199,10 @@ def _widest(widths: np.ndarray) -> int:
 def _recover_plan(steps: _StepArrays, stages: list[tuple[int, int]],
                   tol: float) -> OrientationPlan:
     """Gripper angles by Eq. 3.1, the final orientations and the margins."""
-    b, a = steps.starts.tolist(), steps.fixed.tolist()
-    a_ext, c_ext = steps.fixed_ext, steps.ends_ext
-    intervals = [(b[i], float(c_ext[j])) for i, j in stages]
-    images = [(a[i], float(a_ext[j])) for i, j in stages]
+    starts, fixed = steps.starts.tolist(), steps.fixed.tolist()
+    fixed_ext, ends_ext = steps.fixed_ext, steps.ends_ext
+    intervals = [(starts[i], float(ends_ext[j])) for i, j in stages]
+    images = [(fixed[i], float(fixed_ext[j])) for i, j in stages]
     betas = [0.0]                               # beta_N, then beta_{N-1}, ..., beta_1
     slacks = []
     for k in range(len(stages) - 2, -1, -1):
@@ -213,10 +213,10 @@ def _recover_plan(steps: _StepArrays, stages: list[tuple[int, int]],
         slacks.append(slack)
     period = steps.period
     copies = round(TWO_PI / period)
-    final_fixed = a[stages[0][0]]
-    final = sorted(wrapped(final_fixed + period * k) for k in range(copies))
+    final_fixed = fixed[stages[0][0]]
+    final = sorted(wrap_float(final_fixed + period * k) for k in range(copies))
     return OrientationPlan(
-        gripper_angles=tuple(wrapped(beta) for beta in betas),
+        gripper_angles=tuple(wrap_float(beta) for beta in betas),
         final_orientations=tuple(final),
         period=float(period),
         final_width=float(steps.squeeze.diameter(final_fixed)),

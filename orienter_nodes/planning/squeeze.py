@@ -97,8 +97,9 @@ class SqueezeFunction:
     @cached_property
     def steps(self) -> tuple[Step, ...]:
         """The steps covering [0, 2 pi) in order (the last one may wrap past 2 pi)."""
-        return tuple(Step(float(b), float(a), float(c))
-                     for b, a, c in zip(self.step_starts, self.step_fixed, self.step_ends))
+        return tuple(Step(float(start), float(fixed), float(end))
+                     for start, fixed, end in zip(self.step_starts, self.step_fixed,
+                                                  self.step_ends))
 
     @property
     def stable_orientations(self) -> np.ndarray:

@@ -156,9 +156,9 @@ class SensorFunction:
         phi = np.asarray(phi, dtype=float)
         x = wrap(phi, HALF_TURN)
         i = np.searchsorted(self.breaks, x, side='right') - 1
-        wrapped = i < 0
-        i = np.where(wrapped, self.breaks.size - 1, i)
-        x = np.where(wrapped, x + HALF_TURN, x)
+        before_first = i < 0                            # the last piece, wrapped
+        i = np.where(before_first, self.breaks.size - 1, i)
+        x = np.where(before_first, x + HALF_TURN, x)
         return wrap(phi - x + self.fixed[i])
 
     def __call__(self, phi) -> np.ndarray:
