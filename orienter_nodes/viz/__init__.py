@@ -1,1 +1,5 @@
-"""Plots (matplotlib, Agg backend) of the core functions; import only where a plot is wanted."""
+"""Plots of the core functions; import only where a plot is wanted.
+
+They use matplotlib's object API (``Figure``, no pyplot), so importing them never changes the
+user's matplotlib backend.
+"""

@@ -1,15 +1,17 @@
-"""Plot of the diameter function d, the squeeze function Gamma and an orienting plan."""
+"""Plot of the diameter function d, the squeeze function Gamma and an orienting plan.
+
+The figure is a ``matplotlib.figure.Figure`` written with its own ``savefig``: no pyplot, no
+global state, so the caller's backend and open figures are left alone.
+"""
 
 import math
 from pathlib import Path
 
 import matplotlib
+from matplotlib.figure import Figure
+import numpy as np
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from orienter_nodes.geometry.angles import TWO_PI  # noqa: E402
+from orienter_nodes.geometry.angles import TWO_PI
 
 _SAMPLES = 2000
 
@@ -26,8 +28,8 @@ def plot_diameter_and_squeeze(squeeze, path, plan=None) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     phi = np.linspace(0.0, TWO_PI, _SAMPLES, endpoint=False)
     deg = np.degrees
-    fig, (ax_d, ax_g) = plt.subplots(2, 1, figsize=(9, 7), sharex=True,
-                                     gridspec_kw={'height_ratios': [1, 1.3]})
+    fig = Figure(figsize=(9, 7))
+    ax_d, ax_g = fig.subplots(2, 1, sharex=True, gridspec_kw={'height_ratios': [1, 1.3]})
     ax_d.plot(deg(phi), squeeze.diameter(phi), color='tab:blue', lw=1.5, label='d(phi)')
     stable = squeeze.stable_orientations
     ax_d.plot(deg(stable), squeeze.diameter(stable), 'o', color='tab:green',
@@ -54,12 +56,11 @@ def plot_diameter_and_squeeze(squeeze, path, plan=None) -> Path:
     ax_g.set_yticks(np.arange(0, 361, 45))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
 def _draw_plan(ax, plan) -> None:
-    colours = plt.cm.viridis(np.linspace(0.0, 0.85, max(plan.length, 2)))
+    colours = matplotlib.colormaps['viridis'](np.linspace(0.0, 0.85, max(plan.length, 2)))
     for j, ((lo, hi), (img_lo, img_hi)) in enumerate(zip(plan.intervals, plan.images)):
         colour = colours[j]
         for shift in (-TWO_PI, 0.0):
