@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Swarm benchmark (issue 6 item 6).
+"""Swarm benchmark: the core simulation and the ROS cell, time against n.
 
 Core section (``core_section``): rounds per second and wall time to completion of the ROS-free
 simulation for n = 10 ... 10,000 on constructive admissible ``band_goal`` goals (moves grow as

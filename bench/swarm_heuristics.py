@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""Heuristics study (issue 6 item 5; fills the seed's missing Section VII, hex.md 4.2).
+"""Heuristics study of this project (the paper's simulation results, Sec. VII, are not in the copy
+this project works from).
 
 Mean rounds and moves of the core reconfiguration per substrate-path heuristic over the same
-random admissible goals (rejection-sampled ``random_goal``, hex.md 4.3 protocol) of several sizes.
+random admissible goals (rejection-sampled ``random_goal``) of several sizes.
 Prints a markdown table and writes bench/results/swarm_heuristics.md.
 """
 

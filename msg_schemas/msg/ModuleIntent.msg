@@ -1,11 +1,12 @@
 # What one module wants to do in one round (topic hex/intent, module -> world only).
 #
 # A move rotates the module about the substrate module in `pivot` into its neighbour in
-# `direction` (hex.md 1.3). Round 0 is the acknowledgement of the run's assignment (always stay).
-# Cells and directions are in the swarm's canonical frame (hex.md 2.1), the frame of the
-# assignment and the sensing; the world maps them to the user's placement in its results.
+# `direction` (movement rules, Walter-Welch-Amato Sec. IV-B). Round 0 is the acknowledgement of
+# the run's assignment (always stay). Cells and directions are in the swarm's canonical frame
+# (Sec. V-A), the frame of the assignment and the sensing; the world maps them to the user's
+# placement in its results.
 
-# Direction indices (counter-clockwise from north-east, hex.md 1.1).
+# Direction indices (counter-clockwise from north-east, axial coordinates of HexCell).
 uint8 NE=0
 uint8 N=1
 uint8 NW=2

@@ -1,22 +1,25 @@
-"""Substrate-path heuristics: the NE-versus-SE choice of Find Path line 3 (hex.md 2.7, 4).
+"""Substrate-path heuristics: the NE-versus-SE choice of Find Path line 3 (Walter-Welch-Amato
+Sec. V-B, Fig. 11).
 
-The seed's Section VII (simulation results, heuristic definitions) is missing (hex.md 4.2), so
-this module is a design choice that fills it.  Find Path only asks for a heuristic when a node
-has directed edges to two marked east neighbours, NE and SE.  Every module must run the same
-deterministic heuristic (hex.md 3.8), so heuristics are chosen by name (a ROS-friendly string)
-and depend only on the goal and the path built so far:
+The paper's heuristic definitions and simulation results (Sec. VII) are not in the copy this
+project works from, so these heuristics are this project's own, compared in this project's
+heuristic study (``bench/swarm_heuristics.py``).  Find Path only asks for a heuristic when a
+node has directed edges to two marked east neighbours, NE and SE.  Every module must run the
+same deterministic heuristic, or the modules would disagree on the substrate path p (Sec. VI-A:
+every module stores the same goal ordering), so heuristics are chosen by name (a ROS-friendly
+string) and depend only on the goal and the path built so far:
 
 * ``prefer_ne``: always NE.
-* ``prefer_se``: always SE (the default: hex.md 4.3 [S] reports it among the best).
+* ``prefer_se``: always SE (the default: among the best in the heuristic study).
 * ``balance``: keep the north and south goal lists balanced, which lengthens the parallel
-  (1,0)-bidirectional phase (hex.md 3.6).  It picks the option minimising
+  (1,0)-bidirectional phase (Sec. VI-B).  It picks the option minimising
   |B + north(h) - south(h)|, where B is (north - south) goal cells of the columns the path has
   already left and north(h)/south(h) count the goal cells above/below the option h in its column.
   Ties go to SE.
 * ``straight``: repeat the previous easterly step (fewer turns, so fewer corners to climb); SE
   when the path has not yet made an easterly step.
 
-Theorem 1 (hex.md 2.8) says Find Path never gets stuck whatever the choice, which the tests check
+Theorem 1 (Sec. V-C) says Find Path never gets stuck whatever the choice, which the tests check
 for every heuristic here.
 """
 

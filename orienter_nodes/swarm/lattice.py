@@ -1,6 +1,7 @@
-"""Hex lattice coordinates, directions and lattice distance (hex.md 1.1, seed Section IV, Fig. 1).
+"""Hex lattice coordinates, directions and lattice distance (Walter-Welch-Amato Sec. IV-A, Fig. 1).
 
-Axial coordinates: +x is north-east, +y is north; a column is the set of cells with one x.
+Axial coordinates, our reading of Fig. 1's labels (the only one under which LD = 1 holds for
+exactly six neighbours): +x is north-east, +y is north; a column is the set of cells with one x.
 Direction indices run counter-clockwise from NE, so they serialise as small ints (uint8):
 
     0 NE (1, 0)   1 N (0, 1)   2 NW (-1, 1)   3 SW (-1, 0)   4 S (0, -1)   5 SE (1, -1)
@@ -19,12 +20,12 @@ DIRECTION_COUNT = 6
 OFFSETS: tuple[Cell, ...] = ((1, 0), (0, 1), (-1, 1), (-1, 0), (0, -1), (1, -1))
 _OFFSET_INDEX = {offset: k for k, offset in enumerate(OFFSETS)}
 
-#: Cartesian centre spacing for hexagons of circumradius 1 (hex.md 1.1).
+#: Circumradius of a cell in ``cartesian`` (neighbouring centres are sqrt(3) apart).
 HEX_CIRCUMRADIUS = 1.0
 
 
 def neighbour(cell: Cell, direction: int) -> Cell:
-    """Return the neighbour of ``cell`` in ``direction`` (0..5, hex.md 1.1 table)."""
+    """Return the neighbour of ``cell`` in ``direction`` (0..5, see the module docstring)."""
     dx, dy = OFFSETS[direction % DIRECTION_COUNT]
     return (cell[0] + dx, cell[1] + dy)
 
@@ -41,7 +42,7 @@ def direction_between(a: Cell, b: Cell) -> int | None:
 
 
 def lattice_distance(c1: Cell, c2: Cell) -> int:
-    """Lattice distance LD(c1, c2) of the seed, Section IV (hex.md 1.1).
+    """Lattice distance LD(c1, c2) of Walter-Welch-Amato Sec. IV-A.
 
     LD = max(|dx|, |dy|) if dx*dy < 0, else |dx| + |dy|: the least number of cells a module
     passes through to get from c1 to c2 (equal to the breadth-first hop count on the lattice).

@@ -2,7 +2,7 @@
 
 ASCII layout: column x of the lattice is text column 2(x - x_min); a cell (x, y) is on text row
 r_max - (2y + x), so neighbouring columns are offset by half a cell as on the hex lattice
-(hex.md 1.1, flat-topped hexagons, north up).  Symbols: ``#`` module on a goal cell, ``o``
+(``lattice``: flat-topped hexagons, north up).  Symbols: ``#`` module on a goal cell, ``o``
 module elsewhere, ``.`` empty goal cell, ``*`` module that moved this round.
 """
 

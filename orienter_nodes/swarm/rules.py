@@ -1,4 +1,4 @@
-"""The movement rule of the seed, Section IV (hex.md 1.3, Fig. 2).
+"""The movement rules of Walter-Welch-Amato Sec. IV-B (Fig. 2).
 
 A module M moves to an adjacent cell C1 in a round iff
 
@@ -7,7 +7,7 @@ A module M moves to an adjacent cell C1 in a round iff
 3. the cell C2 adjacent to M on the other side of C1 from S is empty;
 
 and at most one module tries to enter a cell per round.  M and C1 share exactly two common
-neighbours, S and C2.  With S = M + d_k (hex.md 1.3, operational form):
+neighbours, S and C2.  With S = M + d_k (our operational form of the rules):
 
 * clockwise about S:          C1 = M + d_(k+1), C2 = M + d_(k+2);
 * counter-clockwise about S:  C1 = M + d_(k-1), C2 = M + d_(k-2).
@@ -39,7 +39,7 @@ def rotation_of(cell: Cell, direction: int, pivot: Cell) -> tuple[int, Cell, Cel
     """Classify a move of ``cell`` into ``direction`` about ``pivot``.
 
     Returns (sense, C1, C2), or None when ``pivot`` is not a common neighbour of the module and
-    of C1 (then the move is not a rotation of hex.md 1.3).
+    of C1 (then the move is not a rotation of Sec. IV-B).
     """
     k = direction_between(cell, pivot)
     if k is None:
@@ -99,21 +99,21 @@ def arc_end(mask: int, start: int, sense: int) -> int:
 
 
 def can_rotate(mask: int, pivot_direction: int, sense: int) -> bool:
-    """Hardware test of hex.md 1.3 from the sensors alone: the pivot present, C1 and C2 empty."""
+    """Hardware test of Sec. IV-B from the sensors alone: the pivot present, C1 and C2 empty."""
     c1_dir, c2_dir = swept_directions(pivot_direction, sense)
     return (has_contact(mask, pivot_direction) and not has_contact(mask, c1_dir)
             and not has_contact(mask, c2_dir))
 
 
 def is_trapped(mask: int) -> bool:
-    """Return True when no rotation is possible (hex.md 1.3 'trapped', Fig. 18 TRAPPED)."""
+    """Return True when no rotation is possible (Fig. 18 TRAPPED: by hardware constraints)."""
     return not any(can_rotate(mask, k, sense)
                    for k in range(DIRECTION_COUNT) for sense in (CW, CCW))
 
 
 def static_violation(occupied: Collection[Cell], cell: Cell, direction: int,
                      pivot: Cell) -> str | None:
-    """Check the parts of rule 1.3 that depend only on the occupancy at the start of the round.
+    """Check the parts of the movement rules that depend only on the start-of-round occupancy.
 
     Returns None for a legal single move, or a short reason.  Concurrency (a moving pivot, two
     modules entering one cell) is checked by the world, which sees every intent of the round.

@@ -1,4 +1,4 @@
-"""The world: true occupancy and one synchronous round at a time (hex.md 1.3).
+"""The world: true occupancy and one synchronous round at a time (Walter-Welch-Amato Sec. IV-B).
 
 Round protocol (the ROS ``hex_world`` node mirrors it):
 
@@ -15,7 +15,7 @@ Round protocol (the ROS ``hex_world`` node mirrors it):
    * rule 2: the pivot module itself submitted a move this round (it is not immobile);
    * rule 3: two or more modules try to enter the same cell (all are rejected);
    * another module enters this move's swept cell C2 in the same round (C2 must stay empty
-     throughout the rotation; a conservative reading of rule 1.3(3)).
+     throughout the rotation; a conservative reading of movement rule 2(3)).
 4. Completion: the occupied cells equal the goal.  Stall: ``stall_rounds`` consecutive rounds
    without an accepted move while incomplete (no correct run idles that long: the longest delay
    is 2 rounds).
@@ -32,7 +32,8 @@ from orienter_nodes.swarm.controller import Move
 from orienter_nodes.swarm.lattice import Cell, neighbours
 from orienter_nodes.swarm.rules import contact_mask, rotation_of, static_violation
 
-#: Consecutive idle rounds that count as a stall (design choice, hex.md 3.7 is missing).
+#: Consecutive idle rounds that count as a stall (design choice: the paper's termination
+#: analysis is not in the copy this project works from).
 STALL_ROUNDS = 8
 #: Violations kept with their reasons (the count is always exact).
 VIOLATION_LOG_LIMIT = 1000
