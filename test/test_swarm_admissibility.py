@@ -8,8 +8,8 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.swarm.admissibility import (C10, C11, check_admissible,
                                                 definition3_violation)
 from orienter_nodes.swarm.controller import goal_ordering
-from orienter_nodes.swarm.goals import (band_goal, default_goal, random_admissible_goal,
-                                        random_goal, validate_goal)
+from orienter_nodes.swarm.canonical import validate_goal
+from orienter_nodes.swarm.goals import band_goal, default_goal, random_admissible_goal, random_goal
 from orienter_nodes.swarm.heuristics import HEURISTICS
 from orienter_nodes.swarm.lattice import N, NE, S, SE, neighbour
 

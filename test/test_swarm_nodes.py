@@ -19,7 +19,8 @@ from orienter_nodes.nodes.hex_common import cells_from_msg, cells_to_msg, replay
 from orienter_nodes.orchestrator.ros_client import call_service
 from orienter_nodes.orchestrator.scenarios.swarm import module_host_specs, reconfigure
 from orienter_nodes.orchestrator.supervisor import NodeSpec
-from orienter_nodes.swarm.goals import chain_cells, default_goal
+from orienter_nodes.swarm.canonical import chain_cells
+from orienter_nodes.swarm.goals import default_goal
 from orienter_nodes.swarm.placement import _rotate
 from orienter_nodes.swarm.simulate import simulate
 

@@ -5,7 +5,8 @@ import random
 import pytest
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.swarm.goals import chain_cells, default_goal, random_admissible_goal
+from orienter_nodes.swarm.canonical import chain_cells
+from orienter_nodes.swarm.goals import default_goal, random_admissible_goal
 from orienter_nodes.swarm.lattice import OFFSETS, lattice_distance, neighbour
 from orienter_nodes.swarm.placement import Placement, _mirror, _rotate, normalise
 from orienter_nodes.swarm.simulate import simulate

@@ -8,7 +8,8 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.swarm.admissibility import check_admissible
 from orienter_nodes.swarm.controller import (CCW, CW, InadmissibleGoal, ModuleController, Move,
                                              goal_ordering, module_plan)
-from orienter_nodes.swarm.goals import chain_cells, default_goal, random_goal
+from orienter_nodes.swarm.canonical import chain_cells
+from orienter_nodes.swarm.goals import default_goal, random_goal
 from orienter_nodes.swarm.heuristics import HEURISTICS
 from orienter_nodes.swarm.lattice import SE, SW
 from orienter_nodes.swarm.render import ascii_frame, contact_sheet

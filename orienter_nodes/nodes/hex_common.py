@@ -17,7 +17,7 @@ from typing import Iterable, Sequence
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.swarm.admissibility import Admissibility, check_admissible
-from orienter_nodes.swarm.goals import MAX_LISTED, chain_cells, check_size, validate_goal
+from orienter_nodes.swarm.canonical import MAX_LISTED, chain_cells, check_size, validate_goal
 from orienter_nodes.swarm.heuristics import get_heuristic
 from orienter_nodes.swarm.lattice import Cell, neighbour
 from orienter_nodes.swarm.placement import Placement, normalise

@@ -59,7 +59,7 @@ from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param
 from orienter_nodes.nodes.hex_common import cells_from_msg, cells_to_msg, GoalRefused, \
     INVALID_REQUEST, prepare_goal
 from orienter_nodes.swarm.controller import Move
-from orienter_nodes.swarm.goals import chain_cells
+from orienter_nodes.swarm.canonical import chain_cells
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
 from orienter_nodes.swarm.simulate import default_round_limit
 from orienter_nodes.swarm.world import STALL_ROUNDS, World

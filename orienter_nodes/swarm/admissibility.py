@@ -20,11 +20,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from orienter_nodes.swarm.goals import C11, validate_goal
+from orienter_nodes.swarm.canonical import C10, C11, validate_goal
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC, ChoiceContext, get_heuristic
 from orienter_nodes.swarm.lattice import N, NE, S, SE, Cell, direction_between
-
-C10: Cell = (0, 1)
 
 #: Offsets of the IsAdmissible labels from the tail u of a candidate vertical edge (hex.md 2.6).
 #: Key = direction of the candidate edge; 'q_edge' = direction of Q's edge that triggers Case 2/3.
@@ -245,7 +243,7 @@ def find_path(graph: SubstrateGraph, heuristic: str = DEFAULT_HEURISTIC) -> Admi
 
 def check_admissible(goal, n: int | None = None,
                      heuristic: str = DEFAULT_HEURISTIC) -> Admissibility:
-    """Validate ``goal`` (canonical frame, see ``goals.validate_goal``) and run the check.
+    """Validate ``goal`` (canonical frame, see ``canonical.validate_goal``) and run the check.
 
     Raises InputError for malformed input (duplicates, wrong size, disconnected, overlap with the
     chain); returns an ``Admissibility`` with a ``Refusal`` for a well-formed inadmissible goal.

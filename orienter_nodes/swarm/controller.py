@@ -42,7 +42,8 @@ from functools import lru_cache
 from typing import NamedTuple
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.swarm.admissibility import C11, check_admissible, goal_columns
+from orienter_nodes.swarm.admissibility import check_admissible, goal_columns
+from orienter_nodes.swarm.canonical import C11
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
 from orienter_nodes.swarm.lattice import Cell, direction_between, lattice_distance, neighbour
 from orienter_nodes.swarm.rules import (CCW, CW, arc_count, arc_end, has_contact,

@@ -22,7 +22,7 @@ from typing import Iterable
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.swarm.controller import Move
-from orienter_nodes.swarm.goals import MAX_LISTED, check_size
+from orienter_nodes.swarm.canonical import MAX_LISTED, check_size
 from orienter_nodes.swarm.lattice import DIRECTION_COUNT, N, OFFSETS, Cell, neighbour
 
 

@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.swarm.canonical import chain_cells, validate_goal
 from orienter_nodes.swarm.controller import goal_ordering, ModuleController
-from orienter_nodes.swarm.goals import chain_cells, validate_goal
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
 from orienter_nodes.swarm.lattice import Cell
 from orienter_nodes.swarm.world import STALL_ROUNDS, RoundReport, World

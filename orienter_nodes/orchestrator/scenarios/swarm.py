@@ -26,7 +26,8 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, run_action
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.orchestrator.supervisor import NodeSpec
-from orienter_nodes.swarm.goals import band_goal, chain_cells, default_goal
+from orienter_nodes.swarm.canonical import chain_cells
+from orienter_nodes.swarm.goals import band_goal, default_goal
 from orienter_nodes.swarm.render import ascii_frame, contact_sheet, moved_cells
 
 DESCRIPTION = 'hex-module swarm: straight chain to the goal shape, one ROS node per module'
