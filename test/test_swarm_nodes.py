@@ -15,13 +15,14 @@ import time
 
 import pytest
 
-from orienter_nodes.nodes.hex_common import cells_from_msg, cells_to_msg, replay_frames
+from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg
 from orienter_nodes.orchestrator.ros_client import call_service
 from orienter_nodes.orchestrator.scenarios.swarm import module_host_specs, reconfigure
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.swarm.canonical import chain_cells
 from orienter_nodes.swarm.goals import default_goal
 from orienter_nodes.swarm.placement import _rotate
+from orienter_nodes.swarm.run import replay_frames
 from orienter_nodes.swarm.simulate import simulate
 
 pytestmark = pytest.mark.ros

@@ -1,18 +1,14 @@
 """Node ``hex_module_<id>``: one hexagonal module, and the process that hosts many of them.
 
-A module knows only what the paper allows (hex.md 3.1, 3.8): n and the goal G (from the run's
-assignment), its own cell and its six contact sensors (from its sensing, every round, which also
-carries the round number).  It runs the core's ``swarm.controller.ModuleController`` and answers
-every round with one intent (move or stay).  Modules never message each other: a module
-subscribes only to the assignment and to its own sensing topic and publishes only intents.
-
-Interfaces of module ``<id>`` (relative names; QoS in brackets):
-
-* subscribes ``hex/assignment`` (SwarmAssignment) [reliable, transient local, depth 1]: a new run
-  id resets the module; it acknowledges with a round-0 intent.  A module whose id is not below
-  the run's n is not part of the run and stays silent.
-* subscribes ``hex/module_<id>/sensing`` (ModuleSensing) [reliable, volatile, depth 2].
-* publishes ``hex/intent`` (ModuleIntent) [reliable, transient local, depth 2].
+A module knows only what the paper allows: n and the goal G (Walter-Welch-Amato Sec. VI-A,
+assumption 1; from the run's assignment), its own cell and which neighbouring cells are
+occupied (Sec. IV-B; from its sensing, every round, which also carries the round number).  It
+runs the core's ``swarm.controller.ModuleController`` (our reading of Sec. VI) and answers every
+round with one intent (move or stay); a new run id on ``hex/assignment`` resets it, and it
+acknowledges with a round-0 intent (a module whose id is not below the run's n stays silent).
+Modules never message each other: a module subscribes only to the assignment and to its own
+sensing topic and publishes only intents.  Interfaces: the ``/hex/...`` rows of the README's
+interface table.
 
 Scale: module nodes are created without parameter services and without /rosout (their log lines
 still go to the process output), and all modules of a process share one executor, so that 100+
@@ -32,12 +28,12 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.utilities import remove_ros_args
 
-from orienter_interfaces.msg import HexCell, ModuleIntent, ModuleSensing, SwarmAssignment
+from orienter_interfaces.msg import ModuleIntent, ModuleSensing, SwarmAssignment
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, Param
-from orienter_nodes.nodes.hex_common import cells_from_msg
+from orienter_nodes.nodes.conversions import cells_from_msg, intent_to_msg
 from orienter_nodes.swarm.controller import DONE, goal_ordering, ModuleController
 
 #: Most module nodes one process may host (argument --count).
@@ -71,13 +67,8 @@ class HexModuleNode(Node):
             ModuleSensing, f'hex/module_{module_id}/sensing', self._on_sensing, qos.SWARM_SENSING)
 
     def _intent(self, round_number: int, move=None) -> None:
-        msg = ModuleIntent(run=self.run, round=round_number, module_id=self.module_id,
-                           move=move is not None,
-                           done=self.controller is not None and self.controller.phase == DONE)
-        if move is not None:
-            msg.direction = move.direction
-            msg.pivot = HexCell(x=move.pivot[0], y=move.pivot[1])
-        self.intent_pub.publish(msg)
+        done = self.controller is not None and self.controller.phase == DONE
+        self.intent_pub.publish(intent_to_msg(self.run, round_number, self.module_id, move, done))
 
     def _on_assignment(self, msg: SwarmAssignment) -> None:
         if msg.run == self.run:

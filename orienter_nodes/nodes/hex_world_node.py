@@ -1,68 +1,34 @@
-"""Node ``hex_world``: true occupancy of the hex lattice and the synchronous rounds (hex.md 1.3).
+"""Node ``hex_world``: true occupancy of the hex lattice and the synchronous rounds.
 
-Interfaces (relative names; QoS in brackets):
-
-* action ``hex/reconfigure`` (orienter_interfaces/action/Reconfigure): one run from the straight
-  chain to a goal; one run at a time (a second goal is rejected while one runs).
-* service ``hex/check_admissible`` (orienter_interfaces/srv/CheckAdmissible).
-* publishes ``hex/assignment`` (SwarmAssignment) [reliable, transient local, depth 1]: n, the
-  canonical goal and the heuristic of the run, all the global knowledge a module gets
-  (hex.md 3.1).
-* publishes ``hex/round`` (SwarmRound) [reliable, volatile, depth 10]: the round tick.
-* publishes ``hex/module_<id>/sensing`` (ModuleSensing) [reliable, volatile, depth 2], one topic
-  per module, so a module receives only its own cell and six contact sensors.
-* subscribes ``hex/intent`` (ModuleIntent) [reliable, transient local, depth max_modules]: every
-  module's intent for every round (module -> world only; modules never hear each other).
-
-Run protocol (ROS mirror of ``swarm.world``):
-
-1. The goal is normalised to the paper's placement and checked (``hex_common.prepare_goal``);
-   an inadmissible or malformed goal is refused (result ``success: false`` with the reason)
-   before anything is published, so no module moves.
-2. Handshake, round 0: the assignment is published; every module 0..n-1 answers with a round-0
-   intent (an acknowledgement) and its sensing topic must have a subscriber, within
-   ``assignment_timeout`` s; otherwise the run is aborted before any module moves.
-3. Round r = 1, 2, ...: the world publishes the tick and, on each module's topic, its sensing
-   for round r (start-of-round occupancy; for r = 1 this is sent right after the handshake, for
-   later rounds right after round r-1 is applied).  Every module answers with one intent for
-   round r.  The world waits for all n intents, or ``round_timeout`` s: a module without an intent
-   by then is declared unresponsive (its process died or hangs) - reported by id in the log and
-   in ``unresponsive_modules``, and the run is aborted, so nothing waits forever.  Then the legal
-   moves are applied by ``swarm.world.World.step`` (illegal ones rejected and counted as
-   violations, logged with their reason) and the feedback is sent.
-4. The run ends on completion (success), a stall (``stall_rounds`` idle rounds), the round limit,
-   a lost module, or a cancel.  The result lists every accepted move (user frame) for replay.
-
-The world keeps the run in the canonical frame of hex.md 2.1 (what the modules see); goal,
-substrate path, final cells and moves are mapped to the user's placement at the interface.  Every
-run starts again from the straight chain.  The round loop is an ``async`` action callback on the
-node's single-threaded executor: it sleeps only while waiting for intents, so a round costs the
-messages and nothing more.
+Interfaces: the ``/hex/...`` rows of the README's interface table; a run is described in the
+README's "Hex-module swarm".  Each ``hex/reconfigure`` goal is one ``swarm.run.ReconfigurationRun``
+(world, stopping rules, move log); this node gathers the modules' intents, asks the run to step,
+publishes sensing, ticks and feedback, and converts.  All of it happens in callbacks of the
+single-threaded executor; the action callback only awaits the end of its run.
 """
 
 from __future__ import annotations
 
 import random
 import time
+import traceback
 
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.node import Node
 from rclpy.task import Future
 
 from orienter_interfaces.action import Reconfigure
-from orienter_interfaces.msg import HexCell, ModuleIntent, ModuleSensing, SwarmAssignment, \
-    SwarmRound
+from orienter_interfaces.msg import ModuleIntent, ModuleSensing, SwarmAssignment, SwarmRound
 from orienter_interfaces.srv import CheckAdmissible
 
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
-from orienter_nodes.nodes.hex_common import cells_from_msg, cells_to_msg, GoalRefused, \
-    INVALID_REQUEST, prepare_goal
-from orienter_nodes.swarm.controller import Move
-from orienter_nodes.swarm.canonical import chain_cells
+from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg, check_response, \
+    move_from_intent, reconfigure_result, sensing_msg
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
-from orienter_nodes.swarm.simulate import default_round_limit
-from orienter_nodes.swarm.world import STALL_ROUNDS, World
+from orienter_nodes.swarm.placed_goal import GoalRefused, INVALID_REQUEST, prepare_goal
+from orienter_nodes.swarm.run import COMPLETE, ReconfigurationRun, RoundIntents
+from orienter_nodes.swarm.world import STALL_ROUNDS
 
 PARAMS = (
     Param('max_modules', 1000, 'Largest swarm (goal cells, chain cells) a request may use.',
@@ -88,7 +54,7 @@ PARAMS = (
           0, 100_000),
 )
 
-#: Period (s) of the timer that enforces the timeouts while a round is collected.
+#: Period (s) of the timer that enforces the timeouts while a round is gathered.
 WATCHDOG_PERIOD = 0.02
 
 
@@ -100,70 +66,56 @@ def _fail_check(response, message: str):
     return response
 
 
-class _Collect:
-    """The intents of one round of one run, and the future that resolves when they are in."""
+class _Session:
+    """One Reconfigure goal in progress: its run, the round being gathered, and its end."""
 
-    def __init__(self, run: int, round_number: int, n: int, timeout: float) -> None:
-        self.run = run
-        self.round = round_number
-        self.n = n
-        self.deadline = time.monotonic() + timeout
-        self.intents: dict[int, ModuleIntent] = {}
-        self.extra: list[ModuleIntent] = []
-        self.future = Future()
+    def __init__(self, run_id: int, goal_handle, run: ReconfigurationRun) -> None:
+        self.id, self.goal_handle, self.run = run_id, goal_handle, run
+        self.round: RoundIntents | None = None      # being gathered; round 0 = the handshake
+        self.started, self.logged_violations = time.monotonic(), 0
+        self.end = Future()                         # (success, message, unresponsive modules)
+
+    def finish(self, success: bool, message: str, unresponsive=()) -> None:
+        self.round = None
+        self.end.set_result((success, message, sorted(unresponsive)))
 
 
 class HexWorldNode(Node):
-    """Owns the occupancy, runs the rounds, checks goals (see the module docstring)."""
+    """Checks goals and runs one reconfiguration at a time (see the module docstring)."""
 
     def __init__(self, **kwargs) -> None:
         super().__init__('hex_world', **kwargs)
-        self.params = declare_parameters(self, PARAMS)
-        self.assignment_pub = self.create_publisher(SwarmAssignment, 'hex/assignment', qos.SWARM_ASSIGNMENT)
+        self.params = p = declare_parameters(self, PARAMS)
+        self.assignment_pub = self.create_publisher(SwarmAssignment, 'hex/assignment',
+                                                    qos.SWARM_ASSIGNMENT)
         self.tick_pub = self.create_publisher(SwarmRound, 'hex/round', qos.SWARM_TICK)
         self.sensing_pubs: dict[int, object] = {}
-        self.intent_sub = self.create_subscription(
-            ModuleIntent, 'hex/intent', self._on_intent, qos.swarm_intent(self.params['max_modules']))
+        self.intent_sub = self.create_subscription(ModuleIntent, 'hex/intent', self._on_intent,
+                                                   qos.swarm_intent(p['max_modules']))
         self.check_srv = self.create_service(CheckAdmissible, 'hex/check_admissible',
                                              self._on_check)
         self.action = ActionServer(self, Reconfigure, 'hex/reconfigure', self._execute,
-                                   goal_callback=self._on_goal, cancel_callback=self._on_cancel)
-        self.collect: _Collect | None = None
+                                   goal_callback=self._on_goal,
+                                   cancel_callback=lambda goal_handle: CancelResponse.ACCEPT)
+        self.session: _Session | None = None
         self.busy = False
         self.next_run = random.SystemRandom().randrange(1, 2 ** 31)
         self.watchdog = self.create_timer(WATCHDOG_PERIOD, self._on_watchdog)
         self.get_logger().info('hex_world ready: hex/reconfigure, hex/check_admissible')
 
-    # --- CheckAdmissible ------------------------------------------------------------------
+    def _prepare(self, request, n: int, admissible_only: bool = True):
+        heuristic = request.heuristic or self.params['default_heuristic']
+        return heuristic, prepare_goal(cells_from_msg(request.goal), cells_from_msg(request.chain),
+                                       n, heuristic, self.params['max_modules'], admissible_only)
 
     @guarded(_fail_check)
     def _on_check(self, request, response):
-        heuristic = request.heuristic or self.params['default_heuristic']
         try:
-            prepared = prepare_goal(cells_from_msg(request.goal), cells_from_msg(request.chain),
-                                    request.n, heuristic, self.params['max_modules'],
-                                    admissible_only=False)
+            heuristic, prepared = self._prepare(request, request.n, admissible_only=False)
         except GoalRefused as exc:
-            _fail_check(response, str(exc))
-            response.refusal_case = exc.case
+            _fail_check(response, str(exc)).refusal_case = exc.case
             return response
-        result = prepared.admissibility
-        response.success = True
-        response.admissible = result.admissible
-        if result.admissible:
-            response.substrate_path = cells_to_msg(prepared.substrate_path_user())
-            response.message = (f'admissible: substrate path of {len(result.path)} cells '
-                                f'(heuristic {heuristic})')
-        else:
-            refusal = result.refusal
-            response.message = refusal.message()
-            response.refusal_case = refusal.case
-            x, y = prepared.placement.to_user(refusal.cell)
-            response.refusal_cell = HexCell(x=x, y=y)
-            response.has_refusal_cell = True
-        return response
-
-    # --- Reconfigure ----------------------------------------------------------------------
+        return check_response(response, prepared, heuristic)
 
     def _on_goal(self, goal_request):
         if self.busy:
@@ -172,175 +124,120 @@ class HexWorldNode(Node):
         self.busy = True
         return GoalResponse.ACCEPT
 
-    def _on_cancel(self, goal_handle):
-        return CancelResponse.ACCEPT
-
-    def _sensing_pub(self, module_id: int):
-        pub = self.sensing_pubs.get(module_id)
-        if pub is None:
-            pub = self.create_publisher(ModuleSensing, f'hex/module_{module_id}/sensing',
-                                        qos.SWARM_SENSING)
-            self.sensing_pubs[module_id] = pub
-        return pub
-
-    def _on_intent(self, msg: ModuleIntent) -> None:
-        c = self.collect
-        if c is None or msg.run != c.run or msg.round != c.round:
-            return                                   # stale, early or from another run
-        if msg.module_id >= c.n or msg.module_id in c.intents:
-            c.extra.append(msg)                      # unknown module or second intent: a violation
-        else:
-            c.intents[msg.module_id] = msg
-            if len(c.intents) == c.n:
-                self._maybe_finish(c)
-
-    def _maybe_finish(self, c: _Collect) -> None:
-        if c.future.done():
-            return
-        if c.round == 0 and any(self.sensing_pubs[i].get_subscription_count() == 0
-                                for i in range(c.n)):
-            return                                   # handshake: wait for the subscriptions too
-        c.future.set_result(True)
-
-    def _on_watchdog(self) -> None:
-        c = self.collect
-        if c is None or c.future.done():
-            return
-        if len(c.intents) == c.n:
-            self._maybe_finish(c)
-        if not c.future.done() and time.monotonic() > c.deadline:
-            c.future.set_result(False)
-
-    async def _gather(self, run: int, round_number: int, n: int, timeout: float) -> _Collect:
-        c = _Collect(run, round_number, n, timeout)
-        self.collect = c
-        await c.future
-        self.collect = None
-        return c
-
-    def _publish_sensing(self, run: int, round_number: int, world: World, n: int) -> None:
-        for i in range(n):
-            (x, y), contacts = world.sensing(i)
-            self.sensing_pubs[i].publish(ModuleSensing(
-                run=run, round=round_number, cell=HexCell(x=x, y=y), contacts=contacts))
-
     async def _execute(self, goal_handle):
         try:
             return await self._run(goal_handle)
         finally:
-            self.collect = None
+            self.session = None
             self.busy = False
 
     async def _run(self, goal_handle):
         log = self.get_logger()
-        request = goal_handle.request
-        result = Reconfigure.Result()
-        heuristic = request.heuristic or self.params['default_heuristic']
         try:
-            prepared = prepare_goal(cells_from_msg(request.goal), cells_from_msg(request.chain),
-                                    0, heuristic, self.params['max_modules'])
+            heuristic, prepared = self._prepare(goal_handle.request, 0)
         except GoalRefused as exc:
             log.warning(f'refused reconfiguration goal before any module moved: {exc}')
-            result.message = f'refused: {exc}'
             goal_handle.abort()
-            return result
-        n, placement = prepared.n, prepared.placement
-        max_rounds = request.max_rounds or default_round_limit(n)
-        run = self.next_run
+            return Reconfigure.Result(message=f'refused: {exc}')
+        run = ReconfigurationRun(prepared.goal, goal_handle.request.max_rounds or None,
+                                 self.params['stall_rounds'], prepared.placement, log_moves=True)
+        s = self.session = _Session(self.next_run, goal_handle, run)
         self.next_run = self.next_run % (2 ** 32 - 1) + 1
-        world = World(dict(enumerate(chain_cells(n))), prepared.goal,
-                      self.params['stall_rounds'])
-        for i in range(n):
-            self._sensing_pub(i)
+        for i in range(len(self.sensing_pubs), run.n):               # ids 0.. have one each
+            self.sensing_pubs[i] = self.create_publisher(
+                ModuleSensing, f'hex/module_{i}/sensing', qos.SWARM_SENSING)
         self.assignment_pub.publish(SwarmAssignment(
-            run=run, n=n, goal=cells_to_msg(sorted(prepared.goal)), heuristic=heuristic))
-        log.info(f'run {run}: {n} modules, heuristic {heuristic}, substrate path '
+            run=s.id, n=run.n, goal=cells_to_msg(sorted(run.goal)), heuristic=heuristic))
+        log.info(f'run {s.id}: {run.n} modules, heuristic {heuristic}, substrate path '
                  f'{len(prepared.admissibility.path)} cells; waiting for the modules')
-        accepted: list[tuple[int, Move]] = []
-
-        def finish(success: bool, message: str, unresponsive=()):
-            result.success = success
-            result.message = message
-            result.rounds = world.round
-            result.moves = world.moves
-            result.violations = world.violations
-            result.stalls = int(world.stalled)
-            result.final_cells = cells_to_msg(placement.to_user(world.position[i])
-                                              for i in range(n))
-            result.unresponsive_modules = sorted(unresponsive)
-            log_moves = []
-            for r, move in accepted:
-                user = placement.move_to_user(move)
-                px, py = user.pivot
-                log_moves.append(ModuleIntent(run=run, round=r, module_id=move.module_id,
-                                              move=True, direction=user.direction,
-                                              pivot=HexCell(x=px, y=py)))
-            result.accepted_moves = log_moves
-            if success:
-                log.info(f'run {run}: {message}')
-                goal_handle.succeed()
-                return result
-            log.error(f'run {run}: {message}')
+        s.round = RoundIntents(0, run.n, self.params['assignment_timeout'])
+        success, message, unresponsive = await s.end
+        if success:
+            log.info(f'run {s.id}: {message}')
+            goal_handle.succeed()
+        else:
+            log.error(f'run {s.id}: {message}')
             if goal_handle.is_cancel_requested:
                 goal_handle.canceled()
             else:
                 goal_handle.abort()
-            return result
+        return reconfigure_result(s.id, run, success, message, unresponsive)
 
-        started = time.monotonic()
-        c = await self._gather(run, 0, n, self.params['assignment_timeout'])
-        missing = sorted(set(range(n)) - set(c.intents))
-        if missing:
-            return finish(False, f'modules {missing} did not acknowledge the assignment within '
-                          f'{self.params["assignment_timeout"]:g} s (parameter '
-                          'assignment_timeout; are their processes running?); no module moved',
-                          missing)
-        if not c.future.result():
-            return finish(False, 'not every module subscribed to its sensing topic within '
-                          f'{self.params["assignment_timeout"]:g} s; no module moved')
-        log.info(f'run {run}: all {n} modules ready after {time.monotonic() - started:.2f} s')
-        self._publish_sensing(run, 1, world, n)
-        logged = 0
-        while True:
-            r = world.round + 1
-            self.tick_pub.publish(SwarmRound(run=run, round=r, n=n, moves=world.moves,
-                                             violations=world.violations))
-            c = await self._gather(run, r, n, self.params['round_timeout'])
-            missing = sorted(set(range(n)) - set(c.intents))
-            if missing:
-                return finish(False, f'module(s) {missing} stopped answering: no intent for '
-                              f'round {r} within {self.params["round_timeout"]:g} s (parameter '
-                              'round_timeout); run aborted', missing)
-            moves = [Move(m.module_id, m.direction, (m.pivot.x, m.pivot.y))
-                     for m in list(c.intents.values()) + c.extra if m.move]
-            report = world.step(moves)
-            accepted.extend((r, m) for m in report.accepted)
-            for v in report.rejected:
-                if logged < self.params['max_logged_violations']:
-                    log.warning(f'run {run} round {r}: rejected move of module '
-                                f'{v.move.module_id}: {v.reason}')
-                    logged += 1
-            done = sum(1 for m in c.intents.values() if m.done)
-            if r % self.params['feedback_every'] == 0 or report.complete:
-                goal_handle.publish_feedback(Reconfigure.Feedback(
-                    round=r, moves=world.moves, violations=world.violations,
-                    modules_done=done))
-            every = self.params['log_every']
-            if every and r % every == 0:
-                log.info(f'run {run} round {r}: {world.moves} moves, {world.violations} '
-                         f'violations, {world.on_goal}/{n} goal cells filled')
-            elapsed = time.monotonic() - started
-            if report.complete:
-                return finish(True, f'goal reached in {r} rounds, {world.moves} moves, '
-                              f'{world.violations} violations ({elapsed:.2f} s)')
-            if report.stalled:
-                return finish(False, f'stalled: no move for {world.idle_streak} rounds at round '
-                              f'{r} ({world.on_goal}/{n} goal cells filled)')
-            if r >= max_rounds:
-                return finish(False, f'round limit {max_rounds} reached before the goal')
-            if goal_handle.is_cancel_requested:
-                return finish(False, f'canceled at round {r}')
-            self._publish_sensing(run, r + 1, world, n)
+    def _on_intent(self, msg: ModuleIntent) -> None:
+        s = self.session
+        if s is not None and s.round is not None and (msg.run, msg.round) == (s.id, s.round.round):
+            s.round.add(msg.module_id, msg)          # anything else is stale, early or foreign
+            self._on_watchdog()
+
+    def _on_watchdog(self) -> None:
+        """End the round being gathered once it is complete (round 0: and every module's sensing
+        topic has its subscriber) or overdue."""
+        s = self.session
+        if s is None or s.round is None:
+            return
+        ready = s.round.complete and (s.round.round > 0 or all(
+            self.sensing_pubs[i].get_subscription_count() > 0 for i in range(s.run.n)))
+        if not ready and not s.round.overdue():
+            return
+        try:
+            self._end_round(s, ready)
+        except Exception as exc:  # noqa: B902 - a node must never die on one run
+            self.get_logger().error(f'run {s.id}: internal error: {exc}\n{traceback.format_exc()}')
+            if not s.end.done():
+                s.finish(False, f'internal error: {type(exc).__name__}: {exc}')
+
+    def _end_round(self, s: _Session, ready: bool) -> None:
+        number, missing = s.round.round, s.round.missing()
+        timeout = self.params['assignment_timeout']
+        if number == 0 and missing:
+            s.finish(False, f'modules {missing} did not acknowledge the assignment within '
+                     f'{timeout:g} s (parameter assignment_timeout; are their processes '
+                     'running?); no module moved', missing)
+        elif number == 0 and not ready:
+            s.finish(False, 'not every module subscribed to its sensing topic within '
+                     f'{timeout:g} s; no module moved')
+        elif missing:
+            s.finish(False, f'module(s) {missing} stopped answering: no intent for round '
+                     f'{number} within {self.params["round_timeout"]:g} s (parameter '
+                     'round_timeout); run aborted', missing)
+        elif number == 0:
+            self.get_logger().info(f'run {s.id}: all {s.run.n} modules ready after '
+                                   f'{time.monotonic() - s.started:.2f} s')
+            self._start_round(s)
+        else:
+            self._step(s, s.round)
+
+    def _step(self, s: _Session, gathered: RoundIntents) -> None:
+        run, world, log, p = s.run, s.run.world, self.get_logger(), self.params
+        report = run.step({i: move_from_intent(m) for i, m in gathered.intents.items()},
+                          [m for m in map(move_from_intent, gathered.extra) if m is not None])
+        r = report.round
+        for v in report.rejected[:p['max_logged_violations'] - s.logged_violations]:
+            log.warning(f'run {s.id} round {r}: rejected move of module {v.move.module_id}: '
+                        f'{v.reason}')
+            s.logged_violations += 1
+        if r % p['feedback_every'] == 0 or report.complete:
+            s.goal_handle.publish_feedback(Reconfigure.Feedback(
+                round=r, moves=world.moves, violations=world.violations,
+                modules_done=sum(1 for m in gathered.intents.values() if m.done)))
+        if p['log_every'] and r % p['log_every'] == 0:
+            log.info(f'run {s.id} round {r}: {world.moves} moves, {world.violations} violations, '
+                     f'{world.on_goal}/{run.n} goal cells filled')
+        if run.outcome is not None:
+            s.finish(run.outcome == COMPLETE, run.message(time.monotonic() - s.started))
+        elif s.goal_handle.is_cancel_requested:
+            s.finish(False, f'canceled at round {r}')
+        else:
+            self._start_round(s)
+
+    def _start_round(self, s: _Session) -> None:
+        """Send every module its sensing for the next round and the tick; gather the intents."""
+        run, r = s.run, s.run.round + 1
+        for i in range(run.n):
+            self.sensing_pubs[i].publish(sensing_msg(s.id, r, *run.sensing(i)))
+        self.tick_pub.publish(SwarmRound(run=s.id, round=r, n=run.n, moves=run.world.moves,
+                                         violations=run.world.violations))
+        s.round = RoundIntents(r, run.n, self.params['round_timeout'])
 
 
 def main(args=None) -> int:

@@ -1,8 +1,16 @@
-"""Hexagonal metamorphic-robot swarm core (hex.md; seed 001, Walter, Welch & Amato).
+"""Hexagonal metamorphic-robot swarm core (Walter, Welch & Amato, *Distributed reconfiguration of
+hexagonal metamorphic robots*).
 
 ROS-free: a straight chain of hexagonal modules reshapes itself into an admissible goal, each
 module deciding alone from its own cell, the goal, n, the round number and six contact sensors.
-Modules: ``lattice`` (1.1), ``rules`` (1.3), ``admissibility`` (2.4-2.7), ``heuristics``
-(4, Section VII design), ``controller`` (3.2-3.8), ``world`` (1.3 enforcement), ``goals``,
-``placement`` (2.1), ``simulate`` and ``render``.
+Modules, bottom up:
+
+* ``lattice`` (Sec. IV-A) and ``rules`` (the movement rules of Sec. IV-B);
+* ``canonical``: the frame of Sec. V-A and goal validation in it; ``heuristics``: this project's
+  Find Path heuristics; ``admissibility`` (Sec. V-B); ``goals``: goal generators;
+* ``controller``: one module's program (our reading of Sec. VI); ``world``: occupancy and the
+  enforcement of Sec. IV-B; ``placement``: any placement onto the frame of Sec. V-A;
+* ``run``: one reconfiguration run (stepping, stopping rules, move log), driven by ``simulate``
+  in process and by the ROS ``hex_world`` node; ``placed_goal``: a caller's goal made ready for a
+  run or refused; ``render``: ASCII frames and contact sheets.
 """

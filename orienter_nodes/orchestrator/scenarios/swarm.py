@@ -23,12 +23,14 @@ import time
 import yaml
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg
 from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, run_action
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.swarm.canonical import chain_cells
 from orienter_nodes.swarm.goals import band_goal, default_goal
 from orienter_nodes.swarm.render import ascii_frame, contact_sheet, moved_cells
+from orienter_nodes.swarm.run import replay_frames
 
 DESCRIPTION = 'hex-module swarm: straight chain to the goal shape, one ROS node per module'
 DEFAULTS = {'config': 'config/swarm.yaml', 'goal': 'default', 'n': 12, 'seed': 6,
@@ -87,7 +89,6 @@ def module_host_specs(n: int, processes: int, prefix: str = 'hex_modules') -> li
 
 def _check(ctx, goal, heuristic):
     from orienter_interfaces.srv import CheckAdmissible
-    from orienter_nodes.nodes.hex_common import cells_to_msg
     client = ctx.node.create_client(CheckAdmissible, CHECK_SERVICE)
     try:
         return call_service(ctx.node, client, CheckAdmissible.Request(
@@ -100,7 +101,6 @@ def reconfigure(node, goal, heuristic: str, timeout: float, on_feedback=None):
     """Send one Reconfigure goal (canonical chain); returns (accepted, result)."""
     from rclpy.action import ActionClient
     from orienter_interfaces.action import Reconfigure
-    from orienter_nodes.nodes.hex_common import cells_to_msg
     client = ActionClient(node, Reconfigure, RECONFIGURE_ACTION)
     try:
         return run_action(node, client, Reconfigure.Goal(goal=cells_to_msg(goal),
@@ -116,7 +116,6 @@ def _ascii_picks(rounds: int, count: int) -> list[int]:
 
 
 def run(ctx: ScenarioContext) -> ScenarioResult:
-    from orienter_nodes.nodes.hex_common import cells_from_msg, replay_frames
     try:
         cfg = settings(ctx)
         goal = goal_cells(cfg)

@@ -1,25 +1,23 @@
-"""Shared by ``hex_world``, ``hex_module``, the swarm scenario and bench: goals in, cells out.
+"""A goal as a caller gives it, in any placement, made ready for a run or refused.
 
-* ``prepare_goal``: a goal in any placement -> the canonical frame of hex.md 2.1 through
-  ``swarm.placement.normalise``, validated (``swarm.goals.validate_goal``) and checked
-  (``swarm.admissibility.check_admissible``), or ``GoalRefused`` naming the case.
-* ``replay_frames``: rebuild every round's cells from the chain and the accepted-move log of a
-  ``Reconfigure`` result (how clients render the rounds).
-* Message conversions ``cells_from_msg`` / ``cells_to_msg`` (``orienter_interfaces/HexCell``).
-
-Everything but the two conversions is ROS-free.
+``prepare_goal`` maps the goal and the chain onto the canonical frame (``canonical``;
+Walter-Welch-Amato Sec. V-A, WLOG assumptions) through ``placement.normalise``, validates it
+(``canonical.validate_goal``) and checks it (``admissibility.check_admissible``, Sec. V-B), or
+raises ``GoalRefused`` naming the case: one of the admissibility cases, or INVALID_REQUEST,
+INVALID_GOAL, PLACEMENT.  A ``PreparedGoal`` keeps the placement that maps the run back to the
+caller's frame.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable, Sequence
+from typing import Iterable
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.swarm.admissibility import Admissibility, check_admissible
 from orienter_nodes.swarm.canonical import MAX_LISTED, chain_cells, check_size, validate_goal
 from orienter_nodes.swarm.heuristics import get_heuristic
-from orienter_nodes.swarm.lattice import Cell, neighbour
+from orienter_nodes.swarm.lattice import Cell
 from orienter_nodes.swarm.placement import Placement, normalise
 
 #: Refusal cases that are not admissibility cases (CheckAdmissible.srv ``refusal_case``).
@@ -39,7 +37,7 @@ class GoalRefused(InputError):
 
 @dataclass(frozen=True)
 class PreparedGoal:
-    """An admissible goal in the canonical frame and the placement that maps it back."""
+    """A checked goal in the canonical frame and the placement that maps it back."""
 
     placement: Placement
     goal: frozenset[Cell]
@@ -49,6 +47,11 @@ class PreparedGoal:
     def substrate_path_user(self) -> tuple[Cell, ...]:
         """The H path c10, c11, p... in the user frame."""
         return tuple(self.placement.to_user(c) for c in self.admissibility.path)
+
+    def refusal_cell_user(self) -> Cell | None:
+        """Where the check refused the goal, in the user frame; None for an admissible goal."""
+        refusal = self.admissibility.refusal
+        return None if refusal is None else self.placement.to_user(refusal.cell)
 
 
 def _cells(items: Iterable, what: str) -> list[Cell]:
@@ -108,37 +111,3 @@ def prepare_goal(goal: Iterable, chain: Iterable = (), n: int = 0, heuristic: st
         refusal = result.refusal
         raise GoalRefused(refusal.case, refusal.message(), placement.to_user(refusal.cell))
     return PreparedGoal(placement, cells, n, result)
-
-
-def replay_frames(start: Sequence[Cell], moves: Iterable[tuple[int, int, int]],
-                  rounds: int) -> list[tuple[Cell, ...]]:
-    """Cells after every round 0..rounds from the start cells and (round, module_id, direction).
-
-    ``moves`` must be in round order (as ``Reconfigure`` returns them).
-    """
-    cells = list(start)
-    frames = [tuple(cells)]
-    pending = iter(sorted(moves, key=lambda m: m[0]))
-    move = next(pending, None)
-    for r in range(1, rounds + 1):
-        while move is not None and move[0] == r:
-            _, module_id, direction = move
-            if not 0 <= module_id < len(cells):
-                raise InputError(f'move of unknown module {module_id} in round {r}')
-            cells[module_id] = neighbour(cells[module_id], direction)
-            move = next(pending, None)
-        frames.append(tuple(cells))
-    if move is not None:
-        raise InputError(f'a move is logged for round {move[0]}, after the last round {rounds}')
-    return frames
-
-
-def cells_from_msg(cells) -> list[Cell]:
-    """``HexCell[]`` -> list of (x, y)."""
-    return [(int(c.x), int(c.y)) for c in cells]
-
-
-def cells_to_msg(cells: Iterable[Cell]) -> list:
-    """(x, y) pairs -> ``HexCell[]``."""
-    from orienter_interfaces.msg import HexCell
-    return [HexCell(x=int(x), y=int(y)) for x, y in cells]
