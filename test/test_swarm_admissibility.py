@@ -1,4 +1,5 @@
-"""Admissibility (hex.md 2, 6): worked examples, Theorems 1-2 against brute force, refusals."""
+"""Admissibility (Walter-Welch-Amato Sec. V): worked examples, Theorems 1-2 against brute force,
+refusals."""
 
 import random
 
@@ -25,7 +26,7 @@ EX7 = sorted(set(EX6) - {(2, -1)} | {(1, -2)})
      [(1, -1), (2, -1), (3, -2), (4, -2), (5, -3)]),
     ([(0, 0), (0, -1), (1, -1), (1, -2), (2, -2), (2, -3)], [(1, -1), (2, -2)]),
 ])
-def test_worked_example_paths_hex_md_6(goal, path):
+def test_worked_example_paths(goal, path):
     result = check_admissible(goal)
     assert result.admissible and list(result.substrate) == path
     assert result.path[:2] == (C10, C11)

@@ -1,4 +1,4 @@
-"""Lattice distance, neighbours and the movement rule (hex.md 1.1, 1.3, 6)."""
+"""Lattice distance, neighbours and the movement rules (Walter-Welch-Amato Sec. IV)."""
 
 from collections import deque
 
@@ -17,7 +17,7 @@ cells = st.tuples(coord, coord)
 
 @pytest.mark.parametrize('c2, expected', [((1, 1), 2), ((1, -1), 1), ((3, 0), 3),
                                           ((-1, 2), 2), ((0, 0), 0)])
-def test_lattice_distance_oracles_hex_md_6(c2, expected):
+def test_lattice_distance_oracles(c2, expected):
     assert lattice_distance((0, 0), c2) == expected
 
 
@@ -65,7 +65,7 @@ def test_compass_directions_and_cartesian_embedding():
 
 
 @pytest.mark.parametrize('k', range(6))
-def test_cw_and_ccw_swept_cells_hex_md_1_3(k):
+def test_cw_and_ccw_swept_cells(k):
     assert swept_directions(k, CW) == ((k + 1) % 6, (k + 2) % 6)
     assert swept_directions(k, CCW) == ((k - 1) % 6, (k - 2) % 6)
     m = (5, 5)
@@ -87,7 +87,7 @@ def test_top_of_chain_moves_cw_to_se_needing_ne_empty():
     assert static_violation(chain - {(0, 3)}, top, SE, (0, 3)) is not None
 
 
-def test_contacts_arcs_and_trapped_examples_hex_md_1_3():
+def test_contacts_arcs_and_trapped_examples():
     def mask(ks):
         return sum(1 << k for k in ks)
     occupied = {neighbour((0, 0), k) for k in (0, 1, 4)}

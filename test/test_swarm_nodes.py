@@ -1,6 +1,6 @@
-"""Integration: hex_world and module host processes over DDS (issue 6, ROS layer).
+"""Integration: hex_world and module host processes over DDS.
 
-* a 12-module goal (hex.md 6 #9) is reached by real module nodes in 2 processes: 0 violations,
+* the 12-module default goal is reached by real module nodes in 2 processes: 0 violations,
   final cells equal the goal, and the replayed move log matches the core simulation's totals;
 * a rotated placement of the same goal is normalised and the final cells come back in the user's
   frame;
@@ -93,7 +93,7 @@ def test_inadmissible_goal_refused_before_any_module_moves(ros_node, swarm):
     from orienter_interfaces.msg import SwarmRound
     ticks = []
     sub = ros_node.create_subscription(SwarmRound, '/hex/round', ticks.append, 10)
-    ne_chain = [(k, 0) for k in range(N)]          # hex.md 6 #5: inadmissible (Case 1 at c10)
+    ne_chain = [(k, 0) for k in range(N)]          # inadmissible (Case 1 at c10)
     accepted, result = reconfigure(ros_node, ne_chain, '', 30.0)
     end = time.monotonic() + 0.5
     while time.monotonic() < end:

@@ -1,4 +1,4 @@
-"""Placement normalisation by a lattice symmetry (hex.md 2.1) and mapping back."""
+"""Placement normalisation by a lattice symmetry (Walter-Welch-Amato Sec. V-A) and mapping back."""
 
 import random
 

@@ -1,4 +1,5 @@
-"""Core reconfiguration (hex.md 3, 6): zero violations, zero stalls, refusals before moving."""
+"""Core reconfiguration (Walter-Welch-Amato Sec. VI): zero violations, zero stalls, refusals
+before moving."""
 
 import random
 
@@ -9,7 +10,7 @@ from orienter_nodes.swarm.admissibility import check_admissible
 from orienter_nodes.swarm.controller import (CCW, CW, InadmissibleGoal, ModuleController, Move,
                                              goal_ordering, module_plan)
 from orienter_nodes.swarm.canonical import chain_cells
-from orienter_nodes.swarm.goals import default_goal, random_goal
+from orienter_nodes.swarm.goals import band_goal, default_goal, random_goal
 from orienter_nodes.swarm.heuristics import HEURISTICS
 from orienter_nodes.swarm.lattice import SE, SW
 from orienter_nodes.swarm.render import ascii_frame, contact_sheet
@@ -33,8 +34,9 @@ def _assert_clean(result):
     ([(0, 0), (1, -1), (2, -1), (2, -2), (3, -1), (3, -2), (4, -1)], 25, 37),
     (list(default_goal()), 37, 102),
 ])
-def test_worked_examples_reach_the_goal_with_the_digest_regression_counts(goal, rounds, moves):
-    """hex.md 6 [S] regression values (the digest's timing conventions, not the paper's)."""
+def test_worked_examples_reach_the_goal_with_the_regression_counts(goal, rounds, moves):
+    """Regression values of an independent reconstruction of Sec. VI with the same timing
+    conventions (free at the start of a round, first move after the delay), not the paper's."""
     result = simulate(goal, record=True)
     _assert_clean(result)
     assert sorted(result.frames[-1]) == sorted(goal)
@@ -151,13 +153,13 @@ def test_rendering_ascii_and_contact_sheet(tmp_path):
 
 
 def test_large_band_goal_reconfigures_cleanly():
-    from orienter_nodes.swarm.goals import band_goal
     goal = band_goal(150, random.Random(4))
     _assert_clean(simulate(goal))
 
 
 def test_the_checks_can_fail_one_unidirectional_ablation(monkeypatch):
-    """hex.md 4.3: with delay 1 instead of 2 the world sees violations or stalls."""
+    """With delay 1 instead of 2 (1-unidirectional, Sec. VI-B pattern 3) the world sees
+    violations or stalls: the two empty cells between movers are needed."""
     import orienter_nodes.swarm.controller as controller
     monkeypatch.setattr(controller, 'UNIDIRECTIONAL_DELAY', 1)
     rng = random.Random(7)

@@ -1,15 +1,18 @@
-"""Centralized admissibility check: Direct Edges, IsAdmissible, Find Path (hex.md 2.2-2.7).
+"""Centralized admissibility check (Walter-Welch-Amato Sec. V-B): Direct Edges, IsAdmissible,
+Find Path.
 
-Frame (hex.md 2.1): the chain I is (0,0)..(0,n-1), c11 = (0,0) is the only cell shared with the
-goal G and c10 = (0,1).  Columns C_1..C_m of the seed are the goal cells with x = 0..m-1; within
-a column c_(i,1) is the northernmost cell.
+Frame (``canonical``, Sec. V-A): the chain I is (0,0)..(0,n-1), c11 = (0,0) is the only cell
+shared with the goal G and c10 = (0,1).  Columns C_1..C_m of the paper are the goal cells with
+x = 0..m-1; within a column c_(i,1) is the northernmost cell.
 
-* Condition 1 (Section V-B): every column must be contiguous (checked in this fixed frame; the
-  seed's re-orientation of I is the job of ``placement``).
-* Direct Edges (Fig. 8, hex.md 2.5) builds the directed graph H east to west, with line 7 read as
-  x := j-1 and c10 treated as a north-section node of C_1.
-* IsAdmissible (Fig. 9/10, hex.md 2.6) with the label geometry of the hex.md 2.6 table.
-* Find Path (Fig. 11, hex.md 2.7); the remove set applied at line 8 is the one of the tail of the
+* Condition 1 (Sec. V-B): every column must be contiguous (checked in this fixed frame; the
+  paper's re-orientation of I is the job of ``placement``).
+* Direct Edges (Fig. 8) builds the directed graph H east to west, with line 7 read as x := j-1
+  (otherwise line 31 would give the first central cell an S edge, against Observation 3) and c10
+  treated as a north-section node of C_1.
+* IsAdmissible (Fig. 9) with the label geometry of the lost Fig. 10 as we read it from the
+  proofs of Lemma 1 and Theorem 2 (``_LABELS``).
+* Find Path (Fig. 11); the remove set applied at line 8 is the one of the tail of the
   vertical edge (Lemma 2), and the NE/SE choice is made by a named heuristic.
 
 A refusal says which case rejected the goal and at which cell (``Refusal``).
@@ -24,7 +27,7 @@ from orienter_nodes.swarm.canonical import C10, C11, validate_goal
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC, ChoiceContext, get_heuristic
 from orienter_nodes.swarm.lattice import N, NE, S, SE, Cell, direction_between
 
-#: Offsets of the IsAdmissible labels from the tail u of a candidate vertical edge (hex.md 2.6).
+#: Offsets of the IsAdmissible labels from the tail u of a candidate vertical edge (Fig. 10).
 #: Key = direction of the candidate edge; 'q_edge' = direction of Q's edge that triggers Case 2/3.
 _LABELS = {
     N: {'A': (1, 1), 'P': (2, 1), 'B': (2, 0), 'Q': (3, 0), 'C': (3, -1),
@@ -32,7 +35,7 @@ _LABELS = {
     S: {'A': (1, -2), 'P': (2, -3), 'B': (2, -2), 'Q': (3, -3), 'C': (3, -2),
         'xyz': ((1, -1), (2, -1), (3, -1)), 'q_edge': N},
 }
-#: Definition 3: the x, y, z diagonal of the head c_i of a north / south segment (hex.md 2.3).
+#: Definition 3: the x, y, z diagonal of the head c_i of a north / south segment (Fig. 5).
 _XYZ_OF_HEAD = {N: ((1, -1), (2, -2), (3, -3)), S: ((1, 0), (2, 0), (3, 0))}
 #: Definition 3 looks this many segments past a vertical segment for an opposite one.
 OPPOSITE_SEGMENT_GAP = 3
@@ -75,7 +78,7 @@ class Admissibility:
 
     @property
     def substrate(self) -> tuple[Cell, ...]:
-        """The substrate-path list p of hex.md 3.2 (c10 and c11 excluded)."""
+        """The substrate-path list p of Sec. VI-A (c10 and c11 excluded)."""
         return self.path[2:]
 
 
@@ -99,7 +102,7 @@ def goal_columns(goal: frozenset[Cell]) -> dict[int, tuple[int, int]] | Refusal:
 
 @dataclass
 class SubstrateGraph:
-    """The directed graph H of hex.md 2.4 after Direct Edges."""
+    """The directed graph H of Sec. V-B after Direct Edges."""
 
     goal: frozenset[Cell]
     columns: dict[int, tuple[int, int]]
@@ -125,7 +128,7 @@ class SubstrateGraph:
     def is_admissible(self, direction: int, tail: Cell) -> bool:
         """IsAdmissible(d, i, j) of Fig. 9 for the candidate edge from ``tail`` in ``direction``.
 
-        ``direction`` N is the seed's d = s (a south-section cell), S is d = n.  Case 1 and
+        ``direction`` N is the paper's d = s (a south-section cell), S is d = n.  Case 1 and
         Case 2 record a ``Refusal``; Case 3 stores P in the remove set of the tail.
         """
         labels = _LABELS[direction]
@@ -150,7 +153,7 @@ class SubstrateGraph:
 
 
 def direct_edges(goal: frozenset[Cell], columns: dict[int, tuple[int, int]]) -> SubstrateGraph:
-    """Algorithm Direct Edges (Fig. 8, hex.md 2.5) over contiguous columns."""
+    """Algorithm Direct Edges (Sec. V-B, Fig. 8) over contiguous columns."""
     graph = SubstrateGraph(goal, columns)
     m = graph.last_column
     for cell in goal:
@@ -177,7 +180,7 @@ def direct_edges(goal: frozenset[Cell], columns: dict[int, tuple[int, int]]) -> 
             cell = (x, y)
             if onpath.get((x, y - 1)) and graph.is_admissible(S, cell):
                 graph.direct(cell, S)
-    # c10 is a north-section node of C_1 (hex.md 2.5, implementation notes).
+    # c10 is a north-section node of C_1: the column loop never reaches it, Find Path starts at it.
     if onpath.get(C11) and graph.is_admissible(S, C10):
         graph.direct(C10, S)
     return graph
@@ -195,7 +198,7 @@ def _unmarked_refusal(graph: SubstrateGraph) -> Refusal:
 
 
 def find_path(graph: SubstrateGraph, heuristic: str = DEFAULT_HEURISTIC) -> Admissibility:
-    """Algorithm Find Path (Fig. 11, hex.md 2.7) on a graph built by ``direct_edges``."""
+    """Algorithm Find Path (Sec. V-B, Fig. 11) on a graph built by ``direct_edges``."""
     choose = get_heuristic(heuristic)
     if not graph.onpath.get(C10):
         return Admissibility(False, refusal=_unmarked_refusal(graph))
@@ -256,7 +259,7 @@ def check_admissible(goal, n: int | None = None,
 
 
 def definition3_violation(path, goal, n: int) -> str | None:
-    """Check Definitions 1 and 3 (hex.md 2.3) for an H path c10, c11, ... ; None if admissible.
+    """Check Definitions 1 and 3 (Sec. V-A) for an H path c10, c11, ... ; None if admissible.
 
     The chain cells (0, n-1)..(0, 2) are prepended so the path begins with I from north to south.
     Vertical segments need their x, y, z cells free of goal cells and no opposite vertical segment

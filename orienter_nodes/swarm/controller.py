@@ -1,34 +1,36 @@
-"""Per-module controller: a pure state machine (hex.md 3.2-3.8, seed Section VI).
+"""Per-module controller: a pure state machine (our reading of Walter-Welch-Amato Sec. VI).
 
 Inputs, and the only ones, every round: the round number r (1, 2, ...), the module's own cell
 and its six contact sensors (a 6-bit mask, bit k = neighbour in direction k occupied, see
 ``rules``); at construction: the module id (only used to label its moves), its initial cell,
 the goal G, n and the substrate-path heuristic name (every module must use the same one).
 Output: ``Move(module_id, direction, pivot)`` or None (stay).  All cells are in the canonical
-frame of hex.md 2.1 (``placement`` maps a user placement onto it).
+frame of Sec. V-A (``canonical``; ``placement`` maps a user placement onto it).
 
-Initial computation (3.2-3.3): the goal ordering (substrate list p, north list, south list) from
-Direct Edges + Find Path; position = n - LD(cell, c11), so the northernmost module is position 1
-and the module in c11 (position n) never moves.  Goal, rotation sense and delay (3.6, 3.8):
+Initial computation (Sec. VI-A, VI-B): the goal ordering (substrate list p, north list, south
+list) from Direct Edges + Find Path; position = n - LD(cell, c11), so the northernmost module is
+position 1 and the module in c11 (position n) never moves.  Goal, rotation sense and delay
+(Sec. VI-B, the reconfiguration procedure and the lost Fig. 19):
 
 * positions 1..|p|: p[position], CW, 2-unidirectional (delay 2; position 1 delay 0);
 * then q = position - |p| with k = min(|N|, |S|): for q <= 2k the (1,0)-bidirectional pattern
   alternates, odd q -> next south cell CCW with delay 0, even q -> next north cell CW with
-  delay 1.  The seed lost which side goes first (hex.md 3.3); we start CCW (south) because the
-  previous mover was CW, the choice hex.md 3.3 calls more natural;
+  delay 1.  Which side goes first is lost with Fig. 19 in the copy this project works from; we
+  start CCW (south) because the previous mover was CW;
 * the remaining modules go to the longer list, 2-unidirectional (delay 2), CW for north, CCW
   for south.
 
-Each round (3.5, 3.8).  **Design choices filling the lost Fig. 18 (hex.md 3.5):**
+Each round (Sec. VI-B).  **Design choices filling the lost Fig. 18 (contact patterns):**
 
 * *free* = the contacts form exactly one contiguous arc, tested at the start of a round; a module
   free in round r with delay d first tries to move in round r + d (so k-unidirectional leaves k
-  empty cells between movers, hex.md 3.4).  A mid-chain module (N and S contacts) and the module
-  just below a departing one (S plus NE/NW) are therefore "other", not free;
+  empty cells between movers: the paper's two empty cells, Sec. V-A).  A mid-chain module (N and
+  S contacts) and the module just below a departing one (S plus NE/NW) are therefore "other",
+  not free;
 * a moving module wall-follows: CW pivots on the counter-clockwise-most end of the contact arc
   that holds its previous pivot, CCW on the clockwise-most end (its first move uses its single
   arc); it rotates when the sensors show C1 and C2 empty, otherwise it stays that round;
-* stopping rule (end of Section VI-B): in its goal cell a module stops and never moves again.
+* stopping rule (end of Sec. VI-B): in its goal cell a module stops and never moves again.
 
 ``polls_every_round`` tells a driver whether the controller's answer can change while its
 inputs other than the round number stay the same (a waiting or finished module only reacts to a
@@ -49,7 +51,7 @@ from orienter_nodes.swarm.lattice import Cell, direction_between, lattice_distan
 from orienter_nodes.swarm.rules import (CCW, CW, arc_count, arc_end, has_contact,
                                         swept_directions)
 
-#: Delays of the rotation/delay patterns (hex.md 3.4): 2-unidirectional, (1,0)-bidirectional.
+#: Delays of the rotation/delay patterns of Sec. VI-B: 2-unidirectional, (1,0)-bidirectional.
 UNIDIRECTIONAL_DELAY = 2
 BIDIRECTIONAL_CW_DELAY = 1
 BIDIRECTIONAL_CCW_DELAY = 0
@@ -76,7 +78,7 @@ class InadmissibleGoal(InputError):
 
 @dataclass(frozen=True)
 class GoalOrdering:
-    """The three goal lists of hex.md 3.2; |path| + |north| + |south| + 1 = n."""
+    """The three goal lists of Sec. VI-A; |path| + |north| + |south| + 1 = n."""
 
     path: tuple[Cell, ...]
     north: tuple[Cell, ...]
@@ -85,7 +87,7 @@ class GoalOrdering:
 
 @dataclass(frozen=True)
 class ModulePlan:
-    """What a module computes initially (hex.md 3.3): its target, sense and delay."""
+    """What a module computes initially (Sec. VI-B): its target, sense and delay."""
 
     position: int
     target: Cell
@@ -95,7 +97,7 @@ class ModulePlan:
 
 @lru_cache(maxsize=16)
 def goal_ordering(goal: frozenset[Cell], heuristic: str = DEFAULT_HEURISTIC) -> GoalOrdering:
-    """Compute p, the north list and the south list (hex.md 3.2) or raise InadmissibleGoal.
+    """Compute p, the north list and the south list (Sec. VI-A) or raise InadmissibleGoal.
 
     Deterministic and pure, so it is cached: modules sharing a process share the computation.
     """
@@ -116,7 +118,7 @@ def goal_ordering(goal: frozenset[Cell], heuristic: str = DEFAULT_HEURISTIC) -> 
 
 
 def module_plan(position: int, ordering: GoalOrdering, n: int) -> ModulePlan:
-    """Target, rotation sense and delay of the module in ``position`` (hex.md 3.3, 3.6, 3.8)."""
+    """Target, rotation sense and delay of the module in ``position`` (Sec. VI-B)."""
     if not 1 <= position <= n:
         raise InputError(f'position {position} is outside 1..{n}')
     if position == n:

@@ -1,11 +1,12 @@
-"""Placement normalisation by a lattice symmetry (fills hex.md 2.1 'WLOG assumptions').
+"""Placement normalisation by a lattice symmetry (Walter-Welch-Amato Sec. V-A, WLOG assumptions).
 
-The seed assumes the chain I runs north-south, the goal G lies east of it and the two touch only
-at the chain's southernmost cell c11 (Section V-A); a differently oriented chain is handled by
-the authors' earlier chain-to-chain algorithm [12], which is outside this project.
+The paper assumes the chain I runs north-south, the goal G lies east of it and the two touch only
+at the chain's southernmost cell c11; a differently oriented chain is handled by the authors'
+earlier chain-to-chain algorithm [12], which is outside this project.
 **Design choice:** a placement that some symmetry of the lattice maps onto the assumed one is
 accepted: the 12 point symmetries (rotations by 60 degrees, optionally after the mirror
-(x, y) -> (x, -x-y), hex.md 1.1) composed with a translation of the touching cell to (0, 0).
+(x, y) -> (x, -x-y) in axial coordinates) composed with a translation of the touching cell to
+(0, 0).
 The chain must be straight (any of the three axes), must touch the goal in exactly one cell, and
 that cell must be an end of the chain; the rotation takes the chain's direction from that end to
 N, and the mirror is used only when the goal lies west of the chain otherwise (a goal entirely
@@ -29,7 +30,7 @@ from orienter_nodes.swarm.lattice import DIRECTION_COUNT, N, OFFSETS, Cell, neig
 def _rotate(cell: Cell, turns: int) -> Cell:
     x, y = cell
     for _ in range(turns % DIRECTION_COUNT):
-        x, y = -y, x + y          # 60 degrees counter-clockwise (hex.md 1.1)
+        x, y = -y, x + y          # 60 degrees counter-clockwise (axial)
     return (x, y)
 
 
@@ -74,7 +75,7 @@ def _is_east(cell: Cell) -> bool:
 def normalise(chain: Iterable[Cell], goal: Iterable[Cell]) -> tuple[Placement, tuple[Cell, ...]]:
     """Find the placement of ``chain`` and ``goal`` and return it with the canonical goal.
 
-    Raises InputError with the reason when no lattice symmetry gives the seed's placement.
+    Raises InputError with the reason when no lattice symmetry gives the paper's placement.
     """
     chain_cells = [tuple(c) for c in chain]
     goal_cells = [tuple(c) for c in goal]
