@@ -1,13 +1,23 @@
-"""The orchestrator's own ROS client: bounded service calls and action goals."""
+"""The orchestrator's own ROS client: bounded service calls and action goals.
+
+``service_client`` creates clients with the cell's service QoS, deep enough that a busy service
+cannot drop their responses (``nodes.service_qos``).
+"""
 
 from __future__ import annotations
 
-
 import rclpy
+
+from orienter_nodes.nodes.service_qos import SERVICE_QOS
 
 
 class CallTimeout(TimeoutError):
     """A service or action did not answer in time."""
+
+
+def service_client(node, srv_type, name: str):
+    """A client of service ``name`` with ``SERVICE_QOS`` (no response lost under load)."""
+    return node.create_client(srv_type, name, qos_profile=SERVICE_QOS)
 
 
 def call_service(node, client, request, timeout: float = 10.0):

@@ -1,0 +1,37 @@
+"""QoS of the cell's services, for servers (``create_service``) and clients (``create_client``).
+
+With rmw's default for services (RELIABLE, KEEP_LAST, depth 10) calls to a busy service are
+lost, never answered whatever the timeout, in two places:
+
+* **The client's response reader.** DDS has no addressed samples: the service's one response
+  writer sends every response to every client's reader, and rmw_fastrtps takes each one and drops
+  it when its related sample identity names another client. So while a client waits, the other
+  clients' responses pile up in its history too. A client that falls 10 responses behind (its
+  process not scheduled for a few tens of ms on a busy machine while the other clients keep
+  being answered) has its own response evicted before it takes it. This is why one client alone
+  never loses a call, why the losses hit several clients at the same moment (one stall of the
+  machine), and why a longer timeout does not help. Measured with ``bench/service_load.py``, 8
+  clients for 60 s on 2 cores: about 30 calls lost with rmw's default, none with this profile
+  (``bench/results/service_load.md``).
+* **The server's request reader.** It holds the requests its executor has not taken yet; with
+  more concurrent callers than the depth (16 clients in a call loop against a single-threaded
+  node) the oldest waiting requests are evicted and never reach the callback.
+
+A deep KEEP_LAST rather than KEEP_ALL: the history stays bounded. A client that stops taking (a
+program that created a client and does not spin) holds at most ``SERVICE_DEPTH`` responses of
+other clients; with KEEP_ALL it would keep every response the service ever sends until its
+reader's resource limits, and then stop acknowledging and hold back the server's writer.
+``SERVICE_DEPTH`` responses are several seconds of the planner at full load; a client
+must not take anything for that long before it can lose a call. The same depth on the server
+keeps that many requests waiting and that many sent responses for the reliable protocol to
+repair.
+"""
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+SERVICE_DEPTH = 1000
+
+SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SERVICE_DEPTH,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+"""Service QoS: RELIABLE, VOLATILE, KEEP_LAST(``SERVICE_DEPTH``) on both ends of a service."""

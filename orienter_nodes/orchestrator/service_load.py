@@ -1,0 +1,151 @@
+"""Load on ``/plan_orientation``: several client processes calling it in a loop, calls counted.
+
+Each client is its own process (own DDS participant, as separate cell programs are), started with
+``python -m orienter_nodes.orchestrator.service_load --worker``. It waits until the service is
+visible, reports ready, and on ``go <duration>`` calls the service with a fresh small random part
+for that many seconds, one call at a time; a call not answered within the per-call timeout is
+*lost* (a late answer to it is never counted). At the end it prints one JSON line: its latencies
+and the send time of every lost call. ``run_load`` starts the clients, releases them together and
+collects the lines; the benchmark and the load test are built on it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import json
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+SERVICE = '/plan_orientation'
+VERTICES = (5, 12)
+"""Vertex count range of the random convex parts (small parts: the service is fast)."""
+PART_RADIUS = 0.03
+"""Circumradius (m) of the random parts."""
+
+
+@dataclass
+class LoadResult:
+    """What the clients of one run saw."""
+
+    clients: int
+    duration: float                                      # s, measured from the common start
+    latencies: list[float] = field(default_factory=list)  # s, answered calls
+    lost: list[tuple[int, int, float]] = field(default_factory=list)  # (client, call, sent at)
+
+    @property
+    def calls(self) -> int:
+        return len(self.latencies) + len(self.lost)
+
+    def percentile_ms(self, q: float) -> float:
+        return float(np.percentile(np.asarray(self.latencies) * 1e3, q)) \
+            if self.latencies else float('nan')
+
+    def row(self) -> tuple:
+        """(clients, calls, calls/s, p50 ms, p99 ms, lost)."""
+        return (self.clients, self.calls, self.calls / self.duration,
+                self.percentile_ms(50), self.percentile_ms(99), len(self.lost))
+
+
+def _worker(index: int, timeout: float, seed: int, default_qos: bool) -> int:
+    """One client process: ready, wait for ``go <duration>``, call in a loop, print JSON."""
+    import rclpy
+    from orienter_interfaces.srv import PlanOrientation
+
+    from orienter_nodes.geometry.shapes import random_convex_polygon
+    from orienter_nodes.nodes.common import part_msg
+    from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, service_client
+
+    rclpy.init(args=[])
+    node = rclpy.create_node(f'load_client_{index}')
+    client = node.create_client(PlanOrientation, SERVICE) if default_qos else \
+        service_client(node, PlanOrientation, SERVICE)
+    rng = np.random.default_rng([seed, index])
+    try:
+        if not client.wait_for_service(timeout_sec=30.0):
+            print(json.dumps({'error': f'{SERVICE} is not available'}), flush=True)
+            return 1
+        print('ready', flush=True)
+        word, duration = sys.stdin.readline().split()
+        assert word == 'go', word
+        start = time.monotonic()
+        end = start + float(duration)
+        latencies, lost = [], []
+        while time.monotonic() < end:
+            call = len(latencies) + len(lost)
+            n = int(rng.integers(VERTICES[0], VERTICES[1] + 1))
+            # The call number in the part name finds the call in the planner's debug log.
+            request = PlanOrientation.Request(part=part_msg(
+                f'load_{index}_{call}', random_convex_polygon(n, rng, PART_RADIUS)))
+            sent = time.monotonic()
+            try:
+                response = call_service(node, client, request, timeout=timeout)
+            except CallTimeout:
+                lost.append((call, sent - start))
+                continue
+            if not response.success:
+                print(json.dumps({'error': response.message}), flush=True)
+                return 1
+            latencies.append(time.monotonic() - sent)
+        print(json.dumps({'latencies': latencies, 'lost': lost,
+                          'duration': time.monotonic() - start}), flush=True)
+        return 0
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def run_load(clients: int, duration: float, timeout: float = 10.0, seed: int = 0,
+             default_qos: bool = False) -> LoadResult:
+    """Start ``clients`` client processes on this process's ROS_DOMAIN_ID, release them
+    together for ``duration`` s and collect what they saw.
+
+    The clients use ``SERVICE_QOS``; ``default_qos`` gives them rmw's default service QoS
+    instead (KEEP_LAST 10), which loses calls under load (see ``nodes.service_qos``).
+    """
+    argv = [sys.executable, '-m', __name__, '--worker', '--timeout', str(timeout),
+            '--seed', str(seed)] + (['--default-qos'] if default_qos else [])
+    procs = [subprocess.Popen(argv + ['--index', str(i)], stdin=subprocess.PIPE,
+                              stdout=subprocess.PIPE, text=True)
+             for i in range(clients)]
+    try:
+        for proc in procs:    # a client gives up after 30 s without the service
+            line = proc.stdout.readline().strip()
+            if line != 'ready':
+                raise RuntimeError(f'a load client did not get ready: {line!r}')
+        for proc in procs:
+            proc.stdin.write(f'go {duration}\n')
+            proc.stdin.flush()
+        result = LoadResult(clients, duration)
+        for i, proc in enumerate(procs):
+            out, _ = proc.communicate(timeout=duration + timeout + 60.0)
+            report = json.loads(out.strip().splitlines()[-1])
+            if 'error' in report:
+                raise RuntimeError(f'load client {i}: {report["error"]}')
+            result.latencies += report['latencies']
+            result.lost += [(i, *t) for t in report['lost']]
+            result.duration = max(result.duration, report['duration'])
+        return result
+    finally:
+        for proc in procs:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+
+
+def main(argv=None) -> int:
+    import argparse
+    parser = argparse.ArgumentParser(description='one load client (started by run_load)')
+    parser.add_argument('--worker', action='store_true', required=True)
+    parser.add_argument('--index', type=int, required=True)
+    parser.add_argument('--timeout', type=float, required=True)
+    parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--default-qos', action='store_true')
+    args = parser.parse_args(argv)
+    return _worker(args.index, args.timeout, args.seed, args.default_qos)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
