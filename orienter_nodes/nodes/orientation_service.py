@@ -16,6 +16,7 @@ from orienter_interfaces.srv import PlanOrientation
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.common import (
     check_finite, fail, guarded, Param, polygon_coordinates, ServiceHandler)
+from orienter_nodes.nodes.service_qos import SERVICE_QOS
 from orienter_nodes.planning.fast_plan import plan_outline
 
 PARAMS = (
@@ -38,9 +39,10 @@ SUPPORTED_ACTIONS = (PlanOrientation.Request.ACTION_SQUEEZE,)
 
 
 def register(node, params):
-    """Create the service on ``node``; returns it."""
+    """Create the service on ``node`` (``SERVICE_QOS``: no request lost under load); returns it."""
     handler = _OrientationHandler(node, params)
-    return node.create_service(PlanOrientation, 'plan_orientation', handler.handle)
+    return node.create_service(PlanOrientation, 'plan_orientation', handler.handle,
+                               qos_profile=SERVICE_QOS)
 
 
 class _OrientationHandler(ServiceHandler):
