@@ -5,12 +5,20 @@ import pathlib
 import signal
 import subprocess
 import sys
+import threading
 import time
 
+from orienter_interfaces.action import ExecutePlan
 import pytest
+from rclpy.action import ActionClient
+from std_srvs.srv import Trigger
 import yaml
 
 from orienter_nodes.orchestrator import config as cell_config
+from orienter_nodes.orchestrator.ros_client import (
+    call_service, run_action, ServerGone, service_client)
+from orienter_nodes.orchestrator.server_watch import (
+    fast_dds_pid_bits, process_alive, request_topic)
 
 pytestmark = pytest.mark.ros
 
@@ -113,3 +121,95 @@ def test_every_node_executable_has_help_and_refuses_unknown_arguments(module, li
     bad = subprocess.run([sys.executable, '-m', module, '--no-such-option'],
                          capture_output=True, text=True, timeout=30)
     assert bad.returncode == 2 and 'unrecognized arguments' in bad.stderr
+
+
+STAND_IN = '''
+import sys, time
+import rclpy
+from rclpy.action import ActionServer
+from std_srvs.srv import Trigger
+from orienter_interfaces.action import ExecutePlan
+
+def busy(*_):
+    print('busy', flush=True)      # the test kills this process now
+    time.sleep(120)
+
+name = sys.argv[1]
+rclpy.init()
+node = rclpy.create_node(name)
+node.create_service(Trigger, f'/{name}/slow', busy)
+ActionServer(node, ExecutePlan, f'/{name}/execute_plan', busy)
+rclpy.spin(node)
+'''
+
+
+@pytest.fixture
+def stand_in(ros_node, request):
+    """A server node named after the test that never answers and is kill -9'd as soon as it
+    starts on a call: (its name, a list that receives the monotonic time of the kill).
+
+    Each test has its own names: a killed server stays in the graph for the DDS lease (20 s), and
+    a client of the same name would match it."""
+    name = 'stand_in_' + request.node.name.removeprefix('test_')[:40]
+    proc = subprocess.Popen([sys.executable, '-c', STAND_IN, name], stdout=subprocess.PIPE,
+                            text=True)
+    killed = []
+
+    def kill_when_busy():
+        if proc.stdout.readline().strip() == 'busy':
+            proc.kill()
+            killed.append(time.monotonic())
+    threading.Thread(target=kill_when_busy, daemon=True).start()
+    deadline = time.monotonic() + 30
+    while not any(i.node_name == name for i in ros_node.get_subscriptions_info_by_topic(
+            request_topic(f'/{name}/slow'), no_mangle=True)):
+        assert time.monotonic() < deadline, 'the stand-in server did not come up'
+        time.sleep(0.1)
+    yield name, killed
+    proc.kill()
+    proc.wait()
+
+
+def _fails_fast_naming_the_server(call, name, killed):
+    with pytest.raises(ServerGone) as failure:
+        call()
+    assert killed, 'the stand-in was never busy'
+    assert time.monotonic() - killed[0] < 5.0
+    assert f"'/{name}'" in str(failure.value) and 'has exited' in str(failure.value)
+    return str(failure.value)
+
+
+def test_a_service_call_fails_within_seconds_when_its_server_is_killed(ros_node, stand_in):
+    name, killed = stand_in
+    client = service_client(ros_node, Trigger, f'/{name}/slow')
+    try:
+        reason = _fails_fast_naming_the_server(
+            lambda: call_service(ros_node, client, Trigger.Request(), timeout=60.0),
+            name, killed)
+        assert f"service '/{name}/slow'" in reason
+    finally:
+        ros_node.destroy_client(client)
+
+
+def test_an_action_goal_fails_within_seconds_when_its_server_is_killed(ros_node, stand_in):
+    name, killed = stand_in
+    client = ActionClient(ros_node, ExecutePlan, f'/{name}/execute_plan')
+    try:
+        reason = _fails_fast_naming_the_server(
+            lambda: run_action(ros_node, client, ExecutePlan.Goal(), timeout=60.0),
+            name, killed)
+        assert f"action '/{name}/execute_plan'" in reason
+    finally:
+        client.destroy()
+
+
+def test_the_server_watch_reads_the_pid_of_a_local_fast_dds_endpoint():
+    host = bytes((0x78, 0xfd))
+    gid = bytes((0x01, 0x0f)) + host + (4242).to_bytes(2, 'little') + bytes(10)
+    assert fast_dds_pid_bits(gid, host) == 4242
+    assert fast_dds_pid_bits(gid, bytes((0, 1))) is None          # another host
+    assert fast_dds_pid_bits(bytes(16), host) is None             # not Fast DDS
+    assert process_alive(os.getpid())
+    finished = subprocess.Popen(['true'])
+    finished.wait()
+    assert not process_alive(finished.pid)

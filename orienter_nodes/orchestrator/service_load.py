@@ -56,7 +56,8 @@ def _worker(index: int, timeout: float, seed: int, default_qos: bool) -> int:
 
     from orienter_nodes.geometry.shapes import random_convex_polygon
     from orienter_nodes.nodes.common import part_msg
-    from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, service_client
+    from orienter_nodes.orchestrator.ros_client import (
+        call_service, CallTimeout, ServerGone, service_client)
 
     rclpy.init(args=[])
     node = rclpy.create_node(f'load_client_{index}')
@@ -82,6 +83,9 @@ def _worker(index: int, timeout: float, seed: int, default_qos: bool) -> int:
             sent = time.monotonic()
             try:
                 response = call_service(node, client, request, timeout=timeout)
+            except ServerGone as exc:
+                print(json.dumps({'error': str(exc)}), flush=True)
+                return 1
             except CallTimeout:
                 lost.append((call, sent - start))
                 continue
