@@ -81,28 +81,109 @@ def test_a_child_that_dies_is_reported_with_name_exit_code_and_log(tmp_path):
     assert 'max_hull_vertices' in result.stderr        # its last log lines say why
 
 
-def test_ctrl_c_stops_the_cell_and_its_nodes(tmp_path):
-    cell = _cell_file(tmp_path)
-    proc = subprocess.Popen(
-        [sys.executable, '-m', 'orienter_nodes.orchestrator.main', '--config', str(cell),
-         '--output-dir', str(tmp_path / 'out'), '--no-plots', '--keep-running',
-         '--domain-id', os.environ['ROS_DOMAIN_ID']],
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
-    lines = []
-    deadline = time.monotonic() + 90
-    while time.monotonic() < deadline:
-        line = proc.stdout.readline()
-        lines.append(line)
-        if 'cell running' in line or not line:
-            break
-    pids = [int(line.split('pid')[1]) for line in lines if 'started planner' in line]
-    assert pids, ''.join(lines)
+@pytest.fixture
+def keep_running_cell(tmp_path):
+    """Start ``orienter_cell --keep-running`` on one planner and read its output until it runs:
+    ``start(**popen) -> (proc, lines, node pids)``. Whatever a failed test leaves running (the
+    cell, its node) is killed at the end."""
+    started = []
+
+    def start(**popen):
+        proc = subprocess.Popen(
+            [sys.executable, '-m', 'orienter_nodes.orchestrator.main', '--config',
+             str(_cell_file(tmp_path)), '--output-dir', str(tmp_path / 'out'), '--no-plots',
+             '--keep-running', '--domain-id', os.environ['ROS_DOMAIN_ID']],
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ),
+            **popen)
+        started.append((proc, []))
+        lines = []
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline:
+            line = proc.stdout.readline()
+            lines.append(line)
+            if 'cell running' in line or not line:
+                break
+        pids = [int(line.split('pid')[1]) for line in lines if 'started planner' in line]
+        started[-1][1].extend(pids)
+        assert pids, ''.join(lines)
+        return proc, lines, pids
+
+    yield start
+    for proc, pids in started:
+        proc.kill()
+        proc.wait()
+        for pid in pids:
+            if process_alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+def _gone_within(pids, seconds):
+    """True once none of ``pids`` is alive (a zombie nobody reaped counts as gone)."""
+    deadline = time.monotonic() + seconds
+    while any(process_alive(p) for p in pids):
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.1)
+    return True
+
+
+def test_ctrl_c_stops_the_cell_and_its_nodes(keep_running_cell):
+    proc, lines, pids = keep_running_cell()
     proc.send_signal(signal.SIGINT)
     out, _ = proc.communicate(timeout=30)
     assert proc.returncode == 130, ''.join(lines) + out
     assert 'stopped 1 node process(es) cleanly' in out
     with pytest.raises(ProcessLookupError):
         os.kill(pids[0], 0)
+
+
+def _ignore_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def test_ctrl_c_stops_a_cell_started_with_sigint_ignored(keep_running_cell):
+    # As a non-interactive shell starts a background job: SIGINT ignored, inherited over exec.
+    proc, lines, pids = keep_running_cell(preexec_fn=_ignore_sigint)
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=30)
+    assert proc.returncode == 130, ''.join(lines) + out
+    assert 'stopped 1 node process(es) cleanly' in out
+    assert _gone_within(pids, 1.0)
+
+
+def test_kill_9_of_the_cell_leaves_no_node_behind(keep_running_cell):
+    proc, lines, pids = keep_running_cell()
+    proc.kill()
+    proc.communicate(timeout=30)
+    assert _gone_within(pids, 5.0), f'node processes {pids} outlived the cell'
+
+
+def test_a_node_started_from_another_thread_still_dies_with_its_parent():
+    # PR_SET_PDEATHSIG fires when the forking *thread* exits: a child started from a short-lived
+    # thread must survive that thread and die with the process only.
+    script = f"""
+import pathlib, sys, threading, time
+sys.path.insert(0, {str(ROOT)!r})
+from orienter_nodes.orchestrator.process import spawn
+started = []
+thread = threading.Thread(target=lambda: started.append(spawn(['sleep', '60'])))
+thread.start(); thread.join()
+print(started[0].pid, flush=True)
+time.sleep(60)
+"""
+    parent = subprocess.Popen([sys.executable, '-c', script], stdout=subprocess.PIPE, text=True)
+    child = int(parent.stdout.readline())
+    try:
+        time.sleep(0.5)
+        assert process_alive(child), 'the child died with the thread that started it'
+        parent.kill()
+        parent.wait()
+        assert _gone_within([child], 5.0)
+    finally:
+        parent.kill()
+        parent.wait()
+        if process_alive(child):
+            os.kill(child, signal.SIGKILL)
 
 
 @pytest.mark.parametrize('module, listed', [   # listed: parameters/options --help shows

@@ -70,6 +70,9 @@ def main(argv=None) -> int:
     out_dir = pathlib.Path(args.output_dir or (REPO_ROOT / cfg.output_dir))
     out_dir.mkdir(parents=True, exist_ok=True)
     seed = cfg.seed if args.seed is None else args.seed
+    # Ctrl-C and SIGTERM stop the cell cleanly, also when the cell was started in the background
+    # of a non-interactive shell, which starts it with SIGINT ignored.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
 
     os.environ['ROS_DOMAIN_ID'] = str(domain_id)

@@ -1,8 +1,19 @@
-"""One supervised child process: start, capture its log, stop cleanly."""
+"""One supervised child process: start, capture its log, stop cleanly, never outlive us.
+
+Every child runs in its own process group (a Ctrl-C in the terminal reaches the orchestrator
+only, which then stops the children in order) and dies with the orchestrator: the Linux
+parent-death signal (``prctl(PR_SET_PDEATHSIG)``) kills it when the orchestrator is gone, even by
+``kill -9``, so no node outlives its cell to answer calls for a cell that is gone.
+SIGKILL, not SIGTERM: a busy or hung node cannot ignore it. The kernel sends that signal when the
+*thread* that forked the child exits, so children are forked only by threads that live as long
+as the process: the main thread, or one spawner thread for calls from any other thread.
+"""
 
 from __future__ import annotations
 
 import collections
+from concurrent.futures import ThreadPoolExecutor
+import ctypes
 import os
 import pathlib
 import signal
@@ -10,10 +21,40 @@ import subprocess
 import threading
 
 LOG_TAIL_LINES = 40
+PR_SET_PDEATHSIG = 1           # linux/prctl.h
+_LIBC = ctypes.CDLL(None, use_errno=True)   # resolved here: the child only calls into it
+_SPAWNER = ThreadPoolExecutor(max_workers=1, thread_name_prefix='spawner')
+
+
+def _child_setup(parent_pid: int) -> None:
+    """Runs in the child between fork and exec: die with the parent, default SIGINT/SIGTERM.
+
+    A cell started in the background of a non-interactive shell inherits SIGINT ignored, and an
+    ignored signal stays ignored across exec; the nodes get the default dispositions back so that
+    ``stop()`` (SIGINT first) works. Only C calls here: the child of a threaded parent must not
+    take locks another thread may have held at fork time.
+    """
+    _LIBC.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    if os.getppid() != parent_pid:          # the parent died before prctl took effect
+        os._exit(1)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        _LIBC.signal(int(sig), 0)           # SIG_DFL
+
+
+def spawn(argv: list[str], **popen_kwargs) -> subprocess.Popen:
+    """``subprocess.Popen`` for a child that dies with this process (see the module docstring)."""
+    parent = os.getpid()
+
+    def start() -> subprocess.Popen:
+        return subprocess.Popen(argv, preexec_fn=lambda: _child_setup(parent),
+                                start_new_session=True, **popen_kwargs)
+    if threading.current_thread() is threading.main_thread():
+        return start()
+    return _SPAWNER.submit(start).result()
 
 
 class ManagedProcess:
-    """A child process in its own process group, with its output kept and logged to a file."""
+    """A child process in its own process group, dying with us, its output kept and logged."""
 
     def __init__(self, name: str, argv: list[str], env: dict[str, str],
                  log_dir: pathlib.Path, cwd: str | None = None) -> None:
@@ -24,9 +65,8 @@ class ManagedProcess:
         self.expected_exit = False
         log_dir.mkdir(parents=True, exist_ok=True)
         self._log = open(self.log_path, 'w', buffering=1)
-        self.proc = subprocess.Popen(
-            argv, env=env, cwd=cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT, text=True, bufsize=1, start_new_session=True)
+        self.proc = spawn(argv, env=env, cwd=cwd, stdin=subprocess.DEVNULL,
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
         self._reader = threading.Thread(target=self._pump, name=f'log-{name}', daemon=True)
         self._reader.start()
 

@@ -17,7 +17,7 @@ class NodeSpec:
     """How to start one process of the cell (from the ``nodes:`` list of cell.yaml)."""
 
     name: str
-    module: str                      # python module with a main(), e.g. orienter_nodes.nodes.planner_node
+    module: str                      # module with a main(), e.g. orienter_nodes.nodes.planner_node
     params_file: str | None = None   # ROS parameter YAML (node_name: ros__parameters: ...)
     args: tuple[str, ...] = ()       # extra command-line arguments before --ros-args
     ros_args: tuple[str, ...] = ()   # extra ROS arguments (-p name:=value, -r ...)
