@@ -59,9 +59,11 @@ def format_row(row) -> str:
 def report(rows, lost, args) -> str:
     qos = "rmw's default service QoS (KEEP_LAST 10)" if args.default_qos else \
         'the cell\'s service QoS (SERVICE_QOS: KEEP_LAST 1000, client and server)'
+    load = ', '.join(f'{x:.1f}' for x in os.getloadavg())
     lines = ['# /plan_orientation under load (bench/service_load.py)', '',
              f'Python {platform.python_version()}, {platform.machine()}, '
-             f'{len(os.sched_getaffinity(0))} CPU(s); planner node in its own '
+             f'{len(os.sched_getaffinity(0))} CPU(s) (load average at the end {load}: '
+             'the machine is shared, so rates vary between runs); planner node in its own '
              'process, every client a process of its own calling in a loop (one call at a '
              'time, a fresh random 5- to 12-vertex part each), clients on ' + qos + '. '
              f'A call not answered within {args.timeout:g} s is lost. '
