@@ -55,7 +55,7 @@ def _worker(index: int, timeout: float, seed: int, default_qos: bool) -> int:
     from orienter_interfaces.srv import PlanOrientation
 
     from orienter_nodes.geometry.shapes import random_convex_polygon
-    from orienter_nodes.nodes.common import part_msg
+    from orienter_nodes.nodes.conversions import part_msg
     from orienter_nodes.orchestrator.ros_client import (
         call_service, CallTimeout, ServerGone, service_client)
 
