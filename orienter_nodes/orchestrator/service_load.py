@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import json
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -24,6 +25,10 @@ VERTICES = (5, 12)
 """Vertex count range of the random convex parts (small parts: the service is fast)."""
 PART_RADIUS = 0.03
 """Circumradius (m) of the random parts."""
+READY_TIMEOUT = 60.0
+"""s a client waits for the service to appear (8 processes starting at once on 2 busy cores)."""
+EXIT_GRACE = 10.0
+"""s a client may take to exit after its report before it is killed."""
 
 
 @dataclass
@@ -65,7 +70,7 @@ def _worker(index: int, timeout: float, seed: int, default_qos: bool) -> int:
         service_client(node, PlanOrientation, SERVICE)
     rng = np.random.default_rng([seed, index])
     try:
-        if not client.wait_for_service(timeout_sec=30.0):
+        if not client.wait_for_service(timeout_sec=READY_TIMEOUT):
             print(json.dumps({'error': f'{SERVICE} is not available'}), flush=True)
             return 1
         print('ready', flush=True)
@@ -115,7 +120,7 @@ def run_load(clients: int, duration: float, timeout: float = 10.0, seed: int = 0
                               stdout=subprocess.PIPE, text=True)
              for i in range(clients)]
     try:
-        for proc in procs:    # a client gives up after 30 s without the service
+        for proc in procs:    # a client gives up after READY_TIMEOUT without the service
             line = proc.stdout.readline().strip()
             if line != 'ready':
                 raise RuntimeError(f'a load client did not get ready: {line!r}')
@@ -124,10 +129,9 @@ def run_load(clients: int, duration: float, timeout: float = 10.0, seed: int = 0
             proc.stdin.flush()
         result = LoadResult(clients, duration)
         for i, proc in enumerate(procs):
-            out, _ = proc.communicate(timeout=duration + timeout + 60.0)
-            report = json.loads(out.strip().splitlines()[-1])
-            if 'error' in report:
-                raise RuntimeError(f'load client {i}: {report["error"]}')
+            report = json.loads(_report_line(proc, duration + timeout + 60.0) or '{}')
+            if 'latencies' not in report:
+                raise RuntimeError(f'load client {i}: {report.get("error", "no report")}')
             result.latencies += report['latencies']
             result.lost += [(i, *t) for t in report['lost']]
             result.duration = max(result.duration, report['duration'])
@@ -137,6 +141,28 @@ def run_load(clients: int, duration: float, timeout: float = 10.0, seed: int = 0
             if proc.poll() is None:
                 proc.kill()
                 proc.wait()
+
+
+def _report_line(proc: subprocess.Popen, timeout: float) -> str:
+    """The client's report (its JSON line), waiting at most ``timeout`` s for it; then its exit,
+    at most ``EXIT_GRACE`` s: a client stuck in rclpy's shutdown after its report is killed (and
+    said so on stderr), it does not hold up the run."""
+    watchdog = threading.Timer(timeout, proc.kill)
+    watchdog.start()
+    try:
+        line = proc.stdout.readline()
+        while line and not line.startswith('{'):
+            line = proc.stdout.readline()
+    finally:
+        watchdog.cancel()
+    try:
+        proc.wait(timeout=EXIT_GRACE)
+    except subprocess.TimeoutExpired:
+        print(f'load client pid {proc.pid} did not exit {EXIT_GRACE:g} s after its report; '
+              'killed', file=sys.stderr)
+        proc.kill()
+        proc.wait()
+    return line.strip()
 
 
 def main(argv=None) -> int:
