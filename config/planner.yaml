@@ -4,7 +4,8 @@ planner:
     max_outline_points: 100000     # points accepted in one request's outline
     max_hull_vertices: 1024        # convex-hull vertices the orienting planner accepts
     max_angular_tolerance: 0.5     # rad, largest angular_tolerance a request may ask for
-    symmetry_tolerance: 0.00001    # rad; outlines arrive as float32, so keep it above ~1e-6
+    length_tolerance: 0.000001     # m; outline precision: parallel/equal within it are one
+    symmetry_tolerance: 0.00001    # rad; extra slack when symmetric steps are compared
     plan_cache_size: 256           # plans kept for parts asked for again; 0 disables
     # plan_registration_mark (orienter_nodes.nodes.registration_service)
     registration_max_poses: 16               # poses k a mark is placed for (O(k^6) candidates)

@@ -13,14 +13,25 @@ binary search of the polygon's sorted outward-normal angles, O(n log n) and vect
 At a breakpoint the slope of d jumps up by the length of the flush edge(s) (d + d'' is a positive
 measure), and inside a piece the slope decreases.  So local minima are breakpoints where the slope
 turns from negative to positive, every other breakpoint is a kink, and local maxima lie inside
-pieces (Thm 3: MIN is a subset of the breakpoints, MAX avoids them).  Slopes within ``ANGLE_TOL``
+pieces (Thm 3: MIN is a subset of the breakpoints, MAX avoids them).  Slopes within a tolerance
 of zero (an edge flush with the opposite vertex projecting exactly onto its end, e.g. a leg of a
 right triangle: 'unilaterally unstable', rao.md 1.6) count as neither sign, and the extrema are
 read off the sign changes of the cyclic slope sequence, so minima and maxima always alternate.
 
-The edge vectors and directions are computed once and shared by the breakpoints and the antipodal
-pairs; hulls of at most ``_SMALL_HULL_VERTICES`` vertices are built by ``diameter_small`` (the
-same operations in plain Python, identical results).
+Outlines known only to a length tolerance (``length_tol``, m; docs/conventions.md, 'Tolerances')
+are handled here, in one place, so that every user of d (squeeze function, plans, recognition,
+two-axis poses) sees the same structure for a part and any rotated, translated or rounded copy:
+
+* the direction of edge i is known to nu_i = length_tol / L_i (``direction_tolerances``), so two
+  flush orientations closer than nu_a + nu_b are one breakpoint (edges parallel in the drawing
+  stay parallel after rounding);
+* the normalised slope of d at a breakpoint is the sine of the angle between the breakpoint and
+  the piece's chord direction, so it counts as zero within the breakpoint's tolerance plus
+  length_tol / |w|.  A maximum lies at its sinusoid's top, whose distance x from the breakpoint
+  has |sin x| = |slope|: so an adjacent minimum-maximum pair closer than the tolerance is never
+  created, the pair is read as one kink, and minima and maxima still alternate (no sliver steps).
+
+With ``length_tol = 0`` every tolerance is ``ANGLE_TOL``: outlines exact to float64.
 """
 
 import math
@@ -28,15 +39,10 @@ import math
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry import diameter_small as small
 from orienter_nodes.geometry.angles import wrap, wrap_signed
-from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, direction_tolerances
 
 HALF_TURN = math.pi
-
-_SMALL_HULL_VERTICES = 12
-"""Hulls of at most this many vertices are built by ``diameter_small`` (same floats, plain
-Python), where numpy's per-call overhead would dominate."""
 
 
 class DiameterFunction:
@@ -46,57 +52,41 @@ class DiameterFunction:
 
     * ``breakpoints``: (Z,) sorted transition orientations; piece k is [b_k, b_{k+1}), the last
       one wrapping to b_0 + pi.
+    * ``breakpoint_tol``: (Z,) how far (rad) the flush orientations merged into each breakpoint
+      may lie from it, their direction tolerance included.
     * ``pairs``: (Z, 2) hull-vertex indices (top, bottom) in contact on each piece.
     * ``chords``: (Z, 2) w = v_top - v_bottom, so d(phi) = w_x sin phi + w_y cos phi on the piece.
-    * ``perimeter``: the hull's perimeter.
+    * ``perimeter``: the hull's perimeter; ``length_tol``: the length tolerance (m) it was built
+      with.
     """
 
-    def __init__(self, hull: np.ndarray):
-        """Build from a convex hull given counter-clockwise (``convex_hull``'s output)."""
+    def __init__(self, hull: np.ndarray, *, length_tol: float = 0.0):
+        """Build from a convex hull given counter-clockwise (``convex_hull``'s output).
+
+        ``length_tol`` (m, >= 0): how far the outline's points may be from the drawing's (CAD
+        precision, float32 rounding); 0 for an outline exact to float64.
+        """
         v = np.asarray(hull, dtype=np.float64)
         if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
             raise InputError('a diameter function needs a convex polygon of at least 3 vertices '
                              f'as an (n, 2) array; got shape {v.shape}')
         self.hull = v
+        self.length_tol = float(length_tol)
         edges = np.concatenate((v[1:], v[:1])) - v                  # edge i: v_{i+1} - v_i
         ex, ey = edges[:, 0], edges[:, 1]
-        self.perimeter = float(np.hypot(ex, ey).sum())
+        lengths = np.hypot(ex, ey)
+        self.perimeter = float(lengths.sum())
         gamma = np.arctan2(ey, ex)                                  # edge directions, once
-        if len(v) <= _SMALL_HULL_VERTICES and math.isfinite(self.perimeter):
-            if self._build_small(v, gamma):
-                return
-        self.breakpoints = _transition_orientations(gamma)
+        self.breakpoints, self.breakpoint_tol = transition_orientations(
+            gamma, direction_tolerances(self.length_tol, lengths))[:2]
+        if len(self.breakpoints) < 2:
+            raise InputError(f'the part is too small for the length tolerance {length_tol:g} m: '
+                             'all its edges are parallel within it')
         self._piece_ends = np.concatenate((self.breakpoints[1:],
                                            self.breakpoints[:1] + HALF_TURN))
         self.pairs = _antipodal_pairs(gamma, self.breakpoints, self._piece_ends)
         self.chords = v[self.pairs[:, 0]] - v[self.pairs[:, 1]]
         self._classify_extrema()
-
-    def _build_small(self, v: np.ndarray, gamma: np.ndarray) -> bool:
-        """The same attributes by ``diameter_small`` (plain Python, identical floats).
-
-        Returns False, having set nothing final, when a chord has zero length (then the
-        vectorised code decides).
-        """
-        g = gamma.tolist()
-        b = small.transition_orientations(g)
-        ends = b[1:] + [b[0] + HALF_TURN]
-        pairs = np.array(small.antipodal_pairs(g, b, ends), dtype=np.intp)
-        chords = v[pairs[:, 0]] - v[pairs[:, 1]]
-        try:
-            extrema = small.classify_extrema(b, ends, chords)
-        except ValueError:
-            raise InputError('the polygon has a constant diameter function; it cannot be '
-                             'oriented by squeezing (rao.md 1.5)') from None
-        if extrema is None:
-            return False
-        self.breakpoints, self._piece_ends = np.array(b), np.array(ends)
-        self.pairs, self.chords = pairs, chords
-        self._is_minimum = np.zeros(len(b), dtype=bool)
-        self._is_minimum[extrema[0]] = True
-        self._minima = self.breakpoints[self._is_minimum]
-        self._maxima = np.array(extrema[1], dtype=np.float64)
-        return True
 
     def __call__(self, phi):
         """d(phi) for a scalar or array of orientations (rad), exact from the pieces."""
@@ -134,12 +124,18 @@ class DiameterFunction:
         """Breakpoints in [0, pi) that are not minima (rao.md 2.1, 'Kinks and counts')."""
         return self.breakpoints[~self._is_minimum].copy()
 
+    def extremum_tolerances(self) -> tuple[np.ndarray, np.ndarray]:
+        """(tolerance of each minimum, of each maximum), rad, aligned with ``minima()`` and
+        ``maxima()``: how far the rounding the length tolerance allows may move each of them."""
+        return self._minimum_tol.copy(), self._maximum_tol.copy()
+
     def _classify_extrema(self) -> None:
         """Minima, maxima and kinks from the signs of d' at both ends of every piece."""
         b, c, w = self.breakpoints, self._piece_ends, self.chords
         z = len(b)
         wx, wy = w[:, 0], w[:, 1]
         amplitude = np.hypot(wx, wy)
+        chord_tol = direction_tolerances(self.length_tol, amplitude)
         # c is b shifted by one piece (its last entry b_0 + pi), so one cos and one sin of
         # [b_0, ..., b_{Z-1}, b_0 + pi] give both ends of every piece.
         ends = np.concatenate((b, c[-1:]))
@@ -147,7 +143,12 @@ class DiameterFunction:
         slopes = np.empty(2 * z)                                    # s_0, e_0, s_1, e_1, ...
         slopes[0::2] = (wx * cos_e[:-1] - wy * sin_e[:-1]) / amplitude
         slopes[1::2] = (wx * cos_e[1:] - wy * sin_e[1:]) / amplitude
-        where = np.flatnonzero((slopes > ANGLE_TOL) | (slopes < -ANGLE_TOL))
+        bp_tol = self.breakpoint_tol
+        zero_band = np.empty(2 * z)
+        np.add(bp_tol, chord_tol, out=zero_band[0::2])
+        np.add(np.concatenate((bp_tol[1:], bp_tol[:1])), chord_tol, out=zero_band[1::2])
+        np.maximum(zero_band, ANGLE_TOL, out=zero_band)
+        where = np.flatnonzero((slopes > zero_band) | (slopes < -zero_band))
         if len(where) == 0:
             raise InputError('the polygon has a constant diameter function; it cannot be '
                              'oriented by squeezing (rao.md 1.5)')
@@ -160,26 +161,53 @@ class DiameterFunction:
         self._is_minimum = np.zeros(z, dtype=bool)
         self._is_minimum[min_piece] = True
         self._minima = b[self._is_minimum]
+        self._minimum_tol = bp_tol[self._is_minimum]
         # A fall (max) happens inside the piece of the last positive slope, at the sinusoid's top.
         k = where[change & positive] // 2
         lo, hi = b[k], c[k]
         mid = 0.5 * (lo + hi)
         top = mid + wrap_signed(np.arctan2(wx[k], wy[k]) - mid)
-        self._maxima = np.sort(wrap(np.minimum(np.maximum(top, lo), hi), HALF_TURN))
+        maxima = wrap(np.minimum(np.maximum(top, lo), hi), HALF_TURN)
+        order = np.argsort(maxima)
+        self._maxima = maxima[order]
+        self._maximum_tol = chord_tol[k][order]
 
 
-def _transition_orientations(gamma: np.ndarray) -> np.ndarray:
-    """Sorted distinct phi in [0, pi) at which some edge is flush: phi = -gamma (mod pi).
+def transition_orientations(gamma: np.ndarray, direction_tol: np.ndarray):
+    """Distinct phi in [0, pi) at which some edge is flush (phi = -gamma mod pi), merged within
+    the edges' direction tolerances.
 
-    ``gamma`` holds the edge directions (rad).
+    ``gamma`` holds the edge directions (rad) and ``direction_tol`` their tolerances (rad, 0 for
+    exact edges).  Sorted flush orientations a < b (cyclically: the last and the first + pi) are
+    one breakpoint when b - a <= max(ANGLE_TOL, nu_a + nu_b); a run of them is represented by its
+    first, a run across pi = 0 by the first in [0, pi).  Returns (breakpoints, sorted; their
+    tolerances: the largest distance + direction tolerance of a merged orientation; the
+    breakpoint index of each edge).
     """
     phi = np.mod(-gamma, HALF_TURN)
     phi[phi > HALF_TURN - ANGLE_TOL] = 0.0              # pi (mod pi) is 0 (rao.md 8); wrap's guard
-    phi.sort()
+    tol = np.asarray(direction_tol, dtype=np.float64)
+    order = np.lexsort((tol, phi))
+    phi, tol = phi[order], tol[order]
     fresh = np.empty(len(phi), dtype=bool)
     fresh[0] = True
-    np.greater(phi[1:] - phi[:-1], ANGLE_TOL, out=fresh[1:])
-    return phi[fresh]
+    np.greater(phi[1:] - phi[:-1], np.maximum(tol[1:] + tol[:-1], ANGLE_TOL), out=fresh[1:])
+    run = np.cumsum(fresh) - 1                          # breakpoint index of each sorted edge
+    starts = np.flatnonzero(fresh)
+    breakpoints = phi[starts]
+    distance = phi - breakpoints[run]
+    if len(starts) > 1 and (breakpoints[0] + HALF_TURN - phi[-1]
+                            <= max(ANGLE_TOL, tol[0] + tol[-1])):
+        tail = run == len(starts) - 1                   # the last run continues the first
+        distance[tail] = breakpoints[0] + HALF_TURN - phi[tail]
+        run[tail] = 0
+        breakpoints, starts = breakpoints[:-1], starts[:-1]
+    spread = distance + tol
+    breakpoint_tol = np.zeros(len(breakpoints))
+    np.maximum.at(breakpoint_tol, run, spread)
+    edge_breakpoint = np.empty(len(run), dtype=np.intp)
+    edge_breakpoint[order] = run
+    return breakpoints, breakpoint_tol, edge_breakpoint
 
 
 def _antipodal_pairs(gamma: np.ndarray, breakpoints: np.ndarray,

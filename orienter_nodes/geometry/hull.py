@@ -7,15 +7,12 @@ vertices), each pass removes, all at once, every chain vertex that does not turn
 Each removed point lies on or above the segment between two other input points, so it is not a
 hull vertex; removing several neighbours in one pass is safe for the same reason.  The passes stop
 when the chain is convex (a few passes for typical input); a plain monotone-chain loop finishes
-the rare input that needs more.  Inputs of at most ``_SMALL_INPUT_POINTS`` points run the same
-algorithm in plain Python (``hull_small``, identical floats), where numpy's per-call overhead
-would dominate.
+the rare input that needs more.
 """
 
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.hull_small import small_hull
 from orienter_nodes.geometry.tolerances import AREA_RTOL, COLLINEAR_RTOL, LENGTH_RTOL
 
 MAX_POINTS = 100_000
@@ -25,9 +22,6 @@ MAX_VERTICES = 1024
 """Default bound on the number of hull vertices."""
 
 _PREFILTER_MIN_POINTS = 64
-_SMALL_INPUT_POINTS = 40
-"""Inputs of at most this many points take the plain-Python hull (``hull_small``): the same
-algorithm and floats, without numpy's per-call overhead."""
 _PREFILTER_DIRECTIONS = 8
 _MAX_VECTOR_PASSES = 48
 
@@ -48,18 +42,15 @@ def convex_hull(points, *, max_points: int = MAX_POINTS,
     if len(pts) < 3:
         raise InputError(f'the outline has only {len(pts)} point(s); a part needs at least 3 '
                          'points that are not all on one line')
-    if len(pts) <= _SMALL_INPUT_POINTS:
-        hull, distinct, scale = _small_input_hull(pts)
-    else:
-        x, y = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
-        scale = float(np.hypot(x.max() - x.min(), y.max() - y.min()))
-        area_tol = COLLINEAR_RTOL * scale * scale
-        if len(pts) > _PREFILTER_MIN_POINTS:
-            pts = _drop_interior_points(pts, x, y, area_tol)
-        pts = _sorted_distinct(pts)
-        distinct = len(pts)
-        if distinct >= 3:
-            hull = _simplified(_monotone_chain(pts, area_tol), area_tol, LENGTH_RTOL * scale)
+    x, y = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
+    scale = float(np.hypot(x.max() - x.min(), y.max() - y.min()))
+    area_tol = COLLINEAR_RTOL * scale * scale
+    if len(pts) > _PREFILTER_MIN_POINTS:
+        pts = _drop_interior_points(pts, x, y, area_tol)
+    pts = _sorted_distinct(pts)
+    distinct = len(pts)
+    if distinct >= 3:
+        hull = _simplified(_monotone_chain(pts, area_tol), area_tol, LENGTH_RTOL * scale)
     if distinct < 3:
         raise InputError(f'the outline has only {distinct} distinct point(s); a part needs at '
                          'least 3 points that do not all lie on one line')
@@ -70,17 +61,6 @@ def convex_hull(points, *, max_points: int = MAX_POINTS,
         raise InputError(f'the convex hull of the outline has {len(hull)} vertices; at most '
                          f'{max_vertices} are allowed (simplify the outline)')
     return hull
-
-
-def _small_input_hull(pts: np.ndarray) -> tuple[np.ndarray, int, float]:
-    """(hull, number of distinct points, scale) by ``hull_small``: same algorithm, plain Python."""
-    points = pts.tolist()
-    xs, ys = [p[0] for p in points], [p[1] for p in points]
-    scale = float(np.hypot(max(xs) - min(xs), max(ys) - min(ys)))
-    vertices, distinct = small_hull(points, COLLINEAR_RTOL * scale * scale, LENGTH_RTOL * scale,
-                                    _MAX_VECTOR_PASSES)
-    hull = np.array(vertices, dtype=np.float64) if vertices else np.empty((0, 2))
-    return hull, distinct, scale
 
 
 def polygon_area(vertices: np.ndarray) -> float:

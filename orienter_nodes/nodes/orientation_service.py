@@ -3,6 +3,10 @@
 ``plan_outline`` is ``planning.orient.plan_orientation`` on the outline's hull, answered by the
 compiled kernel for outlines of up to ``KERNEL_MAX_POINTS`` (1024) points (by the reference
 pipeline otherwise, and for every request it must refuse with a reason).
+
+The outline arrives as float32 (``geometry_msgs/Point32``) and is planned within the
+``length_tolerance`` (m), raised where needed to cover that rounding (docs/conventions.md,
+'Tolerances'), so a part gets the same plan at any pose.
 """
 
 from __future__ import annotations
@@ -16,6 +20,7 @@ from orienter_interfaces.srv import PlanOrientation
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.common import (
     check_finite, fail, guarded, Param, polygon_coordinates, ServiceHandler)
+from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL, FLOAT32_RTOL
 from orienter_nodes.planning.fast_plan import plan_outline
 
 PARAMS = (
@@ -23,10 +28,14 @@ PARAMS = (
           'Largest number of outline points accepted in one request.', 3, 10_000_000),
     Param('max_hull_vertices', 1024,
           'Largest convex hull (vertices) the planner accepts.', 3, 100_000),
+    Param('length_tolerance', DEFAULT_LENGTH_TOL,
+          'How far (m) the outline\'s points may be from the part\'s drawing (CAD precision); '
+          'edges parallel, extrema and symmetric features equal within it are planned as one, '
+          'so a part gets the same plan at any pose. Raised per request to cover the float32 '
+          'rounding of its coordinates (geometry_msgs/Point32).', 0.0, 1e-3),
     Param('symmetry_tolerance', 1e-5,
-          'Angles (rad) within which two squeeze steps count as equal when the symmetry period '
-          'is detected; outlines arrive as float32 (geometry_msgs/Point32), so keep it above '
-          'about 1e-6.', 1e-12, 1e-2),
+          'Extra slack (rad) when two squeeze steps are compared to detect the symmetry period, '
+          'on top of what length_tolerance implies for them.', 1e-12, 1e-2),
     Param('max_angular_tolerance', 0.5,
           'Largest angular_tolerance (rad) a request may ask for.', 0.0, math.pi / 2),
     Param('plan_cache_size', 256,
@@ -52,6 +61,8 @@ class _OrientationHandler(ServiceHandler):
     def _plan(self, xs: tuple, ys: tuple, tol: float):
         return plan_outline(xs, ys, angle_tolerance=tol,
                             symmetry_tol=self.params['symmetry_tolerance'],
+                            length_tol=self.params['length_tolerance'],
+                            coordinate_rtol=FLOAT32_RTOL,
                             max_points=self.params['max_outline_points'],
                             max_vertices=self.params['max_hull_vertices'])
 

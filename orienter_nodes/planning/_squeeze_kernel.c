@@ -4,16 +4,19 @@
  * This is the hot path of the /plan_orientation service (orienter_nodes.planning.fast_plan).
  * It is the reference Python pipeline, step for step and with the same tolerances:
  *
- *   convex_hull          geometry/hull.py, hull_small.py (monotone chain in passes, then the
- *                        simplification passes; rao.md 1.1, assumption 2: a part acts as its hull)
- *   DiameterFunction     geometry/diameter.py (breakpoints, antipodal pairs, extrema; rao.md 1.2,
- *                        Thm 3: minima are breakpoints, maxima lie inside pieces)
+ *   convex_hull          geometry/hull.py (monotone chain in passes, then the simplification
+ *                        passes; rao.md 1.1, assumption 2: a part acts as its hull)
+ *   DiameterFunction     geometry/diameter.py (breakpoints merged within the edges' direction
+ *                        tolerances, antipodal pairs, extrema with the slopes' zero band;
+ *                        rao.md 1.2, Thm 3: minima are breakpoints, maxima lie inside pieces)
  *   SqueezeFunction      planning/squeeze.py (steps of Gamma, rao.md 1.3, Thm 1; the period read
- *                        off the step sequence, never by sampling: rao.md 3, E12)
+ *                        off the step sequence, never by sampling, then the steps made exactly
+ *                        periodic: rao.md 3, E12)
  *   _algorithm_a         planning/orient.py (Goldberg's Algorithm A, rao.md 3.1)
  *   _recover_plan        planning/orient.py (gripper angles by eq. 3.1, margins, final width)
  *
- * Every comparison against a tolerance is the reference's.  The arithmetic is the same IEEE
+ * Every comparison against a tolerance is the reference's, with the same length tolerance
+ * (tolerances.covering_length_tol of the caller's length_tol and coordinate rounding).  The arithmetic is the same IEEE
  * double arithmetic in the same order; only the transcendental functions (atan2, sin, cos,
  * hypot) come from libm instead of numpy, which can differ in the last bit, so the results agree
  * with the reference to round-off (test/test_fast_plan.py checks this on random parts).
@@ -21,8 +24,8 @@
  * The kernel only takes the happy path.  It returns None, and the caller runs the reference
  * pipeline (which words the error or handles the case), whenever the input is not plainly fine:
  * a non-finite coordinate, fewer than 3 distinct points, a degenerate hull, too many hull
- * vertices, a constant diameter function, a zero-length chord, or an angle tolerance no plan
- * absorbs.
+ * vertices, a constant diameter function, edges all parallel within the length tolerance, a
+ * zero-length chord, or an angle tolerance no plan absorbs.
  */
 
 #define PY_SSIZE_T_CLEAN
@@ -37,6 +40,7 @@
 #define LENGTH_RTOL 1e-9
 #define COLLINEAR_RTOL 1e-13
 #define AREA_RTOL 1e-9
+#define ROUNDING_LENGTH_FACTOR 4.0
 #define MAX_VECTOR_PASSES 48 /* hull.py _MAX_VECTOR_PASSES */
 
 static const double HALF_TURN = 3.14159265358979323846;
@@ -113,7 +117,7 @@ static double cross(const Point *o, const Point *a, const Point *b)
     return (a->x - o->x) * (b->y - o->y) - (a->y - o->y) * (b->x - o->x);
 }
 
-/* hull_small._convex_chain: keep the vertices of an x-monotone chain that turn strictly left,
+/* hull._convex_chain: keep the vertices of an x-monotone chain that turn strictly left,
  * in passes that each drop every other vertex at once, then the sequential loop. In place;
  * returns the new length. */
 static Py_ssize_t convex_chain(Point *chain, Py_ssize_t n, double area_tol)
@@ -145,7 +149,7 @@ static Py_ssize_t convex_chain(Point *chain, Py_ssize_t n, double area_tol)
     return kept;
 }
 
-/* hull_small._simplified: drop repeats of the predecessor, else collinear vertices, in passes.
+/* hull._simplified: drop repeats of the predecessor, else collinear vertices, in passes.
  * In place; returns the new length (0 when every vertex was dropped). */
 static Py_ssize_t simplified(Point *hull, Py_ssize_t n, double area_tol, double length_tol,
                              char *drop)
@@ -238,18 +242,76 @@ static Py_ssize_t convex_hull(Point *pts, Py_ssize_t m, Point *hull, Point *uppe
 /* ------------------------------------------------------------ the plan: work arrays and steps */
 
 typedef struct {
+    double length_tol; /* m, as covering_length_tol gives it; 0 for exact outlines */
     /* diameter function over [0, pi): z pieces */
     Py_ssize_t z;
-    double *breakpoints, *piece_ends, *wx, *wy;
+    double *breakpoints, *breakpoint_tol, *piece_ends, *wx, *wy, *chord_tol;
+    /* extrema: m minima and m maxima with their tolerances */
+    double *minima, *minimum_tol, *maxima, *maximum_tol;
     /* steps of Gamma over [0, 2 pi): count = 2 m */
     Py_ssize_t count;
     double *starts, *fixed, *ends; /* fixed and ends unwrapped */
     double period;
 } Squeeze;
 
+typedef struct {
+    double phi, tol; /* a flush orientation and the direction tolerance of its edge */
+} Flush;
+
+/* numpy.lexsort((tol, phi)): by phi, then by tol. */
+static int compare_flush(const void *a, const void *b)
+{
+    const Flush *p = a, *q = b;
+    if (p->phi != q->phi)
+        return p->phi < q->phi ? -1 : 1;
+    return (p->tol > q->tol) - (p->tol < q->tol);
+}
+
+/* tolerances.direction_tolerances of one length: length_tol / length, 0 for exact outlines. */
+static double direction_tol(double length_tol, double length)
+{
+    return length_tol > 0.0 ? length_tol / length : 0.0;
+}
+
+/* diameter.transition_orientations: the flush orientations merged within their edges' direction
+ * tolerances into s->breakpoints, with their tolerances. ``flush`` holds the n orientations and
+ * is sorted in place. Returns the number of breakpoints. */
+static Py_ssize_t transition_orientations(Flush *flush, Py_ssize_t n, Squeeze *s, double *spread,
+                                          Py_ssize_t *run)
+{
+    qsort(flush, (size_t)n, sizeof(Flush), compare_flush);
+    Py_ssize_t z = 0;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        if (i == 0 || flush[i].phi - flush[i - 1].phi >
+                          fmax(flush[i].tol + flush[i - 1].tol, ANGLE_TOL))
+            s->breakpoints[z++] = flush[i].phi;
+        run[i] = z - 1;
+        spread[i] = flush[i].phi - s->breakpoints[z - 1];
+    }
+    if (z > 1 && s->breakpoints[0] + HALF_TURN - flush[n - 1].phi <=
+                     fmax(ANGLE_TOL, flush[0].tol + flush[n - 1].tol)) {
+        for (Py_ssize_t i = 0; i < n; i++) /* the last run continues the first across pi = 0 */
+            if (run[i] == z - 1) {
+                spread[i] = s->breakpoints[0] + HALF_TURN - flush[i].phi;
+                run[i] = 0;
+            }
+        z--;
+    }
+    for (Py_ssize_t k = 0; k < z; k++)
+        s->breakpoint_tol[k] = 0.0;
+    for (Py_ssize_t i = 0; i < n; i++)
+        s->breakpoint_tol[run[i]] = fmax(s->breakpoint_tol[run[i]], spread[i] + flush[i].tol);
+    return z;
+}
+
+static int compare_extrema(const void *a, const void *b)
+{
+    return compare_doubles(a, b);   /* (value, tolerance) pairs, by value */
+}
+
 /* One sign change of d' after slope entry ``index`` (2 k + e: end e of piece k): a minimum
  * flag at the breakpoint after it, or the maximum of piece k (the sinusoid's top, clamped to the
- * piece), as in diameter._classify_extrema. */
+ * piece) with its tolerance, as in diameter._classify_extrema. */
 static void note_extremum(const Squeeze *s, Py_ssize_t index, int was_positive, char *is_minimum,
                           double *maxima, Py_ssize_t *m_max)
 {
@@ -260,31 +322,29 @@ static void note_extremum(const Squeeze *s, Py_ssize_t index, int was_positive, 
     }
     double lo = s->breakpoints[k], hi = s->piece_ends[k], mid = 0.5 * (lo + hi);
     double top = mid + wrap_signed(atan2(s->wx[k], s->wy[k]) - mid);
-    maxima[(*m_max)++] = wrap(fmin(fmax(top, lo), hi), HALF_TURN);
+    maxima[2 * *m_max] = wrap(fmin(fmax(top, lo), hi), HALF_TURN);
+    maxima[2 * *m_max + 1] = s->chord_tol[k];
+    (*m_max)++;
 }
 
-/* _antipodal_pairs + chords + _classify_extrema: fills d's pieces and the extrema.
+/* DiameterFunction: breakpoints, antipodal pairs, chords and extrema. ``v`` is the hull (n
+ * vertices); ``work`` has room for 5 n doubles and ``flush`` for n orientations.
  * Returns the number of minima m (= number of maxima), or -1 when the reference must decide. */
 static Py_ssize_t build_diameter(const Point *v, Py_ssize_t n, Squeeze *s, double *work,
-                                 double *minima, double *maxima)
+                                 Flush *flush, Py_ssize_t *run)
 {
-    double *gamma = work, *sorted_phi = work + n, *normal = work + 2 * n;
+    double *gamma = work, *normal = work + n, *spread = work + 2 * n, *pairs = work + 3 * n;
     for (Py_ssize_t i = 0; i < n; i++) {
         const Point *p = &v[i], *q = &v[(i + 1) % n];
-        gamma[i] = atan2(q->y - p->y, q->x - p->x);
+        double dx = q->x - p->x, dy = q->y - p->y;
+        gamma[i] = atan2(dy, dx);
+        double phi = mod_floor(-gamma[i], HALF_TURN);
+        flush[i].phi = phi > HALF_TURN - ANGLE_TOL ? 0.0 : phi;
+        flush[i].tol = direction_tol(s->length_tol, hypot(dx, dy));
     }
-    /* breakpoints: sorted, deduplicated against the previous value of the full sorted list */
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double p = mod_floor(-gamma[i], HALF_TURN);
-        sorted_phi[i] = p > HALF_TURN - ANGLE_TOL ? 0.0 : p;
-    }
-    qsort(sorted_phi, (size_t)n, sizeof(double), compare_doubles);
-    Py_ssize_t z = 0;
-    for (Py_ssize_t i = 0; i < n; i++)
-        if (i == 0 || sorted_phi[i] - sorted_phi[i - 1] > ANGLE_TOL)
-            s->breakpoints[z++] = sorted_phi[i];
+    Py_ssize_t z = transition_orientations(flush, n, s, spread, run);
     s->z = z;
-    if (z < 1)              /* never (n >= 3 edges); tells the compiler z > 0 for the memset */
+    if (z < 2)              /* every edge parallel within the tolerance: the reference words it */
         return -1;
     double *b = s->breakpoints, *c = s->piece_ends;
     for (Py_ssize_t k = 0; k + 1 < z; k++)
@@ -309,10 +369,10 @@ static Py_ssize_t build_diameter(const Point *v, Py_ssize_t n, Squeeze *s, doubl
         s->wy[k] = v[top].y - v[bottom].y;
     }
 
-    /* extrema from the signs of d' at both ends of every piece (slopes within ANGLE_TOL of zero
-     * count as neither sign): a change from - to + is a minimum at the next breakpoint, one from
-     * + to - a maximum inside the piece of the + slope */
-    char *is_minimum = (char *)(work + 3 * n);        /* z <= n flags in the last n doubles */
+    /* extrema from the signs of d' at both ends of every piece (slopes within the breakpoint's
+     * tolerance plus the chord's of zero count as neither sign): a change from - to + is a
+     * minimum at the next breakpoint, one from + to - a maximum inside the piece of the + slope */
+    char *is_minimum = (char *)spread;                /* z <= n flags in n doubles */
     memset(is_minimum, 0, (size_t)z);
     Py_ssize_t nonzero = 0, previous_index = -1, m_max = 0;
     int first_positive = 0, previous_positive = 0;
@@ -320,16 +380,22 @@ static Py_ssize_t build_diameter(const Point *v, Py_ssize_t n, Squeeze *s, doubl
         double amplitude = hypot(s->wx[k], s->wy[k]);
         if (amplitude == 0.0)
             return -1;
+        s->chord_tol[k] = direction_tol(s->length_tol, amplitude);
+    }
+    for (Py_ssize_t k = 0; k < z; k++) {
+        double amplitude = hypot(s->wx[k], s->wy[k]);
         double at[2] = {b[k], k + 1 < z ? b[k + 1] : c[z - 1]};
+        double band[2] = {fmax(s->breakpoint_tol[k] + s->chord_tol[k], ANGLE_TOL),
+                          fmax(s->breakpoint_tol[(k + 1) % z] + s->chord_tol[k], ANGLE_TOL)};
         for (int e = 0; e < 2; e++) {
             double slope = (s->wx[k] * cos(at[e]) - s->wy[k] * sin(at[e])) / amplitude;
-            if (!(slope > ANGLE_TOL || slope < -ANGLE_TOL))
+            if (!(slope > band[e] || slope < -band[e]))
                 continue;
             int positive = slope > 0.0;
             if (nonzero == 0)
                 first_positive = positive;
             else if (positive != previous_positive)
-                note_extremum(s, previous_index, previous_positive, is_minimum, maxima, &m_max);
+                note_extremum(s, previous_index, previous_positive, is_minimum, pairs, &m_max);
             previous_index = 2 * k + e, previous_positive = positive;
             nonzero++;
         }
@@ -337,38 +403,70 @@ static Py_ssize_t build_diameter(const Point *v, Py_ssize_t n, Squeeze *s, doubl
     if (nonzero == 0)
         return -1;                                    /* constant d: the reference words it */
     if (previous_positive != first_positive)          /* the cyclic change, last to first */
-        note_extremum(s, previous_index, previous_positive, is_minimum, maxima, &m_max);
+        note_extremum(s, previous_index, previous_positive, is_minimum, pairs, &m_max);
     Py_ssize_t m_min = 0;
     for (Py_ssize_t k = 0; k < z; k++)
-        if (is_minimum[k])
-            minima[m_min++] = b[k];
-    qsort(maxima, (size_t)m_max, sizeof(double), compare_doubles);
+        if (is_minimum[k]) {
+            s->minimum_tol[m_min] = s->breakpoint_tol[k];
+            s->minima[m_min++] = b[k];
+        }
+    qsort(pairs, (size_t)m_max, 2 * sizeof(double), compare_extrema);
+    for (Py_ssize_t k = 0; k < m_max; k++)
+        s->maxima[k] = pairs[2 * k], s->maximum_tol[k] = pairs[2 * k + 1];
     if (m_min != m_max || m_min == 0)
         return -1;
     return m_min;
 }
 
-/* squeeze.SqueezeFunction: the 2 m steps and the exact period. Returns 0, or -1. */
-static int build_steps(Squeeze *s, const double *minima, const double *maxima, Py_ssize_t m,
-                       double *lows, double symmetry_tol)
+/* squeeze._periodic: step i + j * shift is step i turned by j * period; starts pushed to 2 pi or
+ * beyond wrap to the front. ``scratch`` has room for 2 count doubles. */
+static void make_periodic(Squeeze *s, Py_ssize_t shift, double *scratch)
+{
+    Py_ssize_t count = s->count, over = 0;
+    double *starts = scratch, *fixed = scratch + count;
+    for (Py_ssize_t k = 0; k < count; k++) {
+        double turned = (double)(k / shift) * s->period;
+        starts[k] = s->starts[k % shift] + turned;
+        fixed[k] = s->fixed[k % shift] + turned;
+        over += starts[k] >= TWO_PI;
+    }
+    for (Py_ssize_t k = 0; k < count; k++) {
+        Py_ssize_t from = (k + count - over) % count;
+        s->starts[k] = k < over ? starts[from] - TWO_PI : starts[from];
+        s->fixed[k] = k < over ? fixed[from] - TWO_PI : fixed[from];
+    }
+    for (Py_ssize_t i = 0; i < count; i++)
+        s->ends[i] = i + 1 < count ? s->starts[i + 1] : s->starts[0] + TWO_PI;
+}
+
+/* squeeze.SqueezeFunction: the 2 m steps and the exact period. ``lows`` has room for 2 m + 1
+ * doubles, ``scratch`` for 6 m. Returns 0, or -1. */
+static int build_steps(Squeeze *s, Py_ssize_t m, double *lows, double *scratch,
+                       double symmetry_tol)
 {
     Py_ssize_t count = 2 * m;
+    double *start_tol = scratch, *row_width = scratch + count, *row_offset = scratch + 2 * count;
     s->count = count;
     for (Py_ssize_t i = 0; i < m; i++) {
-        s->starts[i] = maxima[i];
-        s->starts[m + i] = maxima[i] + HALF_TURN;
-        lows[i] = minima[i];
-        lows[m + i] = minima[i] + HALF_TURN;
+        s->starts[i] = s->maxima[i];
+        s->starts[m + i] = s->maxima[i] + HALF_TURN;
+        start_tol[i] = start_tol[m + i] = s->maximum_tol[i];
+        lows[i] = s->minima[i];
+        lows[m + i] = s->minima[i] + HALF_TURN;
     }
-    lows[count] = minima[0] + TWO_PI;
+    lows[count] = s->minima[0] + TWO_PI;
     for (Py_ssize_t i = 0; i < count; i++) {
         s->ends[i] = i + 1 < count ? s->starts[i + 1] : s->starts[0] + TWO_PI;
         Py_ssize_t k = count_not_above(lows, count + 1, s->starts[i]);
         if (k > count)
             return -1;
         s->fixed[i] = lows[k];
+        /* rows of the step features' tolerances: both ends' maxima; the start and the minimum */
+        row_width[i] = s->length_tol > 0.0 ? start_tol[i] + start_tol[(i + 1) % count] : 0.0;
+        row_offset[i] = s->length_tol > 0.0 ? start_tol[i] + s->minimum_tol[k % m] : 0.0;
     }
-    /* symmetry.smallest_cyclic_shift of (width, offset of the fixed point) */
+    /* symmetry.smallest_cyclic_shift of (width, offset of the fixed point), within symmetry_tol
+     * plus both rows' tolerances */
     Py_ssize_t shift = count;
     for (Py_ssize_t t = 1; t < count && shift == count; t++) {
         if (count % t)
@@ -378,12 +476,15 @@ static int build_steps(Squeeze *s, const double *minima, const double *maxima, P
             Py_ssize_t j = (i + t) % count;
             double wi = s->ends[i] - s->starts[i], wj = s->ends[j] - s->starts[j];
             double oi = s->fixed[i] - s->starts[i], oj = s->fixed[j] - s->starts[j];
-            same = fabs(wi - wj) <= symmetry_tol && fabs(oi - oj) <= symmetry_tol;
+            same = fabs(wi - wj) <= symmetry_tol + row_width[i] + row_width[j] &&
+                   fabs(oi - oj) <= symmetry_tol + row_offset[i] + row_offset[j];
         }
         if (same)
             shift = t;
     }
     s->period = TWO_PI * (double)shift / (double)count;
+    if (2 * shift < count)                  /* T < pi: the steps become copies of the first T */
+        make_periodic(s, shift, scratch);
     return 0;
 }
 
@@ -530,8 +631,11 @@ static PyObject *recover_plan(const Squeeze *s, const double *fixed_ext, const d
 
 /* --------------------------------------------------------------------------- the Python entry */
 
-static int read_points(PyObject *xs, PyObject *ys, Point *pts, Py_ssize_t m)
+/* The outline's points; ``magnitude`` gets the largest |x| or |y|. Returns 0, 1 for a
+ * non-finite coordinate, -1 for a Python error. */
+static int read_points(PyObject *xs, PyObject *ys, Point *pts, Py_ssize_t m, double *magnitude)
 {
+    double largest = 0.0;
     for (Py_ssize_t i = 0; i < m; i++) {
         double x = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(xs, i));
         double y = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(ys, i));
@@ -540,24 +644,30 @@ static int read_points(PyObject *xs, PyObject *ys, Point *pts, Py_ssize_t m)
         if (!isfinite(x) || !isfinite(y))
             return 1;
         pts[i].x = x, pts[i].y = y, pts[i].index = i;
+        largest = fmax(largest, fmax(fabs(x), fabs(y)));
     }
+    *magnitude = largest;
     return 0;
 }
 
 PyDoc_STRVAR(plan_doc,
-"plan(xs, ys, symmetry_tol, angle_tolerance, max_vertices)\n--\n\n"
+"plan(xs, ys, symmetry_tol, angle_tolerance, max_vertices, length_tol=0.0, "
+"coordinate_rtol=0.0)\n--\n\n"
 "The shortest squeeze plan of the outline with coordinates xs, ys (sequences of floats, m),\n"
 "as (hull_vertices, gripper_angles, final_orientations, period, final_width, margins,\n"
 "intervals, images), the fields of planning.orient.OrientationPlan; or None when the\n"
-"reference pipeline must decide (bad or degenerate input, infeasible tolerance).");
+"reference pipeline must decide (bad or degenerate input, infeasible tolerance).\n"
+"length_tol (m) is raised to cover coordinates rounded with relative error coordinate_rtol\n"
+"(tolerances.covering_length_tol).");
 
 static PyObject *plan(PyObject *self, PyObject *args)
 {
     PyObject *xs_in, *ys_in, *result = NULL;
-    double symmetry_tol, tol;
+    double symmetry_tol, tol, length_tol = 0.0, coordinate_rtol = 0.0;
     Py_ssize_t max_vertices;
     (void)self;
-    if (!PyArg_ParseTuple(args, "OOddn", &xs_in, &ys_in, &symmetry_tol, &tol, &max_vertices))
+    if (!PyArg_ParseTuple(args, "OOddn|dd", &xs_in, &ys_in, &symmetry_tol, &tol, &max_vertices,
+                          &length_tol, &coordinate_rtol))
         return NULL;
     PyObject *xs = PySequence_Fast(xs_in, "xs must be a sequence of floats");
     if (xs == NULL)
@@ -568,7 +678,9 @@ static PyObject *plan(PyObject *self, PyObject *args)
         return NULL;
     }
     Py_ssize_t m = PySequence_Fast_GET_SIZE(xs);
-    if (m != PySequence_Fast_GET_SIZE(ys) || m < 3 || !isfinite(tol) || tol < 0.0) {
+    if (m != PySequence_Fast_GET_SIZE(ys) || m < 3 || !isfinite(tol) || tol < 0.0 ||
+        !isfinite(length_tol) || length_tol < 0.0 || !isfinite(coordinate_rtol) ||
+        coordinate_rtol < 0.0) {
         Py_DECREF(xs), Py_DECREF(ys);
         Py_RETURN_NONE;
     }
@@ -577,33 +689,41 @@ static PyObject *plan(PyObject *self, PyObject *args)
      * 3.1), 2 m + 2 leave room (more and the reference decides). */
     Py_ssize_t max_stages = 2 * m + 2;
     Point *pts = PyMem_Malloc((size_t)(4 * m + 3) * sizeof(Point));
-    double *d = PyMem_Malloc((size_t)(28 * m + 1) * sizeof(double));
-    Py_ssize_t *stage_i = PyMem_Malloc((size_t)(2 * max_stages + 2 * m) * sizeof(Py_ssize_t));
+    double *d = PyMem_Malloc((size_t)(39 * m + 1) * sizeof(double));
+    Py_ssize_t *stage_i = PyMem_Malloc((size_t)(2 * max_stages + 3 * m) * sizeof(Py_ssize_t));
     char *drop = PyMem_Malloc((size_t)(2 * m + 2));
-    if (pts == NULL || d == NULL || stage_i == NULL || drop == NULL) {
+    Flush *flush = PyMem_Malloc((size_t)m * sizeof(Flush));
+    if (pts == NULL || d == NULL || stage_i == NULL || drop == NULL || flush == NULL) {
         Py_DECREF(xs), Py_DECREF(ys);
         result = PyErr_NoMemory();
         goto done;
     }
     Point *hull = pts + m, *upper = hull + 2 * m + 2;       /* m, 2 m + 2, m + 1 points */
     Py_ssize_t *stage_j = stage_i + max_stages, *run_end = stage_j + max_stages;  /* 2 m */
-    double *work = d;                                       /* gamma, phi, normal, flags */
+    Py_ssize_t *run = run_end + 2 * m;                      /* m */
+    double *work = d;                             /* 5 m: gamma, normal, spread, extrema */
     Squeeze s;
-    s.breakpoints = d + 4 * m, s.piece_ends = d + 5 * m, s.wx = d + 6 * m, s.wy = d + 7 * m;
-    double *minima = d + 8 * m, *maxima = d + 9 * m;
-    s.starts = d + 10 * m, s.fixed = d + 12 * m, s.ends = d + 14 * m;
-    double *fixed_ext = d + 16 * m, *ends_ext = d + 20 * m;  /* 4 m each */
-    double *run_width = d + 24 * m;                          /* 2 m */
-    double *lows = d + 26 * m;                               /* 2 m + 1 */
+    s.breakpoints = d + 5 * m, s.breakpoint_tol = d + 6 * m, s.piece_ends = d + 7 * m;
+    s.wx = d + 8 * m, s.wy = d + 9 * m, s.chord_tol = d + 10 * m;
+    s.minima = d + 11 * m, s.minimum_tol = d + 12 * m;
+    s.maxima = d + 13 * m, s.maximum_tol = d + 14 * m;
+    s.starts = d + 15 * m, s.fixed = d + 17 * m, s.ends = d + 19 * m;       /* 2 m each */
+    double *fixed_ext = d + 21 * m, *ends_ext = d + 25 * m;  /* 4 m each */
+    double *run_width = d + 29 * m;                          /* 2 m */
+    double *lows = d + 31 * m;                               /* 2 m + 1 */
+    double *step_scratch = d + 33 * m + 1;                   /* 6 m */
 
-    int read = read_points(xs, ys, pts, m);
+    double magnitude = 0.0;
+    int read = read_points(xs, ys, pts, m, &magnitude);
     Py_DECREF(xs), Py_DECREF(ys);
     if (read < 0)
         goto done;                            /* a Python error: not a float */
+    /* tolerances.covering_length_tol */
+    s.length_tol = fmax(length_tol, ROUNDING_LENGTH_FACTOR * coordinate_rtol * magnitude);
     Py_ssize_t h, half, stages;
     if (read > 0 || (h = convex_hull(pts, m, hull, upper, drop)) < 0 || h > max_vertices ||
-        (half = build_diameter(hull, h, &s, work, minima, maxima)) < 0 ||
-        build_steps(&s, minima, maxima, half, lows, symmetry_tol) < 0 ||
+        (half = build_diameter(hull, h, &s, work, flush, run)) < 0 ||
+        build_steps(&s, half, lows, step_scratch, symmetry_tol) < 0 ||
         (stages = algorithm_a(&s, tol, fixed_ext, ends_ext, run_width, run_end, stage_i, stage_j,
                               max_stages)) < 0) {
         result = Py_None;
@@ -620,6 +740,7 @@ static PyObject *plan(PyObject *self, PyObject *args)
         PyMem_Free(scratch);
     }
 done:
+    PyMem_Free(flush);
     PyMem_Free(drop);
     PyMem_Free(stage_i);
     PyMem_Free(d);

@@ -15,12 +15,13 @@ checks the two against each other.
 from __future__ import annotations
 
 from collections.abc import Sequence
+import math
 
 import numpy as np
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.hull import convex_hull, MAX_POINTS, MAX_VERTICES
-from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, covering_length_tol
 from orienter_nodes.planning import _squeeze_kernel
 from orienter_nodes.planning.orient import OrientationPlan, plan_orientation
 from orienter_nodes.planning.squeeze import SqueezeFunction
@@ -31,13 +32,16 @@ vectorised hull win there (measured crossover about 2000 points; the kernel sort
 
 
 def plan_outline(xs: Sequence[float], ys: Sequence[float], *, angle_tolerance: float = 0.0,
-                 symmetry_tol: float = ANGLE_TOL, max_points: int = MAX_POINTS,
+                 symmetry_tol: float = ANGLE_TOL, length_tol: float = 0.0,
+                 coordinate_rtol: float = 0.0, max_points: int = MAX_POINTS,
                  max_vertices: int = MAX_VERTICES) -> tuple[OrientationPlan, int]:
     """(the shortest squeeze plan, the number of hull vertices) of the outline (xs[i], ys[i]).
 
     Same contract as ``plan_orientation(SqueezeFunction(convex_hull(points, max_points=...,
-    max_vertices=...), symmetry_tol=...), angle_tolerance=...)``, including every
-    ``InputError``.
+    max_vertices=...), symmetry_tol=..., length_tol=...), angle_tolerance=...)``, including
+    every ``InputError``; the length tolerance (m) is first raised to cover the rounding of the
+    coordinates (relative error ``coordinate_rtol``, ``tolerances.FLOAT32_RTOL`` for a
+    ``geometry_msgs/Polygon``; ``tolerances.covering_length_tol``).
     """
     if len(xs) != len(ys):
         raise InputError(f'the outline has {len(xs)} x but {len(ys)} y coordinates')
@@ -46,7 +50,8 @@ def plan_outline(xs: Sequence[float], ys: Sequence[float], *, angle_tolerance: f
     if 3 <= len(xs) <= KERNEL_MAX_POINTS and isinstance(angle_tolerance, (int, float)):
         try:
             fields = _squeeze_kernel.plan(xs, ys, float(symmetry_tol), float(angle_tolerance),
-                                          max_vertices)
+                                          max_vertices, float(length_tol),
+                                          float(coordinate_rtol))
         except TypeError:                 # a coordinate that is not a number: worded below
             fields = None
         if fields is not None:
@@ -60,14 +65,23 @@ def plan_outline(xs: Sequence[float], ys: Sequence[float], *, angle_tolerance: f
     except (TypeError, ValueError):
         points = list(zip(xs, ys))                      # not numbers: the reference words it
     return reference_plan(points, angle_tolerance=angle_tolerance,
-                          symmetry_tol=symmetry_tol,
+                          symmetry_tol=symmetry_tol, length_tol=length_tol,
+                          coordinate_rtol=coordinate_rtol,
                           max_points=max_points, max_vertices=max_vertices)
 
 
 def reference_plan(points, *, angle_tolerance: float = 0.0, symmetry_tol: float = ANGLE_TOL,
+                   length_tol: float = 0.0, coordinate_rtol: float = 0.0,
                    max_points: int = MAX_POINTS,
                    max_vertices: int = MAX_VERTICES) -> tuple[OrientationPlan, int]:
     """``plan_outline`` by the Python pipeline alone, for any outline ``convex_hull`` reads."""
+    if not (math.isfinite(length_tol) and length_tol >= 0.0):
+        raise InputError(f'the length tolerance must be a finite length >= 0 (m), got '
+                         f'{length_tol!r}')
     hull = convex_hull(points, max_points=max_points, max_vertices=max_vertices)
-    squeeze = SqueezeFunction(hull, symmetry_tol=symmetry_tol)
+    if coordinate_rtol > 0.0:
+        length_tol = covering_length_tol(
+            length_tol, float(np.abs(np.asarray(points, dtype=np.float64)).max()),
+            coordinate_rtol)
+    squeeze = SqueezeFunction(hull, symmetry_tol=symmetry_tol, length_tol=length_tol)
     return plan_orientation(squeeze, angle_tolerance=angle_tolerance), len(hull)

@@ -11,6 +11,13 @@ steps (width, offset of the fixed point), never by sampling.  For an r-fold symm
 ``squeeze_period(r)`` (E12); it is shorter only for the rare parts whose d has more symmetry than
 the part itself (a hexagon with the d of a regular triangle, rao.md E4), and that shorter period is
 the one a squeeze plan can reach.
+
+For an outline known to a length tolerance (``length_tol``, m) each step's width and fixed-point
+offset carry the tolerances of the extrema that bound them (``DiameterFunction``), and two steps
+are the same when they agree within those plus ``symmetry_tol``.  Once the period is found, the
+steps are made exactly periodic: every symmetric copy of a step is the first copy turned by a
+multiple of T.  Rounding then cannot make the copies differ, so Algorithm A, recognition and the
+two-axis poses see the symmetry the drawing has, whatever the part's pose.
 """
 
 import math
@@ -53,35 +60,50 @@ class SqueezeFunction:
     the last end is starts[0] + 2 pi).
     """
 
-    def __init__(self, hull: np.ndarray, *, symmetry_tol: float = ANGLE_TOL):
+    def __init__(self, hull: np.ndarray, *, symmetry_tol: float = ANGLE_TOL,
+                 length_tol: float = 0.0):
         """Build from a convex hull, counter-clockwise (``convex_hull``'s output).
 
-        ``symmetry_tol`` (rad): two steps whose widths and fixed-point offsets agree within it are
-        the same when the period is read off the step sequence. The default suits outlines exact
-        to float64; outlines that travelled as float32 (``geometry_msgs/Point32``) carry relative
-        errors near 6e-8 and need about 1e-5 (the planner node's ``symmetry_tolerance``).
+        ``length_tol`` (m): how far the outline's points may be from the drawing's (CAD
+        precision, float32 rounding; docs/conventions.md, 'Tolerances'); it decides which edges
+        are parallel, which extrema are one and which steps are the same.  ``symmetry_tol``
+        (rad) is an extra angular slack for that last comparison.  The defaults suit outlines
+        exact to float64.
         """
         self.hull = np.asarray(hull, dtype=np.float64)
         self.symmetry_tol = float(symmetry_tol)
-        self.diameter = DiameterFunction(self.hull)
+        self.length_tol = float(length_tol)
+        self.diameter = DiameterFunction(self.hull, length_tol=self.length_tol)
         maxima, minima = self.diameter._maxima, self.diameter._minima   # read-only here
+        minimum_tol, maximum_tol = self.diameter._minimum_tol, self.diameter._maximum_tol
         starts = np.concatenate((maxima, maxima + math.pi))
         lows = np.concatenate((minima, minima + math.pi, minima[:1] + TWO_PI))
-        self.step_starts = starts
-        self.step_ends = np.concatenate((starts[1:], starts[:1] + TWO_PI))
-        self.step_fixed = lows[np.searchsorted(lows, starts, side='right')]
+        ends = np.concatenate((starts[1:], starts[:1] + TWO_PI))
+        low = np.searchsorted(lows, starts, side='right')
+        fixed = lows[low]
         features = np.empty((len(starts), 2))           # (width, offset of the fixed point)
-        np.subtract(self.step_ends, starts, out=features[:, 0])
-        np.subtract(self.step_fixed, starts, out=features[:, 1])
-        shift = smallest_cyclic_shift(features, self.symmetry_tol)
+        np.subtract(ends, starts, out=features[:, 0])
+        np.subtract(fixed, starts, out=features[:, 1])
+        rows = None
+        if self.length_tol > 0.0:
+            start_tol = np.concatenate((maximum_tol, maximum_tol))
+            low_tol = np.concatenate((minimum_tol, minimum_tol, minimum_tol[:1]))
+            rows = np.stack([start_tol + np.concatenate((start_tol[1:], start_tol[:1])),
+                             start_tol + low_tol[low]], axis=1)
+        shift = smallest_cyclic_shift(features, self.symmetry_tol, rows)
         self.period = TWO_PI * shift / len(starts)
         """Exact period T of Gamma (rad); T divides pi."""
+        if 2 * shift < len(starts):                     # T < pi: copies of the first T
+            starts, fixed = _periodic(starts, fixed, shift, self.period)
+            ends = np.concatenate((starts[1:], starts[:1] + TWO_PI))
+        self.step_starts, self.step_fixed, self.step_ends = starts, fixed, ends
 
     @classmethod
-    def from_outline(cls, points, *, symmetry_tol: float = ANGLE_TOL,
+    def from_outline(cls, points, *, symmetry_tol: float = ANGLE_TOL, length_tol: float = 0.0,
                      **hull_kw) -> 'SqueezeFunction':
         """Build from any outline: its convex hull (``convex_hull(points, **hull_kw)``)."""
-        return cls(convex_hull(points, **hull_kw), symmetry_tol=symmetry_tol)
+        return cls(convex_hull(points, **hull_kw), symmetry_tol=symmetry_tol,
+                   length_tol=length_tol)
 
     def __call__(self, phi):
         """Gamma(phi) in [0, 2 pi) for a scalar or array of relative orientations (rad)."""
@@ -114,9 +136,26 @@ class SqueezeFunction:
         """Order r of the hull's rotational symmetry (exact, ``rotational_symmetry_order``)."""
         tol = max(self.symmetry_tol, ANGLE_TOL)
         return rotational_symmetry_order(self.hull, length_rtol=max(tol, LENGTH_RTOL),
-                                         angle_tol=tol)
+                                         angle_tol=tol, length_tol=self.length_tol)
 
     @property
     def symmetry_period(self) -> float:
         """``squeeze_period(symmetry_order)`` (E12); a multiple of ``period``."""
         return squeeze_period(self.symmetry_order)
+
+
+def _periodic(starts: np.ndarray, fixed: np.ndarray, shift: int,
+              period: float) -> tuple[np.ndarray, np.ndarray]:
+    """Steps i + j * shift set to step i turned by j * period (starts and fixed points).
+
+    A start pushed to 2 pi or beyond (a maximum within round-off of 0) wraps to the front, so
+    the starts stay sorted in [0, 2 pi).
+    """
+    k = np.arange(len(starts))
+    turned = (k // shift) * period
+    starts, fixed = starts[k % shift] + turned, fixed[k % shift] + turned
+    over = int(np.count_nonzero(starts >= TWO_PI))
+    if over:
+        starts = np.concatenate((starts[-over:] - TWO_PI, starts[:-over]))
+        fixed = np.concatenate((fixed[-over:] - TWO_PI, fixed[:-over]))
+    return starts, fixed

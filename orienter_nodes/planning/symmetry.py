@@ -4,6 +4,10 @@ Symmetry is read from cyclic sequences, never by sampling: a convex polygon is r
 rotationally symmetric iff its cyclic sequence of (edge length, turning angle) is invariant under
 a cyclic shift by n / r.  The smallest such shift is found by testing the divisors of n
 (each test is one vectorised comparison with explicit tolerances).
+
+For an outline known to a length tolerance (m; docs/conventions.md, 'Tolerances') two edge
+lengths are equal within it, and the turning angle between edges i and i + 1 is known to
+nu_i + nu_{i+1}, nu = length_tol / L the edges' direction tolerances.
 """
 
 import math
@@ -12,7 +16,7 @@ import numpy as np
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
-from orienter_nodes.geometry.tolerances import ANGLE_TOL, LENGTH_RTOL
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, direction_tolerances, LENGTH_RTOL
 
 _QUICK_REJECT_ROWS = 4
 """Rows compared in plain Python before the full vectorised test of a candidate shift."""
@@ -21,11 +25,13 @@ _LISTED_ROWS = 256
 """Sequences of at most this many rows are converted to a list once for those comparisons."""
 
 
-def smallest_cyclic_shift(features: np.ndarray, tolerances) -> int:
+def smallest_cyclic_shift(features: np.ndarray, tolerances, row_tolerances=None) -> int:
     """Smallest s > 0 with features[i] == features[(i + s) % n] for all i, within tolerances.
 
     ``features`` is (n,) or (n, k); ``tolerances`` is a scalar or one absolute tolerance per
-    column.  The result divides n (n itself when the sequence has no shorter period).
+    column.  ``row_tolerances`` (optional, shaped like ``features``) says how far each entry may
+    be off: rows i and j then match when |f_i - f_j| <= tolerances + r_i + r_j.  The result
+    divides n (n itself when the sequence has no shorter period).
 
     Every divisor s of n is tested on all n rows (exact, no sampling); the first
     ``_QUICK_REJECT_ROWS`` rows are compared first in plain Python, which rejects most shifts of
@@ -33,37 +39,38 @@ def smallest_cyclic_shift(features: np.ndarray, tolerances) -> int:
     """
     f = np.asarray(features, dtype=np.float64)
     f = f.reshape(len(f), -1)
-    tol = np.asarray(tolerances, dtype=np.float64)
-    if tol.ndim:
-        tol = np.broadcast_to(tol, f.shape[1:])
-        tol_list = tol.tolist()
-    else:
-        tol_list = [float(tol)] * f.shape[1]
+    tol = np.broadcast_to(np.asarray(tolerances, dtype=np.float64), f.shape[1:])
     n = len(f)
     if n < 2:
         return n
-    doubled = np.concatenate((f, f))                # doubled[i + s] = f[(i + s) % n]
-    rows = f.tolist() if n <= _LISTED_ROWS else None
-    head = f[:_QUICK_REJECT_ROWS].tolist()
+    rows = (np.zeros(f.shape) if row_tolerances is None
+            else np.asarray(row_tolerances, dtype=np.float64).reshape(f.shape))
+    width = f.shape[1]
+    doubled = np.concatenate((np.concatenate((f, rows), axis=1),) * 2)  # [i + s] = [(i + s) % n]
+    listed = doubled.tolist() if n <= _LISTED_ROWS else None
+    head = doubled[:_QUICK_REJECT_ROWS].tolist()
+    tol_list = tol.tolist()
     for shift in range(1, n):
         if n % shift:
             continue
-        if not all(abs(a - b) <= t
-                   for row, shifted in zip(head, rows[shift:shift + len(head)] if rows else
-                                           doubled[shift:shift + len(head)].tolist())
-                   for a, b, t in zip(row, shifted, tol_list)):
+        shifted = (listed[shift:shift + len(head)] if listed else
+                   doubled[shift:shift + len(head)].tolist())
+        if not all(abs(a[c] - b[c]) <= t + a[width + c] + b[width + c]
+                   for a, b in zip(head, shifted) for c, t in enumerate(tol_list)):
             continue
-        if np.all(np.abs(f - doubled[shift:shift + n]) <= tol):
+        other = doubled[shift:shift + n]
+        if np.all(np.abs(f - other[:, :width]) <= tol + rows + other[:, width:]):
             return shift
     return n
 
 
 def rotational_symmetry_order(hull: np.ndarray, *, length_rtol: float = LENGTH_RTOL,
-                              angle_tol: float = ANGLE_TOL) -> int:
+                              angle_tol: float = ANGLE_TOL, length_tol: float = 0.0) -> int:
     """The order r >= 1 of the rotation group of a convex polygon given counter-clockwise.
 
-    Edge lengths are compared relative to the perimeter (``length_rtol``), turning angles
-    absolutely (``angle_tol``, rad).
+    Edge lengths are compared relative to the perimeter (``length_rtol``) and within
+    ``length_tol`` (m), turning angles absolutely (``angle_tol``, rad) and within what
+    ``length_tol`` implies for the two edges at each vertex.
     """
     v = np.asarray(hull, dtype=np.float64)
     if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
@@ -72,8 +79,14 @@ def rotational_symmetry_order(hull: np.ndarray, *, length_rtol: float = LENGTH_R
     length = np.hypot(edges[:, 0], edges[:, 1])
     gamma = np.arctan2(edges[:, 1], edges[:, 0])
     turn = wrap(np.concatenate((gamma[1:], gamma[:1])) - gamma)
-    features = np.stack([length / length.sum(), turn], axis=1)
-    return len(v) // smallest_cyclic_shift(features, [length_rtol, angle_tol])
+    perimeter = length.sum()
+    features = np.stack([length / perimeter, turn], axis=1)
+    if length_tol <= 0.0:
+        return len(v) // smallest_cyclic_shift(features, [length_rtol, angle_tol])
+    nu = direction_tolerances(length_tol, length)
+    rows = np.stack([np.full(len(v), 0.5 * length_tol / perimeter),
+                     nu + np.concatenate((nu[1:], nu[:1]))], axis=1)
+    return len(v) // smallest_cyclic_shift(features, [length_rtol, angle_tol], rows)
 
 
 def squeeze_period(r: int) -> float:
