@@ -22,9 +22,9 @@ Outlines known only to a length tolerance (``length_tol``, m; docs/conventions.m
 are handled here, in one place, so that every user of d (squeeze function, plans, recognition,
 two-axis poses) sees the same structure for a part and any rotated, translated or rounded copy:
 
-* the direction of edge i is known to nu_i = length_tol / L_i (``direction_tolerances``), so two
-  flush orientations closer than nu_a + nu_b are one breakpoint (edges parallel in the drawing
-  stay parallel after rounding);
+* the direction of edge i is known to nu_i = length_tol / L_i (``direction_tolerances``, at
+  most ``DIRECTION_TOL_MAX``), so two flush orientations closer than nu_a + nu_b are one
+  breakpoint (edges parallel in the drawing stay parallel after rounding);
 * the normalised slope of d at a breakpoint is the sine of the angle between the breakpoint and
   the piece's chord direction, so it counts as zero within the breakpoint's tolerance plus
   length_tol / |w|.  A maximum lies at its sinusoid's top, whose distance x from the breakpoint
@@ -178,10 +178,12 @@ def transition_orientations(gamma: np.ndarray, direction_tol: np.ndarray):
     the edges' direction tolerances.
 
     ``gamma`` holds the edge directions (rad) and ``direction_tol`` their tolerances (rad, 0 for
-    exact edges).  Sorted flush orientations a < b (cyclically: the last and the first + pi) are
-    one breakpoint when b - a <= max(ANGLE_TOL, nu_a + nu_b); a run of them is represented by its
-    first, a run across pi = 0 by the first in [0, pi).  Returns (breakpoints, sorted; their
-    tolerances: the largest distance + direction tolerance of a merged orientation; the
+    exact edges).  In sorted order each breakpoint is represented by its first flush
+    orientation r, and a later one x joins it while x - r <= max(ANGLE_TOL, nu_r + nu_x): every
+    member lies within tolerance of the representative, so no chain of close orientations
+    merges distinct directions.  The last breakpoint joins the first across pi = 0 when all its
+    members lie within tolerance of the first's representative (+ pi).  Returns (breakpoints,
+    sorted; their tolerances: the largest distance + direction tolerance of a member; the
     breakpoint index of each edge).
     """
     phi = np.mod(-gamma, HALF_TURN)
@@ -189,22 +191,26 @@ def transition_orientations(gamma: np.ndarray, direction_tol: np.ndarray):
     tol = np.asarray(direction_tol, dtype=np.float64)
     order = np.lexsort((tol, phi))
     phi, tol = phi[order], tol[order]
-    fresh = np.empty(len(phi), dtype=bool)
-    fresh[0] = True
-    np.greater(phi[1:] - phi[:-1], np.maximum(tol[1:] + tol[:-1], ANGLE_TOL), out=fresh[1:])
-    run = np.cumsum(fresh) - 1                          # breakpoint index of each sorted edge
-    starts = np.flatnonzero(fresh)
+    run = np.empty(len(phi), dtype=np.intp)             # breakpoint index of each sorted edge
+    starts = [0]
+    flush, tols = phi.tolist(), tol.tolist()
+    rep, rep_tol = flush[0], tols[0]
+    run[0] = 0
+    for i in range(1, len(flush)):
+        if flush[i] - rep > max(ANGLE_TOL, rep_tol + tols[i]):
+            starts.append(i)
+            rep, rep_tol = flush[i], tols[i]
+        run[i] = len(starts) - 1
     breakpoints = phi[starts]
     distance = phi - breakpoints[run]
-    if len(starts) > 1 and (breakpoints[0] + HALF_TURN - phi[-1]
-                            <= max(ANGLE_TOL, tol[0] + tol[-1])):
-        tail = run == len(starts) - 1                   # the last run continues the first
+    tail = run == len(starts) - 1                       # the last breakpoint's members
+    if len(starts) > 1 and np.all(breakpoints[0] + HALF_TURN - phi[tail]
+                                  <= np.maximum(tol[0] + tol[tail], ANGLE_TOL)):
         distance[tail] = breakpoints[0] + HALF_TURN - phi[tail]
         run[tail] = 0
-        breakpoints, starts = breakpoints[:-1], starts[:-1]
-    spread = distance + tol
+        breakpoints = breakpoints[:-1]
     breakpoint_tol = np.zeros(len(breakpoints))
-    np.maximum.at(breakpoint_tol, run, spread)
+    np.maximum.at(breakpoint_tol, run, distance + tol)
     edge_breakpoint = np.empty(len(run), dtype=np.intp)
     edge_breakpoint[order] = run
     return breakpoints, breakpoint_tol, edge_breakpoint

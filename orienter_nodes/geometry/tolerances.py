@@ -52,10 +52,20 @@ def covering_length_tol(length_tol: float, magnitude: float, coordinate_rtol: fl
     return max(length_tol, ROUNDING_LENGTH_FACTOR * coordinate_rtol * magnitude)
 
 
+DIRECTION_TOL_MAX = 1e-3
+"""Largest angular tolerance (rad) a direction gets from the length tolerance.  A segment shorter
+than length_tol / DIRECTION_TOL_MAX has no well-defined direction at that tolerance, but it only
+ever moves d by about its length, which the slopes' zero band of ``DiameterFunction`` (an
+opposite contact within length_tol of an edge's end) absorbs; letting its tolerance grow would
+merge flush orientations of well-defined edges far apart.  The cap still covers float32 rounding
+of edges longer than 0.2 mm 1 m from the origin (ROUNDING_LENGTH_FACTOR)."""
+
+
 def direction_tolerances(length_tol: float, lengths: np.ndarray) -> np.ndarray:
     """Angular tolerance (rad) of each direction measured along a segment of the given length
-    (m): length_tol / length, 0 where length_tol is 0 (exact outlines)."""
+    (m): length_tol / length, at most ``DIRECTION_TOL_MAX``; 0 where length_tol is 0 (exact
+    outlines)."""
     if length_tol <= 0.0:
         return np.zeros(np.shape(lengths))
     with np.errstate(divide='ignore'):
-        return length_tol / np.asarray(lengths, dtype=np.float64)
+        return np.minimum(length_tol / np.asarray(lengths, dtype=np.float64), DIRECTION_TOL_MAX)

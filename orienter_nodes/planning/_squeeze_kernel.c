@@ -41,6 +41,7 @@
 #define COLLINEAR_RTOL 1e-13
 #define AREA_RTOL 1e-9
 #define ROUNDING_LENGTH_FACTOR 4.0
+#define DIRECTION_TOL_MAX 1e-3
 #define MAX_VECTOR_PASSES 48 /* hull.py _MAX_VECTOR_PASSES */
 
 static const double HALF_TURN = 3.14159265358979323846;
@@ -267,30 +268,40 @@ static int compare_flush(const void *a, const void *b)
     return (p->tol > q->tol) - (p->tol < q->tol);
 }
 
-/* tolerances.direction_tolerances of one length: length_tol / length, 0 for exact outlines. */
+/* tolerances.direction_tolerances of one length: length_tol / length, at most
+ * DIRECTION_TOL_MAX; 0 for exact outlines. */
 static double direction_tol(double length_tol, double length)
 {
-    return length_tol > 0.0 ? length_tol / length : 0.0;
+    return length_tol > 0.0 ? fmin(length_tol / length, DIRECTION_TOL_MAX) : 0.0;
 }
 
 /* diameter.transition_orientations: the flush orientations merged within their edges' direction
- * tolerances into s->breakpoints, with their tolerances. ``flush`` holds the n orientations and
- * is sorted in place. Returns the number of breakpoints. */
+ * tolerances (every member within tolerance of its breakpoint's first) into s->breakpoints, with
+ * their tolerances. ``flush`` holds the n orientations and is sorted in place. Returns the number
+ * of breakpoints. */
 static Py_ssize_t transition_orientations(Flush *flush, Py_ssize_t n, Squeeze *s, double *spread,
                                           Py_ssize_t *run)
 {
     qsort(flush, (size_t)n, sizeof(Flush), compare_flush);
-    Py_ssize_t z = 0;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        if (i == 0 || flush[i].phi - flush[i - 1].phi >
-                          fmax(flush[i].tol + flush[i - 1].tol, ANGLE_TOL))
+    Py_ssize_t z = 1, first = 0;
+    s->breakpoints[0] = flush[0].phi;
+    run[0] = 0;
+    for (Py_ssize_t i = 1; i < n; i++) {
+        if (flush[i].phi - flush[first].phi > fmax(ANGLE_TOL, flush[first].tol + flush[i].tol)) {
+            first = i;
             s->breakpoints[z++] = flush[i].phi;
+        }
         run[i] = z - 1;
-        spread[i] = flush[i].phi - s->breakpoints[z - 1];
     }
-    if (z > 1 && s->breakpoints[0] + HALF_TURN - flush[n - 1].phi <=
-                     fmax(ANGLE_TOL, flush[0].tol + flush[n - 1].tol)) {
-        for (Py_ssize_t i = 0; i < n; i++) /* the last run continues the first across pi = 0 */
+    for (Py_ssize_t i = 0; i < n; i++)
+        spread[i] = flush[i].phi - s->breakpoints[run[i]];
+    int tail_joins = z > 1;             /* the last breakpoint joins the first across pi = 0 */
+    for (Py_ssize_t i = 0; i < n && tail_joins; i++)
+        if (run[i] == z - 1)
+            tail_joins = s->breakpoints[0] + HALF_TURN - flush[i].phi <=
+                         fmax(flush[0].tol + flush[i].tol, ANGLE_TOL);
+    if (tail_joins) {
+        for (Py_ssize_t i = 0; i < n; i++)
             if (run[i] == z - 1) {
                 spread[i] = s->breakpoints[0] + HALF_TURN - flush[i].phi;
                 run[i] = 0;
@@ -418,29 +429,57 @@ static Py_ssize_t build_diameter(const Point *v, Py_ssize_t n, Squeeze *s, doubl
     return m_min;
 }
 
-/* squeeze._periodic: step i + j * shift is step i turned by j * period; starts pushed to 2 pi or
- * beyond wrap to the front. ``scratch`` has room for 2 count doubles. */
-static void make_periodic(Squeeze *s, Py_ssize_t shift, double *scratch)
+/* symmetry.smallest_cyclic_shift of the steps' (width, offset of the fixed point), within
+ * symmetry_tol plus both rows' tolerances. */
+static Py_ssize_t smallest_shift(const Squeeze *s, const double *row_width,
+                                 const double *row_offset, double symmetry_tol)
+{
+    Py_ssize_t count = s->count;
+    for (Py_ssize_t t = 1; t < count; t++) {
+        if (count % t)
+            continue;
+        int same = 1;
+        for (Py_ssize_t i = 0; i < count && same; i++) {
+            Py_ssize_t j = (i + t) % count;
+            double wi = s->ends[i] - s->starts[i], wj = s->ends[j] - s->starts[j];
+            double oi = s->fixed[i] - s->starts[i], oj = s->fixed[j] - s->starts[j];
+            same = fabs(wi - wj) <= symmetry_tol + row_width[i] + row_width[j] &&
+                   fabs(oi - oj) <= symmetry_tol + row_offset[i] + row_offset[j];
+        }
+        if (same)
+            return t;
+    }
+    return count;
+}
+
+/* squeeze._periodic: step i + j * shift becomes step i turned by j * period, rows too; starts
+ * pushed to 2 pi or beyond wrap to the front. ``scratch`` has room for 4 count doubles. */
+static void make_periodic(Squeeze *s, Py_ssize_t shift, double *row_width, double *row_offset,
+                          double *scratch)
 {
     Py_ssize_t count = s->count, over = 0;
+    double period = TWO_PI * (double)shift / (double)count;
     double *starts = scratch, *fixed = scratch + count;
+    double *widths = scratch + 2 * count, *offsets = scratch + 3 * count;
     for (Py_ssize_t k = 0; k < count; k++) {
-        double turned = (double)(k / shift) * s->period;
+        double turned = (double)(k / shift) * period;
         starts[k] = s->starts[k % shift] + turned;
         fixed[k] = s->fixed[k % shift] + turned;
+        widths[k] = row_width[k % shift], offsets[k] = row_offset[k % shift];
         over += starts[k] >= TWO_PI;
     }
     for (Py_ssize_t k = 0; k < count; k++) {
         Py_ssize_t from = (k + count - over) % count;
         s->starts[k] = k < over ? starts[from] - TWO_PI : starts[from];
         s->fixed[k] = k < over ? fixed[from] - TWO_PI : fixed[from];
+        row_width[k] = widths[from], row_offset[k] = offsets[from];
     }
     for (Py_ssize_t i = 0; i < count; i++)
         s->ends[i] = i + 1 < count ? s->starts[i + 1] : s->starts[0] + TWO_PI;
 }
 
 /* squeeze.SqueezeFunction: the 2 m steps and the exact period. ``lows`` has room for 2 m + 1
- * doubles, ``scratch`` for 6 m. Returns 0, or -1. */
+ * doubles, ``scratch`` for 14 m. Returns 0, or -1. */
 static int build_steps(Squeeze *s, Py_ssize_t m, double *lows, double *scratch,
                        double symmetry_tol)
 {
@@ -465,26 +504,18 @@ static int build_steps(Squeeze *s, Py_ssize_t m, double *lows, double *scratch,
         row_width[i] = s->length_tol > 0.0 ? start_tol[i] + start_tol[(i + 1) % count] : 0.0;
         row_offset[i] = s->length_tol > 0.0 ? start_tol[i] + s->minimum_tol[k % m] : 0.0;
     }
-    /* symmetry.smallest_cyclic_shift of (width, offset of the fixed point), within symmetry_tol
-     * plus both rows' tolerances */
-    Py_ssize_t shift = count;
-    for (Py_ssize_t t = 1; t < count && shift == count; t++) {
-        if (count % t)
-            continue;
-        int same = 1;
-        for (Py_ssize_t i = 0; i < count && same; i++) {
-            Py_ssize_t j = (i + t) % count;
-            double wi = s->ends[i] - s->starts[i], wj = s->ends[j] - s->starts[j];
-            double oi = s->fixed[i] - s->starts[i], oj = s->fixed[j] - s->starts[j];
-            same = fabs(wi - wj) <= symmetry_tol + row_width[i] + row_width[j] &&
-                   fabs(oi - oj) <= symmetry_tol + row_offset[i] + row_offset[j];
-        }
-        if (same)
-            shift = t;
+    /* steps periodic within count * ANGLE_TOL leave Algorithm A no first stage */
+    double tol = fmax(symmetry_tol, (double)count * ANGLE_TOL);
+    Py_ssize_t shift = smallest_shift(s, row_width, row_offset, tol);
+    /* T < pi: the steps become copies of the first T, until the shift is the copies' own */
+    while (2 * shift < count) {
+        make_periodic(s, shift, row_width, row_offset, scratch + 3 * count);
+        Py_ssize_t finer = smallest_shift(s, row_width, row_offset, tol);
+        if (finer >= shift)
+            break;
+        shift = finer;
     }
     s->period = TWO_PI * (double)shift / (double)count;
-    if (2 * shift < count)                  /* T < pi: the steps become copies of the first T */
-        make_periodic(s, shift, scratch);
     return 0;
 }
 
@@ -689,7 +720,7 @@ static PyObject *plan(PyObject *self, PyObject *args)
      * 3.1), 2 m + 2 leave room (more and the reference decides). */
     Py_ssize_t max_stages = 2 * m + 2;
     Point *pts = PyMem_Malloc((size_t)(4 * m + 3) * sizeof(Point));
-    double *d = PyMem_Malloc((size_t)(39 * m + 1) * sizeof(double));
+    double *d = PyMem_Malloc((size_t)(47 * m + 1) * sizeof(double));
     Py_ssize_t *stage_i = PyMem_Malloc((size_t)(2 * max_stages + 3 * m) * sizeof(Py_ssize_t));
     char *drop = PyMem_Malloc((size_t)(2 * m + 2));
     Flush *flush = PyMem_Malloc((size_t)m * sizeof(Flush));
@@ -711,7 +742,7 @@ static PyObject *plan(PyObject *self, PyObject *args)
     double *fixed_ext = d + 21 * m, *ends_ext = d + 25 * m;  /* 4 m each */
     double *run_width = d + 29 * m;                          /* 2 m */
     double *lows = d + 31 * m;                               /* 2 m + 1 */
-    double *step_scratch = d + 33 * m + 1;                   /* 6 m */
+    double *step_scratch = d + 33 * m + 1;                   /* 14 m */
 
     double magnitude = 0.0;
     int read = read_points(xs, ys, pts, m, &magnitude);

@@ -107,6 +107,11 @@ def largest_angle_tolerance(squeeze: SqueezeFunction) -> float:
     """
     steps = _StepArrays(squeeze)
     stages = _algorithm_a(steps, 0.0)
+    if stages is None:                  # ties of every copy, beyond what the period reads
+        raise InputError(
+            'no squeeze plan orients this part: its steps are symmetric to within round-off, '
+            f'but not within the tolerances that give the period ({math.degrees(steps.period):.4g}'
+            ' deg); a larger length or symmetry tolerance reads that symmetry')
     if len(stages) == 1:
         return math.inf
     lo, hi = 0.0, 0.5 * squeeze.period

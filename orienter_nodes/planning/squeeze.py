@@ -78,24 +78,35 @@ class SqueezeFunction:
         minimum_tol, maximum_tol = self.diameter._minimum_tol, self.diameter._maximum_tol
         starts = np.concatenate((maxima, maxima + math.pi))
         lows = np.concatenate((minima, minima + math.pi, minima[:1] + TWO_PI))
-        ends = np.concatenate((starts[1:], starts[:1] + TWO_PI))
         low = np.searchsorted(lows, starts, side='right')
         fixed = lows[low]
-        features = np.empty((len(starts), 2))           # (width, offset of the fixed point)
-        np.subtract(ends, starts, out=features[:, 0])
-        np.subtract(fixed, starts, out=features[:, 1])
+        ends, features = _step_features(starts, fixed)
         rows = None
         if self.length_tol > 0.0:
             start_tol = np.concatenate((maximum_tol, maximum_tol))
             low_tol = np.concatenate((minimum_tol, minimum_tol, minimum_tol[:1]))
             rows = np.stack([start_tol + np.concatenate((start_tol[1:], start_tol[:1])),
                              start_tol + low_tol[low]], axis=1)
-        shift = smallest_cyclic_shift(features, self.symmetry_tol, rows)
+        # Algorithm A gains more than ANGLE_TOL per stage; steps periodic within
+        # count * ANGLE_TOL at a shorter shift leave it no first stage (Goldberg's averaging:
+        # the widest step is at least the mean gap between fixed points), so they are read as
+        # periodic there.
+        tol = max(self.symmetry_tol, len(starts) * ANGLE_TOL)
+        shift = smallest_cyclic_shift(features, tol, rows)
+        # T < pi: the steps become copies of the first T.  The copies can agree at a shorter
+        # shift than the steps did (the first T was the most regular), and Algorithm A needs
+        # the shortest period of the steps it sees, so the copying repeats until the shift is
+        # the copies' own.
+        while 2 * shift < len(starts):
+            starts, fixed, source = _periodic(starts, fixed, shift, TWO_PI * shift / len(starts))
+            ends, features = _step_features(starts, fixed)
+            rows = None if rows is None else rows[source]
+            finer = smallest_cyclic_shift(features, tol, rows)
+            if finer >= shift:
+                break
+            shift = finer
         self.period = TWO_PI * shift / len(starts)
         """Exact period T of Gamma (rad); T divides pi."""
-        if 2 * shift < len(starts):                     # T < pi: copies of the first T
-            starts, fixed = _periodic(starts, fixed, shift, self.period)
-            ends = np.concatenate((starts[1:], starts[:1] + TWO_PI))
         self.step_starts, self.step_fixed, self.step_ends = starts, fixed, ends
 
     @classmethod
@@ -144,18 +155,30 @@ class SqueezeFunction:
         return squeeze_period(self.symmetry_order)
 
 
+def _step_features(starts: np.ndarray, fixed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(the steps' ends, their features: rows (width, offset of the fixed point))."""
+    ends = np.concatenate((starts[1:], starts[:1] + TWO_PI))
+    features = np.empty((len(starts), 2))
+    np.subtract(ends, starts, out=features[:, 0])
+    np.subtract(fixed, starts, out=features[:, 1])
+    return ends, features
+
+
 def _periodic(starts: np.ndarray, fixed: np.ndarray, shift: int,
-              period: float) -> tuple[np.ndarray, np.ndarray]:
-    """Steps i + j * shift set to step i turned by j * period (starts and fixed points).
+              period: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Steps i + j * shift set to step i turned by j * period: (starts, fixed points, the step
+    each one copies).
 
     A start pushed to 2 pi or beyond (a maximum within round-off of 0) wraps to the front, so
     the starts stay sorted in [0, 2 pi).
     """
     k = np.arange(len(starts))
+    source = k % shift
     turned = (k // shift) * period
-    starts, fixed = starts[k % shift] + turned, fixed[k % shift] + turned
+    starts, fixed = starts[source] + turned, fixed[source] + turned
     over = int(np.count_nonzero(starts >= TWO_PI))
     if over:
         starts = np.concatenate((starts[-over:] - TWO_PI, starts[:-over]))
         fixed = np.concatenate((fixed[-over:] - TWO_PI, fixed[:-over]))
-    return starts, fixed
+        source = np.concatenate((source[-over:], source[:-over]))
+    return starts, fixed, source
