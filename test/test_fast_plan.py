@@ -16,7 +16,7 @@ from hypothesis import given, settings, strategies as st
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry import shapes
 from orienter_nodes.geometry.hull import MAX_VERTICES
-from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, DEFAULT_LENGTH_TOL, FLOAT32_RTOL
 from orienter_nodes.planning import _squeeze_kernel
 from orienter_nodes.planning.fast_plan import KERNEL_MAX_POINTS, plan_outline, reference_plan
 from orienter_nodes.planning.orient import apply_plan
@@ -51,7 +51,8 @@ def both_ways(points, **kw):
             out.append(str(exc))
     if len(xs) <= KERNEL_MAX_POINTS:
         answered = _squeeze_kernel.plan(xs, ys, kw.get('symmetry_tol', ANGLE_TOL),
-                                        kw.get('angle_tolerance', 0.0), MAX_VERTICES)
+                                        kw.get('angle_tolerance', 0.0), MAX_VERTICES,
+                                        kw.get('length_tol', 0.0), kw.get('coordinate_rtol', 0.0))
         assert (answered is not None) == (not isinstance(out[1], str)), \
             'the kernel answers exactly where the reference plans'
     return out
@@ -143,6 +144,68 @@ def test_kernel_plan_orients_from_every_start(n, seed):
                    TWO_PI)
     assert_angles_close(np.remainder(final - final[0] + plan.period / 2, plan.period),
                         np.full(len(final), plan.period / 2))
+
+
+SERVICE_TOLERANCES = {'symmetry_tol': FLOAT32_SYMMETRY_TOL, 'length_tol': DEFAULT_LENGTH_TOL,
+                      'coordinate_rtol': FLOAT32_RTOL}
+"""What the planner node passes for a geometry_msgs/Polygon outline (its default parameters)."""
+
+
+def moved(points, theta, offset, float32=True):
+    """``points`` rotated by theta, translated by ``offset``, rounded as a Point32 outline."""
+    c, s = math.cos(theta), math.sin(theta)
+    out = np.asarray(points, dtype=np.float64) @ np.array([[c, s], [-s, c]]) + offset
+    return as_float32(out) if float32 else out
+
+
+symmetric_parts = st.one_of(
+    st.builds(lambda k: shapes.regular_polygon(k, 0.02), st.integers(3, 24)),
+    st.builds(lambda a: shapes.rectangle(0.04, a), st.floats(0.005, 0.04)),
+    st.builds(lambda t: shapes.isosceles_trapezoid(0.04, t, 0.02), st.floats(0.005, 0.035)))
+poses = st.tuples(st.floats(0.0, TWO_PI), st.tuples(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0)))
+
+
+@settings(max_examples=200)
+@given(symmetric_parts, poses, st.booleans())
+def test_kernel_equals_reference_on_rotated_float32_symmetric_parts(part, pose, float32):
+    """With the planner's tolerances; the length tolerance is raised for the rounding."""
+    points = moved(part, *pose, float32=float32)
+    fast, reference = both_ways(points, **SERVICE_TOLERANCES)
+    assert not isinstance(fast, str), fast
+    assert_same_plan(fast, reference)
+
+
+def near_degenerate(kind, size, rng):
+    """Parts at the edge of every tolerance: a vertex of a regular polygon moved by ``size``
+    (parallel edges and equal steps almost), a 3-4-5 triangle or L-shape whose opposite vertex
+    is ``size`` off an edge's end (unilaterally unstable almost), a square with a corner cut by
+    ``size`` (a very short edge)."""
+    if kind == 'moved vertex':
+        v = shapes.regular_polygon(int(rng.choice([4, 6, 8])), 0.02)
+        v[0] += size * rng.normal(size=2)
+    elif kind == 'right triangle':
+        v = shapes.triangle_345(0.008)
+        v[2, 0] += size * rng.choice([-1.0, 1.0])
+    elif kind == 'L-shape':
+        v = shapes.l_shape(0.04, 0.04, 0.012)
+        v[5, 0] += size * rng.choice([-1.0, 1.0])
+    else:
+        s = shapes.regular_polygon(4, 0.02, math.pi / 4)
+        v = np.array([s[0] + [0.0, size], s[0] - [size, 0.0], s[1], s[2], s[3]])
+    return v
+
+
+@settings(max_examples=300)
+@given(st.sampled_from(['moved vertex', 'right triangle', 'L-shape', 'chamfer']),
+       st.floats(-11.0, -4.0), st.integers(0, 2**32 - 1), poses, st.booleans(),
+       st.sampled_from([0.0, DEFAULT_LENGTH_TOL]))
+def test_kernel_equals_reference_on_near_degenerate_parts(kind, log_size, seed, pose, float32,
+                                                          length_tol):
+    points = moved(near_degenerate(kind, 10.0 ** log_size, np.random.default_rng(seed)), *pose,
+                   float32=float32)
+    tolerances = dict(SERVICE_TOLERANCES, length_tol=length_tol,
+                      coordinate_rtol=FLOAT32_RTOL if float32 else 0.0)
+    assert_same_plan(*both_ways(points, **tolerances))
 
 
 @pytest.mark.parametrize('xs, ys, reason', [

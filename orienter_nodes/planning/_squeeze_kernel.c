@@ -16,10 +16,11 @@
  *   _recover_plan        planning/orient.py (gripper angles by eq. 3.1, margins, final width)
  *
  * Every comparison against a tolerance is the reference's, with the same length tolerance
- * (tolerances.covering_length_tol of the caller's length_tol and coordinate rounding).  The arithmetic is the same IEEE
- * double arithmetic in the same order; only the transcendental functions (atan2, sin, cos,
- * hypot) come from libm instead of numpy, which can differ in the last bit, so the results agree
- * with the reference to round-off (test/test_fast_plan.py checks this on random parts).
+ * (tolerances.covering_length_tol of the caller's length_tol and coordinate rounding).  The
+ * arithmetic is the same IEEE double arithmetic in the same order; only the transcendental
+ * functions (atan2, sin, cos, hypot) come from libm instead of numpy, which can differ in the
+ * last bit, so the results agree with the reference to round-off (test/test_fast_plan.py checks
+ * this on random, symmetric, rotated and rounded, and near-degenerate parts).
  *
  * The kernel only takes the happy path.  It returns None, and the caller runs the reference
  * pipeline (which words the error or handles the case), whenever the input is not plainly fine:

@@ -109,7 +109,7 @@ def plan_recognition(parts: PartsArg | Mapping[str, object], *, tolerance: float
                      max_faces: int = MAX_FACES, max_clique: int = OPTIMAL_MAX_CLIQUE,
                      max_states: int = OPTIMAL_MAX_STATES,
                      report_pseudo_twins: bool = True, symmetry_tol: float = ANGLE_TOL,
-                     class_tol: float = 0.0) -> RecognitionPlan:
+                     class_tol: float = 0.0, length_tol: float = 0.0) -> RecognitionPlan:
     """Plan how to recognise a part from a known set with the jaw-width sensor (rao.md 2.2).
 
     ``parts`` maps names to outlines (points in the part frame, any order; the hull is used), or is
@@ -124,21 +124,29 @@ def plan_recognition(parts: PartsArg | Mapping[str, object], *, tolerance: float
     Leaves give the orientation relative to the gripper at the last grasp, modulo the part's
     period.
 
-    ``symmetry_tol`` and ``class_tol`` (rad) are for outlines that lost precision on the way, e.g.
-    as float32 ``geometry_msgs/Point32``: the period of each squeeze function is read with
-    ``symmetry_tol`` (``SqueezeFunction``) and stable orientations within ``class_tol`` of each
-    other are one class (``SensorFunction.from_squeeze``).
+    ``length_tol`` (m) is for outlines known only to some precision (CAD rounding, float32
+    ``geometry_msgs/Point32``; docs/conventions.md, 'Tolerances'): each squeeze function merges
+    what is equal within it and is exactly periodic, so symmetric copies of a stable orientation
+    are one class and a part sent at any pose gets the same plan; true twins are compared within
+    it, and widths closer than twice it (two contacts, each known to it) are one reading.
+    ``symmetry_tol`` (rad) adds slack to the period detection (``SqueezeFunction``) and
+    ``class_tol`` (rad) snaps stable orientations that close to one class
+    (``SensorFunction.from_squeeze``), for callers without a length tolerance.
     """
     from orienter_nodes.planning.squeeze import SqueezeFunction
 
     check_positive(max_parts=max_parts, max_faces=max_faces)
     names, outlines = validate_request(parts, tolerance, planner, max_parts, max_faces)
+    if not (math.isfinite(length_tol) and length_tol >= 0.0):
+        raise InputError(f'the length tolerance must be a finite length >= 0 (m), got '
+                         f'{length_tol!r}')
     start = time.perf_counter()
-    sensors = [SensorFunction.from_squeeze(SqueezeFunction(h, symmetry_tol=symmetry_tol),
-                                           class_tol) for h in outlines]
-    twins = true_twin_groups(names, outlines)
-    plan = plan_from_sensors(names, sensors, tolerance=float(tolerance), planner=planner,
-                             max_clique=max_clique, max_states=max_states, twins=twins,
-                             report_pseudo_twins=report_pseudo_twins)
+    sensors = [SensorFunction.from_squeeze(
+        SqueezeFunction(h, symmetry_tol=symmetry_tol, length_tol=length_tol), class_tol)
+        for h in outlines]
+    twins = true_twin_groups(names, outlines, length_tol)
+    plan = plan_from_sensors(names, sensors, tolerance=max(float(tolerance), 2.0 * length_tol),
+                             planner=planner, max_clique=max_clique, max_states=max_states,
+                             twins=twins, report_pseudo_twins=report_pseudo_twins)
     plan.seconds = time.perf_counter() - start
     return plan

@@ -8,7 +8,10 @@
   M(u, w) intersected with M(v, x).
 * **True twins** (Theorem 4): parts with the same diameter function up to a rotation, i.e. the same
   cyclic ANGLES and PARTIALS.  Every grasp reads the same width on both from matching orientations,
-  so no plan of any length can separate them.  Detected exactly from the hull edges.
+  so no plan of any length can separate them.  Detected exactly from the hull edges; for outlines
+  known to a length tolerance the edge orientations are merged as the diameter function merges
+  its breakpoints (``geometry.diameter.transition_orientations``) and compared within their
+  tolerances, partials within the length tolerance per edge.
 
 Angles are gripper rotations delta in our convention (alpha_rao = -delta, see ``sensor``).
 """
@@ -22,7 +25,8 @@ from typing import Sequence
 import numpy as np
 
 from orienter_nodes.geometry.angles import wrap_signed
-from orienter_nodes.geometry.tolerances import ANGLE_TOL, LENGTH_RTOL
+from orienter_nodes.geometry.diameter import transition_orientations
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, direction_tolerances, LENGTH_RTOL
 from orienter_nodes.planning.recognition.sensor import HALF_TURN
 from orienter_nodes.planning.recognition.stable_graph import IntervalSet, StableDiameterGraph
 
@@ -30,10 +34,13 @@ from orienter_nodes.planning.recognition.stable_graph import IntervalSet, Stable
 # --------------------------------------------------------------------------- Theorem 4
 @dataclass(frozen=True)
 class EdgeData:
-    """ANGLES (edge orientations mod pi, sorted) and PARTIALS (total length at each) of a part."""
+    """ANGLES (edge orientations mod pi, sorted) and PARTIALS (total length at each) of a part,
+    with each angle's tolerance (rad) and the length tolerance (m) the outline is known to."""
 
     angles: np.ndarray
     partials: np.ndarray
+    tolerances: np.ndarray
+    length_tol: float = 0.0
 
     @property
     def perimeter(self) -> float:
@@ -41,32 +48,33 @@ class EdgeData:
         return float(np.sum(self.partials))
 
 
-def edge_data(hull: np.ndarray) -> EdgeData:
-    """ANGLES and PARTIALS of a convex hull (``convex_hull``'s output, rao.md 2.1.2)."""
+def edge_data(hull: np.ndarray, length_tol: float = 0.0) -> EdgeData:
+    """ANGLES and PARTIALS of a convex hull (``convex_hull``'s output, rao.md 2.1.2).
+
+    Edges parallel within what ``length_tol`` (m) implies for their lengths share an angle, as
+    they share a breakpoint of d (``transition_orientations``: an edge of direction gamma is
+    flush at -gamma mod pi).
+    """
     e = np.roll(hull, -1, axis=0) - hull
     length = np.hypot(e[:, 0], e[:, 1])
-    ang = np.arctan2(e[:, 1], e[:, 0]) % HALF_TURN
-    ang = np.where(HALF_TURN - ang < ANGLE_TOL, 0.0, ang)
-    order = np.argsort(ang)
-    ang, length = ang[order], length[order]
-    angles: list[float] = []
-    partials: list[float] = []
-    for a, l in zip(ang, length):
-        if angles and a - angles[-1] < ANGLE_TOL:
-            partials[-1] += l
-        else:
-            angles.append(float(a))
-            partials.append(float(l))
-    if len(angles) > 1 and angles[0] + HALF_TURN - angles[-1] < ANGLE_TOL:
-        partials[0] += partials.pop()
-        angles.pop()
-    return EdgeData(np.asarray(angles), np.asarray(partials))
+    flush, tol, edge_flush = transition_orientations(
+        np.arctan2(e[:, 1], e[:, 0]), direction_tolerances(length_tol, length))
+    angles = np.mod(-flush, HALF_TURN)
+    angles[angles > HALF_TURN - ANGLE_TOL] = 0.0
+    order = np.argsort(angles)
+    partials = np.bincount(edge_flush, weights=length, minlength=len(flush))
+    return EdgeData(angles[order], partials[order], tol[order], float(length_tol))
 
 
 def diameter_rotation(p: EdgeData, q: EdgeData) -> float | None:
-    """rho with ANGLES(Q) = ANGLES(P) + rho (mod pi) and equal PARTIALS, or None (Theorem 4)."""
+    """rho with ANGLES(Q) = ANGLES(P) + rho (mod pi) and equal PARTIALS, or None (Theorem 4).
+
+    Partials agree within ``LENGTH_RTOL`` of the perimeter plus twice the length tolerance (a
+    partial holds at most two edges, opposite sides, each known to it); angles within
+    ``10 ANGLE_TOL`` plus both angles' tolerances.
+    """
     m = p.angles.size
-    tol = LENGTH_RTOL * max(p.perimeter, q.perimeter)
+    tol = LENGTH_RTOL * max(p.perimeter, q.perimeter) + 2.0 * max(p.length_tol, q.length_tol)
     if m != q.angles.size or abs(p.perimeter - q.perimeter) > tol * m:
         return None
     if np.any(np.abs(np.sort(p.partials) - np.sort(q.partials)) > tol):
@@ -76,7 +84,8 @@ def diameter_rotation(p: EdgeData, q: EdgeData) -> float | None:
         qa = np.roll(q.angles, -k)
         qp = np.roll(q.partials, -k)
         da = wrap_signed(qa - p.angles - rho, HALF_TURN)
-        if np.all(np.abs(da) < ANGLE_TOL * 10) and np.all(np.abs(qp - p.partials) <= tol):
+        angle_tol = ANGLE_TOL * 10 + p.tolerances + np.roll(q.tolerances, -k)
+        if np.all(np.abs(da) < angle_tol) and np.all(np.abs(qp - p.partials) <= tol):
             return float(wrap_signed(rho, HALF_TURN))
     return None
 
@@ -90,11 +99,11 @@ class IndistinguishableGroup:
     exact: bool
 
 
-def true_twin_groups(names: Sequence[str], hulls: Sequence[np.ndarray]
-                     ) -> list[IndistinguishableGroup]:
+def true_twin_groups(names: Sequence[str], hulls: Sequence[np.ndarray],
+                     length_tol: float = 0.0) -> list[IndistinguishableGroup]:
     """Groups of parts with identical diameter functions (Theorem 4), found exactly from their
-    convex hulls (as ``validate_request`` returns them)."""
-    data = [edge_data(h) for h in hulls]
+    convex hulls (as ``validate_request`` returns them), known to ``length_tol`` (m)."""
+    data = [edge_data(h, length_tol) for h in hulls]
     root = list(range(len(names)))
     rot: dict[tuple[int, int], float] = {}
 
@@ -107,7 +116,8 @@ def true_twin_groups(names: Sequence[str], hulls: Sequence[np.ndarray]
     key = [round(d.perimeter, 6) for d in data]       # bucket: equal perimeter is necessary
     for i in range(len(names)):
         for j in range(i + 1, len(names)):
-            if abs(data[i].perimeter - data[j].perimeter) > 1e-6 * max(1.0, key[i]):
+            if abs(data[i].perimeter - data[j].perimeter) > (
+                    1e-6 * max(1.0, key[i]) + 2.0 * length_tol * len(hulls[i])):
                 continue
             r = diameter_rotation(data[i], data[j])
             if r is not None:
