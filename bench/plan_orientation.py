@@ -1,21 +1,23 @@
 #!/usr/bin/env python3
-"""Benchmark of sensorless orienting plans (issue 2, Deliver 8).
+"""Benchmark of sensorless orienting plans.
 
 Sections (each a function returning a Markdown section; add more, e.g. the DDS service latency,
 by appending to ``SECTIONS``):
 
-* ``hull_sizes``: in-process ``plan_orientation`` on random convex n-gons, n = 4, 8, ..., 1024
+* ``hull_sizes``: in-process reference plan on random convex n-gons, n = 4, 8, ..., 1024
   (whole pipeline: hull, d, Gamma, symmetry, Algorithm A, plan recovery), the Python reference
   beside ``plan_outline`` (the service's path: the compiled kernel up to
   ``KERNEL_MAX_POINTS`` points, the reference beyond);
 * ``point_clouds``: the same on 10^3, 10^4, 10^5 uniform random points in a square;
 * ``service_latency``: round trip of ``/plan_orientation`` through DDS (planner node in its own
   process) beside the trivial ``/planner/ping`` (std_srvs/Trigger) in the same run
-  (``bench/dds_latency.py``).
+  (``bench/dds_latency.py``), then the message floor: the same 32-point requests answered by a
+  no-op handler in the same node (``bench/message_floor_server.py``).
 
-Targets (issue 2 acceptance): a 64-vertex hull in under 1 ms, a 10^5-point input in under 100 ms
-(medians), and the service's p50 for a 32-vertex part within 1.5x the trivial service's. The
-exit status is 1 when a target is missed (``--no-check`` to report only).
+Targets: a 64-vertex hull in under 1 ms, a 10^5-point input in under 100 ms (medians), the
+service's p50 for a 32-vertex part within 1.5x the trivial service's, and within 1.15x the
+*message floor*'s (the same request answered without planning, same run: the planner's own
+share). The exit status is 1 when a target is missed (``--no-check`` to report only).
 Writes the tables to ``bench/results/plan_orientation.md``.
 """
 
@@ -31,12 +33,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from orienter_nodes.geometry import shapes  # noqa: E402
 from orienter_nodes.geometry.hull import convex_hull  # noqa: E402
-from orienter_nodes.planning.fast_plan import plan_outline  # noqa: E402
-from orienter_nodes.planning.orient import plan_orientation  # noqa: E402
+from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL, FLOAT32_RTOL  # noqa: E402
+from orienter_nodes.planning.fast_plan import plan_outline, reference_plan  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / 'results' / 'plan_orientation.md'
+SERVICE_TOLERANCES = {'symmetry_tol': 1e-5, 'length_tol': DEFAULT_LENGTH_TOL,
+                      'coordinate_rtol': FLOAT32_RTOL}
+"""What /plan_orientation passes (config/planner.yaml): both pipelines are timed with it."""
 TARGETS_MS = {('hull_sizes', 64): 1.0, ('point_clouds', 100_000): 100.0,
-              ('service_p50_ratio_new_part', 32): 1.5, ('service_p50_ratio_same_part', 32): 1.5}
+              ('service_p50_ratio_new_part', 32): 1.5, ('service_p50_ratio_same_part', 32): 1.5,
+              ('service_p50_floor_ratio_new_part', 32): 1.15}
 
 
 def time_calls(fn, repeats: int) -> tuple[float, float]:
@@ -73,7 +79,12 @@ def compiled_time(points, repeats: int) -> float:
     the compiled kernel up to ``KERNEL_MAX_POINTS`` points, beyond it the reference plus the
     conversion of the lists to an array (which the service does for any outline)."""
     xs, ys = np.asarray(points)[:, 0].tolist(), np.asarray(points)[:, 1].tolist()
-    return time_calls(lambda: plan_outline(xs, ys), repeats)[0]
+    return time_calls(lambda: plan_outline(xs, ys, **SERVICE_TOLERANCES), repeats)[0]
+
+
+def reference(points):
+    """The reference pipeline's plan (hull, d, Gamma, symmetry, Algorithm A, plan recovery)."""
+    return reference_plan(points, **SERVICE_TOLERANCES)[0]
 
 
 def hull_sizes(args) -> tuple[str, dict]:
@@ -82,11 +93,11 @@ def hull_sizes(args) -> tuple[str, dict]:
     rows, medians = [], {}
     for n in args.sizes:
         polys = [shapes.random_convex_polygon(n, rng) for _ in range(args.shapes)]
-        samples = [time_calls(lambda p=p: plan_orientation(p), args.repeats) for p in polys]
+        samples = [time_calls(lambda p=p: reference(p), args.repeats) for p in polys]
         median = statistics.median(s[0] for s in samples)
         p95 = statistics.median(s[1] for s in samples)
         compiled = statistics.median(compiled_time(p, args.repeats) for p in polys)
-        lengths = sorted({plan_orientation(p).length for p in polys})
+        lengths = sorted({reference(p).length for p in polys})
         rows.append({'size': n, 'median': median, 'p95': p95, 'compiled': compiled, 'hull': n,
                      'length': '-'.join(map(str, (lengths[0], lengths[-1])))
                      if len(lengths) > 1 else lengths[0]})
@@ -102,11 +113,11 @@ def point_clouds(args) -> tuple[str, dict]:
     rows, medians = [], {}
     for m in args.points:
         cloud = rng.random((m, 2)) * 0.04
-        median, p95 = time_calls(lambda: plan_orientation(cloud), args.repeats)
+        median, p95 = time_calls(lambda: reference(cloud), args.repeats)
         rows.append({'size': m, 'median': median, 'p95': p95,
                      'compiled': compiled_time(cloud, args.repeats),
                      'hull': len(convex_hull(cloud)),
-                     'length': plan_orientation(cloud).length})
+                     'length': reference(cloud).length})
         medians[('point_clouds', m)] = median
     text = table(f'In-process plan time by input size (uniform random points, {args.repeats} '
                  'calls each)', rows, 'input points')
@@ -127,6 +138,7 @@ def service_latency(args) -> tuple[str, dict]:
               ratio_of[dds_latency.plan_label(n, kind)]
               for n in sizes for kind in ('new part', 'same part')}
     (_, base, _, _), (_, null, _, null_ratio), (_, real, _, real_ratio) = floor
+    floor_ratio = real / null
     text = ('### Service round trip through DDS (planner node in its own process)\n\n'
             'New part: every call plans a different random part (the planner computes every '
             'plan). Same part: one part asked for again, answered from the plan cache '
@@ -136,12 +148,25 @@ def service_latency(args) -> tuple[str, dict]:
             'service)\n\n'
             'The same PlanOrientation request answered by a handler that never reads it: what '
             'rclpy spends converting a 32-point geometry_msgs/Polygon (one Python Point32 per '
-            'vertex) and the response, before any planning.\n\n' + dds_latency.table(floor)
+            'vertex) and the response, before any planning. The floor ratio is each p50 over '
+            'the no-op handler\'s.\n\n' + floor_table(floor)
             + f'\n\nMessage conversion: {null_ratio - 1:.2f}x of the trivial round trip '
             f'({null - base:.3f} ms); the planner\'s share: {real_ratio - null_ratio:.2f}x '
-            f'({real - null:.3f} ms).\n')
+            f'({real - null:.3f} ms), {floor_ratio:.3f}x the floor.\n')
     ratios[('message_floor_ratio', 32)] = null_ratio
+    ratios[('service_p50_floor_ratio_new_part', 32)] = floor_ratio
     return text, ratios
+
+
+def floor_table(rows) -> str:
+    """``dds_latency.table`` with the p50 ratio to the message floor (the second row) beside the
+    ratio to the trivial service."""
+    floor = rows[1][1]
+    lines = ['| service | p50 (ms) | p99 (ms) | p50 ratio to trivial | p50 ratio to floor |',
+             '|---|---:|---:|---:|---:|']
+    lines += [f'| {label} | {p50:.3f} | {p99:.3f} | {ratio:.2f} | {p50 / floor:.3f} |'
+              for label, p50, p99, ratio in rows]
+    return '\n'.join(lines)
 
 
 SECTIONS = [hull_sizes, point_clouds, service_latency]

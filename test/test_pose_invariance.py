@@ -178,7 +178,8 @@ def test_near_regular_square_gets_a_plan():
 
 # --------------------------------------------------------------------------- recognition
 def e4_twin():
-    """A 12-gon with no symmetry whose d is that of a regular 12-gon of side 1 (rao.md E4)."""
+    """A 12-gon with no symmetry whose d is that of a regular 12-gon of side 1 (Rao 1993, Sec.
+    2.1, Thm 4)."""
     directions = np.arange(12) * math.pi / 6
     e = np.stack([np.cos(directions[:6]), np.sin(directions[:6])])
     free = np.array([0.4, -0.3, 0.1])

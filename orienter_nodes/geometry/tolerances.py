@@ -28,8 +28,8 @@ AREA_RTOL = 1e-9
 
 DEFAULT_LENGTH_TOL = 1e-6
 """Default length tolerance (m) of the planner's ``length_tolerance``: 1 um, the precision CAD
-exports of machined parts carry, and 4x the float32 rounding of coordinates 1 m from the origin
-(docs/conventions.md, 'Tolerances')."""
+exports of machined parts carry; it covers float32 rounding (``covering_length_tol``) out to 4 m
+from the origin (docs/conventions.md, 'Tolerances')."""
 
 FLOAT32_RTOL = 2.0 ** -24
 """Unit round-off of float32: a geometry_msgs/Point32 coordinate x is off by at most

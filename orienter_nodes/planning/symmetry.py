@@ -81,11 +81,11 @@ def rotational_symmetry_order(hull: np.ndarray, *, length_rtol: float = LENGTH_R
     turn = wrap(np.concatenate((gamma[1:], gamma[:1])) - gamma)
     perimeter = length.sum()
     features = np.stack([length / perimeter, turn], axis=1)
-    if length_tol <= 0.0:
-        return len(v) // smallest_cyclic_shift(features, [length_rtol, angle_tol])
-    nu = direction_tolerances(length_tol, length)
-    rows = np.stack([np.full(len(v), 0.5 * length_tol / perimeter),
-                     nu + np.concatenate((nu[1:], nu[:1]))], axis=1)
+    rows = None
+    if length_tol > 0.0:                    # each row: half of what two rows may differ by
+        nu = direction_tolerances(length_tol, length)
+        rows = np.stack([np.full(len(v), 0.5 * length_tol / perimeter),
+                         nu + np.concatenate((nu[1:], nu[:1]))], axis=1)
     return len(v) // smallest_cyclic_shift(features, [length_rtol, angle_tol], rows)
 
 
