@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, reject, settings, strategies as st
 
 from orienter_nodes.geometry import shapes
-from orienter_nodes.geometry.diameter import DiameterFunction
+from orienter_nodes.geometry.diameter import DiameterFunction, transition_orientations
 from orienter_nodes.geometry.hull import convex_hull
 
 polygons = st.builds(
@@ -180,3 +180,83 @@ def test_default_part_set():
         assert 0.02 <= np.ptp(outline, axis=0).max() <= 0.05
     again = shapes.default_part_set(0.05)['random_12gon']
     np.testing.assert_array_equal(parts['random_12gon'], again)
+
+
+# ------------------------------------------------------------------ within a length tolerance
+def placed(outline, theta, offset, float32=True):
+    """The outline rotated by theta and moved by ``offset``, rounded as a Point32 outline."""
+    c, s = math.cos(theta), math.sin(theta)
+    v = np.asarray(outline, dtype=float) @ np.array([[c, s], [-s, c]]) + np.asarray(offset)
+    return v.astype(np.float32).astype(float) if float32 else v
+
+
+def sequential_breakpoints(gamma, tol):
+    """``transition_orientations``'s rule written out member by member (the oracle)."""
+    phi = np.mod(-gamma, math.pi)
+    phi[phi > math.pi - 1e-9] = 0.0
+    order = np.lexsort((tol, phi))
+    phi, tol = phi[order].tolist(), tol[order].tolist()
+    groups, rep = [[0]], 0
+    for i in range(1, len(phi)):
+        if (phi[i] - phi[i - 1] > max(1e-9, tol[i] + tol[i - 1])
+                or phi[i] - phi[rep] > max(1e-9, tol[rep] + tol[i])):
+            groups.append([])
+            rep = i
+        groups[-1].append(i)
+    if len(groups) > 1 and all(phi[0] + math.pi - phi[i] <= max(1e-9, tol[0] + tol[i])
+                               for i in groups[-1]):
+        groups[0] += groups.pop()
+    return [phi[g[0]] for g in groups]
+
+
+@settings(max_examples=300)
+@given(st.lists(st.floats(-4.0, 4.0), min_size=3, max_size=40),
+       st.lists(st.sampled_from([0.0, 1e-6, 1e-4, 1e-3]), min_size=40, max_size=40),
+       st.lists(st.floats(-3e-3, 3e-3), min_size=40, max_size=40))
+def test_breakpoints_follow_the_merging_rule(directions, tolerances, jitter):
+    """Clusters of nearly parallel directions (each direction repeated with a jitter)."""
+    gamma = np.concatenate([directions, np.asarray(directions) + jitter[:len(directions)]])
+    tol = np.asarray(tolerances[:len(directions)] * 2)
+    breakpoints, breakpoint_tol, edge = transition_orientations(gamma, tol)
+    np.testing.assert_array_equal(breakpoints, sequential_breakpoints(gamma, tol))
+    assert len(breakpoint_tol) == len(breakpoints)
+    assert set(edge.tolist()) == set(range(len(breakpoints)))
+    assert np.all(breakpoint_tol[edge] >= tol), 'each member within its breakpoint tolerance'
+
+
+@pytest.mark.parametrize('k', range(3, 25))
+def test_rounded_regular_polygons_keep_their_extrema(k):
+    """At any pose and rounded to float32, a regular k-gon's d has the k (k odd) or k / 2
+    minima of the exact one, as many maxima, and no two extrema closer than 1e-4 rad."""
+    rng = np.random.default_rng(k)
+    exact = DiameterFunction(convex_hull(shapes.regular_polygon(k, 0.02)))
+    for _ in range(20):
+        outline = placed(shapes.regular_polygon(k, 0.02), rng.uniform(0, 2 * math.pi),
+                         rng.uniform(-1.0, 1.0, 2))
+        d = DiameterFunction(convex_hull(outline), length_tol=1e-6)
+        assert len(d.minima()) == len(exact.minima()) == len(d.maxima())
+        both = np.sort(np.concatenate([d.minima(), d.maxima()]))
+        assert np.diff(np.append(both, both[0] + math.pi)).min() > 1e-4
+        assert len(d.breakpoints) == len(exact.breakpoints)
+
+
+def test_right_angle_under_rounding_stays_a_kink():
+    """The legs of a 3-4-5 triangle are kinks (the opposite vertex over the leg's end, Rao
+    1993, Sec. 1.4.4); rounding turns that slope into +-1e-7, which the length tolerance reads
+    as zero again."""
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        outline = placed(shapes.triangle_345(0.008), rng.uniform(0, 2 * math.pi),
+                         rng.uniform(-1.0, 1.0, 2))
+        d = DiameterFunction(convex_hull(outline), length_tol=1e-6)
+        assert len(d.minima()) == 1 and len(d.kinks()) == 2
+
+
+def test_short_edge_does_not_merge_distinct_directions():
+    """A chamfer far below the length tolerance joins one neighbour's breakpoint; the square's
+    two directions stay two breakpoints and its two minima stay."""
+    s = shapes.regular_polygon(4, 0.02, math.pi / 4)
+    for cut in (1e-9, 1e-8, 1e-7):
+        chamfered = np.array([s[0] + [0.0, cut], s[0] - [cut, 0.0], s[1], s[2], s[3]])
+        d = DiameterFunction(convex_hull(chamfered), length_tol=1e-6)
+        assert len(d.breakpoints) == 2 and len(d.minima()) == 2

@@ -179,41 +179,70 @@ def transition_orientations(gamma: np.ndarray, direction_tol: np.ndarray):
 
     ``gamma`` holds the edge directions (rad) and ``direction_tol`` their tolerances (rad, 0 for
     exact edges).  In sorted order each breakpoint is represented by its first flush
-    orientation r, and a later one x joins it while x - r <= max(ANGLE_TOL, nu_r + nu_x): every
-    member lies within tolerance of the representative, so no chain of close orientations
-    merges distinct directions.  The last breakpoint joins the first across pi = 0 when all its
-    members lie within tolerance of the first's representative (+ pi).  Returns (breakpoints,
-    sorted; their tolerances: the largest distance + direction tolerance of a member; the
-    breakpoint index of each edge).
+    orientation r, and the next one x joins it while x is within max(ANGLE_TOL, nu_w + nu_x) of
+    its predecessor w and within max(ANGLE_TOL, nu_r + nu_x) of r: every member lies within
+    tolerance of the representative, so no chain of close orientations merges distinct
+    directions.  The last breakpoint joins the first across pi = 0 when all its members lie
+    within tolerance of the first's representative (+ pi).  Returns (breakpoints, sorted; their
+    tolerances: the largest distance + direction tolerance of a member; the breakpoint index of
+    each edge).
     """
     phi = np.mod(-gamma, HALF_TURN)
     phi[phi > HALF_TURN - ANGLE_TOL] = 0.0              # pi (mod pi) is 0 (rao.md 8); wrap's guard
     tol = np.asarray(direction_tol, dtype=np.float64)
     order = np.lexsort((tol, phi))
     phi, tol = phi[order], tol[order]
-    run = np.empty(len(phi), dtype=np.intp)             # breakpoint index of each sorted edge
-    starts = [0]
-    flush, tols = phi.tolist(), tol.tolist()
-    rep, rep_tol = flush[0], tols[0]
-    run[0] = 0
-    for i in range(1, len(flush)):
-        if flush[i] - rep > max(ANGLE_TOL, rep_tol + tols[i]):
-            starts.append(i)
-            rep, rep_tol = flush[i], tols[i]
-        run[i] = len(starts) - 1
+    # Runs of consecutive orientations within tolerance of each other, vectorised; a run whose
+    # members are all within tolerance of its first is one breakpoint (the usual case), any
+    # other is split member by member.
+    fresh = np.empty(len(phi), dtype=bool)
+    fresh[0] = True
+    np.greater(phi[1:] - phi[:-1], np.maximum(tol[1:] + tol[:-1], ANGLE_TOL), out=fresh[1:])
+    run = np.cumsum(fresh) - 1                          # breakpoint index of each sorted edge
+    starts = np.flatnonzero(fresh)
+    first = starts[run]
+    loose = np.flatnonzero(phi - phi[first] > np.maximum(tol[first] + tol, ANGLE_TOL))
+    if len(loose):
+        starts = _split_runs(phi, tol, starts, set(run[loose].tolist()))
+        fresh[:] = False
+        fresh[starts] = True
+        run = np.cumsum(fresh) - 1
     breakpoints = phi[starts]
     distance = phi - breakpoints[run]
-    tail = run == len(starts) - 1                       # the last breakpoint's members
-    if len(starts) > 1 and np.all(breakpoints[0] + HALF_TURN - phi[tail]
-                                  <= np.maximum(tol[0] + tol[tail], ANGLE_TOL)):
-        distance[tail] = breakpoints[0] + HALF_TURN - phi[tail]
-        run[tail] = 0
-        breakpoints = breakpoints[:-1]
-    breakpoint_tol = np.zeros(len(breakpoints))
-    np.maximum.at(breakpoint_tol, run, distance + tol)
+    z = len(starts)
+    if z > 1:
+        tail = slice(starts[-1], None)                  # the last breakpoint's members
+        if np.all(breakpoints[0] + HALF_TURN - phi[tail]
+                  <= np.maximum(tol[0] + tol[tail], ANGLE_TOL)):
+            distance[tail] = breakpoints[0] + HALF_TURN - phi[tail]
+            run[tail] = 0
+            z -= 1
+    breakpoint_tol = np.maximum.reduceat(distance + tol, starts)
+    if z < len(starts):                                 # the last run joined the first
+        breakpoint_tol = breakpoint_tol[:-1]
+        breakpoint_tol[0] = max(breakpoint_tol[0], float(np.max(distance[starts[-1]:]
+                                                                + tol[starts[-1]:])))
     edge_breakpoint = np.empty(len(run), dtype=np.intp)
     edge_breakpoint[order] = run
-    return breakpoints, breakpoint_tol, edge_breakpoint
+    return breakpoints[:z], breakpoint_tol, edge_breakpoint
+
+
+def _split_runs(phi, tol, starts, runs: set) -> np.ndarray:
+    """``starts`` with the given runs split so that each breakpoint's members lie within
+    max(ANGLE_TOL, nu_first + nu_member) of its first member (sequentially, in sorted order)."""
+    ends = np.append(starts[1:], len(phi)).tolist()
+    flush, tols = phi.tolist(), tol.tolist()
+    out = []
+    for k, (lo, hi) in enumerate(zip(starts.tolist(), ends)):
+        out.append(lo)
+        if k not in runs:
+            continue
+        rep = lo
+        for i in range(lo + 1, hi):
+            if flush[i] - flush[rep] > max(ANGLE_TOL, tols[rep] + tols[i]):
+                out.append(i)
+                rep = i
+    return np.array(out, dtype=np.intp)
 
 
 def _antipodal_pairs(gamma: np.ndarray, breakpoints: np.ndarray,

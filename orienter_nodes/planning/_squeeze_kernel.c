@@ -277,9 +277,9 @@ static double direction_tol(double length_tol, double length)
 }
 
 /* diameter.transition_orientations: the flush orientations merged within their edges' direction
- * tolerances (every member within tolerance of its breakpoint's first) into s->breakpoints, with
- * their tolerances. ``flush`` holds the n orientations and is sorted in place. Returns the number
- * of breakpoints. */
+ * tolerances (each member within tolerance of its predecessor and of its breakpoint's first)
+ * into s->breakpoints, with their tolerances. ``flush`` holds the n orientations and is sorted
+ * in place. Returns the number of breakpoints. */
 static Py_ssize_t transition_orientations(Flush *flush, Py_ssize_t n, Squeeze *s, double *spread,
                                           Py_ssize_t *run)
 {
@@ -288,7 +288,8 @@ static Py_ssize_t transition_orientations(Flush *flush, Py_ssize_t n, Squeeze *s
     s->breakpoints[0] = flush[0].phi;
     run[0] = 0;
     for (Py_ssize_t i = 1; i < n; i++) {
-        if (flush[i].phi - flush[first].phi > fmax(ANGLE_TOL, flush[first].tol + flush[i].tol)) {
+        if (flush[i].phi - flush[i - 1].phi > fmax(flush[i].tol + flush[i - 1].tol, ANGLE_TOL) ||
+            flush[i].phi - flush[first].phi > fmax(flush[first].tol + flush[i].tol, ANGLE_TOL)) {
             first = i;
             s->breakpoints[z++] = flush[i].phi;
         }

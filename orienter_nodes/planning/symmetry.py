@@ -39,27 +39,38 @@ def smallest_cyclic_shift(features: np.ndarray, tolerances, row_tolerances=None)
     """
     f = np.asarray(features, dtype=np.float64)
     f = f.reshape(len(f), -1)
-    tol = np.broadcast_to(np.asarray(tolerances, dtype=np.float64), f.shape[1:])
-    n = len(f)
+    n, width = f.shape
     if n < 2:
         return n
-    rows = (np.zeros(f.shape) if row_tolerances is None
-            else np.asarray(row_tolerances, dtype=np.float64).reshape(f.shape))
-    width = f.shape[1]
-    doubled = np.concatenate((np.concatenate((f, rows), axis=1),) * 2)  # [i + s] = [(i + s) % n]
+    tol = np.asarray(tolerances, dtype=np.float64)
+    tol_list = tol.tolist() if tol.ndim else [float(tol)] * width
+    if row_tolerances is None:
+        rows = None
+        table = f
+    else:
+        rows = np.asarray(row_tolerances, dtype=np.float64).reshape(f.shape)
+        table = np.concatenate((f, rows), axis=1)    # each row: features, then tolerances
+    doubled = np.concatenate((table, table))        # doubled[i + s] = table[(i + s) % n]
     listed = doubled.tolist() if n <= _LISTED_ROWS else None
     head = doubled[:_QUICK_REJECT_ROWS].tolist()
-    tol_list = tol.tolist()
     for shift in range(1, n):
         if n % shift:
             continue
         shifted = (listed[shift:shift + len(head)] if listed else
                    doubled[shift:shift + len(head)].tolist())
-        if not all(abs(a[c] - b[c]) <= t + a[width + c] + b[width + c]
-                   for a, b in zip(head, shifted) for c, t in enumerate(tol_list)):
+        if rows is None:
+            similar = all(abs(a[c] - b[c]) <= t for a, b in zip(head, shifted)
+                          for c, t in enumerate(tol_list))
+        else:
+            similar = all(abs(a[c] - b[c]) <= t + a[width + c] + b[width + c]
+                          for a, b in zip(head, shifted) for c, t in enumerate(tol_list))
+        if not similar:
             continue
         other = doubled[shift:shift + n]
-        if np.all(np.abs(f - other[:, :width]) <= tol + rows + other[:, width:]):
+        if rows is None:
+            if np.all(np.abs(f - other) <= tol):
+                return shift
+        elif np.all(np.abs(f - other[:, :width]) <= tol + rows + other[:, width:]):
             return shift
     return n
 
