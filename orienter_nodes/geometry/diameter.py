@@ -200,13 +200,14 @@ def transition_orientations(gamma: np.ndarray, direction_tol: np.ndarray):
     np.greater(phi[1:] - phi[:-1], np.maximum(tol[1:] + tol[:-1], ANGLE_TOL), out=fresh[1:])
     run = np.cumsum(fresh) - 1                          # breakpoint index of each sorted edge
     starts = np.flatnonzero(fresh)
-    first = starts[run]
-    loose = np.flatnonzero(phi - phi[first] > np.maximum(tol[first] + tol, ANGLE_TOL))
-    if len(loose):
-        starts = _split_runs(phi, tol, starts, set(run[loose].tolist()))
-        fresh[:] = False
-        fresh[starts] = True
-        run = np.cumsum(fresh) - 1
+    if len(starts) < len(phi):                          # some run has several members
+        first = starts[run]
+        loose = np.flatnonzero(phi - phi[first] > np.maximum(tol[first] + tol, ANGLE_TOL))
+        if len(loose):
+            starts = _split_runs(phi, tol, starts, set(run[loose].tolist()))
+            fresh[:] = False
+            fresh[starts] = True
+            run = np.cumsum(fresh) - 1
     breakpoints = phi[starts]
     distance = phi - breakpoints[run]
     z = len(starts)
