@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark of sensorless orienting plans.
+"""Benchmark of sensorless orienting plans (Goldberg 1993; Rao 1993, Sec. 3.1.1).
 
 Sections (each a function returning a Markdown section; add more, e.g. the DDS service latency,
 by appending to ``SECTIONS``):
@@ -14,10 +14,11 @@ by appending to ``SECTIONS``):
   (``bench/dds_latency.py``), then the message floor: the same 32-point requests answered by a
   no-op handler in the same node (``bench/message_floor_server.py``).
 
-Targets: a 64-vertex hull in under 1 ms, a 10^5-point input in under 100 ms (medians), the
-service's p50 for a 32-vertex part within 1.5x the trivial service's, and within 1.15x the
-*message floor*'s (the same request answered without planning, same run: the planner's own
-share). The exit status is 1 when a target is missed (``--no-check`` to report only).
+Targets (the planner's performance requirements, ``TARGETS_MS``): a 64-vertex hull in under
+1 ms, a 10^5-point input in under 100 ms (medians), the service's p50 for a 32-vertex part
+within 1.5x the trivial service's, and within 1.15x the *message floor*'s (the same request
+answered without planning, same run: the planner's own share). The exit status is 1 when a
+target is missed (``--no-check`` to report only).
 Writes the tables to ``bench/results/plan_orientation.md``.
 """
 

@@ -1,11 +1,12 @@
-"""Placement normalisation by a lattice symmetry (hex.md 2.1) and mapping back."""
+"""Placement normalisation by a lattice symmetry (Walter-Welch-Amato Sec. V-A) and mapping back."""
 
 import random
 
 import pytest
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.swarm.goals import chain_cells, default_goal, random_admissible_goal
+from orienter_nodes.swarm.canonical import chain_cells
+from orienter_nodes.swarm.goals import default_goal, random_admissible_goal
 from orienter_nodes.swarm.lattice import OFFSETS, lattice_distance, neighbour
 from orienter_nodes.swarm.placement import Placement, _mirror, _rotate, normalise
 from orienter_nodes.swarm.simulate import simulate

@@ -1,4 +1,4 @@
-"""The exact diameter function of a convex polygon as piecewise sinusoids (rao.md 1.2).
+"""The exact diameter function of a convex polygon as piecewise sinusoids (Rao 1993, Sec. 1.4.1).
 
 Convention (docs/conventions.md): phi is the part's orientation relative to the gripper, the
 part's vertices in the gripper frame are R(phi) v, and d(phi) is the y-extent of R(phi) v, i.e.
@@ -7,16 +7,18 @@ direction gamma is flush with the jaws at phi = -gamma (mod pi).
 
 Between consecutive *transition orientations* (breakpoints, where an edge is flush) the contacts
 are one antipodal vertex pair (top, bottom) and d(phi) = w.u(phi) = |w| cos(phi - atan2(w_x, w_y))
-with w = v_top - v_bottom (rao.md 1.2).  The pairs are found by rotating calipers done as a
-binary search of the polygon's sorted outward-normal angles, O(n log n) and vectorised.
+with w = v_top - v_bottom (Rao 1993, Sec. 1.4.1: d is piecewise sinusoidal).  The pairs are found
+by rotating calipers done as a binary search of the polygon's sorted outward-normal angles,
+O(n log n) and vectorised.
 
 At a breakpoint the slope of d jumps up by the length of the flush edge(s) (d + d'' is a positive
 measure), and inside a piece the slope decreases.  So local minima are breakpoints where the slope
 turns from negative to positive, every other breakpoint is a kink, and local maxima lie inside
-pieces (Thm 3: MIN is a subset of the breakpoints, MAX avoids them).  Slopes within a tolerance
-of zero (an edge flush with the opposite vertex projecting exactly onto its end, e.g. a leg of a
-right triangle: 'unilaterally unstable', rao.md 1.6) count as neither sign, and the extrema are
-read off the sign changes of the cyclic slope sequence, so minima and maxima always alternate.
+pieces (Rao 1993, Sec. 2.1.1, Thm 3: MIN is a subset of the breakpoints, MAX avoids them).
+Slopes within a tolerance of zero (an edge flush with the opposite vertex projecting exactly onto
+its end, e.g. a leg of a right triangle: 'unilaterally unstable', Rao 1993, Sec. 1.4.4) count as
+neither sign, and the extrema are read off the sign changes of the cyclic slope sequence, so
+minima and maxima always alternate.
 
 Outlines known only to a length tolerance (``length_tol``, m; docs/conventions.md, 'Tolerances')
 are handled here, in one place, so that every user of d (squeeze function, plans, recognition,
@@ -46,7 +48,8 @@ HALF_TURN = math.pi
 
 
 class DiameterFunction:
-    """d(phi) of a convex polygon, exact, period pi (rao.md 1.2; Cauchy: integral = perimeter).
+    """d(phi) of a convex polygon, exact, period pi (Rao 1993, Sec. 1.4.1; Cauchy: integral =
+    perimeter).
 
     Attributes (all over one period [0, pi)):
 
@@ -121,7 +124,7 @@ class DiameterFunction:
         return self._maxima.copy()
 
     def kinks(self) -> np.ndarray:
-        """Breakpoints in [0, pi) that are not minima (rao.md 2.1, 'Kinks and counts')."""
+        """Breakpoints in [0, pi) that are not minima (Rao 1993, Sec. 2.1.2: kinks, Lemma 2)."""
         return self.breakpoints[~self._is_minimum].copy()
 
     def extremum_tolerances(self) -> tuple[np.ndarray, np.ndarray]:
@@ -151,7 +154,7 @@ class DiameterFunction:
         where = np.flatnonzero((slopes > zero_band) | (slopes < -zero_band))
         if len(where) == 0:
             raise InputError('the polygon has a constant diameter function; it cannot be '
-                             'oriented by squeezing (rao.md 1.5)')
+                             'oriented by squeezing (Rao 1993, Sec. 1.4.3)')
         positive = slopes[where] > 0.0                              # sign of each nonzero slope
         change = positive != np.concatenate((positive[1:], positive[:1]))
         # A rise (min) happens at the first breakpoint after a negative slope: that is the start
@@ -188,7 +191,7 @@ def transition_orientations(gamma: np.ndarray, direction_tol: np.ndarray):
     each edge).
     """
     phi = np.mod(-gamma, HALF_TURN)
-    phi[phi > HALF_TURN - ANGLE_TOL] = 0.0              # pi (mod pi) is 0 (rao.md 8); wrap's guard
+    phi[phi > HALF_TURN - ANGLE_TOL] = 0.0              # pi (mod pi) is 0: wrap's guard
     tol = np.asarray(direction_tol, dtype=np.float64)
     order = np.lexsort((tol, phi))
     phi, tol = phi[order], tol[order]
