@@ -24,7 +24,7 @@ HEX_NUT = [(0.007368, 0.001432), (0.002444, 0.007097), (-0.004924, 0.005665),
 @pytest.fixture(scope='module')
 def planner(ros_node, start_nodes):
     from orienter_interfaces.srv import PlanOrientation
-    from orienter_nodes.nodes.common import part_msg
+    from orienter_nodes.nodes.conversions import part_msg
     start_nodes(PLANNER)
     client = ros_node.create_client(PlanOrientation, '/plan_orientation')
 

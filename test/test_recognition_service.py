@@ -164,9 +164,10 @@ def test_float32_outlines_keep_their_classes_with_the_class_tolerance():
         sensor = float32_sensor(hull, 1e-5)
         period = 2 * math.pi / sides if sides % 2 == 0 else math.pi / sides   # Rao 1993, Sec. 3.1
         assert sensor.n_classes == 1 and sensor.period == pytest.approx(period)
-        if sides == 6:   # without the class tolerance the float32 noise splits the classes
-            unsnapped = SensorFunction.from_squeeze(SqueezeFunction(hull, symmetry_tol=1e-5))
-            assert unsnapped.n_classes > 1
+        # once the period is read, the squeeze function's steps are exact copies, so the
+        # classes stay one even without the class tolerance
+        unsnapped = SensorFunction.from_squeeze(SqueezeFunction(hull, symmetry_tol=1e-5))
+        assert unsnapped.n_classes == 1
         assert 0.0 <= sensor.class_orientation[0] < sensor.period
     rng = np.random.default_rng(4)
     for _ in range(20):
