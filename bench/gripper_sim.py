@@ -1,20 +1,20 @@
 #!/usr/bin/env python3
-"""Benchmark of the simulated instrumented gripper (issue 3, Deliver 5).
+"""Benchmark of the simulated instrumented gripper.
 
 Sections:
 
 * ``speed``: simulated seconds per wall second (real-time factor), headless and as fast as
-  possible, for one squeeze, for one modified squeeze (Rao's modified grasp, rao.md App. A.1:
+  possible, for one squeeze, for one modified squeeze (Rao's modified grasp, Rao 1993, App. A.1:
   three squeezes at beta, beta - delta, beta with the releases between them; delta from the
   cell's gripper parameters, ``--params-file``) and for a whole ``plan_orientation`` plan
   (single squeezes and releases), per default part; the size column is the part's hull size;
 * ``fidelity``: per default part, squeezes from random initial orientations at least 2 degrees
-  from every unstable equilibrium: the rate that end within 1 degree of Gamma(phi0) (rao.md 1.3),
-  single and modified, and the single squeeze's jaw-width error against d(Gamma(phi0))
-  (rao.md 1.2).
+  from every unstable equilibrium: the rate that end within 1 degree of Gamma(phi0) (Rao 1993,
+  Sec. 1.4.1, Thm 2), single and modified, and the single squeeze's jaw-width error against
+  d(Gamma(phi0)) (Rao 1993, Sec. 1.4.1).
 
-Target (issue 3 acceptance): a squeeze, single and modified, runs at least 100x faster than real
-time (median over the parts).  Exit status 1 when it is missed (``--no-check`` to report
+Target: a squeeze, single and modified, runs at least 100x faster than real time (median over
+the parts).  Exit status 1 when it is missed (``--no-check`` to report
 only).  Writes the tables to ``bench/results/gripper_sim.md``.
 """
 
@@ -65,7 +65,7 @@ def speed(parts: dict, repeats: int, seed: int, modified: GripperConfig
     rng = np.random.default_rng(seed)
     delta = math.degrees(modified.modified_grasp_delta)
     lines = ['### Speed (headless, as fast as possible)', '',
-             f'Modified squeeze: rao.md App. A.1 with delta = {delta:.3f} deg (three squeezes, '
+             f'Modified squeeze: Rao 1993, App. A.1 with delta = {delta:.3f} deg (three squeezes, '
              'two releases).', '',
              '| part | hull | squeeze: sim s | wall ms | real-time factor '
              '| modified squeeze: sim s | wall ms | real-time factor '

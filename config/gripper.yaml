@@ -12,9 +12,9 @@ gripper:
     time_step: 0.002            # s, fixed physics step
     seed: 0                     # seeds the sensor noise: a fixed seed and step give one run
     contact_friction: 0.0       # Coulomb coefficient jaw/part (0 = frictionless)
-    # Rao's modified grasp (rao.md App. A.1): each squeeze at beta is three, at beta, beta -
-    # delta, beta, so a part stopped at a zero-torque, unilaterally unstable orientation (rao.md
-    # 1.6; triangle_345 with a leg flush) moves on as Gamma says.  0.1 deg: resolves
+    # Rao's modified grasp (Rao 1993, App. A.1): each squeeze at beta is three, at beta, beta -
+    # delta, beta, so a part stopped at a zero-torque, unilaterally unstable orientation (Rao
+    # 1993, Sec. 1.4.4; triangle_345 with a leg flush) moves on as Gamma says.  0.1 deg: resolves
     # triangle_345 from 200/200 random starts and keeps the fidelity test at 99.4% (>= 99%;
     # 0.2 deg gives 98.8%); far below the default parts' smallest stable-unstable gap, 4.46 deg.
     modified_grasp_delta: 0.0017453292519943296   # rad (0.1 deg; 0 = single squeezes)

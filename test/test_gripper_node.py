@@ -1,4 +1,4 @@
-"""Integration: the ``gripper`` node in its own process, over DDS (issue 3, Deliver 2 and Tests).
+"""Integration: the ``gripper`` node in its own process, over DDS.
 
 Two gripper processes: ``fast`` (as fast as possible, the default names) executes plans and is
 measured by a subscriber in a third process; ``rt`` (real time, namespace ``/rt``) shows a squeeze
@@ -355,6 +355,22 @@ def test_a_real_time_squeeze_shows_the_jaws_closing_and_joint_states_follow(ros_
 def cell_alive(gripper):
     """Both gripper processes still serve (no request crashed them)."""
     assert gripper.place(SQUARE, (0.0, 0.0, 0.0)).success
+
+
+def test_help_lists_every_parameter_the_node_declares(ros_node, fast):
+    from rcl_interfaces.srv import ListParameters
+    client = ros_node.create_client(ListParameters, '/gripper/list_parameters')
+    listed = call_service(ros_node, client, ListParameters.Request(), timeout=10.0)
+    ros_node.destroy_client(client)
+    rclpy_own = set(ros_node.list_parameters([], 0).names)     # use_sim_time, ...
+    declared = set(listed.result.names) - rclpy_own
+    helped = subprocess.run(
+        [sys.executable, '-m', 'orienter_nodes.nodes.gripper_node', '--help'],
+        capture_output=True, text=True, timeout=30, env=dict(os.environ))
+    assert helped.returncode == 0, helped.stderr
+    assert {'publish_rate', 'real_time', 'time_step', 'max_squeeze_time'} <= declared
+    missing = sorted(name for name in declared if f'  {name} (default ' not in helped.stdout)
+    assert not missing, helped.stdout
 
 
 def test_bad_parameters_stop_the_node_with_the_reason():

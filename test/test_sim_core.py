@@ -1,5 +1,6 @@
 """The simulated gripper's mechanics: determinism, friction, sensing, stepping and refusals."""
 
+from dataclasses import fields
 import math
 
 import numpy as np
@@ -8,7 +9,7 @@ import pytest
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import rectangle, regular_polygon
-from orienter_nodes.sim import GripperConfig, GripperSim
+from orienter_nodes.sim import GripperConfig, GripperSim, SimState
 
 RECT = rectangle(0.03, 0.01)                 # d(phi) = 0.03 |sin phi| + 0.01 |cos phi|
 RECT_MAX = math.atan(3.0)                    # unstable equilibrium: the diagonal is vertical
@@ -57,7 +58,7 @@ def test_squeeze_run_yields_every_step_and_the_jaws_only_close():
     sim = GripperSim()
     sim.place_part(RECT, (0.0, 0.0, 1.0))
     run = sim.start_squeeze(0.2)
-    states = list(run)
+    states = [event for event in run if isinstance(event, SimState)]
     assert run.result is not None and len(states) == run.result.steps
     widths = np.array([s.jaw_width for s in states])
     step = sim.config.closing_speed * sim.config.time_step
@@ -82,7 +83,7 @@ def test_gripper_angle_only_shifts_the_outcome():
     (10.0, 0.0, False), (10.0, 0.1, False), (10.0, 0.3, True), (10.0, 1.0, True),
     (40.0, 0.3, False), (40.0, 1.0, True), (60.0, 1.0, False)])
 def test_friction_wedges_within_the_friction_angle(offset_deg, mu, wedged):
-    """Deterministic friction model (rao.md 3.6): the part wedges iff phi0 is within
+    """Deterministic friction model (Rao 1993, Sec. 3.5): the part wedges iff phi0 is within
     alpha = atan(mu) of the unstable equilibrium (the end of its step); otherwise it slides to
     the frictionless fixed point.  For the rectangle the contact chord makes an angle
     |phi - RECT_MAX| with the jaw normal, so that is exactly the friction-cone test."""
@@ -153,3 +154,11 @@ def test_bad_angles_and_plans_are_refused():
 def test_bad_parameters_are_refused(changes, reason):
     with pytest.raises(InputError, match=reason):
         GripperConfig().replace(**changes)
+
+
+def test_every_config_field_is_a_described_parameter_and_comes_back():
+    params = GripperConfig.parameters()
+    assert [name for name, _, _ in params] == [f.name for f in fields(GripperConfig)]
+    assert all(description.strip() for _, _, description in params)
+    values = {name: default for name, default, _ in params}
+    assert GripperConfig.from_values({**values, 'publish_rate': 5.0}) == GripperConfig()

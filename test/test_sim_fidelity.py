@@ -1,14 +1,14 @@
-"""Fidelity of the simulated gripper against the analytic squeeze model (issue 3, Tests item 1).
+"""Fidelity of the simulated gripper against the analytic squeeze model.
 
-Physics alone decides the simulated outcome; the squeeze function Gamma (rao.md 1.3, Fact 1) and
-the diameter function d (rao.md 1.2) are the independent oracle.  On random convex parts of a few
-centimetres, each squeezed once from an initial orientation at least 2 degrees from every
-unstable equilibrium, at least 99% of the squeezes must end within 1 degree of Gamma(phi0) and
-read a jaw width within 0.5% of d(Gamma(phi0)).
+Physics alone decides the simulated outcome; the squeeze function Gamma (Rao 1993, Sec. 1.4.1,
+Thm 2 and Fact 1) and the diameter function d (Rao 1993, Sec. 1.4.1) are the independent
+oracle.  On random convex parts of a few centimetres, each squeezed once from an initial
+orientation at least 2 degrees from every unstable equilibrium, at least 99% of the squeezes
+must end within 1 degree of Gamma(phi0) and read a jaw width within 0.5% of d(Gamma(phi0)).
 
 The acceptance must hold for the core default (single squeezes) and for what the gripper node
-uses by default, config/gripper.yaml, whose modified grasp (rao.md App. A.1) makes each squeeze
-three: beta, beta - delta, beta.
+uses by default, config/gripper.yaml, whose modified grasp (Rao 1993, App. A.1) makes each
+squeeze three: beta, beta - delta, beta.
 """
 
 import math

@@ -1,10 +1,11 @@
-"""Rao's modified grasp in the simulated gripper (rao.md App. A.1, ``modified_grasp_delta``).
+"""Rao's modified grasp in the simulated gripper (Rao 1993, App. A.1, ``modified_grasp_delta``).
 
 The 3-4-5 right triangle with a leg flush has its right-angle vertex exactly over the end of the
-other leg: a unilaterally unstable orientation (rao.md 1.6), no equilibrium (Lemma 1), where d'
-is 0 on one side, so the frictionless squeeze torque is exactly zero and a single simulated
-squeeze can leave the part there.  Gamma sends it on to the hypotenuse-flush minimum.  With the
-cell's delta (config/gripper.yaml) the extra squeezes at beta - delta and beta move it on.
+other leg: a unilaterally unstable orientation (Rao 1993, Sec. 1.4.4), no equilibrium (Lemma 1),
+where d' is 0 on one side, so the frictionless squeeze torque is exactly zero and a single
+simulated squeeze can leave the part there.  Gamma sends it on to the hypotenuse-flush minimum.
+With the cell's delta (config/gripper.yaml) the extra squeezes at beta - delta and beta move it
+on.
 """
 
 import math

@@ -1,15 +1,15 @@
-"""Plans from ``plan_orientation`` executed on the simulated gripper (issue 3, Tests item 2).
+"""Plans from ``plan_orientation`` executed on the simulated gripper.
 
-Goldberg's plans (rao.md 3.1, eq. 3.1) promise one final orientation modulo the period T from
-every initial orientation.  The simulation, in which physics decides every squeeze, must deliver
-that from 100 random initial orientations per part (within 1 degree), at the orientation the
-plan predicts, and read the predicted final width d at the last squeeze.
+Goldberg's plans (Rao 1993, Sec. 3.1.1, Eq. 3.1) promise one final orientation modulo the period
+T from every initial orientation.  The simulation, in which physics decides every squeeze, must
+deliver that from 100 random initial orientations per part (within 1 degree), at the orientation
+the plan predicts, and read the predicted final width d at the last squeeze.
 
 ``triangle_345`` runs with the cell's gripper (config/gripper.yaml), that is with Rao's modified
-grasp (rao.md App. A.1): with a leg flush, its right-angle vertex projects exactly onto the end
-of the other leg (unilaterally unstable, rao.md 1.6), the squeeze torque is exactly zero there,
-and a single simulated squeeze that reaches that orientation stays in it, while Gamma (which
-counts a zero slope as neither sign) sends it on to the next minimum
+grasp (Rao 1993, App. A.1): with a leg flush, its right-angle vertex projects exactly onto the
+end of the other leg (unilaterally unstable, Rao 1993, Sec. 1.4.4), the squeeze torque is exactly
+zero there, and a single simulated squeeze that reaches that orientation stays in it, while Gamma
+(which counts a zero slope as neither sign) sends it on to the next minimum
 (test_sim_modified_grasp.py).
 """
 

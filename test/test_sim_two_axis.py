@@ -1,8 +1,8 @@
-"""The simulated two-axis gripper against the analytic App. B model (issue 5, Deliver 1).
+"""The simulated two-axis gripper against the analytic App. B model.
 
 Physics decides the simulated grasp: the first pair squeezes and centres, then the second pair
 at ``axis_angle`` squeezes and centres while the first holds.  ``planning.two_axis`` is the
-independent oracle (rao.md App. B: the first pair holds, the second slides the part until its
+independent oracle (Rao 1993, App. B: the first pair holds, the second slides the part until its
 extent across the second pair is centred).  On random convex parts from random starts at least
 2 degrees from every unstable equilibrium, the simulated final pose must be the model's (within
 1 degree and 0.1 mm) in at least 99% of the grasps, and be one of the model's finite pose set.

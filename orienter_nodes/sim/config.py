@@ -16,7 +16,46 @@ from orienter_nodes.planning.two_axis import check_axis_angle, MIN_AXIS_SINE
 
 MAX_MODIFIED_GRASP_DELTA = math.radians(5.0)
 """rad: largest accepted ``modified_grasp_delta``; larger ones would skip over the stable
-orientations of ordinary parts (rao.md App. A.1 needs delta below every stable-unstable gap)."""
+orientations of ordinary parts (Rao 1993, App. A.1 needs delta below every stable-unstable
+gap)."""
+
+DESCRIPTIONS = {
+    'time_step': 'Fixed physics time step, s.',
+    'solver_iterations': 'pymunk contact/constraint solver iterations per step.',
+    'collision_slop': 'Allowed overlap of part and jaws, m.',
+    'overlap_time': 'e-folding time of overlap removal, s.',
+    'seed': 'Seed of the sensor-noise generator (a fixed seed and time step give a '
+            'deterministic run).',
+    'squeeze_force': 'Jaw force: closing (and opening) force between the two jaws, N.',
+    'closing_speed': 'Jaw speed: free closing speed of the jaws, m/s.',
+    'jaw_mass': 'Mass of each jaw, kg.',
+    'jaw_length': 'Length of each jaw along its face, m.',
+    'jaw_thickness': 'Thickness of each jaw, m.',
+    'open_margin': 'Open jaws clear the part by this much, m.',
+    'second_axis_angle': 'Two-axis gripper (Rao 1993, App. B): angle of the second jaw pair '
+                         'relative to the first, rad (the default of grasp_two_axis).',
+    'centring_speed': 'Two-axis gripper: speed of the carriage that centres a braked pair, m/s.',
+    'two_axis_iterations': 'Two-axis gripper: solver iterations while a pair is braked.',
+    'areal_density': 'Areal density of the part (uniform), kg/m^2.',
+    'drag_time': 'e-folding time of the part velocity on the table (quasi-static sliding), s.',
+    'jaw_drag_time': 'e-folding time of the jaw velocity in their guides, s.',
+    'contact_friction': 'Coulomb friction coefficient jaw/part (0 = frictionless).',
+    'modified_grasp_delta': "Rao's modified grasp (Rao 1993, App. A.1), rad: each squeeze at "
+                            'beta is three, at beta, beta - delta and beta (0 = off); keep it '
+                            "below the parts' smallest stable-unstable separation.",
+    'rest_window': 'Window of the rest test that ends a squeeze, s.',
+    'rest_width': 'Rest test: largest change of the mean jaw width between windows, m.',
+    'rest_angle': 'Rest test: largest change of the mean part angle between windows, rad.',
+    'rest_distance': 'Rest test: largest move of the mean part position between windows, m.',
+    'max_squeeze_time': 'Simulated seconds before an unsettled squeeze gives up.',
+    'max_release_time': 'Simulated seconds before an unfinished release gives up.',
+    'sensor_noise': 'Standard deviation of the jaw-width reading, m (0 = exact).',
+    'min_part_size': 'Smallest part diameter accepted, m.',
+    'max_part_size': 'Largest part diameter accepted, m.',
+    'min_part_width': 'Thinnest part accepted (smallest jaw width), m.',
+    'max_vertices': 'Largest part outline (points) accepted.',
+}
+"""What each ``GripperConfig`` field means, as a node's parameter description says it."""
 
 
 @dataclass(frozen=True)
@@ -27,13 +66,13 @@ class GripperConfig:
     closing force ``squeeze_force`` acts between the two jaws and a damper between them limits the
     free closing speed to ``closing_speed``.  The pair floats along its axis, so the first jaw to
     touch the part does not push it across the table: it waits for the second one (the pure
-    squeeze of rao.md 1.1, assumption 8, realised physically rather than assumed).
+    squeeze of Rao 1993, Sec. 1.4, assumption 8, realised physically rather than assumed).
 
     Table: the part lies flat on a table seen from above (no gravity in the plane).  Quasi-static
-    sliding (rao.md 1.1, assumption 5) is modelled as strong viscous drag on the part: its linear
-    and angular velocities decay with the e-folding time ``drag_time``.  The jaws slide in their
-    guides with a much weaker drag (``jaw_drag_time``), so that a jaw pushing on its own meets no
-    resistance from its partner and the pair centres itself on the part.
+    sliding (Rao 1993, Sec. 1.4, assumption 5) is modelled as strong viscous drag on the part:
+    its linear and angular velocities decay with the e-folding time ``drag_time``.  The jaws
+    slide in their guides with a much weaker drag (``jaw_drag_time``), so that a jaw pushing on
+    its own meets no resistance from its partner and the pair centres itself on the part.
     """
 
     # Integration.
@@ -51,7 +90,7 @@ class GripperConfig:
     jaw_thickness: float = 0.005            # m
     open_margin: float = 0.003              # m, open jaws clear the part's circle by this much
 
-    # Two-axis gripper (rao.md App. B; GripperSim.start_two_axis): a second jaw pair at
+    # Two-axis gripper (Rao 1993, App. B; GripperSim.start_two_axis): a second jaw pair at
     # ``second_axis_angle`` to the first closes after it.  After its squeeze each pair is
     # braked (JawPair.lock: its separation locked) and its carriage carries it, part clamped,
     # at ``centring_speed`` until the pair is centred on the gripper centre.
@@ -66,11 +105,12 @@ class GripperConfig:
     jaw_drag_time: float = 1.0              # s, e-folding time of the jaws' velocity (guides)
     contact_friction: float = 0.0           # Coulomb coefficient jaw/part (0 = frictionless)
 
-    # Modified grasp (rao.md App. A.1; GripperSim._squeeze_steps): every squeeze at beta becomes
-    # three, at beta, beta - delta and beta again, so that a part stopped by zero torque at a
-    # unilaterally unstable orientation (rao.md 1.6) is moved on as Gamma predicts.  0 = off.
-    # Keep it below the smallest distance between a stable orientation and an unstable
-    # equilibrium of the parts in use (App. A.1's delta'); at most MAX_MODIFIED_GRASP_DELTA.
+    # Modified grasp (Rao 1993, App. A.1; GripperSim._squeeze_steps): every squeeze at beta
+    # becomes three, at beta, beta - delta and beta again, so that a part stopped by zero torque
+    # at a unilaterally unstable orientation (Rao 1993, Sec. 1.4.4) is moved on as Gamma
+    # predicts.  0 = off.  Keep it below the smallest distance between a stable orientation and
+    # an unstable equilibrium of the parts in use (App. A.1's delta'); at most
+    # MAX_MODIFIED_GRASP_DELTA.
     modified_grasp_delta: float = 0.0       # rad
 
     # Rest detection (see GripperSim._single_squeeze_steps): a squeeze ends when, between two
@@ -123,7 +163,8 @@ class GripperConfig:
             raise InputError(f'modified_grasp_delta {self.modified_grasp_delta!r} rad must be '
                              f'0 (off) or positive and at most {MAX_MODIFIED_GRASP_DELTA:.4f} '
                              'rad (5 degrees): it must stay below the smallest distance between '
-                             "a stable and an unstable orientation of the parts (rao.md App. A.1)")
+                             'a stable and an unstable orientation of the parts (Rao 1993, '
+                             'App. A.1)')
         for name in ('contact_friction', 'sensor_noise'):
             if getattr(self, name) < 0:
                 raise InputError(f'gripper parameter {name} must be >= 0, '
@@ -164,6 +205,16 @@ class GripperConfig:
             raise InputError(f'cannot read the ros__parameters of node {node!r} from {path}: '
                              f'{exc}') from None
         return cls.from_values(params)
+
+    @classmethod
+    def parameters(cls) -> tuple[tuple[str, object, str], ...]:
+        """(name, default, description) of every field, in field order: the gripper's parameters.
+
+        ``from_values`` is the way back, from parameter values to a config.
+        """
+        default = cls()
+        return tuple((f.name, getattr(default, f.name), DESCRIPTIONS[f.name])
+                     for f in fields(cls))
 
     @classmethod
     def from_values(cls, values) -> 'GripperConfig':

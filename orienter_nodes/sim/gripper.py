@@ -1,24 +1,26 @@
-"""Simulated instrumented parallel-jaw gripper: a top-down 2-D pymunk world (issue 3).
+"""Simulated instrumented parallel-jaw gripper: a top-down 2-D pymunk world.
 
 The world holds the gripper (a frame at the gripper centre, rotated to the gripper angle beta,
 with one ``JawPair``) and one rigid part on a table.  A squeeze closes the jaws with a limited
 force until the jaws stop in force balance and the part is at rest; physics alone decides the
-final pose (rao.md 1.1 assumptions 3-8 are the model the physics is checked against, Fact 1 of
-rao.md 1.3 the outcome it should reproduce).  The jaw width is read from the jaw bodies'
-positions, optionally with Gaussian sensor noise drawn from a generator seeded by the config.
+final pose (the assumptions of Rao 1993, Sec. 1.4 are the model the physics is checked against,
+Fact 1 of Sec. 1.4.1 the outcome it should reproduce).  The jaw width is read from the jaw
+bodies' positions, optionally with Gaussian sensor noise drawn from a generator seeded by the
+config.
 
 Stepping is the caller's business: ``start_squeeze``/``start_release``/``start_plan`` return
-runs that advance one physics step per iteration and yield a ``SimState``, so a node can publish
-the jaw width while a squeeze runs, in real time or as fast as possible.  ``squeeze``,
-``release`` and ``execute_plan`` run to the end.  ``start_two_axis``/``grasp_two_axis`` add a
-second jaw pair for one two-axis grasp (issue 5, rao.md App. B).
+runs that advance one physics step per ``SimState`` they yield and yield a ``RestEvent`` when a
+squeeze comes to rest, so a node can publish the jaw width while a squeeze runs, in real time
+(``pacing.RealTimePacer``) or as fast as possible.  ``squeeze``, ``release`` and
+``execute_plan`` run to the end.  ``start_two_axis``/``grasp_two_axis`` add a second jaw pair
+for one two-axis grasp (Rao 1993, App. B).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
 import math
-from typing import Callable, Iterator, NamedTuple, Sequence
+from typing import Callable, Iterable, Iterator, NamedTuple, Sequence, Union
 
 import numpy as np
 import pymunk
@@ -43,6 +45,25 @@ class SimState(NamedTuple):
     phase: str              # 'close' or 'open'
     jaw_width: float        # m, sensor reading (with noise, if configured)
     step_index: int         # index of the plan step (0 for a single squeeze or release)
+
+
+class RestEvent(NamedTuple):
+    """A squeeze has ended: the jaws press the part at rest, its reading is taken.
+
+    Yielded by a run after the last ``SimState`` of every squeeze (no physics step of its own):
+    once per squeeze of a plan, three times per step with the modified grasp, and after each
+    pair's squeeze of a two-axis grasp.  ``settled`` is False when ``max_squeeze_time`` ran out
+    first.
+    """
+
+    time: float             # s, simulated time (that of the squeeze's last step)
+    jaw_width: float        # m, the reading at rest (a squeeze's ``SqueezeResult.width``)
+    step_index: int         # index of the plan step
+    settled: bool
+
+
+SimEvent = Union[SimState, RestEvent]
+"""What a run yields: a state after each physics step, a rest event at the end of a squeeze."""
 
 
 @dataclass(frozen=True)
@@ -87,10 +108,28 @@ class PlanExecution:
         """Measured jaw width at the end of each squeeze, in execution order."""
         return tuple(s.width for s in self.squeezes)
 
+    @property
+    def settled(self) -> bool:
+        """True if every squeeze came to rest."""
+        return all(s.settled for s in self.squeezes)
+
+    def summary(self, max_squeeze_time: float) -> str:
+        """One line for a person: squeezes, widths, final pose; first, which did not settle."""
+        pose = self.final_pose
+        text = (f'{len(self.squeezes)} squeeze(s) in {self.sim_time:.2f} s simulated; widths '
+                + ', '.join(f'{w * 1000:.3f}' for w in self.widths)
+                + f' mm; final pose ({pose.x:.4f}, {pose.y:.4f}) m, '
+                f'{math.degrees(pose.psi):.2f} deg')
+        unsettled = [i for i, s in enumerate(self.squeezes) if not s.settled]
+        if unsettled:
+            return (f'squeeze(s) {unsettled} did not come to rest within '
+                    f'max_squeeze_time={max_squeeze_time:g} s; ' + text)
+        return text
+
 
 @dataclass(frozen=True)
 class TwoAxisResult:
-    """Outcome of one two-axis grasp (rao.md App. B): pair 1 at beta, pair 2 at beta + alpha."""
+    """Outcome of one two-axis grasp (Rao 1993, App. B): pair 1 at beta, pair 2 at beta + alpha."""
 
     gripper_angle: float        # rad, beta of the first pair
     axis_angle: float           # rad, alpha: the second pair's angle relative to the first
@@ -103,32 +142,60 @@ class TwoAxisResult:
     steps: int
     settled: bool               # False if a stage ran out of max_squeeze_time
 
+    def summary(self, max_squeeze_time: float) -> str:
+        """One line for a person: angles, widths, final pose; first, whether a stage hung."""
+        pose = self.pose
+        text = (f'two-axis grasp at {math.degrees(self.gripper_angle):.2f} deg / '
+                f'{math.degrees(self.axis_angle):.2f} deg in {self.sim_time:.2f} s simulated: '
+                f'widths {self.first_width * 1000:.3f} and {self.second_width * 1000:.3f} mm; '
+                f'final pose ({pose.x:.4f}, {pose.y:.4f}) m, {math.degrees(pose.psi):.2f} deg')
+        if self.settled:
+            return text
+        return (f'a stage did not come to rest within max_squeeze_time={max_squeeze_time:g} s; '
+                + text)
+
 
 class SimRun:
-    """A squeeze, release or plan being simulated: iterate it to step, then read ``result``."""
+    """A squeeze, release or plan being simulated: iterate it to step, then read ``result``.
 
-    def __init__(self, steps: Iterator[SimState]) -> None:
+    Iterating yields ``SimEvent``s: a ``SimState`` after every physics step and a ``RestEvent``
+    at the end of every squeeze.
+    """
+
+    def __init__(self, steps: Iterator[SimEvent]) -> None:
         self._steps = steps
         self.result = None
 
-    def __iter__(self) -> Iterator[SimState]:
+    def __iter__(self) -> Iterator[SimEvent]:
         self.result = yield from self._steps
         return self.result
 
-    def run(self, on_step: Callable[[SimState], None] | None = None):
-        """Step to the end, calling ``on_step`` after every step; return the result."""
-        for state in self:
-            if on_step is not None:
-                on_step(state)
+    def run(self, on_step: Callable[[SimState], None] | None = None,
+            on_rest: Callable[[RestEvent], None] | None = None,
+            pace: Callable[[Iterable[SimEvent]], Iterable[SimEvent]] | None = None):
+        """Step to the end and return the result.
+
+        ``on_step`` is called after every physics step, ``on_rest`` at the end of every squeeze;
+        ``pace`` (e.g. ``RealTimePacer.pace``) may hold the events back to the wall clock.
+        """
+        for event in self if pace is None else pace(self):
+            if isinstance(event, RestEvent):
+                if on_rest is not None:
+                    on_rest(event)
+            elif on_step is not None:
+                on_step(event)
         return self.result
 
 
 MAX_PLAN_LENGTH = 1000
 """Default bound on the gripper angles of one plan (``check_plan``)."""
+SQUEEZE, PUSH_GRASP = 'squeeze', 'push_grasp'
+"""Action kinds of a plan step (the planner's and ExecutePlan's names): a squeeze, or Rao's
+push-grasp (Rao 1993, Sec. 3.4), which the simulated gripper does not offer yet."""
 
 
 class GripperSim:
-    """Top-down pymunk world with a parallel-jaw gripper and one part (issue 3, Deliver 1).
+    """Top-down pymunk world with a parallel-jaw gripper and one part.
 
     Changing the gripper angle is a free-space move of the open gripper (the arm turns it about
     its centre): the jaws are put at the new angle only while open and clear of the part's
@@ -216,7 +283,7 @@ class GripperSim:
                 on_step: Callable[[SimState], None] | None = None) -> SqueezeResult:
         """Squeeze at ``gripper_angle`` until the jaws and the part are at rest.
 
-        With ``modified_grasp_delta`` > 0 this is Rao's modified grasp (rao.md App. A.1): three
+        With ``modified_grasp_delta`` > 0 this is Rao's modified grasp (Rao 1993, App. A.1): three
         squeezes, at beta, beta - delta and beta (see ``_squeeze_steps``).
         """
         return self.start_squeeze(gripper_angle).run(on_step)
@@ -230,10 +297,11 @@ class GripperSim:
         """Open the jaws until they clear the part's circle about the gripper centre."""
         return self.start_release().run(on_step)
 
-    def start_plan(self, gripper_angles: Sequence[float],
-                   max_length: int = MAX_PLAN_LENGTH) -> SimRun:
-        """Validate a plan (``check_plan``) and return the run that squeezes and releases at
-        each angle."""
+    def start_plan(self, gripper_angles: Sequence[float], max_length: int = MAX_PLAN_LENGTH,
+                   action: str = SQUEEZE) -> SimRun:
+        """Validate a plan (its ``action`` kind, then ``check_plan``) and return the run that
+        squeezes and releases at each angle."""
+        check_action(action)
         angles = check_plan(gripper_angles, max_length)
         self._require_part()
         return SimRun(self._plan_steps(angles))
@@ -245,7 +313,7 @@ class GripperSim:
         return self.start_plan(gripper_angles, max_length).run(on_step)
 
     def start_two_axis(self, gripper_angle: float, axis_angle: float | None = None) -> SimRun:
-        """Return the run of one two-axis grasp (rao.md App. B); ``axis_angle`` defaults to the
+        """Return the run of one two-axis grasp (Rao 1993, App. B); ``axis_angle`` defaults to the
         configured ``second_axis_angle``.
 
         1. The first pair, at ``gripper_angle``, squeezes as a floating pair (the pure squeeze
@@ -277,7 +345,7 @@ class GripperSim:
 
     # Internals ----------------------------------------------------------------------------
 
-    def _two_axis_steps(self, beta: float, alpha: float) -> Iterator[SimState]:
+    def _two_axis_steps(self, beta: float, alpha: float) -> Iterator[SimEvent]:
         t0, n0 = self.time, self.steps
         first = yield from self._squeeze_steps(beta, 0)
         jaws = self.jaws
@@ -286,7 +354,8 @@ class GripperSim:
         centred = yield from self._carry_steps(jaws, 0)
         second = self._attach_second(alpha)
         second.command(Drive.CLOSE)
-        closed = yield from self._press_until_rest(second, 1)
+        closed, reading = yield from self._press_until_rest(second, 1)
+        yield RestEvent(self.time, reading, 1, closed)
         second.lock()
         closed &= yield from self._carry_steps(second, 1)
         return TwoAxisResult(
@@ -386,17 +455,17 @@ class GripperSim:
         self.time += self.config.time_step
         self.steps += 1
 
-    def _squeeze_steps(self, beta: float, step_index: int) -> Iterator[SimState]:
-        """One squeeze at beta: a single one, or Rao's modified grasp (rao.md App. A.1).
+    def _squeeze_steps(self, beta: float, step_index: int) -> Iterator[SimEvent]:
+        """One squeeze at beta: a single one, or Rao's modified grasp (Rao 1993, App. A.1).
 
         With ``modified_grasp_delta`` = delta > 0 the squeeze at beta becomes three squeezes,
         at beta, beta - delta and beta again (App. A.1: grasp at alpha, turn by -delta and
         grasp, turn by +delta and grasp); between them the jaws open and the gripper turns as
         for any squeeze (``_single_squeeze_steps``).  Why: at a unilaterally unstable
-        orientation (rao.md 1.6: an edge flush, the opposite contact exactly over one of its
-        ends) d' is 0 on one side, so the squeeze torque vanishes there and frictionless physics
-        may leave the part at rest, although it is no equilibrium (Lemma 1) and Gamma sends it
-        on.  Of the two later squeezes one sees the part delta off that point on its sloped
+        orientation (Rao 1993, Sec. 1.4.4: an edge flush, the opposite contact exactly over one
+        of its ends) d' is 0 on one side, so the squeeze torque vanishes there and frictionless
+        physics may leave the part at rest, although it is no equilibrium (Lemma 1) and Gamma
+        sends it on.  Of the two later squeezes one sees the part delta off that point on its sloped
         side, so it moves on to Gamma's stable orientation (a real cell's vibration does the
         same).  A part at a stable orientation s is not moved by them as long as delta is
         below its distance to the nearest unstable equilibrium (App. A.1's delta' = min
@@ -418,7 +487,7 @@ class GripperSim:
         return replace(last, sim_time=self.time - t0, steps=self.steps - n0,
                        settled=settled and last.settled)
 
-    def _single_squeeze_steps(self, beta: float, step_index: int) -> Iterator[SimState]:
+    def _single_squeeze_steps(self, beta: float, step_index: int) -> Iterator[SimEvent]:
         """Close until the jaws stop in force balance and the part is at rest.
 
         The servo commands gap 0 with at most ``squeeze_force``.  Rest (``GripperConfig``, rest
@@ -437,17 +506,19 @@ class GripperSim:
         t0, n0 = self.time, self.steps
         jaws = self.jaws
         jaws.command(Drive.CLOSE)
-        settled = yield from self._press_until_rest(jaws, step_index)
+        settled, _ = yield from self._press_until_rest(jaws, step_index)
         self._closed = True
-        return SqueezeResult(gripper_angle=beta, width=self.jaw_width(),
-                             true_width=jaws.width(), pose=self.part_pose(),
-                             sim_time=self.time - t0, steps=self.steps - n0, settled=settled)
+        result = SqueezeResult(gripper_angle=beta, width=self.jaw_width(),
+                               true_width=jaws.width(), pose=self.part_pose(),
+                               sim_time=self.time - t0, steps=self.steps - n0, settled=settled)
+        yield RestEvent(self.time, result.width, step_index, settled)
+        return result
 
     def _press_until_rest(self, pair: JawPair, step_index: int) -> Iterator[SimState]:
-        """Step until ``pair`` presses the part at rest (see ``_single_squeeze_steps``); settled?
+        """Step until ``pair`` presses the part at rest (see ``_single_squeeze_steps``).
 
         The states (phase 'close') carry the reading of the primary pair (the instrumented
-        one).  ``max_squeeze_time`` bounds it.
+        one).  ``max_squeeze_time`` bounds it.  Returns (settled, the last state's reading).
         """
         cfg = self.config
         max_steps = int(math.ceil(cfg.max_squeeze_time / cfg.time_step))
@@ -455,22 +526,23 @@ class GripperSim:
         body = self._part
         previous = None
         sa = sw = 0.0
+        reading = math.nan
         for n in range(1, max_steps + 1):
             self._step()
             width = pair.width()
             sa += body.angle
             sw += width
-            reading = width if pair is self.jaws else self.jaws.width()
-            yield SimState(self.time, 'close', self._read(reading), step_index)
+            reading = self._read(width if pair is self.jaws else self.jaws.width())
+            yield SimState(self.time, 'close', reading, step_index)
             if n % window:
                 continue
             position = body.position
             current = (position.x, position.y, sa / window, sw / window, pair.presses(body))
             sa = sw = 0.0
             if previous is not None and self._came_to_rest(previous, current):
-                return True
+                return True, reading
             previous = current
-        return False
+        return False, reading
 
     def _came_to_rest(self, before: tuple, after: tuple) -> bool:
         """Rest test between two consecutive window means (see ``_single_squeeze_steps``)."""
@@ -511,7 +583,7 @@ class GripperSim:
         return ReleaseResult(width=self.jaws.width(), sim_time=self.time - t0,
                              steps=self.steps - n0, settled=settled)
 
-    def _plan_steps(self, angles: list[float]) -> Iterator[SimState]:
+    def _plan_steps(self, angles: list[float]) -> Iterator[SimEvent]:
         t0, n0 = self.time, self.steps
         squeezes = []
         for index, beta in enumerate(angles):
@@ -519,6 +591,16 @@ class GripperSim:
             yield from self._release_steps(index)
         return PlanExecution(squeezes=tuple(squeezes), final_pose=self.part_pose(),
                              sim_time=self.time - t0, steps=self.steps - n0)
+
+
+def check_action(kind: str) -> None:
+    """Raise InputError unless ``kind`` is an action the simulated gripper executes."""
+    if kind == PUSH_GRASP:
+        raise InputError(f"action '{PUSH_GRASP}' is not supported yet by the simulated "
+                         f"gripper; use '{SQUEEZE}'")
+    if kind != SQUEEZE:
+        raise InputError(f"unknown action kind '{kind}'; the gripper knows '{SQUEEZE}' "
+                         f"('{PUSH_GRASP}' is not supported yet)")
 
 
 def check_plan(gripper_angles: Sequence[float],

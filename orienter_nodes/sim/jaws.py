@@ -9,12 +9,13 @@ whose target distance is the commanded gap, whose ``max_bias`` caps the closing 
 speed and whose ``max_force`` caps the squeeze force.  A squeeze commands gap 0, so once both
 jaws touch the part the servo pushes with exactly ``squeeze_force``.  The servo acts between the
 jaws only, so the pair floats along its axis: the first jaw to touch the part stops and waits for
-the other, and the part is squeezed, not pushed across the table (rao.md 1.1, assumption 8).
+the other, and the part is squeezed, not pushed across the table (Rao 1993, Sec. 1.4,
+assumption 8).
 
-Two-axis grasps (rao.md App. B) add a brake and a carriage: once a pair has squeezed, ``lock``
-stops its jaws and freezes their separation (kinematic bodies at rest, a self-locking drive:
-the closing itself stays force-limited), and ``carry`` moves the braked pair along its axis at a
-limited speed until it is centred on the gripper centre, the clamped part with it.
+Two-axis grasps (Rao 1993, App. B) add a brake and a carriage: once a pair has squeezed,
+``lock`` stops its jaws and freezes their separation (kinematic bodies at rest, a self-locking
+drive: the closing itself stays force-limited), and ``carry`` moves the braked pair along its
+axis at a limited speed until it is centred on the gripper centre, the clamped part with it.
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
 """The simulated part: a rigid, uniform-density plate built from an outline.
 
 The collision shape is the outline's convex hull: a parallel-jaw gripper only ever touches the
-hull (rao.md 1.1, assumptions 1-2).  Mass, centre of mass and moment of inertia come from the
-outline itself when it is a simple polygon (uniform areal density), so a non-convex part has its
-true inertia; a point set that is not a simple polygon gets the inertia of its hull.
+hull (Rao 1993, Sec. 1.4, assumptions 1-2).  Mass, centre of mass and moment of inertia come
+from the outline itself when it is a simple polygon (uniform areal density), so a non-convex part
+has its true inertia; a point set that is not a simple polygon gets the inertia of its hull.
 """
 
 from __future__ import annotations
@@ -110,9 +110,10 @@ def build_part_body(points: np.ndarray, hull: np.ndarray, size: float, pose: Par
 def table_drag(drag_time: float):
     """Velocity integrator of a part on the table: viscous drag with e-folding ``drag_time``.
 
-    Quasi-static sliding (rao.md 1.1, assumption 5): every step the table removes the fraction
-    1 - exp(-dt / drag_time) of the part's linear and angular velocity (the same rate for both,
-    as for uniform viscous drag per unit area), so the part moves only while the jaws push it.
+    Quasi-static sliding (Rao 1993, Sec. 1.4, assumption 5): every step the table removes the
+    fraction 1 - exp(-dt / drag_time) of the part's linear and angular velocity (the same rate
+    for both, as for uniform viscous drag per unit area), so the part moves only while the jaws
+    push it.
     """
     kept_per_second = math.exp(-1.0 / drag_time)
     integrate = pymunk.Body.update_velocity
@@ -161,7 +162,8 @@ def _self_intersects(points: np.ndarray) -> bool:
 
 
 def _minimum_width(hull: np.ndarray) -> float:
-    """Smallest jaw separation over all orientations (attained with an edge flush, rao.md 1.2)."""
+    """Smallest jaw separation over all orientations (attained with an edge flush,
+    Rao 1993, Sec. 1.4.1)."""
     edges = np.roll(hull, -1, axis=0) - hull
     normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1)
     normals /= np.hypot(normals[:, 0], normals[:, 1])[:, None]
