@@ -2,11 +2,14 @@
 
 Every child runs in its own process group (a Ctrl-C in the terminal reaches the orchestrator
 only, which then stops the children in order) and dies with the orchestrator: the Linux
-parent-death signal (``prctl(PR_SET_PDEATHSIG)``) kills it when the orchestrator is gone, even by
-``kill -9``, so no node outlives its cell to answer calls for a cell that is gone.
-SIGKILL, not SIGTERM: a busy or hung node cannot ignore it. The kernel sends that signal when the
-*thread* that forked the child exits, so children are forked only by threads that live as long
-as the process: the main thread, or one spawner thread for calls from any other thread.
+parent-death signal (``prctl(PR_SET_PDEATHSIG)``) sends it SIGTERM when the orchestrator is gone,
+even by ``kill -9``, so no node outlives its cell to answer calls for a cell that is gone. SIGTERM,
+not SIGKILL: every node stops on it as on Ctrl-C (``common.spin_node``) once its current callback
+returns, and leaves DDS cleanly, so other programs see it go at once instead of after its
+participant's lease (20 s) and no shared-memory segments are left behind. The kernel sends the
+signal when the *thread* that forked the child exits, so children are forked only by threads that
+live as long as the process: the main thread, or one spawner thread for calls from any other
+thread.
 """
 
 from __future__ import annotations
@@ -34,7 +37,7 @@ def _child_setup(parent_pid: int) -> None:
     ``stop()`` (SIGINT first) works. Only C calls here: the child of a threaded parent must not
     take locks another thread may have held at fork time.
     """
-    _LIBC.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    _LIBC.prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
     if os.getppid() != parent_pid:          # the parent died before prctl took effect
         os._exit(1)
     for sig in (signal.SIGINT, signal.SIGTERM):
