@@ -224,64 +224,74 @@ rclpy.spin(node)
 '''
 
 
-@pytest.fixture
-def stand_in(ros_node, request):
-    """A server node named after the test that never answers and is kill -9'd as soon as it
-    starts on a call: (its name, a list that receives the monotonic time of the kill).
+class StandIn:
+    """A stand-in server process (``STAND_IN``) that is kill -9'd as soon as it starts on a
+    call; ``killed`` receives the monotonic time of the kill."""
 
-    Each test has its own names: a killed server stays in the graph for the DDS lease (20 s), and
-    a client of the same name would match it."""
-    name = 'stand_in_' + request.node.name.removeprefix('test_')[:40]
-    proc = subprocess.Popen([sys.executable, '-c', STAND_IN, name], stdout=subprocess.PIPE,
-                            text=True)
-    killed = []
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.killed = []
+        self.proc = subprocess.Popen([sys.executable, '-c', STAND_IN, name],
+                                     stdout=subprocess.PIPE, text=True)
+        threading.Thread(target=self._kill_when_busy, daemon=True).start()
 
-    def kill_when_busy():
-        if proc.stdout.readline().strip() == 'busy':
-            proc.kill()
-            killed.append(time.monotonic())
-    threading.Thread(target=kill_when_busy, daemon=True).start()
-    deadline = time.monotonic() + 30
-    while not any(i.node_name == name for i in ros_node.get_subscriptions_info_by_topic(
-            request_topic(f'/{name}/slow'), no_mangle=True)):
-        assert time.monotonic() < deadline, 'the stand-in server did not come up'
-        time.sleep(0.1)
-    yield name, killed
-    proc.kill()
-    proc.wait()
+    def _kill_when_busy(self):
+        if self.proc.stdout.readline().strip() == 'busy':
+            self.proc.kill()
+            self.killed.append(time.monotonic())
+
+    def stop(self):
+        self.proc.kill()
+        self.proc.wait()
 
 
-def _fails_fast_naming_the_server(call, name, killed):
+@pytest.fixture(scope='module')
+def stand_ins(ros_node):
+    """One stand-in server per test and its client, all started and matched before the first
+    server is killed: a killed server stays in the graph for its DDS lease (20 s), so each test
+    has its own names; and a stand-in started after the other was killed was, about one run in
+    four, not fully discovered within 60 s (some of its endpoints never reached the graph).
+    Returns {'service': (stand-in, client), 'action': (stand-in, client)}."""
+    service, action = StandIn('stand_in_service'), StandIn('stand_in_action')
+    clients = (service_client(ros_node, Trigger, f'/{service.name}/slow'),
+               ActionClient(ros_node, ExecutePlan, f'/{action.name}/execute_plan'))
+    try:
+        assert clients[0].wait_for_service(timeout_sec=60), 'stand-in service not discovered'
+        assert clients[1].wait_for_server(timeout_sec=60), 'stand-in action not discovered'
+        deadline = time.monotonic() + 30    # the reason names the node: wait for the name
+        while not all(any(i.node_name == s.name for i in ros_node.get_subscriptions_info_by_topic(
+                request_topic(f'/{s.name}/slow'), no_mangle=True)) for s in (service, action)):
+            assert time.monotonic() < deadline, 'stand-in node names not discovered'
+            time.sleep(0.1)
+        yield {'service': (service, clients[0]), 'action': (action, clients[1])}
+    finally:
+        ros_node.destroy_client(clients[0])
+        clients[1].destroy()
+        service.stop()
+        action.stop()
+
+
+def _fails_fast_naming_the_server(call, server):
     with pytest.raises(ServerGone) as failure:
         call()
-    assert killed, 'the stand-in was never busy'
-    assert time.monotonic() - killed[0] < 5.0
-    assert f"'/{name}'" in str(failure.value) and 'has exited' in str(failure.value)
+    assert server.killed, 'the stand-in was never busy'
+    assert time.monotonic() - server.killed[0] < 5.0
+    assert f"'/{server.name}'" in str(failure.value) and 'has exited' in str(failure.value)
     return str(failure.value)
 
 
-def test_a_service_call_fails_within_seconds_when_its_server_is_killed(ros_node, stand_in):
-    name, killed = stand_in
-    client = service_client(ros_node, Trigger, f'/{name}/slow')
-    try:
-        reason = _fails_fast_naming_the_server(
-            lambda: call_service(ros_node, client, Trigger.Request(), timeout=60.0),
-            name, killed)
-        assert f"service '/{name}/slow'" in reason
-    finally:
-        ros_node.destroy_client(client)
+def test_a_service_call_fails_within_seconds_when_its_server_is_killed(ros_node, stand_ins):
+    server, client = stand_ins['service']
+    reason = _fails_fast_naming_the_server(
+        lambda: call_service(ros_node, client, Trigger.Request(), timeout=60.0), server)
+    assert f"service '/{server.name}/slow'" in reason
 
 
-def test_an_action_goal_fails_within_seconds_when_its_server_is_killed(ros_node, stand_in):
-    name, killed = stand_in
-    client = ActionClient(ros_node, ExecutePlan, f'/{name}/execute_plan')
-    try:
-        reason = _fails_fast_naming_the_server(
-            lambda: run_action(ros_node, client, ExecutePlan.Goal(), timeout=60.0),
-            name, killed)
-        assert f"action '/{name}/execute_plan'" in reason
-    finally:
-        client.destroy()
+def test_an_action_goal_fails_within_seconds_when_its_server_is_killed(ros_node, stand_ins):
+    server, client = stand_ins['action']
+    reason = _fails_fast_naming_the_server(
+        lambda: run_action(ros_node, client, ExecutePlan.Goal(), timeout=60.0), server)
+    assert f"action '/{server.name}/execute_plan'" in reason
 
 
 def test_the_server_watch_reads_the_pid_of_a_local_fast_dds_endpoint():
