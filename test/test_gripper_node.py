@@ -204,6 +204,30 @@ def test_a_two_axis_grasp_reports_both_widths_and_the_model_pose(ros_node, fast)
     assert response.first_pair_width < response.second_pair_width < 0.08
 
 
+@pytest.mark.parametrize('outline, pose', [
+    ([(0.03, 0.03), (0.05, 0.03), (0.05, 0.05), (0.03, 0.05)], (-0.04, -0.04, math.pi / 2)),
+    (SQUARE + (0.01, -0.02), (0.012, 0.007, -2.5)),
+    (default_part_set()['l_shape'], (-0.004, 0.003, 4.0)),
+])
+def test_part_pose_reads_back_the_pose_place_part_was_given(ros_node, fast, outline, pose):
+    """The pose is the part frame's: its origin at (x, y), the outline turned by theta about it."""
+    from geometry_msgs.msg import Pose2D
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    poses = []
+    sub = ros_node.create_subscription(Pose2D, '/gripper/part_pose', poses.append,
+                                       QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+    try:
+        spin_for(ros_node, 0.2)
+        assert fast.place(np.asarray(outline), pose).success
+        spin_for(ros_node, 0.3)
+    finally:
+        ros_node.destroy_subscription(sub)
+    assert poses, 'no /gripper/part_pose received'
+    reported = poses[-1]
+    assert math.hypot(reported.x - pose[0], reported.y - pose[1]) <= 1e-4
+    assert abs(float(wrap_signed(reported.theta - pose[2]))) <= math.radians(0.1)
+
+
 # ------------------------------------------------------------------------------ plan execution
 @pytest.mark.parametrize('name', PLAN_PARTS)
 def test_plans_end_in_one_orientation_modulo_the_period(fast, name):

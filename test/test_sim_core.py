@@ -149,7 +149,7 @@ def test_bad_angles_and_plans_are_refused():
 
 @pytest.mark.parametrize('changes, reason', [
     ({'time_step': 0.0}, 'positive'), ({'contact_friction': -0.1}, '>= 0'),
-    ({'squeeze_force': float('nan')}, 'finite'), ({'drag_time': 1e-4}, 'two time steps'),
+    ({'squeeze_force': float('nan')}, 'finite'), ({'jaw_drag_time': 1e-4}, 'two time steps'),
     ({'no_such_parameter': 1.0}, 'unknown')])
 def test_bad_parameters_are_refused(changes, reason):
     with pytest.raises(InputError, match=reason):

@@ -17,11 +17,10 @@ import pathlib
 import numpy as np
 import pytest
 
-from orienter_nodes.geometry.angles import wrap_signed
-from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim import GripperConfig, GripperSim
-from orienter_nodes.sim.part import _minimum_width
+from orienter_nodes.sim.trials import (draw_resolvable, MIN_BARRIER, random_part,
+                                       random_start, squeeze_error, start_near_unstable)
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -31,27 +30,9 @@ UNSTABLE_MARGIN = math.radians(2.0)     # initial orientation this far from unst
 ANGLE_TOL = math.radians(1.0)
 WIDTH_RTOL = 0.005
 REQUIRED_RATE = 0.99
-MIN_THICKNESS = 0.002                   # m: parts thinner than this are redrawn (slivers)
 CONFIGS = {'core default': GripperConfig(),
            'config/gripper.yaml': GripperConfig.from_params_file(
                REPO_ROOT / 'config' / 'gripper.yaml')}
-
-
-def _draw_part(rng: np.random.Generator, config: GripperConfig) -> np.ndarray:
-    """A random convex part, 2-5 cm across, 3-12 vertices, not a sliver."""
-    while True:
-        outline = random_convex_polygon(int(rng.integers(3, 13)), rng,
-                                        float(rng.uniform(0.01, 0.025)))
-        if _minimum_width(outline) >= max(MIN_THICKNESS, config.min_part_width):
-            return outline
-
-
-def _initial_orientation(rng: np.random.Generator, squeeze: SqueezeFunction) -> float:
-    while True:
-        phi0 = float(rng.uniform(0.0, 2.0 * math.pi))
-        gaps = np.abs(wrap_signed(squeeze.unstable_orientations - phi0))
-        if gaps.min() >= UNSTABLE_MARGIN:
-            return phi0
 
 
 @pytest.mark.slow
@@ -63,18 +44,16 @@ def test_one_squeeze_ends_where_the_squeeze_function_says(config_name):
     angle_ok = width_ok = 0
     unsettled = 0
     for _ in range(TRIALS):
-        outline = _draw_part(rng, sim.config)
+        outline = random_part(rng, sim.config)
         squeeze = SqueezeFunction.from_outline(outline)
-        phi0 = _initial_orientation(rng, squeeze)
+        phi0 = random_start(rng, squeeze, UNSTABLE_MARGIN)
         beta = float(rng.uniform(0.0, 2.0 * math.pi))
         offset = rng.uniform(-0.003, 0.003, 2)
         sim.place_part(outline, (offset[0], offset[1], beta + phi0))
         result = sim.squeeze(beta)
         sim.release()
-        expected = float(squeeze(phi0))
-        angle_error = abs(float(wrap_signed(result.relative_orientation - expected)))
-        width_error = abs(result.width - float(squeeze.diameter(expected))) / float(
-            squeeze.diameter(expected))
+        angle_error, width_error = squeeze_error(squeeze, phi0, result.relative_orientation,
+                                                 result.width)
         unsettled += not result.settled
         row = rows.setdefault(len(squeeze.hull), [0, 0, 0, 0.0, 0.0])
         row[0] += 1
@@ -97,3 +76,34 @@ def test_one_squeeze_ends_where_the_squeeze_function_says(config_name):
     print(f'unsettled squeezes (max_squeeze_time ran out): {unsettled}')
     assert angle_ok / TRIALS >= REQUIRED_RATE
     assert width_ok / TRIALS >= REQUIRED_RATE
+
+
+@pytest.mark.slow
+def test_squeezes_starting_the_angular_accuracy_from_an_unstable_equilibrium_end_as_predicted():
+    """``angular_accuracy`` is how close to an unstable equilibrium a squeeze of the cell's
+    gripper may start and still end at Gamma(phi0): the margin a plan's steps must keep.
+
+    Parts whose predicted minimum is shallower than MIN_BARRIER are drawn again (and counted):
+    no contact resolves them, whatever the start.
+    """
+    config = CONFIGS['config/gripper.yaml']
+    margin = config.angular_accuracy
+    rng = np.random.default_rng(SEED + 1)
+    sim = GripperSim(config)
+    good, shallow, trials = 0, 0, 200
+    for _ in range(trials):
+        outline, squeeze, phi0, redraws = draw_resolvable(
+            lambda: random_part(rng, config), lambda s: start_near_unstable(rng, s, margin))
+        shallow += redraws
+        beta = float(rng.uniform(0.0, 2.0 * math.pi))
+        offset = rng.uniform(-0.003, 0.003, 2)
+        sim.place_part(outline, (offset[0], offset[1], beta + phi0))
+        result = sim.squeeze(beta)
+        sim.release()
+        angle_error, width_error = squeeze_error(squeeze, phi0, result.relative_orientation,
+                                                 result.width)
+        good += result.settled and angle_error <= ANGLE_TOL and width_error <= WIDTH_RTOL
+    print(f'\n{trials} squeezes from {math.degrees(margin):.2f} deg off an unstable '
+          f'equilibrium: {good} as predicted; {shallow} draws redrawn (barrier < '
+          f'{MIN_BARRIER * 1e6:g} um)')
+    assert good >= REQUIRED_RATE * trials

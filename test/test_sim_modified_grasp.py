@@ -19,7 +19,7 @@ from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.shapes import default_part_set, rectangle, regular_polygon
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim import GripperConfig, GripperSim
-from test_sim_fidelity import _initial_orientation
+from orienter_nodes.sim.trials import random_start, squeeze_error
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -30,14 +30,12 @@ WIDTH_RTOL = 0.005
 STARTS = 200
 REQUIRED_RATE = 0.99
 SEED = 345
+START_MARGIN = math.radians(2.0)    # rad, random starts this far from unstable equilibria
 
 
 def _error(result, squeeze: SqueezeFunction, phi0: float) -> tuple[float, float]:
     """(|angle error| rad, relative width error) against Gamma(phi0) and d(Gamma(phi0))."""
-    expected = float(squeeze(phi0))
-    d = float(squeeze.diameter(expected))
-    return (abs(float(wrap_signed(result.relative_orientation - expected))),
-            abs(result.width - d) / d)
+    return squeeze_error(squeeze, phi0, result.relative_orientation, result.width)
 
 
 def _squeeze_from(config: GripperConfig, outline, phi0: float, beta: float = 0.7):
@@ -56,7 +54,7 @@ def _random_starts(config: GripperConfig, starts: int) -> float:
     sim = GripperSim(config)
     good = 0
     for _ in range(starts):
-        phi0 = _initial_orientation(rng, squeeze)
+        phi0 = random_start(rng, squeeze, START_MARGIN)
         beta = float(rng.uniform(0.0, 2.0 * math.pi))
         offset = rng.uniform(-0.003, 0.003, 2)
         sim.place_part(TRIANGLE, (offset[0], offset[1], beta + phi0))

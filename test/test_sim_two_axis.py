@@ -25,7 +25,7 @@ from orienter_nodes.geometry.shapes import default_part_set
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.planning.two_axis import grasp_two_axis, jaw_normal, two_axis_poses
 from orienter_nodes.sim import GripperSim
-from test_sim_fidelity import _draw_part, _initial_orientation
+from orienter_nodes.sim.trials import barrier, random_part, random_start
 
 TRIALS = 200
 SEED = 5
@@ -35,16 +35,7 @@ WIDTH_RTOL = 0.005
 REQUIRED_RATE = 0.99
 START_OFFSET = 0.003         # m, the part's centroid starts this far from the centre at most
 MIN_BARRIER = 1e-4           # m, least rise of d from the first squeeze's stable orientation
-
-
-def _barrier(squeeze, phi):
-    """Least rise (m) of d from the stable orientation phi to its neighbouring unstable ones."""
-    unstable = np.asarray(squeeze.unstable_orientations)
-    gaps = wrap_signed(unstable - phi)
-    left = unstable[np.argmax(np.where(gaps < 0, gaps, -np.inf))]
-    right = unstable[np.argmin(np.where(gaps > 0, gaps, np.inf))]
-    return min(float(squeeze.diameter(left)), float(squeeze.diameter(right))) - float(
-        squeeze.diameter(phi))
+START_MARGIN = math.radians(2.0)    # rad, starts this far from every unstable equilibrium
 
 
 def _place_near_centre(sim, outline, psi, rng):
@@ -68,10 +59,10 @@ def test_random_two_axis_grasps_end_where_the_app_b_model_says():
     good, worst, failures, shallow = 0, [0.0, 0.0, 0.0], [], 0
     for trial in range(TRIALS):
         while True:
-            outline = _draw_part(rng, sim.config)
+            outline = random_part(rng, sim.config)
             squeeze = SqueezeFunction.from_outline(outline)
-            phi0 = _initial_orientation(rng, squeeze)
-            if _barrier(squeeze, float(squeeze(phi0))) >= MIN_BARRIER:
+            phi0 = random_start(rng, squeeze, START_MARGIN)
+            if barrier(squeeze, float(squeeze(phi0))) >= MIN_BARRIER:
                 break
             shallow += 1
         beta = float(rng.uniform(0.0, 2 * math.pi))

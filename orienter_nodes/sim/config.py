@@ -18,6 +18,13 @@ MAX_MODIFIED_GRASP_DELTA = math.radians(5.0)
 """rad: largest accepted ``modified_grasp_delta``; larger ones would skip over the stable
 orientations of ordinary parts (Rao 1993, App. A.1 needs delta below every stable-unstable
 gap)."""
+ANGULAR_ACCURACY = math.radians(1.0)
+"""rad: how close to an unstable equilibrium a squeeze of the cell's gripper may start and still
+end where the squeeze function says.  Measured (bench/gripper_sim.py, margin table; starts
+exactly the margin from an unstable equilibrium, 200 random convex parts of 2-5 cm and 50 nearly
+round ones of 50-80 mm): 92.5% / 92% end as predicted at 0.05 deg, 95.5% / 100% at 0.1 deg,
+98% / 100% at 0.2 deg, 99% / 100% at 0.5 deg and 100% / 100% at 1 deg, the smallest margin at
+which all did.  A plan's step margins must cover it (test_sim_fidelity.py checks >= 99%)."""
 
 DESCRIPTIONS = {
     'time_step': 'Fixed physics time step, s.',
@@ -27,6 +34,8 @@ DESCRIPTIONS = {
     'seed': 'Seed of the sensor-noise generator (a fixed seed and time step give a '
             'deterministic run).',
     'squeeze_force': 'Jaw force: closing (and opening) force between the two jaws, N.',
+    'squeeze_force_per_mass': 'Heavier parts are squeezed harder: the jaw force is the larger '
+                              'of squeeze_force and this times the part mass, N/kg.',
     'closing_speed': 'Jaw speed: free closing speed of the jaws, m/s.',
     'jaw_mass': 'Mass of each jaw, kg.',
     'jaw_length': 'Length of each jaw along its face, m.',
@@ -37,7 +46,8 @@ DESCRIPTIONS = {
     'centring_speed': 'Two-axis gripper: speed of the carriage that centres a braked pair, m/s.',
     'two_axis_iterations': 'Two-axis gripper: solver iterations while a pair is braked.',
     'areal_density': 'Areal density of the part (uniform), kg/m^2.',
-    'drag_time': 'e-folding time of the part velocity on the table (quasi-static sliding), s.',
+    'drag_time': 'Table drag (quasi-static sliding): a force f moves the part at '
+                 'f * drag_time / m, s.',
     'jaw_drag_time': 'e-folding time of the jaw velocity in their guides, s.',
     'contact_friction': 'Coulomb friction coefficient jaw/part (0 = frictionless).',
     'modified_grasp_delta': "Rao's modified grasp (Rao 1993, App. A.1), rad: each squeeze at "
@@ -50,6 +60,9 @@ DESCRIPTIONS = {
     'max_squeeze_time': 'Simulated seconds before an unsettled squeeze gives up.',
     'max_release_time': 'Simulated seconds before an unfinished release gives up.',
     'sensor_noise': 'Standard deviation of the jaw-width reading, m (0 = exact).',
+    'angular_accuracy': "The gripper's real angle error, rad: a plan's step margins must cover "
+                        'it (a squeeze that starts this close to an unstable equilibrium still '
+                        'ends as predicted).',
     'min_part_size': 'Smallest part diameter accepted, m.',
     'max_part_size': 'Largest part diameter accepted, m.',
     'min_part_width': 'Thinnest part accepted (smallest jaw width), m.',
@@ -69,10 +82,13 @@ class GripperConfig:
     squeeze of Rao 1993, Sec. 1.4, assumption 8, realised physically rather than assumed).
 
     Table: the part lies flat on a table seen from above (no gravity in the plane).  Quasi-static
-    sliding (Rao 1993, Sec. 1.4, assumption 5) is modelled as strong viscous drag on the part:
-    its linear and angular velocities decay with the e-folding time ``drag_time``.  The jaws
-    slide in their guides with a much weaker drag (``jaw_drag_time``), so that a jaw pushing on
-    its own meets no resistance from its partner and the pair centres itself on the part.
+    sliding (Rao 1993, Sec. 1.4, assumption 5) is modelled as strong viscous drag on the part in
+    its inertia-free limit (``part.table_drag``): a force f moves it at f * drag_time / m.  The
+    jaws slide in their guides with a much weaker drag (``jaw_drag_time``), so that a jaw
+    pushing on its own meets no resistance from its partner and the pair centres itself on the
+    part.  A part turns at (jaw force * slope of its diameter function) * drag_time / I: the
+    torque grows with the part's size, I with its fourth power, so heavy parts get a jaw force
+    that grows with their mass (``squeeze_force_per_mass``, ``part.squeeze_force``).
     """
 
     # Integration.
@@ -84,6 +100,8 @@ class GripperConfig:
 
     # Actuation (per jaw pair).
     squeeze_force: float = 0.01             # N, closing (and opening) force between the jaws
+    squeeze_force_per_mass: float = 2.0     # N/kg: heavier parts are squeezed with this times
+                                            # their mass (part.squeeze_force)
     closing_speed: float = 0.05             # m/s, free closing speed set by the drive's damper
     jaw_mass: float = 1e-3                  # kg, each jaw
     jaw_length: float = 0.2                 # m, along the jaw; the part must stay within it
@@ -101,7 +119,8 @@ class GripperConfig:
 
     # Part and table.
     areal_density: float = 10.0             # kg/m^2, uniform (4 mm aluminium plate is ~10.8)
-    drag_time: float = 0.01                 # s, e-folding time of the part's velocity (table)
+    drag_time: float = 0.002                # s, table drag: a force f moves the part at
+                                            # f * drag_time / m (part.table_drag)
     jaw_drag_time: float = 1.0              # s, e-folding time of the jaws' velocity (guides)
     contact_friction: float = 0.0           # Coulomb coefficient jaw/part (0 = frictionless)
 
@@ -127,8 +146,9 @@ class GripperConfig:
     max_squeeze_time: float = 20.0          # s of simulated time before a squeeze gives up
     max_release_time: float = 5.0           # s of simulated time before a release gives up
 
-    # Sensing.
+    # Sensing and accuracy.
     sensor_noise: float = 0.0               # m, standard deviation of the jaw-width reading
+    angular_accuracy: float = ANGULAR_ACCURACY      # rad, see ANGULAR_ACCURACY
 
     # Input bounds.
     min_part_size: float = 1e-3             # m, smallest accepted part diameter
@@ -145,7 +165,7 @@ class GripperConfig:
                     'rest_window', 'rest_width', 'rest_angle', 'rest_distance',
                     'max_squeeze_time',
                     'max_release_time',
-                    'min_part_size', 'max_part_size', 'min_part_width')
+                    'min_part_size', 'max_part_size', 'min_part_width', 'angular_accuracy')
         for f in fields(self):
             value = getattr(self, f.name)
             if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -165,7 +185,7 @@ class GripperConfig:
                              'rad (5 degrees): it must stay below the smallest distance between '
                              'a stable and an unstable orientation of the parts (Rao 1993, '
                              'App. A.1)')
-        for name in ('contact_friction', 'sensor_noise'):
+        for name in ('contact_friction', 'sensor_noise', 'squeeze_force_per_mass'):
             if getattr(self, name) < 0:
                 raise InputError(f'gripper parameter {name} must be >= 0, '
                                  f'got {getattr(self, name)!r}')
@@ -177,7 +197,7 @@ class GripperConfig:
             raise InputError(f'jaw_length {self.jaw_length} m is too short for parts up to '
                              f'{self.max_part_size} m: it must be at least '
                              f'2 * (max_part_size + 2 * open_margin)')
-        for name in ('drag_time', 'jaw_drag_time', 'overlap_time', 'rest_window'):
+        for name in ('jaw_drag_time', 'overlap_time', 'rest_window'):
             if getattr(self, name) < 2 * self.time_step:
                 raise InputError(f'{name} {getattr(self, name)} s must be at least two time '
                                  f'steps ({2 * self.time_step} s)')

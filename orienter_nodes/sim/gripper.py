@@ -31,7 +31,7 @@ from orienter_nodes.planning.two_axis import check_axis_angle, MIN_AXIS_SINE
 from orienter_nodes.sim.config import GripperConfig
 from orienter_nodes.sim.jaws import Drive, JawPair
 from orienter_nodes.sim.part import (PartPose, build_part_body, check_angle, check_pose,
-                                     part_outline)
+                                     part_outline, squeeze_force)
 
 
 CENTRE_TOL = 1e-9
@@ -232,16 +232,20 @@ class GripperSim:
     def place_part(self, outline, pose: Sequence[float]) -> PartPose:
         """Put a part (outline in its own frame, metres) at ``pose`` (x, y, psi) between the jaws.
 
-        The jaws open far enough to clear the part.  Raises InputError for a degenerate or
-        out-of-bounds outline, a non-finite pose, or a part out of the jaws' reach.
+        The pose is the part frame's: its origin goes to (x, y) and the outline is turned by psi
+        about it, so a part-frame point v lies at R(psi) v + (x, y); ``part_pose`` reads that
+        pose back.  The jaws open far enough to clear the part and squeeze it with
+        ``part.squeeze_force``.  Raises InputError for a degenerate or out-of-bounds outline, a
+        non-finite pose, or a part (as placed) out of the jaws' reach.
         """
         points, hull, size = part_outline(outline, self.config)
         pose = check_pose(pose)
         if self._part is not None:
             self.space.remove(self._part, self._part_shape)
-        body, shape = build_part_body(points, hull, size, pose, self.config)
+        body, shape, mass = build_part_body(points, hull, size, pose, self.config)
         self._part, self._part_shape = body, shape
         self.space.add(body, shape)
+        self.jaws.set_force(squeeze_force(mass, self.config))
         try:
             self._open_gripper_at(self.frame.angle)
         except InputError:
@@ -251,7 +255,7 @@ class GripperSim:
         return self.part_pose()
 
     def part_pose(self) -> PartPose:
-        """Ground-truth part pose (x, y, psi in [0, 2 pi))."""
+        """Ground-truth part pose: the part-frame origin (x, y) and psi in [0, 2 pi)."""
         body = self._require_part()
         return PartPose(float(body.position.x), float(body.position.y),
                         float(wrap(body.angle)))
@@ -392,6 +396,7 @@ class GripperSim:
             self.second = JawPair(self.space, self.frame, self.config, alpha)
         elif self.second.low.space is None:
             self.space.add(*self.second.items())
+        self.second.set_force(self.jaws.force)
         self.second.set_axis_offset(alpha, half_gap)
         return self.second
 

@@ -60,7 +60,8 @@ class JawPair:
         self.low = self._make_jaw(space, [(-half, 0.0), (half, 0.0), (half, -t), (-half, -t)])
         self.high = self._make_jaw(space, [(-half, 0.0), (-half, t), (half, t), (half, 0.0)])
         self.servo = pymunk.PinJoint(self.low, self.high, (0, 0), (0, 0))
-        self.servo.max_force = config.squeeze_force
+        self.force = config.squeeze_force      # N, the servo's force limit (``set_force``)
+        self.servo.max_force = self.force
         self.servo.max_bias = config.closing_speed
         space.add(self.servo)
         self.locked = False        # True while braked (``lock``)
@@ -151,7 +152,12 @@ class JawPair:
     def float_free(self) -> None:
         """The pair floats along its axis (the default): only the servo between the jaws acts."""
         self._unlock()
-        self.servo.max_force = self.config.squeeze_force
+        self.servo.max_force = self.force
+
+    def set_force(self, force: float) -> None:
+        """Squeeze (and open) with at most ``force`` N from now on."""
+        self.force = float(force)
+        self.servo.max_force = self.force
 
     def items(self) -> list:
         """Every pymunk object of the pair (bodies, shapes, constraints): to add or remove it."""

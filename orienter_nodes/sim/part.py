@@ -82,46 +82,66 @@ def part_outline(outline, config: GripperConfig) -> tuple[np.ndarray, np.ndarray
     return points, hull, size
 
 
+class PartBody(NamedTuple):
+    """A part on the table: its pymunk body and hull shape, and its true mass (kg)."""
+
+    body: pymunk.Body
+    shape: pymunk.Poly
+    mass: float
+
+
 def build_part_body(points: np.ndarray, hull: np.ndarray, size: float, pose: PartPose,
-                    config: GripperConfig) -> tuple[pymunk.Body, pymunk.Poly]:
+                    config: GripperConfig) -> PartBody:
     """Make the dynamic pymunk body and hull shape of a validated outline at ``pose``.
 
     ``points``, ``hull`` and ``size`` are what ``part_outline`` returns.
 
     The body origin is the part-frame origin, so ``body.position`` and ``body.angle`` are the
-    pose (x, y, psi) of the conventions; the centre of gravity is the outline's centroid.
+    pose (x, y, psi) of the conventions: a part-frame point v lies at R(psi) v + (x, y).  The
+    centre of gravity is the outline's centroid.  The angle is set before the position: pymunk
+    turns a body about its centre of gravity, so the other order would leave the origin at
+    (x, y) + c - R(psi) c.  The body moves on the table as ``table_drag`` says.
     """
     polygon = _mass_polygon(points, hull, size)
     mass = config.areal_density * abs(polygon_area(polygon))
     centroid = _centroid(polygon)
     moment = pymunk.moment_for_poly(mass, [tuple(p) for p in polygon],
                                     offset=(-centroid[0], -centroid[1]))
-    body = pymunk.Body(mass, moment)
+    scale = config.time_step / config.drag_time
+    body = pymunk.Body(mass * scale, moment * scale)
     body.center_of_gravity = centroid
-    body.position = (pose.x, pose.y)
     body.angle = pose.psi
-    body.velocity_func = table_drag(config.drag_time)
+    body.position = (pose.x, pose.y)
+    body.velocity_func = table_drag
     shape = pymunk.Poly(body, [tuple(v) for v in hull])
     shape.friction = 1.0        # the jaws carry the coefficient (pymunk multiplies the two)
     shape.elasticity = 0.0
-    return body, shape
+    return PartBody(body, shape, mass)
 
 
-def table_drag(drag_time: float):
-    """Velocity integrator of a part on the table: viscous drag with e-folding ``drag_time``.
+def table_drag(body: pymunk.Body, gravity, damping: float, dt: float) -> None:
+    """Velocity integrator of a part on the table: it starts every step at rest.
 
-    Quasi-static sliding (Rao 1993, Sec. 1.4, assumption 5): every step the table removes the
-    fraction 1 - exp(-dt / drag_time) of the part's linear and angular velocity (the same rate
-    for both, as for uniform viscous drag per unit area), so the part moves only while the jaws
-    push it.
+    Quasi-static sliding (Rao 1993, Sec. 1.4, assumption 5): the table is a viscous drag in its
+    inertia-free limit.  A force f moves the part at the drag-limited velocity
+    f * drag_time / m, a torque t turns it at t * drag_time / I, and no momentum carries over
+    from one step to the next, so the part moves only while the jaws push it.  The solver gets
+    exactly that from a body whose velocity starts every step at zero and whose mass and moment
+    are m * time_step / drag_time and I * time_step / drag_time (``build_part_body``), so the
+    motion does not depend on the time step.
     """
-    kept_per_second = math.exp(-1.0 / drag_time)
-    integrate = pymunk.Body.update_velocity
+    pymunk.Body.update_velocity(body, gravity, 0.0, dt)
 
-    def drag(body: pymunk.Body, gravity, damping: float, dt: float) -> None:
-        integrate(body, gravity, kept_per_second, dt)
 
-    return drag
+def squeeze_force(mass: float, config: GripperConfig) -> float:
+    """Jaw force (N) for a part of ``mass`` kg: ``squeeze_force``, more for heavy parts.
+
+    The gripper squeezes with at least ``squeeze_force_per_mass`` times the part's mass: the
+    squeeze torque grows with the part's size but its moment of inertia, and so the table's
+    resistance to turning, with the fourth power, so at one force a large part turns orders of
+    magnitude slower than a small one and may not come to rest within ``max_squeeze_time``.
+    """
+    return max(config.squeeze_force, config.squeeze_force_per_mass * mass)
 
 
 def _mass_polygon(points: np.ndarray, hull: np.ndarray, size: float) -> np.ndarray:
