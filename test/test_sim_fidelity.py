@@ -19,7 +19,7 @@ import pytest
 
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim import GripperConfig, GripperSim
-from orienter_nodes.sim.trials import (draw_resolvable, MIN_BARRIER, random_part,
+from sim_trials import (draw_resolvable, MIN_BARRIER, random_part,
                                        random_start, squeeze_error, start_near_unstable)
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]

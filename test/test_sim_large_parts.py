@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from orienter_nodes.sim import GripperConfig, GripperSim
-from orienter_nodes.sim.trials import (draw_resolvable, nearly_round_part, random_start,
+from sim_trials import (draw_resolvable, nearly_round_part, random_start,
                                        squeeze_error)
 
 CELL = GripperConfig.from_params_file(

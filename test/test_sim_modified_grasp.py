@@ -19,7 +19,7 @@ from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.shapes import default_part_set, rectangle, regular_polygon
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim import GripperConfig, GripperSim
-from orienter_nodes.sim.trials import random_start, squeeze_error
+from sim_trials import random_start, squeeze_error
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 

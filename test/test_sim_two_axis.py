@@ -25,7 +25,7 @@ from orienter_nodes.geometry.shapes import default_part_set
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.planning.two_axis import grasp_two_axis, jaw_normal, two_axis_poses
 from orienter_nodes.sim import GripperSim
-from orienter_nodes.sim.trials import barrier, random_part, random_start
+from sim_trials import barrier, random_part, random_start
 
 TRIALS = 200
 SEED = 5

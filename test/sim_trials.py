@@ -1,4 +1,4 @@
-"""Squeeze trials against the analytic model: where to start a part, how far it ended off.
+"""Test helper: squeeze trials against the analytic model (start poses, end errors).
 
 The squeeze function Gamma and the diameter function d (Rao 1993, Sec. 1.4.1) are the oracle
 the simulated gripper is checked against (tests, benchmarks): a squeeze from relative
