@@ -92,7 +92,8 @@ def cells(pairs) -> list[HexCell]:
 def outline_of(shape: PartShape) -> np.ndarray:
     """The outline as the node receives it: (n, 2), float32-rounded as Point32 carries it."""
     pts = shape.outline.points
-    return np.array([(p.x, p.y) for p in pts], dtype=np.float32).reshape(-1, 2).astype(float)
+    with np.errstate(over='ignore'):            # beyond float32: inf, as on the wire
+        return np.array([(p.x, p.y) for p in pts], dtype=np.float32).reshape(-1, 2).astype(float)
 
 
 def diameter_bound(points: np.ndarray) -> float:
@@ -508,6 +509,11 @@ def assert_clean_refusal(message: str, request=None) -> None:
 
 def wire_finite(msg) -> bool:
     """True when every float of ``msg`` is finite as it travels (float32 fields rounded)."""
+    with np.errstate(over='ignore'):            # beyond float32: inf, as on the wire
+        return _wire_finite(msg)
+
+
+def _wire_finite(msg) -> bool:
     for name, kind in msg.get_fields_and_field_types().items():
         value = getattr(msg, name)
         if kind in ('float', 'double'):
@@ -518,19 +524,22 @@ def wire_finite(msg) -> bool:
                     ('sequence<float>', 'float[')) else float))):
                 return False
         elif hasattr(value, 'get_fields_and_field_types'):
-            if not wire_finite(value):
+            if not _wire_finite(value):
                 return False
-        elif kind.startswith('sequence<') and len(value) and not _finite_items(value):
+        elif kind.startswith('sequence<') and len(value) and \
+                hasattr(value[0], 'get_fields_and_field_types') and not _finite_items(value):
             return False
     return True
 
 
 def _finite_items(items) -> bool:
     """``wire_finite`` of a message sequence; vectorised for messages of floats only
-    (Point32[] of a 10^6-point outline)."""
+    (Point32[] of a 10^6-point outline), skipped for messages of integers (HexCell[])."""
     kinds = items[0].get_fields_and_field_types()
+    if not any(k in ('float', 'double') or '/' in k or '<' in k for k in kinds.values()):
+        return True
     if not all(k in ('float', 'double') for k in kinds.values()):
-        return all(wire_finite(item) for item in items)
+        return all(_wire_finite(item) for item in items)
     for name, kind in kinds.items():
         column = np.fromiter((getattr(item, name) for item in items), dtype=float,
                              count=len(items))

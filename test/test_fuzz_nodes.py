@@ -258,11 +258,16 @@ class Gripper:
         self.opening = p['jaw_length'] - 2 * p['open_margin']      # widest the jaws open, m
         self.reach = p['jaw_length'] / 2 + p['max_part_size']      # farthest a part pose, m
 
-    def part_pose(self, settle: float = 0.2):
-        """The newest /gripper/part_pose after ``settle`` s (the gripper publishes it at once
-        after every change, and at publish_rate), or None if none arrived."""
+    def part_pose(self, timeout: float = 5.0):
+        """The current /gripper/part_pose (the gripper publishes it at once after every change
+        and at publish_rate): the newest of those arriving within 0.1 s of the first one after
+        this call, or None if none arrives within ``timeout`` s."""
+        import rclpy
         self.poses_seen.clear()
-        spin_for(self.node, settle)
+        deadline = time.monotonic() + timeout
+        while not self.poses_seen and time.monotonic() < deadline:
+            rclpy.spin_once(self.node, timeout_sec=0.02)
+        spin_for(self.node, 0.1)
         return self.poses_seen[-1] if self.poses_seen else None
 
     def place(self, part, pose):

@@ -75,13 +75,19 @@ def recognize_goal(parts, **fields):
     return RecognizePart.Goal(parts=[fuzz.part_shape(n, o) for n, o in parts], **fields)
 
 
-def send_goal(node, client, goal, timeout: float = 10.0):
-    """Send an action goal and wait until it is accepted; returns the goal handle."""
+def send_goal(node, client, goal, timeout: float = 20.0):
+    """Send an action goal and wait until it is accepted; returns the goal handle.
+
+    The client is new: a moment of spinning lets DDS match the server's response topics
+    too, which a server that is only just visible may not have yet.
+    """
     import rclpy
     assert client.wait_for_server(timeout_sec=timeout), 'the action server is not available'
+    spin_for(node, 1.0)
     send = client.send_goal_async(goal)
     rclpy.spin_until_future_complete(node, send, timeout_sec=timeout)
-    assert send.done() and send.result().accepted, 'the goal was not accepted'
+    assert send.done(), f'no answer to the goal request within {timeout:g} s'
+    assert send.result().accepted, 'the goal was rejected'
     return send.result()
 
 
@@ -128,7 +134,7 @@ def test_a_refused_place_leaves_the_part_already_placed(gripper):
     far = gripper.place(fuzz.part_shape('square', fuzz.SQUARE), fuzz.pose2d(0.5, 0.0, 0.0))
     assert not far.success
     fuzz.assert_clean_refusal(far.message)
-    now = gripper.part_pose(0.5)
+    now = gripper.part_pose()
     assert now is not None, 'no /gripper/part_pose after the refused place'
     assert (now.x, now.y, now.theta) == (old.x, old.y, old.theta)
     result = gripper.execute(ExecutePlan.Goal(gripper_angles=[0.0]))
