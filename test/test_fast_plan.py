@@ -15,7 +15,7 @@ from hypothesis import given, settings, strategies as st
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry import shapes
-from orienter_nodes.geometry.hull import MAX_VERTICES
+from orienter_nodes.geometry.hull import convex_hull, MAX_VERTICES, minimum_width
 from orienter_nodes.geometry.tolerances import ANGLE_TOL, DEFAULT_LENGTH_TOL, FLOAT32_RTOL
 from orienter_nodes.planning import _squeeze_kernel
 from orienter_nodes.planning.fast_plan import KERNEL_MAX_POINTS, plan_outline, reference_plan
@@ -52,7 +52,8 @@ def both_ways(points, **kw):
     if len(xs) <= KERNEL_MAX_POINTS:
         answered = _squeeze_kernel.plan(xs, ys, kw.get('symmetry_tol', ANGLE_TOL),
                                         kw.get('angle_tolerance', 0.0), MAX_VERTICES,
-                                        kw.get('length_tol', 0.0), kw.get('coordinate_rtol', 0.0))
+                                        kw.get('length_tol', 0.0), kw.get('coordinate_rtol', 0.0),
+                                        kw.get('min_width', 0.0))
         assert (answered is not None) == (not isinstance(out[1], str)), \
             'the kernel answers exactly where the reference plans'
     return out
@@ -222,6 +223,28 @@ def test_bad_outlines_get_the_reference_reason(xs, ys, reason):
         assert _squeeze_kernel.plan(xs, ys, 1e-9, 0.0, 1024) is None     # the kernel declines
     with pytest.raises(InputError, match=reason):
         plan_outline(xs, ys)
+
+
+@settings(max_examples=100)
+@given(st.integers(3, 64), st.integers(0, 2**32 - 1), st.booleans(), st.sampled_from([-1, 1]))
+def test_kernel_declines_exactly_the_parts_below_the_minimum_width(n, seed, float32, side):
+    poly = shapes.random_convex_polygon(n, np.random.default_rng(seed), 0.03)
+    points = as_float32(poly) if float32 else poly
+    width = minimum_width(convex_hull(points))
+    fast, reference = both_ways(points, **SERVICE_TOLERANCES,
+                                min_width=width * (1.0 + side * 1e-6))
+    assert_same_plan(fast, reference)
+    assert isinstance(reference, str) == (side > 0)
+    if side > 0:
+        assert 'minimum part width' in reference
+
+
+def test_a_sliver_is_refused_naming_the_minimum_width():
+    xs, ys = [0.0, 0.03, 0.03, 0.0], [0.0, 0.0, 1e-9, 1e-9]
+    assert _squeeze_kernel.plan(xs, ys, 1e-9, 0.0, 1024) is not None   # plannable as geometry
+    assert _squeeze_kernel.plan(xs, ys, 1e-9, 0.0, 1024, 0.0, 0.0, 1e-3) is None
+    with pytest.raises(InputError, match='1e-09 m wide .* minimum part width 0.001 m'):
+        plan_outline(xs, ys, min_width=1e-3)
 
 
 def test_limits_are_the_reference_limits():

@@ -6,7 +6,7 @@ from hypothesis import given, strategies as st
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry import shapes
-from orienter_nodes.geometry.hull import convex_hull, polygon_area
+from orienter_nodes.geometry.hull import convex_hull, minimum_width, polygon_area
 
 
 def reference_hull(points):
@@ -120,3 +120,47 @@ def test_too_many_hull_vertices_is_refused():
 def test_bad_bounds_are_refused(kw):
     with pytest.raises(InputError, match='must be an integer >= 3'):
         convex_hull(shapes.regular_polygon(5), **kw)
+
+
+def brute_force_width(hull):
+    """Smallest, over the edges, of the farthest vertex's distance from the edge's line."""
+    edges = np.roll(hull, -1, axis=0) - hull
+    rel = hull[None, :, :] - hull[:, None, :]
+    heights = (edges[:, None, 0] * rel[..., 1] - edges[:, None, 1] * rel[..., 0]) \
+        / np.hypot(edges[:, 0], edges[:, 1])[:, None]
+    return float(heights.max(axis=1).min())
+
+
+@given(st.integers(0, 2 ** 32 - 1), st.integers(3, 60), st.floats(1e-4, 1e3))
+def test_minimum_width_is_the_narrowest_edge_flush_slab(seed, n, scale):
+    rng = np.random.default_rng(seed)
+    aspect = np.array([1.0, rng.uniform(1e-3, 1.0)])
+    hull = convex_hull(rng.normal(size=(n, 2)) * aspect * scale)
+    assert minimum_width(hull) == pytest.approx(brute_force_width(hull), rel=1e-9)
+
+
+def test_minimum_width_of_known_shapes():
+    assert minimum_width(convex_hull(shapes.rectangle(0.04, 0.02))) == pytest.approx(0.02)
+    assert minimum_width(convex_hull(shapes.triangle_345(1.0))) == pytest.approx(2.4)
+    assert minimum_width(convex_hull(shapes.regular_polygon(6, 1.0))) == pytest.approx(
+        np.sqrt(3))
+
+
+@pytest.mark.parametrize('points, width', [
+    (((0.0, 0.0), (0.03, 0.0), (0.03, 1e-9), (0.0, 1e-9)), 1e-9),               # a sliver
+    (np.asarray(((0.0, 0.0), (0.1, 0.07), (0.3, 0.21), (0.2, 0.14)), np.float32), 7e-9),
+])
+def test_parts_thinner_than_min_width_are_refused_naming_both_widths(points, width):
+    """Collinear points that float32 rounding makes barely non-collinear have a hull, but not
+    one parallel jaws can hold."""
+    hull = convex_hull(np.asarray(points, dtype=np.float64))
+    assert minimum_width(hull) == pytest.approx(width, rel=0.1)
+    with pytest.raises(InputError, match=r'only \S+ m wide .* minimum part width 0.001 m'):
+        convex_hull(np.asarray(points, dtype=np.float64), min_width=1e-3)
+
+
+def test_min_width_accepts_parts_at_the_limit():
+    rect = shapes.rectangle(0.04, 0.001)
+    assert len(convex_hull(rect, min_width=0.001 * (1 - 1e-12))) == 4
+    with pytest.raises(InputError, match='minimum part width'):
+        convex_hull(rect, min_width=0.0011)

@@ -8,6 +8,10 @@ Each removed point lies on or above the segment between two other input points, 
 hull vertex; removing several neighbours in one pass is safe for the same reason.  The passes stop
 when the chain is convex (a few passes for typical input); a plain monotone-chain loop finishes
 the rare input that needs more.
+
+A part must also be thick enough to hold: ``min_width`` refuses a hull whose minimum width (the
+minimum of its diameter function, attained with an edge flush: Rao 1993, Sec. 1.4.1) is below
+it, so slivers and outlines that rounding makes barely non-collinear never reach a planner.
 """
 
 import numpy as np
@@ -26,8 +30,8 @@ _PREFILTER_DIRECTIONS = 8
 _MAX_VECTOR_PASSES = 48
 
 
-def convex_hull(points, *, max_points: int = MAX_POINTS,
-                max_vertices: int = MAX_VERTICES) -> np.ndarray:
+def convex_hull(points, *, max_points: int = MAX_POINTS, max_vertices: int = MAX_VERTICES,
+                min_width: float = 0.0) -> np.ndarray:
     """Return the convex hull of ``points`` as an (m, 2) float64 array, counter-clockwise.
 
     The hull starts at the lexicographically smallest vertex and has no repeated or collinear
@@ -36,7 +40,8 @@ def convex_hull(points, *, max_points: int = MAX_POINTS,
 
     Raises ``InputError`` for: input that is not an (n, 2) array of numbers, NaN or inf, more
     than ``max_points`` points, fewer than 3 distinct points, all points on one line (hull area at
-    most ``AREA_RTOL`` * diagonal**2), or a hull with more than ``max_vertices`` vertices.
+    most ``AREA_RTOL`` * diagonal**2), a hull with more than ``max_vertices`` vertices, or one
+    whose ``minimum_width`` is below ``min_width`` (m, the cell's unit; 0 accepts any width).
     """
     pts = _validated_points(points, max_points, max_vertices)
     if len(pts) < 3:
@@ -60,7 +65,39 @@ def convex_hull(points, *, max_points: int = MAX_POINTS,
     if len(hull) > max_vertices:
         raise InputError(f'the convex hull of the outline has {len(hull)} vertices; at most '
                          f'{max_vertices} are allowed (simplify the outline)')
+    if min_width > 0.0:
+        width = minimum_width(hull)
+        if not width >= min_width:
+            raise InputError(f'the part is only {width:.3g} m wide at its narrowest, below the '
+                             f'minimum part width {min_width:g} m (parameter min_part_width) '
+                             'that parallel jaws can hold')
     return hull
+
+
+def minimum_width(hull: np.ndarray) -> float:
+    """Minimum width of a convex polygon (``convex_hull``'s output): the smallest distance
+    between two parallel lines enclosing it, the minimum of its diameter function.
+
+    The minimum is attained with an edge flush against one line (Rao 1993, Sec. 1.4.1, Thm 3:
+    the minima of d are breakpoints), so it is the smallest, over the edges, of the distance of
+    the farthest vertex from the edge's line.  That vertex is the support point in the edge's
+    inward normal direction (rotating calipers), found by a binary search of the sorted
+    outward-normal angles; its neighbours are compared too, so a tie (an opposite parallel
+    edge) or round-off in the search cannot pick a nearer vertex.
+    """
+    v = np.asarray(hull, dtype=np.float64)
+    edges = _rolled(v) - v
+    length = np.hypot(edges[:, 0], edges[:, 1])
+    gamma = np.arctan2(edges[:, 1], edges[:, 0])
+    turn = np.mod(_rolled(gamma) - gamma, 2.0 * np.pi)         # exterior angle at vertex i + 1
+    normal = gamma[0] - 0.5 * np.pi + np.concatenate(([0.0], np.cumsum(turn[:-1])))
+    inward = normal[0] + np.mod(normal + np.pi - normal[0], 2.0 * np.pi)
+    n = len(v)
+    support = np.searchsorted(normal, inward, side='right') % n
+    candidates = (support[:, None] + np.arange(-1, 2)[None, :]) % n
+    rel = v[candidates] - v[:, None, :]
+    height = (edges[:, None, 0] * rel[..., 1] - edges[:, None, 1] * rel[..., 0]) / length[:, None]
+    return float(height.max(axis=1).min())
 
 
 def polygon_area(vertices: np.ndarray) -> float:

@@ -27,7 +27,7 @@
  * The kernel only takes the happy path.  It returns None, and the caller runs the reference
  * pipeline (which words the error or handles the case), whenever the input is not plainly fine:
  * a non-finite coordinate, fewer than 3 distinct points, a degenerate hull, too many hull
- * vertices, a constant diameter function, edges all parallel within the length tolerance, a
+ * vertices, a hull thinner than min_width, a constant diameter function, edges all parallel within the length tolerance, a
  * zero-length chord, or an angle tolerance no plan absorbs.
  */
 
@@ -241,6 +241,30 @@ static Py_ssize_t convex_hull(Point *pts, Py_ssize_t m, Point *hull, Point *uppe
     if (0.5 * (dot_xy - dot_yx) <= AREA_RTOL * scale * scale)
         return -1;
     return n;
+}
+
+/* hull.minimum_width: the smallest, over the edges, of the farthest vertex's distance from the
+ * edge's line, by rotating calipers (the farthest vertex moves forward with the edge). A vertex
+ * the walk stops short of can only make the width smaller, so an input near the limit is
+ * declined and the reference decides. */
+static double minimum_width(const Point *v, Py_ssize_t n)
+{
+    double best = INFINITY;
+    Py_ssize_t j = 1;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        const Point *a = &v[i], *b = &v[(i + 1) % n];
+        double ex = b->x - a->x, ey = b->y - a->y;
+        double height = ex * (v[j].y - a->y) - ey * (v[j].x - a->x);
+        for (Py_ssize_t steps = 0; steps < n; steps++) {
+            Py_ssize_t k = (j + 1) % n;
+            double next = ex * (v[k].y - a->y) - ey * (v[k].x - a->x);
+            if (next < height)
+                break;
+            j = k, height = next;
+        }
+        best = fmin(best, height / hypot(ex, ey));
+    }
+    return best;
 }
 
 /* ------------------------------------------------------------ the plan: work arrays and steps */
@@ -687,22 +711,23 @@ static int read_points(PyObject *xs, PyObject *ys, Point *pts, Py_ssize_t m, dou
 
 PyDoc_STRVAR(plan_doc,
 "plan(xs, ys, symmetry_tol, angle_tolerance, max_vertices, length_tol=0.0, "
-"coordinate_rtol=0.0)\n--\n\n"
+"coordinate_rtol=0.0, min_width=0.0)\n--\n\n"
 "The shortest squeeze plan of the outline with coordinates xs, ys (sequences of floats, m),\n"
 "as (hull_vertices, gripper_angles, final_orientations, period, final_width, margins,\n"
 "intervals, images), the fields of planning.orient.OrientationPlan; or None when the\n"
 "reference pipeline must decide (bad or degenerate input, infeasible tolerance).\n"
 "length_tol (m) is raised to cover coordinates rounded with relative error coordinate_rtol\n"
-"(tolerances.covering_length_tol).");
+"(tolerances.covering_length_tol). A hull whose minimum width is below min_width (m) is\n"
+"left to the reference, which refuses it.");
 
 static PyObject *plan(PyObject *self, PyObject *args)
 {
     PyObject *xs_in, *ys_in, *result = NULL;
-    double symmetry_tol, tol, length_tol = 0.0, coordinate_rtol = 0.0;
+    double symmetry_tol, tol, length_tol = 0.0, coordinate_rtol = 0.0, min_width = 0.0;
     Py_ssize_t max_vertices;
     (void)self;
-    if (!PyArg_ParseTuple(args, "OOddn|dd", &xs_in, &ys_in, &symmetry_tol, &tol, &max_vertices,
-                          &length_tol, &coordinate_rtol))
+    if (!PyArg_ParseTuple(args, "OOddn|ddd", &xs_in, &ys_in, &symmetry_tol, &tol, &max_vertices,
+                          &length_tol, &coordinate_rtol, &min_width))
         return NULL;
     PyObject *xs = PySequence_Fast(xs_in, "xs must be a sequence of floats");
     if (xs == NULL)
@@ -715,7 +740,7 @@ static PyObject *plan(PyObject *self, PyObject *args)
     Py_ssize_t m = PySequence_Fast_GET_SIZE(xs);
     if (m != PySequence_Fast_GET_SIZE(ys) || m < 3 || !isfinite(tol) || tol < 0.0 ||
         !isfinite(length_tol) || length_tol < 0.0 || !isfinite(coordinate_rtol) ||
-        coordinate_rtol < 0.0) {
+        coordinate_rtol < 0.0 || !(min_width >= 0.0)) {
         Py_DECREF(xs), Py_DECREF(ys);
         Py_RETURN_NONE;
     }
@@ -758,6 +783,7 @@ static PyObject *plan(PyObject *self, PyObject *args)
     s.length_tol = fmax(length_tol, ROUNDING_LENGTH_FACTOR * coordinate_rtol * magnitude);
     Py_ssize_t h, half, stages;
     if (read > 0 || (h = convex_hull(pts, m, hull, upper, drop)) < 0 || h > max_vertices ||
+        (min_width > 0.0 && !(minimum_width(hull, h) >= min_width)) ||
         (half = build_diameter(hull, h, &s, work, flush, run)) < 0 ||
         build_steps(&s, half, lows, step_scratch, symmetry_tol) < 0 ||
         (stages = algorithm_a(&s, tol, fixed_ext, ends_ext, run_width, run_end, stage_i, stage_j,

@@ -34,14 +34,15 @@ vectorised hull win there (measured crossover about 2000 points; the kernel sort
 def plan_outline(xs: Sequence[float], ys: Sequence[float], *, angle_tolerance: float = 0.0,
                  symmetry_tol: float = ANGLE_TOL, length_tol: float = 0.0,
                  coordinate_rtol: float = 0.0, max_points: int = MAX_POINTS,
-                 max_vertices: int = MAX_VERTICES) -> tuple[OrientationPlan, int]:
+                 max_vertices: int = MAX_VERTICES, min_width: float = 0.0
+                 ) -> tuple[OrientationPlan, int]:
     """(the shortest squeeze plan, the number of hull vertices) of the outline (xs[i], ys[i]).
 
     Same contract as ``plan_orientation(SqueezeFunction(convex_hull(points, max_points=...,
-    max_vertices=...), symmetry_tol=..., length_tol=...), angle_tolerance=...)``, including
-    every ``InputError``; the length tolerance (m) is first raised to cover the rounding of the
-    coordinates (relative error ``coordinate_rtol``, ``tolerances.FLOAT32_RTOL`` for a
-    ``geometry_msgs/Polygon``; ``tolerances.covering_length_tol``).
+    max_vertices=..., min_width=...), symmetry_tol=..., length_tol=...), angle_tolerance=...)``,
+    including every ``InputError``; the length tolerance (m) is first raised to cover the
+    rounding of the coordinates (relative error ``coordinate_rtol``, ``tolerances.FLOAT32_RTOL``
+    for a ``geometry_msgs/Polygon``; ``tolerances.covering_length_tol``).
     """
     if len(xs) != len(ys):
         raise InputError(f'the outline has {len(xs)} x but {len(ys)} y coordinates')
@@ -51,7 +52,7 @@ def plan_outline(xs: Sequence[float], ys: Sequence[float], *, angle_tolerance: f
         try:
             fields = _squeeze_kernel.plan(xs, ys, float(symmetry_tol), float(angle_tolerance),
                                           max_vertices, float(length_tol),
-                                          float(coordinate_rtol))
+                                          float(coordinate_rtol), float(min_width))
         except TypeError:                 # a coordinate that is not a number: worded below
             fields = None
         if fields is not None:
@@ -66,19 +67,20 @@ def plan_outline(xs: Sequence[float], ys: Sequence[float], *, angle_tolerance: f
         points = list(zip(xs, ys))                      # not numbers: the reference words it
     return reference_plan(points, angle_tolerance=angle_tolerance,
                           symmetry_tol=symmetry_tol, length_tol=length_tol,
-                          coordinate_rtol=coordinate_rtol,
-                          max_points=max_points, max_vertices=max_vertices)
+                          coordinate_rtol=coordinate_rtol, max_points=max_points,
+                          max_vertices=max_vertices, min_width=min_width)
 
 
 def reference_plan(points, *, angle_tolerance: float = 0.0, symmetry_tol: float = ANGLE_TOL,
                    length_tol: float = 0.0, coordinate_rtol: float = 0.0,
-                   max_points: int = MAX_POINTS,
-                   max_vertices: int = MAX_VERTICES) -> tuple[OrientationPlan, int]:
+                   max_points: int = MAX_POINTS, max_vertices: int = MAX_VERTICES,
+                   min_width: float = 0.0) -> tuple[OrientationPlan, int]:
     """``plan_outline`` by the Python pipeline alone, for any outline ``convex_hull`` reads."""
     if not (math.isfinite(length_tol) and length_tol >= 0.0):
         raise InputError(f'the length tolerance must be a finite length >= 0 (m), got '
                          f'{length_tol!r}')
-    hull = convex_hull(points, max_points=max_points, max_vertices=max_vertices)
+    hull = convex_hull(points, max_points=max_points, max_vertices=max_vertices,
+                       min_width=min_width)
     if coordinate_rtol > 0.0:
         length_tol = covering_length_tol(
             length_tol, float(np.abs(np.asarray(points, dtype=np.float64)).max()),
