@@ -4,9 +4,12 @@
 its orientation; ``online`` walks it with measured widths.  Modules: ``sensor``
 (sigma = d o Gamma), ``stable_graph`` (graph of stable diameters, R(e)), ``suboptimal`` /
 ``optimal`` (planners), ``twins`` (pseudo-twins, R2, Theorem 4), ``tree`` (the executable
-plan), ``validate`` (request checks).
+plan), ``validate`` (request checks), ``budget`` (the deadline and cancel hook a plan is
+bounded by).
 """
 
+from orienter_nodes.planning.recognition.budget import (
+    BudgetExceeded, PlanningBudget, PlanningCancelled)
 from orienter_nodes.planning.recognition.online import (
     AnalyticGripper, Identification, OnlineRecognizer, UnexpectedWidth, identify, run_plan)
 from orienter_nodes.planning.recognition.plan import (
@@ -16,7 +19,8 @@ from orienter_nodes.planning.recognition.sensor import (
 from orienter_nodes.planning.recognition.tree import Candidate, RecognitionTree, TreeNode
 
 __all__ = [
-    'AnalyticGripper', 'Candidate', 'Identification', 'OnlineRecognizer', 'RecognitionPlan',
-    'RecognitionTree', 'SensorFunction', 'TreeNode', 'UnexpectedWidth', 'from_rao_angle',
-    'identify', 'plan_from_sensors', 'plan_recognition', 'run_plan', 'to_rao_angle',
+    'AnalyticGripper', 'BudgetExceeded', 'Candidate', 'Identification', 'OnlineRecognizer',
+    'PlanningBudget', 'PlanningCancelled', 'RecognitionPlan', 'RecognitionTree',
+    'SensorFunction', 'TreeNode', 'UnexpectedWidth', 'from_rao_angle', 'identify',
+    'plan_from_sensors', 'plan_recognition', 'run_plan', 'to_rao_angle',
 ]

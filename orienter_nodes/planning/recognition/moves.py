@@ -75,9 +75,10 @@ def lemma7_move(graph: StableDiameterGraph, state: Candidates,
     """
     ei = graph.elementary_intervals(state) if ei is None else ei
     order = np.argsort(-ei.half_width, kind='stable')
-    w = graph.width[ei.outcome]
+    first = graph.width[ei.outcome[0]]
     for k in range(1, len(state)):
-        cut = np.abs(w[0] - w[k]) >= graph.resolution           # R((v, w_k)) on the arcs
+        graph.budget.check()
+        cut = np.abs(first - graph.width[ei.outcome[k]]) >= graph.resolution  # R((v, w_k))
         if not np.any(cut):
             continue
         for j in order[cut[order]]:

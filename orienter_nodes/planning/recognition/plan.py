@@ -9,6 +9,7 @@ from typing import Mapping, Sequence
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.planning.recognition.budget import BudgetExceeded, PlanningBudget, UNLIMITED
 from orienter_nodes.planning.recognition.builder import TreeBuilder
 from orienter_nodes.planning.recognition.optimal import (
     OPTIMAL_MAX_CLIQUE, OPTIMAL_MAX_STATES, OptimalPlanner)
@@ -20,7 +21,7 @@ from orienter_nodes.planning.recognition.twins import (
     CONSTANT_REASON, IndistinguishableGroup, PseudoTwinPair, leaf_reason, pseudo_twin_pairs,
     true_twin_groups)
 from orienter_nodes.planning.recognition.validate import (
-    MAX_FACES, MAX_PARTS, PLANNERS, PartsArg, check_positive, validate_request)
+    MAX_FACES, MAX_PARTS, MAX_TOTAL_FACES, PLANNERS, PartsArg, check_positive, validate_request)
 
 
 @dataclass
@@ -78,9 +79,11 @@ def plan_from_sensors(names: Sequence[str], sensors: Sequence[SensorFunction], *
                       max_clique: int = OPTIMAL_MAX_CLIQUE,
                       max_states: int = OPTIMAL_MAX_STATES,
                       twins: Sequence[IndistinguishableGroup] = (),
-                      report_pseudo_twins: bool = True) -> RecognitionPlan:
+                      report_pseudo_twins: bool = True,
+                      budget: PlanningBudget = UNLIMITED) -> RecognitionPlan:
     """Plan from sensor functions (e.g. step functions known only by their steps, as those of
-    Rao 1993, Sec. 2.2.6, Fig. 2.11)."""
+    Rao 1993, Sec. 2.2.6, Fig. 2.11), within ``budget`` (``BudgetExceeded`` or
+    ``PlanningCancelled`` when it runs out)."""
     if planner not in PLANNERS:
         raise InputError(f'unknown planner {planner!r}; choose one of {", ".join(PLANNERS)}')
     if not math.isfinite(tolerance) or tolerance < 0:
@@ -93,14 +96,23 @@ def plan_from_sensors(names: Sequence[str], sensors: Sequence[SensorFunction], *
     if len(set(names)) != len(names):
         raise InputError('duplicate part names; every part needs its own name')
     start = time.perf_counter()
-    graph = StableDiameterGraph(sensors, tolerance)
-    if planner == 'optimal':
-        policy = OptimalPlanner(graph, max_clique, max_states).policy
-    else:
-        policy = suboptimal_policy(graph)
-    tree = TreeBuilder(graph, names, policy, leaf_reason(graph, names, list(twins))).build()
-    groups = _groups_from_leaves(tree, list(twins))
-    pairs = pseudo_twin_pairs(graph, names) if report_pseudo_twins else []
+    graph = StableDiameterGraph(sensors, tolerance, budget)
+    try:
+        if planner == 'optimal':
+            policy = OptimalPlanner(graph, max_clique, max_states).policy
+        else:
+            policy = suboptimal_policy(graph)
+        tree = TreeBuilder(graph, names, policy, leaf_reason(graph, names, list(twins))).build()
+        groups = _groups_from_leaves(tree, list(twins))
+        pairs = pseudo_twin_pairs(graph, names) if report_pseudo_twins else []
+    except BudgetExceeded as exc:
+        raise BudgetExceeded(
+            f'{exc}: {len(names)} parts with {graph.n_vertices} stable orientations (modulo '
+            f'symmetry), {max(len(c) for c in graph.components)} of them with widths within '
+            f'the sensor tolerance of one another; give fewer or more distinct parts, a finer '
+            'sensor tolerance, or a larger budget') from None
+    finally:
+        graph.budget = UNLIMITED                      # the plan's graph outlives its budget
     return RecognitionPlan(list(names), tree, groups, pairs, graph, planner, float(tolerance),
                            time.perf_counter() - start)
 
@@ -110,7 +122,9 @@ def plan_recognition(parts: PartsArg | Mapping[str, object], *, tolerance: float
                      max_faces: int = MAX_FACES, max_clique: int = OPTIMAL_MAX_CLIQUE,
                      max_states: int = OPTIMAL_MAX_STATES,
                      report_pseudo_twins: bool = True, symmetry_tol: float = ANGLE_TOL,
-                     class_tol: float = 0.0, length_tol: float = 0.0) -> RecognitionPlan:
+                     class_tol: float = 0.0, length_tol: float = 0.0,
+                     max_total_faces: int = MAX_TOTAL_FACES, min_width: float = 0.0,
+                     budget: PlanningBudget = UNLIMITED) -> RecognitionPlan:
     """Plan how to recognise a part of a known set by its jaw widths (Rao 1993, Sec. 2.2).
 
     ``parts`` maps names to outlines (points in the part frame, any order; the hull is used), or is
@@ -133,21 +147,35 @@ def plan_recognition(parts: PartsArg | Mapping[str, object], *, tolerance: float
     ``symmetry_tol`` (rad) adds slack to the period detection (``SqueezeFunction``) and
     ``class_tol`` (rad) snaps stable orientations that close to one class
     (``SensorFunction.from_squeeze``), for callers without a length tolerance.
+
+    Bounded work: ``max_total_faces`` bounds the hull edges of all parts together (the planner's
+    work grows with it, ``bench/results/recognition.md``), and ``budget`` (a deadline and a
+    cancel hook, checked as the planner works) stops it with ``BudgetExceeded`` or
+    ``PlanningCancelled``.  ``min_width`` (m) refuses parts thinner than parallel jaws can hold
+    (``convex_hull``).
     """
     from orienter_nodes.planning.squeeze import SqueezeFunction
 
-    check_positive(max_parts=max_parts, max_faces=max_faces)
-    names, outlines = validate_request(parts, tolerance, planner, max_parts, max_faces)
+    check_positive(max_parts=max_parts, max_faces=max_faces, max_total_faces=max_total_faces)
+    names, outlines = validate_request(parts, tolerance, planner, max_parts, max_faces,
+                                       max_total_faces, min_width)
     if not (math.isfinite(length_tol) and length_tol >= 0.0):
         raise InputError(f'the length tolerance must be a finite length >= 0 (m), got '
                          f'{length_tol!r}')
     start = time.perf_counter()
-    sensors = [SensorFunction.from_squeeze(
-        SqueezeFunction(h, symmetry_tol=symmetry_tol, length_tol=length_tol), class_tol)
-        for h in outlines]
-    twins = true_twin_groups(names, outlines, length_tol)
+    sensors = []
+    try:
+        for h in outlines:
+            budget.check()
+            sensors.append(SensorFunction.from_squeeze(
+                SqueezeFunction(h, symmetry_tol=symmetry_tol, length_tol=length_tol), class_tol))
+        twins = true_twin_groups(names, outlines, length_tol, budget)
+    except BudgetExceeded as exc:
+        raise BudgetExceeded(f'{exc}: {len(names)} parts with {sum(len(h) for h in outlines)} '
+                             'hull faces in all; give fewer parts or a larger budget') from None
     plan = plan_from_sensors(names, sensors, tolerance=max(float(tolerance), 2.0 * length_tol),
                              planner=planner, max_clique=max_clique, max_states=max_states,
-                             twins=twins, report_pseudo_twins=report_pseudo_twins)
+                             twins=twins, report_pseudo_twins=report_pseudo_twins,
+                             budget=budget)
     plan.seconds = time.perf_counter() - start
     return plan

@@ -20,6 +20,7 @@ from typing import Sequence
 
 import numpy as np
 
+from orienter_nodes.planning.recognition.budget import PlanningBudget, UNLIMITED
 from orienter_nodes.planning.recognition.sensor import (
     HALF_TURN, WIDTH_REL_TOL, SensorFunction, distinct_breaks)
 
@@ -124,9 +125,15 @@ class ElementaryIntervals:
 
 
 class StableDiameterGraph:
-    """Vertices = stable classes of all parts; adjacency = equal width within eps (Theorem 8)."""
+    """Vertices = stable classes of all parts; adjacency = equal width within eps (Theorem 8).
 
-    def __init__(self, sensors: Sequence[SensorFunction], tolerance: float = 0.0) -> None:
+    ``budget`` is checked by the two operations every planner loop is made of (a scan of
+    elementary intervals, a width clustering), so a plan on this graph stops when it runs out.
+    """
+
+    def __init__(self, sensors: Sequence[SensorFunction], tolerance: float = 0.0,
+                 budget: PlanningBudget = UNLIMITED) -> None:
+        self.budget = budget
         self.sensors = tuple(sensors)
         part, cls = [], []
         for p, s in enumerate(self.sensors):
@@ -157,6 +164,7 @@ class StableDiameterGraph:
 
         Sorted by width; consecutive widths closer than the resolution share a group.
         """
+        self.budget.check()
         v = np.asarray(vertices, dtype=int)
         if v.size == 0:
             return []
@@ -177,6 +185,7 @@ class StableDiameterGraph:
 
     def elementary_intervals(self, vertices: Sequence[int]) -> ElementaryIntervals:
         """Merged scan of the break lists of ``vertices`` (Lemma 6: two; Lemma 9: a clique)."""
+        self.budget.check()
         vs = tuple(int(v) for v in vertices)
         brk = [self.sensors[self.part[v]].delta_breaks(int(self.cls[v])) for v in vs]
         allb = np.sort(np.concatenate(brk)) if brk else np.empty(0)
@@ -188,8 +197,11 @@ class StableDiameterGraph:
             lo = allb
             hi = np.append(allb[1:], allb[0] + HALF_TURN)
         mid = ((lo + hi) / 2) % HALF_TURN
-        outcome = np.stack([self.migrate(v, mid) for v in vs]) if vs else np.empty((0, lo.size))
-        return ElementaryIntervals(vs, lo, hi, outcome.astype(int))
+        outcome = np.empty((len(vs), lo.size), dtype=int)
+        for row, v in enumerate(vs):          # a large set's rows are most of a split's work
+            self.budget.check()
+            outcome[row] = self.migrate(v, mid)
+        return ElementaryIntervals(vs, lo, hi, outcome)
 
     def breaking_set(self, u: int, v: int) -> IntervalSet:
         """R((u, v)): rotations after which u and v read widths at least eps apart (Lemma 6)."""

@@ -27,6 +27,7 @@ import numpy as np
 from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.diameter import transition_orientations
 from orienter_nodes.geometry.tolerances import ANGLE_TOL, direction_tolerances, LENGTH_RTOL
+from orienter_nodes.planning.recognition.budget import PlanningBudget, UNLIMITED
 from orienter_nodes.planning.recognition.sensor import HALF_TURN
 from orienter_nodes.planning.recognition.stable_graph import IntervalSet, StableDiameterGraph
 
@@ -100,9 +101,11 @@ class IndistinguishableGroup:
 
 
 def true_twin_groups(names: Sequence[str], hulls: Sequence[np.ndarray],
-                     length_tol: float = 0.0) -> list[IndistinguishableGroup]:
+                     length_tol: float = 0.0, budget: PlanningBudget = UNLIMITED
+                     ) -> list[IndistinguishableGroup]:
     """Groups of parts with identical diameter functions (Theorem 4), found exactly from their
-    convex hulls (as ``validate_request`` returns them), known to ``length_tol`` (m)."""
+    convex hulls (as ``validate_request`` returns them), known to ``length_tol`` (m); ``budget``
+    is checked once per part."""
     data = [edge_data(h, length_tol) for h in hulls]
     root = list(range(len(names)))
     rot: dict[tuple[int, int], float] = {}
@@ -115,6 +118,7 @@ def true_twin_groups(names: Sequence[str], hulls: Sequence[np.ndarray],
 
     key = [round(d.perimeter, 6) for d in data]       # bucket: equal perimeter is necessary
     for i in range(len(names)):
+        budget.check()
         for j in range(i + 1, len(names)):
             if abs(data[i].perimeter - data[j].perimeter) > (
                     1e-6 * max(1.0, key[i]) + 2.0 * length_tol * len(hulls[i])):
@@ -211,19 +215,82 @@ class PseudoTwinPair:
 
 
 def pseudo_twin_pairs(graph: StableDiameterGraph, names: Sequence[str]) -> list[PseudoTwinPair]:
-    """Every witnessing pair (Lemma 6: R(e) = {}), with an R2 separation where one exists."""
+    """Every witnessing pair (Lemma 6: R(e) = {}), with an R2 separation where one exists.
+
+    Only pairs that ``unseparated_pairs`` cannot rule out get the exact R(e) scan, in the order
+    of the components and of their vertices.
+    """
     out = []
     for comp in graph.components:
-        for i, u in enumerate(comp):
-            for v in comp[i + 1:]:
-                if graph.part[u] == graph.part[v] or not graph.breaking_set(u, v).empty:
-                    continue
-                r2 = second_grasp_breaking_set(graph, u, v)
-                out.append(PseudoTwinPair(
-                    names[graph.part[u]], float(graph.orientation[u]),
-                    names[graph.part[v]], float(graph.orientation[v]),
-                    None if r2.empty else r2.example()))
+        for u, v in unseparated_pairs(graph, comp):
+            if not graph.breaking_set(u, v).empty:
+                continue
+            r2 = second_grasp_breaking_set(graph, u, v)
+            out.append(PseudoTwinPair(
+                names[graph.part[u]], float(graph.orientation[u]),
+                names[graph.part[v]], float(graph.orientation[v]),
+                None if r2.empty else r2.example()))
     return out
+
+
+PROBE_ROTATIONS = 64
+"""Gripper rotations at which ``unseparated_pairs`` compares every pair's readings."""
+PROBE_CLEARANCE = 1e3 * ANGLE_TOL
+"""A probe this close (rad) to a vertex's break does not count for it: breaks closer than
+ANGLE_TOL are merged in the exact scan, so a probe between them may not be what any of its
+elementary arcs reads."""
+PROBE_BLOCK = 1 << 22
+"""Pair-probe comparisons per block (bounds the memory of a large component)."""
+
+
+def unseparated_pairs(graph: StableDiameterGraph, vertices: Sequence[int]
+                      ) -> list[tuple[int, int]]:
+    """Pairs (u, v) of ``vertices`` (u first in their order) of different parts that no probe
+    rotation separates: a superset of the pairs with R((u, v)) empty.
+
+    A pseudo-twin pair reads widths within eps of each other after *every* rotation, so a single
+    rotation whose readings differ by eps or more proves R((u, v)) non-empty: it lies inside an
+    elementary arc of the pair (it is at least ``PROBE_CLEARANCE`` from both vertices' breaks),
+    where the exact scan reads the same widths.  The probes are ``PROBE_ROTATIONS`` rotations
+    spread over the half-turn, compared for all pairs at once (vectorised, in blocks), so the
+    quadratic number of pairs costs array work and only the few pairs left get the exact scan.
+    """
+    vs = np.asarray(vertices, dtype=int)
+    if vs.size < 2:
+        return []
+    probes = (np.arange(PROBE_ROTATIONS) + 1.0 / math.sqrt(5.0)) * (HALF_TURN / PROBE_ROTATIONS)
+    readings = np.empty((vs.size, probes.size))
+    usable = np.empty((vs.size, probes.size), dtype=bool)
+    for row, v in enumerate(vs.tolist()):
+        graph.budget.check()
+        readings[row] = graph.width[graph.migrate(v, probes)]
+        breaks = graph.sensors[graph.part[v]].delta_breaks(int(graph.cls[v]))
+        usable[row] = _clear_of(breaks, probes, PROBE_CLEARANCE)
+    parts = graph.part[vs]
+    block = max(1, PROBE_BLOCK // (vs.size * probes.size))
+    out: list[tuple[int, int]] = []
+    for lo in range(0, vs.size - 1, block):
+        graph.budget.check()
+        rows = slice(lo, min(lo + block, vs.size - 1))
+        apart = np.abs(readings[rows, None, :] - readings[None, :, :]) >= graph.resolution
+        separated = np.any(apart & usable[rows, None, :] & usable[None, :, :], axis=2)
+        index = np.arange(rows.start, rows.stop)[:, None]
+        keep = ~separated & (np.arange(vs.size)[None, :] > index) \
+            & (parts[rows, None] != parts[None, :])
+        for i, j in zip(*np.nonzero(keep)):
+            out.append((int(vs[rows.start + i]), int(vs[j])))
+    return out
+
+
+def _clear_of(breaks: np.ndarray, angles: np.ndarray, clearance: float) -> np.ndarray:
+    """Mask of ``angles`` (in [0, pi)) farther than ``clearance`` from every one of the sorted
+    ``breaks`` (in [0, pi)), the distance taken modulo pi."""
+    if breaks.size == 0:
+        return np.ones(angles.size, dtype=bool)
+    k = np.searchsorted(breaks, angles)
+    after = breaks[k % breaks.size] + np.where(k == breaks.size, HALF_TURN, 0.0)
+    before = breaks[k - 1] - np.where(k == 0, HALF_TURN, 0.0)
+    return np.minimum(after - angles, angles - before) > clearance
 
 
 def same_constant_sensor(graph: StableDiameterGraph, parts: Sequence[int]) -> bool:

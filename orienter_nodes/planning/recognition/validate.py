@@ -14,6 +14,12 @@ from orienter_nodes.geometry.hull import convex_hull
 MAX_PARTS = 50
 #: Default bound on the number of hull edges (faces) of one part.
 MAX_FACES = 64
+#: Default bound on the hull edges F of all parts of one request together.  A split of a set of
+#: q candidates scans q rows of q s elementary arcs (s breaks per candidate), so time and memory
+#: grow like F^2 s in the worst case (every stable width within the sensor tolerance of every
+#: other): 10 round 64-gons (640 faces) plan in about 2 s and 200 MB at most
+#: (bench/results/recognition.md).
+MAX_TOTAL_FACES = 640
 PLANNERS = ('suboptimal', 'optimal')
 
 PartsArg = Mapping[str, object] | Sequence[tuple[str, object]]
@@ -32,10 +38,12 @@ def _pairs(parts: PartsArg) -> list[tuple[object, object]]:
     return pairs
 
 
-def validate_outline(name: str, outline: object, max_faces: int) -> np.ndarray:
-    """The outline's convex hull, or InputError naming the part and what is wrong with it."""
+def validate_outline(name: str, outline: object, max_faces: int,
+                     min_width: float = 0.0) -> np.ndarray:
+    """The outline's convex hull, or InputError naming the part and what is wrong with it
+    (``min_width``: the thinnest part accepted, ``convex_hull``)."""
     try:
-        hull = convex_hull(outline)
+        hull = convex_hull(outline, min_width=min_width)
     except InputError as err:
         raise InputError(f'part {name!r}: {err}') from None
     if hull.shape[0] > max_faces:
@@ -45,8 +53,9 @@ def validate_outline(name: str, outline: object, max_faces: int) -> np.ndarray:
 
 
 def validate_request(parts: PartsArg, tolerance: float, planner: str, max_parts: int = MAX_PARTS,
-                     max_faces: int = MAX_FACES) -> tuple[list[str], list[np.ndarray]]:
-    """Check the whole request; return names and outlines in request order."""
+                     max_faces: int = MAX_FACES, max_total_faces: int = MAX_TOTAL_FACES,
+                     min_width: float = 0.0) -> tuple[list[str], list[np.ndarray]]:
+    """Check the whole request; return names and outlines (convex hulls) in request order."""
     pairs = _pairs(parts)
     if not pairs:
         raise InputError('the part set is empty; give at least one part to recognise')
@@ -69,7 +78,12 @@ def validate_request(parts: PartsArg, tolerance: float, planner: str, max_parts:
     if dupes:
         raise InputError('duplicate part names: ' + ', '.join(sorted(set(dupes)))
                          + '; every part needs its own name')
-    outlines = [validate_outline(n, o, max_faces) for n, o in pairs]
+    outlines = [validate_outline(n, o, max_faces, min_width) for n, o in pairs]
+    total = sum(len(h) for h in outlines)
+    if total > max_total_faces:
+        raise InputError(f'the {len(outlines)} parts have {total} convex-hull faces in all; the '
+                         f'limit is max_total_faces={max_total_faces} (the planning work grows '
+                         'with it): give fewer parts or simpler outlines')
     return names, outlines
 
 
