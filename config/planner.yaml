@@ -1,12 +1,16 @@
 # Parameters of the planner node (orienter_nodes.nodes.planner_node).
 planner:
   ros__parameters:
+    # part limits of every plan service (orienter_nodes.nodes.common.PART_LIMITS)
+    min_part_width: 0.001          # m, thinnest part planned (as the gripper's min_part_width)
+    max_coordinate: 100.0          # m, largest |x| or |y| of an outline point, pose or centre
     max_outline_points: 100000     # points accepted in one request's outline
     max_hull_vertices: 1024        # convex-hull vertices the orienting planner accepts
     max_angular_tolerance: 0.5     # rad, largest angular_tolerance a request may ask for
     length_tolerance: 0.000001     # m; outline precision: parallel/equal within it are one
     symmetry_tolerance: 0.00001    # rad; extra slack when symmetric steps are compared
     plan_cache_size: 256           # plans kept for parts asked for again; 0 disables
+    plan_cache_bytes: 4000000      # bytes the kept plans may take (digest keys); 0 disables
     # plan_registration_mark (orienter_nodes.nodes.registration_service)
     registration_max_poses: 16               # poses k a mark is placed for (O(k^6) candidates)
     registration_max_vertices: 200           # outline vertices accepted
@@ -22,3 +26,5 @@ planner:
     recognition_symmetry_tolerance: 0.00001  # rad; outlines arrive as float32: keep > ~1e-6
     recognition_optimal_max_clique: 12       # optimal planner: largest equal-width set (2^q)
     recognition_optimal_max_states: 20000    # optimal planner: candidate sets it may solve
+    recognition_max_total_faces: 640         # hull edges of all parts together (work, memory)
+    recognition_budget: 5.0                  # s a plan may take, then refused with the reason

@@ -8,7 +8,7 @@ from orienter_interfaces.srv import PlanOrientation
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry import shapes
 from orienter_nodes.nodes import orientation_service
-from orienter_nodes.nodes.common import Param
+from orienter_nodes.nodes.common import Param, PART_LIMITS
 from orienter_nodes.nodes.conversions import part_msg, polygon_msg, polygon_to_array
 
 
@@ -43,7 +43,7 @@ class _SilentNode:
 
 
 def _orientation_handler(cache_size):
-    params = {p.name: p.default for p in orientation_service.PARAMS}
+    params = {p.name: p.default for p in orientation_service.PARAMS + PART_LIMITS}
     params['plan_cache_size'] = cache_size
     return orientation_service._OrientationHandler(_SilentNode(), params)
 
@@ -59,12 +59,12 @@ def test_plan_cache_answers_a_repeated_part_and_stores_no_refusal():
                for p in (rect, tri, rect)]
     assert [a.success for a in answers] == [True] * 3
     assert list(answers[2].gripper_angles) == list(answers[0].gripper_angles)
-    info = handler.cached_plan.cache_info()
+    info = handler.plan_cache.cache_info()
     assert (info.hits, info.misses, info.currsize) == (1, 2, 2)
     refused = handler.handle(_plan_request([(0, 0), (1, 1), (2, 2)]),
                              PlanOrientation.Response())
     assert not refused.success and 'one line' in refused.message
-    assert handler.cached_plan.cache_info().currsize == 2       # the refusal is not stored
+    assert handler.plan_cache.cache_info().currsize == 2       # the refusal is not stored
 
 
 def test_plan_cache_of_size_zero_plans_every_time():
@@ -72,7 +72,7 @@ def test_plan_cache_of_size_zero_plans_every_time():
     for _ in range(2):
         assert handler.handle(_plan_request(shapes.rectangle(0.04, 0.02)),
                               PlanOrientation.Response()).success
-    info = handler.cached_plan.cache_info()
+    info = handler.plan_cache.cache_info()
     assert (info.hits, info.misses, info.currsize) == (0, 2, 0)
 
 

@@ -15,6 +15,7 @@ import sys
 import traceback
 from typing import Any, Callable, Iterable
 
+import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 import rclpy
 import rclpy.executors
@@ -22,6 +23,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import wrap_float
 
 
 @dataclass(frozen=True)
@@ -58,17 +60,23 @@ def declare_parameters(node: Node, params: Iterable[Param]) -> dict[str, Any]:
 
 
 class ServiceHandler:
-    """Base of a service module's handler: the node (for logging) and its parameter values.
+    """Base of a service module's handler: the node (for logging), its parameter values and,
+    once created, its ``service``.
 
-    Subclasses implement ``handle(self, request, response)``, decorated with ``@guarded(fail)``.
+    Subclasses implement ``handle(self, request, response)``, decorated with ``@guarded(fail)``,
+    and ``close()`` when they hold something to release when the node goes.
     """
 
     def __init__(self, node: Node, params: dict[str, Any]) -> None:
         self.node = node
         self.params = params
+        self.service = None
 
     def get_logger(self):
         return self.node.get_logger()
+
+    def close(self) -> None:
+        """Release what the handler holds (nothing here)."""
 
 
 def guarded(fill_failure: Callable[[Any, str], Any]):
@@ -108,6 +116,44 @@ def check_finite(value: float, name: str, low: float = -math.inf, high: float = 
     if not low <= value <= high:
         raise InputError(f'{name} must lie in [{low:g}, {high:g}], got {value:g}')
     return value
+
+
+MAX_ANGLE = 1e6
+"""Largest |angle| (rad) a request may give.  An angle is used modulo 2 pi, and a float64 near
+1e6 is spaced 1.2e-10 rad apart, about the core's ANGLE_TOL (1e-9 rad); far beyond, the angle
+has no meaningful value modulo 2 pi (1e30 rad is spaced 1.4e14 rad apart)."""
+
+
+def check_angle(value: float, name: str) -> float:
+    """An angle (rad) of a request, within ``MAX_ANGLE`` and wrapped into [0, 2 pi)."""
+    return wrap_float(check_finite(value, f'{name} (rad)', -MAX_ANGLE, MAX_ANGLE))
+
+
+PART_LIMITS = (
+    Param('min_part_width', 1e-3,
+          'Thinnest part (m) a plan is made for: the minimum width of its convex hull (the '
+          'minimum of its diameter function), what parallel jaws can still hold. The same '
+          "default as the gripper's min_part_width (config/gripper.yaml).", 0.0, 0.1),
+    Param('max_coordinate', 100.0,
+          'Largest |x| or |y| (m) of an outline point, pose or gripper centre in a plan '
+          "request: the workspace, far beyond any cell's reach; there float32 outlines "
+          '(geometry_msgs/Point32) still resolve 8 um.', 1e-3, 1e6),
+)
+"""Bounds every plan service applies to the parts and poses it is given (planner_node declares
+them once for all its services; the recognition parameters include them)."""
+
+
+def check_coordinates(points: np.ndarray, what: str, bound: float) -> None:
+    """InputError naming the first finite coordinate of ``points`` ((n, 2), m) beyond
+    ``bound`` (the ``max_coordinate`` parameter); non-finite values are left to the core."""
+    with np.errstate(invalid='ignore'):
+        beyond = np.flatnonzero(np.any(np.abs(points) > bound, axis=1)
+                                & np.all(np.isfinite(points), axis=1))
+    if len(beyond):
+        i = int(beyond[0])
+        raise InputError(f'point {i} of the {what}, ({points[i, 0]:.6g}, {points[i, 1]:.6g}) m, '
+                         f'lies outside the workspace: every coordinate must be within '
+                         f'{bound:g} m of the origin (parameter max_coordinate)')
 
 
 def parse_node_args(argv, prog: str, doc: str | None, params: Iterable[Param] = ()):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Iterable, Sequence
+from typing import Callable, Iterable, Sequence
 
 from geometry_msgs.msg import Point32, Polygon, Pose2D
 import numpy as np
@@ -12,10 +12,10 @@ from orienter_interfaces.msg import (
 from orienter_interfaces.srv import PlanRecognition
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.nodes.common import check_finite
+from orienter_nodes.nodes.common import check_coordinates, check_finite
 from orienter_nodes.nodes.recognition_params import PREFIX
 from orienter_nodes.planning.recognition import (
-    plan_recognition, RecognitionPlan, RecognitionTree)
+    plan_recognition, PlanningBudget, RecognitionPlan, RecognitionTree)
 from orienter_nodes.swarm.controller import Move
 
 # --- outlines and parts ---
@@ -103,10 +103,12 @@ def outline_width_resolution(outlines: Sequence[np.ndarray]) -> float:
     return FLOAT32_WIDTH_RTOL * largest
 
 
-def recognition_plan_from_msgs(parts: Sequence, sensor_tolerance: float, planner: str,
-                               params) -> RecognitionPlan:
-    """Validate a request's fields against the ``recognition_*`` parameter values ``params``
-    and plan with the core (Rao 1993, Sec. 2.2).
+def recognition_arguments(parts: Sequence, sensor_tolerance: float, planner: str, params,
+                          cancelled: Callable[[], bool] | None = None) -> dict:
+    """The keyword arguments of ``plan_recognition`` for a request, its fields validated
+    against the ``recognition_*`` parameter values ``params`` (and the part limits,
+    ``common.PART_LIMITS``), with a ``PlanningBudget`` of ``recognition_budget`` seconds from
+    now that also stops when ``cancelled()`` turns true.
 
     Two allowances for outlines that travelled as float32 (``geometry_msgs/Point32``): symmetry
     periods and stable-orientation classes are read with ``recognition_symmetry_tolerance`` (an
@@ -118,14 +120,28 @@ def recognition_plan_from_msgs(parts: Sequence, sensor_tolerance: float, planner
     tolerance = check_finite(sensor_tolerance, 'sensor_tolerance (m)', 0.0,
                              params[PREFIX + 'max_sensor_tolerance'])
     named = parts_from_msgs(parts, params)
+    for name, outline in named:
+        check_coordinates(outline, f"outline of part '{name}'", params['max_coordinate'])
     symmetry_tol = params[PREFIX + 'symmetry_tolerance']
-    return plan_recognition(
-        named, tolerance=max(tolerance, outline_width_resolution([o for _, o in named])),
+    return dict(
+        parts=named, tolerance=max(tolerance, outline_width_resolution([o for _, o in named])),
         planner=planner or PlanRecognition.Request.PLANNER_SUBOPTIMAL,
         max_parts=params[PREFIX + 'max_parts'], max_faces=params[PREFIX + 'max_faces'],
+        max_total_faces=params[PREFIX + 'max_total_faces'],
         max_clique=params[PREFIX + 'optimal_max_clique'],
         max_states=params[PREFIX + 'optimal_max_states'],
-        symmetry_tol=symmetry_tol, class_tol=symmetry_tol)
+        symmetry_tol=symmetry_tol, class_tol=symmetry_tol,
+        min_width=params['min_part_width'],
+        budget=PlanningBudget(params[PREFIX + 'budget'], cancelled, PREFIX + 'budget'))
+
+
+def recognition_plan_from_msgs(parts: Sequence, sensor_tolerance: float, planner: str,
+                               params, cancelled: Callable[[], bool] | None = None
+                               ) -> RecognitionPlan:
+    """Validate a request's fields (``recognition_arguments``) and plan with the core, in this
+    thread (Rao 1993, Sec. 2.2); ``cancelled()`` true stops the planning (an ``InputError``)."""
+    return plan_recognition(**recognition_arguments(parts, sensor_tolerance, planner, params,
+                                                    cancelled))
 
 
 def tree_to_msgs(tree: RecognitionTree) -> list[RecognitionNode]:

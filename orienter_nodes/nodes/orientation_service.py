@@ -6,21 +6,27 @@ pipeline otherwise, and for every request it must refuse with a reason).
 
 The outline arrives as float32 (``geometry_msgs/Point32``) and is planned within the
 ``length_tolerance`` (m), raised where needed to cover that rounding (docs/conventions.md,
-'Tolerances'), so a part gets the same plan at any pose.
+'Tolerances'), so a part gets the same plan at any pose.  Parts thinner than ``min_part_width``
+and points beyond ``max_coordinate`` (the planner's part limits, ``common.PART_LIMITS``) are
+refused.  Plans are kept for parts asked for again (``plan_cache``, bounded by
+``plan_cache_size`` entries and ``plan_cache_bytes``).
 """
 
 from __future__ import annotations
 
 from array import array
-import functools
 import math
 
+import numpy as np
 from orienter_interfaces.srv import PlanOrientation
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL, FLOAT32_RTOL
-from orienter_nodes.nodes.common import check_finite, fail, guarded, Param, ServiceHandler
+from orienter_nodes.nodes.common import (
+    check_coordinates, check_finite, fail, guarded, Param, ServiceHandler)
 from orienter_nodes.nodes.conversions import polygon_coordinates
+from orienter_nodes.nodes.plan_cache import digest, PlanCache
 from orienter_nodes.nodes.qos import SERVICE_QOS
 from orienter_nodes.planning.fast_plan import plan_outline
 
@@ -42,31 +48,47 @@ PARAMS = (
     Param('plan_cache_size', 256,
           'Plans kept for parts asked for again (same outline, same tolerance); a feeding cell '
           'sees the same part types over and over. 0 disables the cache.', 0, 100_000),
+    Param('plan_cache_bytes', 4_000_000,
+          'Bytes the kept plans may take in all (keys are 16-byte digests of the outline, so an '
+          'entry is a plan: about 1-3 kB); the least recently used go first. 0 disables the '
+          'cache.', 0, 1_000_000_000),
 )
 
 SUPPORTED_ACTIONS = (PlanOrientation.Request.ACTION_SQUEEZE,)
 
 
 def register(node, params):
-    """Create the service on ``node`` (``SERVICE_QOS``: no request lost under load); returns it."""
+    """Create the service on ``node`` (``SERVICE_QOS``: no request lost under load; its own
+    callback group, so a long plan of another service never delays it); returns the handler,
+    whose ``service`` it is."""
     handler = _OrientationHandler(node, params)
-    return node.create_service(PlanOrientation, 'plan_orientation', handler.handle,
-                               qos_profile=SERVICE_QOS)
+    handler.service = node.create_service(
+        PlanOrientation, 'plan_orientation', handler.handle, qos_profile=SERVICE_QOS,
+        callback_group=MutuallyExclusiveCallbackGroup())
+    return handler
 
 
 class _OrientationHandler(ServiceHandler):
     def __init__(self, node, params) -> None:
         super().__init__(node, params)
-        # A refusal is not cached: lru_cache stores nothing when the call raises.
-        self.cached_plan = functools.lru_cache(params['plan_cache_size'])(self._plan)
+        self.plan_cache = PlanCache(params['plan_cache_size'], params['plan_cache_bytes'])
 
-    def _plan(self, xs: tuple, ys: tuple, tol: float):
-        return plan_outline(xs, ys, angle_tolerance=tol,
-                            symmetry_tol=self.params['symmetry_tolerance'],
-                            length_tol=self.params['length_tolerance'],
-                            coordinate_rtol=FLOAT32_RTOL,
-                            max_points=self.params['max_outline_points'],
-                            max_vertices=self.params['max_hull_vertices'])
+    def _plan(self, xs: list, ys: list, coordinates: np.ndarray, tol: float):
+        """(plan, hull vertices) of the outline ``xs``, ``ys`` (``coordinates``: the same as an
+        array), from the cache when the same outline and tolerance were planned before; a
+        refusal raises and is not stored."""
+        key = digest(coordinates, tol)
+        answer = self.plan_cache.get(key)
+        if answer is None:
+            answer = plan_outline(xs, ys, angle_tolerance=tol,
+                                  symmetry_tol=self.params['symmetry_tolerance'],
+                                  length_tol=self.params['length_tolerance'],
+                                  coordinate_rtol=FLOAT32_RTOL,
+                                  max_points=self.params['max_outline_points'],
+                                  max_vertices=self.params['max_hull_vertices'],
+                                  min_width=self.params['min_part_width'])
+            self.plan_cache.put(key, answer)
+        return answer
 
     @guarded(fail)
     def handle(self, request, response):
@@ -78,10 +100,12 @@ class _OrientationHandler(ServiceHandler):
                              + ', '.join(repr(a) for a in SUPPORTED_ACTIONS))
         tol = check_finite(request.angular_tolerance, 'angular_tolerance',
                            0.0, self.params['max_angular_tolerance'])
-        xs, ys = polygon_coordinates(request.part.outline,
-                                     f"outline of part '{request.part.name}'",
+        what = f"outline of part '{request.part.name}'"
+        xs, ys = polygon_coordinates(request.part.outline, what,
                                      self.params['max_outline_points'])
-        plan, hull_vertices = self.cached_plan(tuple(xs), tuple(ys), tol)
+        coordinates = np.array((xs, ys), dtype=np.float64)
+        check_coordinates(coordinates.T, what, self.params['max_coordinate'])
+        plan, hull_vertices = self._plan(xs, ys, coordinates, tol)
         # The plan's fields are already Python floats (OrientationPlan); array('d') is what the
         # message stores, so the setters take it as it is.
         response.success = True

@@ -1,17 +1,18 @@
 """The ``recognition_*`` parameters: limits of every recognition plan made for a request.
 
 The planner's ``plan_recognition`` service and the ``recognizer`` node declare the same set, so
-both plan with the same limits (config/planner.yaml, config/recognizer.yaml).
+both plan with the same limits (config/planner.yaml, config/recognizer.yaml): size bounds, the
+time budget, and the part limits every plan service shares (``common.PART_LIMITS``).
 """
 
 from __future__ import annotations
 
-from orienter_nodes.nodes.common import Param
+from orienter_nodes.nodes.common import Param, PART_LIMITS
 from orienter_nodes.planning.recognition.optimal import OPTIMAL_MAX_CLIQUE, OPTIMAL_MAX_STATES
-from orienter_nodes.planning.recognition.validate import MAX_FACES, MAX_PARTS
+from orienter_nodes.planning.recognition.validate import MAX_FACES, MAX_PARTS, MAX_TOTAL_FACES
 
 PREFIX = 'recognition_'
-PARAMS = (
+RECOGNITION_PARAMS = (
     Param(PREFIX + 'max_parts', MAX_PARTS,
           'Largest number of candidate parts accepted in one recognition request.', 1, 10_000),
     Param(PREFIX + 'max_faces', MAX_FACES,
@@ -31,4 +32,16 @@ PARAMS = (
     Param(PREFIX + 'optimal_max_states', OPTIMAL_MAX_STATES,
           'Optimal planner size limit: most candidate sets it may solve (memo size).',
           1, 10_000_000),
+    Param(PREFIX + 'max_total_faces', MAX_TOTAL_FACES,
+          'Largest number of convex-hull edges of all candidate parts together (parts x '
+          'faces): the planning work and memory grow with it (bench/results/recognition.md).',
+          3, 1_000_000),
+    Param(PREFIX + 'budget', 5.0,
+          'Seconds one recognition plan may take; a plan not finished by then is refused with '
+          'the reason (and the planning process stopped).', 0.01, 3600.0),
 )
+"""The ``recognition_*`` parameters."""
+
+PARAMS = RECOGNITION_PARAMS + PART_LIMITS
+"""Everything a recognition plan for a request is bounded by: the ``recognition_*`` parameters
+and the part limits every plan service shares (``min_part_width``, ``max_coordinate``)."""

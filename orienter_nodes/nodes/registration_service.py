@@ -5,6 +5,11 @@ The poses come from the request, or from one two-axis grasp
 ``planning.registration.place_registration_mark`` (Rao 1993, Sec. 3.6, Eqs. 3.2-3.3), exact for
 polygons and for rods (two-point outlines), with the centre kept ``mark_radius`` from the
 outline's edge.
+
+Every number is bounded where it enters: outline points, pose positions and the gripper centre
+within ``max_coordinate`` (m), angles within ``common.MAX_ANGLE`` (rad; the grasp's angles are
+then wrapped into [0, 2 pi)), sensor accuracy and mark radius by their parameters, and a polygon
+thinner than ``min_part_width`` is refused.
 """
 
 from __future__ import annotations
@@ -12,12 +17,17 @@ from __future__ import annotations
 import math
 
 from geometry_msgs.msg import Point
+import numpy as np
 from orienter_interfaces.srv import PlanRegistrationMark
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.nodes.common import check_finite, fail, guarded, Param, ServiceHandler
+from orienter_nodes.nodes.common import (
+    check_angle, check_coordinates, check_finite, fail, guarded, MAX_ANGLE, Param,
+    ServiceHandler)
 from orienter_nodes.nodes.conversions import polygon_to_array, pose_msgs, poses_from_msgs
-from orienter_nodes.planning.registration import place_registration_mark
+from orienter_nodes.nodes.qos import SERVICE_QOS
+from orienter_nodes.planning.registration import place_registration_mark, validate_outline
 from orienter_nodes.planning.two_axis import two_axis_poses
 
 PARAMS = (
@@ -37,9 +47,25 @@ PARAMS = (
 
 
 def register(node, params):
-    """Create the service on ``node``; returns it."""
+    """Create the service on ``node`` (its own callback group, ``SERVICE_QOS``); returns the
+    handler, whose ``service`` it is."""
     handler = _RegistrationHandler(node, params)
-    return node.create_service(PlanRegistrationMark, 'plan_registration_mark', handler.handle)
+    handler.service = node.create_service(
+        PlanRegistrationMark, 'plan_registration_mark', handler.handle,
+        qos_profile=SERVICE_QOS, callback_group=MutuallyExclusiveCallbackGroup())
+    return handler
+
+
+def check_poses(poses: np.ndarray, bound: float) -> np.ndarray:
+    """Poses (k, 3) whose positions lie within ``bound`` m (``max_coordinate``) and whose
+    angles within ``MAX_ANGLE`` rad, else InputError naming the first that does not."""
+    check_coordinates(poses[:, :2], 'poses', bound)
+    beyond = np.flatnonzero(np.abs(poses[:, 2]) > MAX_ANGLE)
+    if len(beyond):
+        raise InputError(f'poses[{int(beyond[0])}] has theta {poses[beyond[0], 2]:g} rad; an '
+                         f'angle must lie within {MAX_ANGLE:g} rad (beyond, it has no meaningful '
+                         'value modulo 2 pi)')
+    return poses
 
 
 class _RegistrationHandler(ServiceHandler):
@@ -47,25 +73,32 @@ class _RegistrationHandler(ServiceHandler):
     def handle(self, request, response):
         p = self.params
         name = request.part.name
-        outline = polygon_to_array(request.part.outline, f"outline of part '{name}'",
-                                   p['registration_max_vertices'], 'registration_max_vertices')
+        what = f"outline of part '{name}'"
+        outline = polygon_to_array(request.part.outline, what, p['registration_max_vertices'],
+                                   'registration_max_vertices')
+        check_coordinates(outline, what, p['max_coordinate'])
         accuracy = check_finite(request.sensor_accuracy, 'sensor_accuracy', 0.0,
                                 p['registration_max_sensor_accuracy'])
         radius = check_finite(request.mark_radius, 'mark_radius', 0.0,
                               p['registration_max_mark_radius'])
         fractions: list[float] = []
         if request.poses:
-            poses = poses_from_msgs(request.poses, p['registration_max_poses'],
-                                    'registration_max_poses')
+            poses = check_poses(poses_from_msgs(request.poses, p['registration_max_poses'],
+                                                'registration_max_poses'), p['max_coordinate'])
             source = f'{len(poses)} given poses'
         else:
-            beta = check_finite(request.gripper_angle, 'gripper_angle')
-            alpha = check_finite(request.axis_angle, 'axis_angle')
-            centre = (check_finite(request.gripper_centre.x, 'gripper_centre.x'),
-                      check_finite(request.gripper_centre.y, 'gripper_centre.y'))
+            beta = check_angle(request.gripper_angle, 'gripper_angle')
+            alpha = check_angle(request.axis_angle, 'axis_angle')
+            reach = p['max_coordinate']
+            centre = (check_finite(request.gripper_centre.x, 'gripper_centre.x (m)', -reach,
+                                   reach),
+                      check_finite(request.gripper_centre.y, 'gripper_centre.y (m)', -reach,
+                                   reach))
             if len(outline) < 3:
                 raise InputError(f"the outline of part '{name}' has {len(outline)} points; a "
                                  'two-axis grasp needs a polygon of at least 3 (or give poses)')
+            validate_outline(outline, max_vertices=p['registration_max_vertices'],
+                             min_width=p['min_part_width'])
             grasp = two_axis_poses(outline, beta, alpha, centre=centre)
             poses = grasp.pose_array()
             if len(poses) > p['registration_max_poses']:
@@ -81,7 +114,8 @@ class _RegistrationHandler(ServiceHandler):
         placement = place_registration_mark(
             outline, poses, sensor_accuracy=accuracy, max_poses=p['registration_max_poses'],
             max_vertices=p['registration_max_vertices'],
-            region_resolution=p['registration_region_resolution'], inset=radius)
+            region_resolution=p['registration_region_resolution'], inset=radius,
+            min_width=p['min_part_width'])
         response.success = True
         response.mark = Point(x=placement.point[0], y=placement.point[1], z=0.0)
         response.min_separation = float(placement.min_separation)

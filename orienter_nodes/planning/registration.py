@@ -64,7 +64,7 @@ from typing import Sequence
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.hull import polygon_area
+from orienter_nodes.geometry.hull import convex_hull, polygon_area
 from orienter_nodes.geometry.tolerances import LENGTH_RTOL
 from orienter_nodes.planning.mark_placement import (
     AdmissibleRegion, DEFAULT_REGION_RESOLUTION, distance_functions, evaluate_functions,
@@ -95,8 +95,13 @@ def _segments_cross(p1, p2, q1, q2) -> np.ndarray:
             & (orient(q1, q2, p1) * orient(q1, q2, p2) < 0))
 
 
-def validate_outline(outline, *, max_vertices: int = MAX_VERTICES) -> np.ndarray:
-    """Check a part outline (simple polygon, any winding) and return it as a CCW (n, 2) array."""
+def validate_outline(outline, *, max_vertices: int = MAX_VERTICES,
+                     min_width: float = 0.0) -> np.ndarray:
+    """Check a part outline (simple polygon, any winding) and return it as a CCW (n, 2) array.
+
+    ``min_width`` refuses a part whose convex hull is thinner than it (``convex_hull``): the
+    jaws of the grasp that poses the part could not hold it.
+    """
     pts = finite_rows(outline, 2, 'the outline must be a list of (x, y) points',
                       'the outline contains a NaN or infinite coordinate')
     if len(pts) > max_vertices:
@@ -118,6 +123,8 @@ def validate_outline(outline, *, max_vertices: int = MAX_VERTICES) -> np.ndarray
     area = polygon_area(pts)
     if abs(area) <= LENGTH_RTOL * scale * scale:
         raise InputError('the outline encloses no area (its points are collinear)')
+    if min_width > 0.0:
+        convex_hull(pts, max_points=len(pts), max_vertices=len(pts), min_width=min_width)
     return pts if area > 0 else pts[::-1].copy()
 
 
@@ -394,7 +401,7 @@ def diagram_vertices(poses) -> tuple[np.ndarray, np.ndarray]:
 def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
                             max_poses: int = MAX_POSES, max_vertices: int = MAX_VERTICES,
                             region_resolution: int = DEFAULT_REGION_RESOLUTION,
-                            inset: float = 0.0) -> MarkPlacement:
+                            inset: float = 0.0, min_width: float = 0.0) -> MarkPlacement:
     """Optimal registration mark on a part for k poses (Rao 1993, Sec. 3.6, Eqs. 3.2-3.3, Thm 20).
 
     ``outline`` is the part in its own frame: a simple polygon (convex or not, any winding), or
@@ -405,7 +412,8 @@ def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
 
     ``inset`` (same unit, >= 0; the printed mark's radius) keeps the mark's centre at least
     that far from the outline's boundary (module docstring: exact over the eroded polygon); a
-    rod is shortened by ``inset`` at both ends.  A part too small for the inset is refused.
+    rod is shortened by ``inset`` at both ends.  A part too small for the inset is refused, and
+    so is a polygon thinner than ``min_width`` (``validate_outline``; a rod has no width).
     """
     if not (isinstance(inset, (int, float)) and math.isfinite(inset) and inset >= 0):
         raise InputError(f'the inset (mark radius) must be a finite distance >= 0; got '
@@ -424,7 +432,7 @@ def place_registration_mark(outline, poses, *, sensor_accuracy: float = 0.0,
             pts = np.stack([pts[0] + inset * axis, pts[1] - inset * axis])
         return place_rod_mark_between(pts[0], pts[1], poses, sensor_accuracy=sensor_accuracy,
                                       max_poses=max_poses)
-    vertices = validate_outline(outline, max_vertices=max_vertices)
+    vertices = validate_outline(outline, max_vertices=max_vertices, min_width=min_width)
     lo, hi = vertices.min(axis=0), vertices.max(axis=0)
     origin, scale = 0.5 * (lo + hi), float((hi - lo).max())
     poses = validate_poses(poses, max_poses=max_poses, scale=scale)
