@@ -104,8 +104,9 @@ def measure(sizes=(8, 32, 128), calls=300, domain_id=None, progress=print, seed=
     def body(node):
         from orienter_interfaces.srv import PlanOrientation
         from std_srvs.srv import Trigger
-        plan = node.create_client(PlanOrientation, '/plan_orientation')
-        ping = node.create_client(Trigger, '/planner/ping')
+        from orienter_nodes.orchestrator.ros_client import service_client
+        plan = service_client(node, PlanOrientation, '/plan_orientation')
+        ping = service_client(node, Trigger, '/planner/ping')
         rng = np.random.default_rng(1)
         cases = {TRIVIAL: (ping, lambda i: Trigger.Request())}
         for n in sizes:
@@ -125,13 +126,15 @@ def measure_message_floor(n=32, calls=300, domain_id=None, progress=print, seed=
     def body(node):
         from orienter_interfaces.srv import PlanOrientation
         from std_srvs.srv import Trigger
+        from orienter_nodes.orchestrator.ros_client import service_client
         fresh = _random_requests(n, calls + WARMUP, np.random.default_rng(2))
         cases = {
-            TRIVIAL: (node.create_client(Trigger, '/planner/ping'), lambda i: Trigger.Request()),
+            TRIVIAL: (service_client(node, Trigger, '/planner/ping'), lambda i: Trigger.Request()),
             f'PlanOrientation {n}-gon, handler does nothing': (
-                node.create_client(PlanOrientation, '/null_plan_orientation'), fresh.__getitem__),
+                service_client(node, PlanOrientation, '/null_plan_orientation'),
+                fresh.__getitem__),
             plan_label(n, 'new part'): (
-                node.create_client(PlanOrientation, '/plan_orientation'), fresh.__getitem__),
+                service_client(node, PlanOrientation, '/plan_orientation'), fresh.__getitem__),
         }
         return time_rounds(node, cases, calls, seed, progress)
     return _with_server(('planner', 'bench.message_floor_server', 'config/planner.yaml'),

@@ -24,12 +24,14 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 
 from orienter_nodes.nodes.common import spin_node  # noqa: E402
 from orienter_nodes.nodes.planner_node import PlannerNode  # noqa: E402
+from orienter_nodes.nodes.qos import SERVICE_QOS  # noqa: E402
 
 
 class MessageFloorNode(PlannerNode):
     def __init__(self) -> None:
         super().__init__()
-        self.create_service(PlanOrientation, 'null_plan_orientation', self._null_plan)
+        self.create_service(PlanOrientation, 'null_plan_orientation', self._null_plan,
+                            qos_profile=SERVICE_QOS)
 
     @staticmethod
     def _null_plan(request, response):

@@ -91,7 +91,7 @@ def ros_camera_rows(frames, seconds, seed):
     from sensor_msgs.msg import Image
     from orienter_nodes.nodes import qos
     from orienter_nodes.nodes.conversions import part_msg
-    from orienter_nodes.orchestrator.ros_client import call_service
+    from orienter_nodes.orchestrator.ros_client import call_service, service_client
     from orienter_nodes.orchestrator.supervisor import Cell, NodeSpec, wait_until_ready
 
     root = Path(__file__).resolve().parents[1]
@@ -114,8 +114,8 @@ def ros_camera_rows(frames, seconds, seed):
                 cell.start(spec)
                 wait_until_ready(node, cell, [spec], 30.0, progress=lambda m: None)
                 shape_pub.publish(part_msg('bench', part))
-                set_mark = node.create_client(SetRegistrationMark, '/camera/set_mark')
-                capture = node.create_client(CapturePose, '/camera/capture')
+                set_mark = service_client(node, SetRegistrationMark, '/camera/set_mark')
+                capture = service_client(node, CapturePose, '/camera/capture')
                 call_service(node, set_mark, SetRegistrationMark.Request(
                     mark=Point(x=mark[0], y=mark[1]),
                     poses=[Pose2D(x=x, y=y, theta=t) for x, y, t in poses]))

@@ -93,8 +93,9 @@ class CameraNode(Node):
         self.estimate_pub = self.create_publisher(PoseEstimate, 'camera/pose_estimate',
                                                   qos.CAMERA_OUTPUT)
         self.set_mark_srv = self.create_service(SetRegistrationMark, 'camera/set_mark',
-                                                self._on_set_mark)
-        self.capture_srv = self.create_service(CapturePose, 'camera/capture', self._on_capture)
+                                                self._on_set_mark, qos_profile=qos.SERVICE_QOS)
+        self.capture_srv = self.create_service(CapturePose, 'camera/capture', self._on_capture,
+                                               qos_profile=qos.SERVICE_QOS)
         if p['rate'] > 0:
             self.timer = self.create_timer(1.0 / p['rate'], self._on_timer)
         self.get_logger().info(

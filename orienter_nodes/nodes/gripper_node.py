@@ -182,9 +182,10 @@ class GripperNode(Node):
         self.pose_pub = self.create_publisher(Pose2D, 'gripper/part_pose', qos.PART_POSE)
         self.shape_pub = self.create_publisher(PartShape, 'gripper/part_shape', qos.PART_SHAPE)
         self.place_srv = self.create_service(PlacePart, 'gripper/place_part', self._on_place,
-                                             callback_group=self.group)
+                                             callback_group=self.group, qos_profile=qos.SERVICE_QOS)
         self.two_axis_srv = self.create_service(GraspTwoAxis, 'gripper/grasp_two_axis',
-                                                self._on_two_axis, callback_group=self.group)
+                                                self._on_two_axis, callback_group=self.group,
+                                                qos_profile=qos.SERVICE_QOS)
         self.server = ActionServer(
             self, ExecutePlan, 'gripper/execute_plan', execute_callback=self._execute,
             goal_callback=lambda _: GoalResponse.ACCEPT,

@@ -93,7 +93,7 @@ class HexWorldNode(Node):
         self.intent_sub = self.create_subscription(ModuleIntent, 'hex/intent', self._on_intent,
                                                    qos.swarm_intent(p['max_modules']))
         self.check_srv = self.create_service(CheckAdmissible, 'hex/check_admissible',
-                                             self._on_check)
+                                             self._on_check, qos_profile=qos.SERVICE_QOS)
         self.action = ActionServer(self, Reconfigure, 'hex/reconfigure', self._execute,
                                    goal_callback=self._on_goal,
                                    cancel_callback=lambda goal_handle: CancelResponse.ACCEPT)

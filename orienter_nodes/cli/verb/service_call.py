@@ -40,8 +40,9 @@ def main(args) -> int:
     set_message_fields(request, values_from_yaml(sys.stdin.read() if args.stdin
                                                  else args.values))
     import rclpy
+    from orienter_nodes.nodes.qos import SERVICE_QOS     # the cell's: no response lost
     with hidden_node('requester') as node:
-        client = node.create_client(srv_type, args.service_name)
+        client = node.create_client(srv_type, args.service_name, qos_profile=SERVICE_QOS)
         if not client.service_is_ready():
             print('waiting for service to become available...')
         if not client.wait_for_service(timeout_sec=args.timeout):

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from orienter_nodes.nodes.conversions import part_msg
-from orienter_nodes.orchestrator.ros_client import call_service
+from orienter_nodes.orchestrator.ros_client import call_service, service_client
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.planning.orient import apply_plan
 from orienter_nodes.planning.squeeze import SqueezeFunction
@@ -37,7 +37,7 @@ def _min_margin(margins) -> str:
 def run(ctx: ScenarioContext) -> ScenarioResult:
     from orienter_interfaces.srv import PlanOrientation
 
-    client = ctx.node.create_client(PlanOrientation, '/plan_orientation')
+    client = service_client(ctx.node, PlanOrientation, '/plan_orientation')
     lines = [f"{'part':<20} {'hull':>4} {'steps':>5}  {'gripper angles (deg, in order)':<34} "
              f"{'period':>7} {'final width':>12} {'min margin':>10}  check"]
     ok = True

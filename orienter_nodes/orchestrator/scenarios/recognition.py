@@ -20,7 +20,7 @@ import math
 from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.transforms import centred_pose
 from orienter_nodes.nodes.conversions import part_msg
-from orienter_nodes.orchestrator.ros_client import call_service, run_action
+from orienter_nodes.orchestrator.ros_client import call_service, run_action, service_client
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 
 DESCRIPTION = ('a random default part at a random orientation, identified on-line from its jaw '
@@ -62,7 +62,7 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     cfg = {**DEFAULTS, **(ctx.config.sections.get('recognition') or {})}
     parts = ctx.config.parts
     names = list(parts)
-    place = ctx.node.create_client(PlacePart, cfg['place_service'])
+    place = service_client(ctx.node, PlacePart, cfg['place_service'])
     action = ActionClient(ctx.node, RecognizePart, '/recognize_part')
     candidates = [part_msg(n, parts[n]) for n in names]
     lines = [f"{'trial':>5} {'truth':<20} {'placed':>7}  {'identified':<20} {'orient.':>8} "

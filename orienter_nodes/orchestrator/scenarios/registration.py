@@ -26,7 +26,7 @@ import numpy as np
 from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.transforms import centred_pose
 from orienter_nodes.nodes.conversions import part_msg
-from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout
+from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, service_client
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.planning.two_axis import jaw_normal
 from orienter_nodes.vision.render import pose_points
@@ -65,7 +65,7 @@ def pair_widths(outline: np.ndarray, pose, beta: float, alpha: float) -> tuple[f
 @contextlib.contextmanager
 def _client(ctx, srv_type, name: str):
     """A client of service ``name`` on the scenario's node, destroyed on leaving."""
-    client = ctx.node.create_client(srv_type, name)
+    client = service_client(ctx.node, srv_type, name)
     try:
         yield client
     finally:

@@ -24,7 +24,8 @@ import yaml
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg
-from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, run_action
+from orienter_nodes.orchestrator.ros_client import (
+    call_service, CallTimeout, run_action, service_client)
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.swarm.canonical import chain_cells
@@ -89,7 +90,7 @@ def module_host_specs(n: int, processes: int, prefix: str = 'hex_modules') -> li
 
 def _check(ctx, goal, heuristic):
     from orienter_interfaces.srv import CheckAdmissible
-    client = ctx.node.create_client(CheckAdmissible, CHECK_SERVICE)
+    client = service_client(ctx.node, CheckAdmissible, CHECK_SERVICE)
     try:
         return call_service(ctx.node, client, CheckAdmissible.Request(
             goal=cells_to_msg(goal), heuristic=heuristic), timeout=SERVICE_WAIT)
