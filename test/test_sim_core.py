@@ -147,6 +147,66 @@ def test_bad_angles_and_plans_are_refused():
         sim.place_part(RECT, (0.09, 0.0, 0.0))               # out of the jaws' reach
 
 
+def _state(sim):
+    """What a refusal must not change: the part's pose and hull, the jaws, the gripper angle."""
+    hull = [tuple(sim._part.local_to_world(v)) for v in sim._part_shape.get_vertices()]
+    return sim.part_pose(), hull, sim.jaws.width(), sim.gripper_angle, sim.time, sim.steps
+
+
+@pytest.mark.parametrize('outline, pose, reason', [
+    (RECT, (0.5, 0.0, 0.0), 'reach'),
+    (RECT, (0.0, 1e300, 0.0), 'reaches 1e\\+300 m'),
+    (RECT, (1.7e308, -1.7e308, 0.0), 'reaches beyond'),
+    (RECT, (0.0, 0.0, 1e17), '1e\\+06 rad'),
+    (RECT, (0.0, 0.0, float('nan')), 'finite'),
+    ([(0, 0), (0.01, 0)], (0.0, 0.0, 0.0), 'at least 3'),
+    (rectangle(0.5, 0.3), (0.0, 0.0, 0.0), 'across'),
+])
+def test_a_refused_place_leaves_the_part_already_placed(outline, pose, reason):
+    sim = GripperSim()
+    sim.place_part(regular_polygon(5, 0.015), (0.002, 0.0, 0.4))
+    sim.squeeze(0.3)
+    before = _state(sim)
+    with pytest.raises(InputError, match=reason):
+        sim.place_part(outline, pose)
+    assert _state(sim) == before
+    result = sim.squeeze(0.3)                                # the old part, squeezed again
+    assert result.settled and sim.width_fault([result.width]) == ''
+
+
+def test_angles_are_wrapped_before_use_and_bounded():
+    sim = GripperSim()
+    sim.place_part(RECT, (0.0, 0.0, 0.2))
+    turns = 1000 * 2 * math.pi
+    assert sim.start_squeeze(turns + 0.3) is not None
+    near, far = GripperSim(), GripperSim()
+    for s in (near, far):
+        s.place_part(RECT, (0.0, 0.0, 0.2))
+    a, b = near.squeeze(0.3), far.squeeze(turns + 0.3)
+    assert b.gripper_angle == pytest.approx(0.3, abs=1e-9)
+    assert b.width == pytest.approx(a.width, rel=1e-6)
+    for angle in (1e17, -1e6 - 1, 1e30):
+        with pytest.raises(InputError, match='at most 1e\\+06 rad'):
+            sim.start_squeeze(angle)
+        with pytest.raises(InputError, match='at most 1e\\+06 rad'):
+            sim.start_two_axis(angle, math.pi / 2)
+        with pytest.raises(InputError, match='gripper angle 1 of the plan'):
+            sim.start_plan([0.0, angle])
+
+
+def test_width_fault_names_impossible_readings():
+    sim = GripperSim()
+    sim.place_part(RECT, (0.0, 0.0, 0.2))
+    diameter = math.hypot(0.03, 0.01)
+    assert sim.width_fault([0.01, 0.03, diameter]) == ''
+    for width in (-0.24, 0.0, diameter + 1e-3, float('nan'), 0.5):
+        fault = sim.width_fault([0.01, width])
+        assert fault.startswith('reading 1 of the jaw width') and 'impossible' in fault, fault
+    noisy = GripperSim(GripperConfig(sensor_noise=1e-4))
+    noisy.place_part(RECT, (0.0, 0.0, 0.2))
+    assert noisy.width_fault([diameter + 5e-4]) == ''        # within 6 sigma of noise
+
+
 @pytest.mark.parametrize('changes, reason', [
     ({'time_step': 0.0}, 'positive'), ({'contact_friction': -0.1}, '>= 0'),
     ({'squeeze_force': float('nan')}, 'finite'), ({'drag_time': 1e-4}, 'two time steps'),

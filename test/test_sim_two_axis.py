@@ -126,6 +126,8 @@ def test_after_a_two_axis_grasp_the_gripper_squeezes_as_a_single_pair_again():
     (0.0, math.pi, 'parallel'),
     (math.nan, 1.0, 'finite'),
     (0.0, math.inf, 'finite'),
+    (1e17, math.pi / 2, '1e\\+06'),
+    (0.0, -1e7, '1e\\+06'),
 ])
 def test_bad_two_axis_requests_are_refused(beta, alpha, needle):
     sim = GripperSim()
@@ -137,3 +139,16 @@ def test_bad_two_axis_requests_are_refused(beta, alpha, needle):
 def test_a_two_axis_grasp_needs_a_part():
     with pytest.raises(InputError, match='no part'):
         GripperSim().start_two_axis(0.0, 1.0)
+
+
+def test_a_huge_gripper_angle_is_reduced_before_the_axis_angle_is_added():
+    outline = default_part_set()['l_shape']
+    sims = [GripperSim(), GripperSim()]
+    for sim in sims:
+        sim.place_part(outline, (0.0, 0.0, 0.4))
+    near = sims[0].grasp_two_axis(0.3, math.pi / 2)
+    far = sims[1].grasp_two_axis(0.3 + 100_000 * 2 * math.pi, math.pi / 2)
+    assert near.settled and far.settled
+    assert far.second_width == pytest.approx(near.second_width, rel=1e-3)
+    assert far.first_width == pytest.approx(near.first_width, rel=1e-3)
+    assert sims[1].width_fault([far.first_width, far.second_width]) == ''

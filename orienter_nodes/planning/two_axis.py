@@ -27,7 +27,7 @@ from typing import Sequence
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.angles import TWO_PI, wrap
+from orienter_nodes.geometry.angles import check_angle, TWO_PI, wrap
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.geometry.transforms import check_axis_angle
 from orienter_nodes.planning.squeeze import SqueezeFunction
@@ -82,12 +82,6 @@ class TwoAxisGrasp:
         return k
 
 
-def _check_angle(name: str, value) -> float:
-    if not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InputError(f'the {name} must be a finite angle in radians; got {value!r}')
-    return float(value)
-
-
 def _check_centre(centre) -> np.ndarray:
     c = np.asarray(centre, dtype=float)
     if c.shape != (2,) or not np.all(np.isfinite(c)):
@@ -106,9 +100,10 @@ def _outline_points(outline) -> np.ndarray:
 
 
 def _grasp_inputs(gripper_angle, axis_angle, centre, outline, parallel_detail: str = ''):
-    """(beta, alpha, centre, outline points) of a grasp, checked in this order (InputError)."""
-    beta = _check_angle('gripper angle', gripper_angle)
-    alpha = _check_angle('axis angle', axis_angle)
+    """(beta, alpha, centre, outline points) of a grasp, checked in this order (InputError);
+    the angles reduced into [0, 2 pi) before alpha is added to beta."""
+    beta = check_angle(gripper_angle, 'the gripper angle')
+    alpha = check_angle(axis_angle, 'the axis angle')
     check_axis_angle(alpha, parallel_detail)
     return beta, alpha, _check_centre(centre), _outline_points(outline)
 

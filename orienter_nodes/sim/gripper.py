@@ -26,16 +26,20 @@ import numpy as np
 import pymunk
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.angles import wrap
+from orienter_nodes.geometry.angles import check_angle, wrap
 from orienter_nodes.geometry.transforms import check_axis_angle, MIN_AXIS_SINE
 from orienter_nodes.sim.config import GripperConfig
 from orienter_nodes.sim.jaws import Drive, JawPair
-from orienter_nodes.sim.part import (PartPose, build_part_body, check_angle, check_pose,
-                                     part_outline)
+from orienter_nodes.sim.part import PartPose, build_part_body, check_pose, part_outline
 
 
 CENTRE_TOL = 1e-9
 """m: a carried jaw pair whose midpoint is this close to the gripper centre has arrived."""
+WIDTH_SLACK = 1e-4
+"""m: how far past the part's diameter a reading at rest may lie (contact overlap, solver
+chatter); the sensor noise is allowed for on top (``NOISE_SIGMAS``)."""
+NOISE_SIGMAS = 6.0
+"""Sensor-noise standard deviations a possible reading may lie past the part's diameter."""
 
 
 class SimState(NamedTuple):
@@ -223,6 +227,7 @@ class GripperSim:
         self._rng = np.random.default_rng(int(cfg.seed))
         self._part: pymunk.Body | None = None
         self._part_shape: pymunk.Poly | None = None
+        self._part_size = 0.0                   # m, diameter of the part's hull
         self._closed = False
         self.time = 0.0
         self.steps = 0
@@ -233,21 +238,19 @@ class GripperSim:
         """Put a part (outline in its own frame, metres) at ``pose`` (x, y, psi) between the jaws.
 
         The jaws open far enough to clear the part.  Raises InputError for a degenerate or
-        out-of-bounds outline, a non-finite pose, or a part out of the jaws' reach.
+        out-of-bounds outline, a non-finite pose, or a part out of the jaws' reach; the new part
+        is built and checked before it replaces the old one, so a refused part leaves the
+        simulation as it was.
         """
         points, hull, size = part_outline(outline, self.config)
         pose = check_pose(pose)
+        body, shape = build_part_body(points, hull, size, pose, self.config)
+        self._check_reach(self._clearance_half_gap(body, shape))
         if self._part is not None:
             self.space.remove(self._part, self._part_shape)
-        body, shape = build_part_body(points, hull, size, pose, self.config)
-        self._part, self._part_shape = body, shape
+        self._part, self._part_shape, self._part_size = body, shape, size
         self.space.add(body, shape)
-        try:
-            self._open_gripper_at(self.frame.angle)
-        except InputError:
-            self.space.remove(body, shape)
-            self._part = self._part_shape = None
-            raise
+        self._open_gripper_at(self.frame.angle)
         return self.part_pose()
 
     def part_pose(self) -> PartPose:
@@ -259,6 +262,26 @@ class GripperSim:
     def jaw_width(self) -> float:
         """Jaw-width sensor reading, m: the jaw bodies' separation plus sensor noise."""
         return self._read(self.jaws.width())
+
+    def width_fault(self, widths: Iterable[float]) -> str:
+        """'' if every reading (m) is one a squeeze of the placed part can end with, else why not.
+
+        Jaws at rest on the part are apart by its width across them, more than 0 and at most
+        its diameter (Rao 1993, Sec. 1.4.1), within ``WIDTH_SLACK`` and ``NOISE_SIGMAS`` sensor
+        noise, and never farther than the jaws open (jaw_length - 2 open_margin).  A reading
+        outside means the simulation failed, so no answer may report it as a success.
+        """
+        cfg = self.config
+        opening = cfg.jaw_length - 2 * cfg.open_margin
+        most = min(opening, self._part_size + WIDTH_SLACK + NOISE_SIGMAS * cfg.sensor_noise)
+        for i, width in enumerate(widths):
+            if not (math.isfinite(width) and 0.0 < width <= most):
+                value = f'{width * 1000:.4g} mm' if math.isfinite(width) else 'not finite'
+                return (f'reading {i} of the jaw width, {value}, is impossible for this part '
+                        f'(it must lie in (0, {most * 1000:.4g}] mm: the part\'s '
+                        f'diameter {self._part_size * 1000:.4g} mm, at most the jaws\' opening '
+                        f'{opening * 1000:.4g} mm); the simulation failed')
+        return ''
 
     def _read(self, width: float) -> float:
         """The sensor's reading of a true width: plus seeded Gaussian noise if configured."""
@@ -429,21 +452,33 @@ class GripperSim:
             raise InputError('no part in the gripper: place a part first')
         return self._part
 
-    def _clearance_half_gap(self) -> float:
-        """Half-gap at which open jaws clear the part's circle about the gripper centre."""
-        shape = self._part_shape
+    def _clearance_half_gap(self, body: pymunk.Body | None = None,
+                            shape: pymunk.Poly | None = None) -> float:
+        """Half-gap at which open jaws clear the circle about the gripper centre of the placed
+        part (or of ``body`` with ``shape``, not yet in the world)."""
+        if body is None:
+            body, shape = self._part, self._part_shape
         centre = self.frame.position
-        body = self._part
-        radius = max((body.local_to_world(v) - centre).length for v in shape.get_vertices())
+        offsets = [body.local_to_world(v) - centre for v in shape.get_vertices()]
+        # Vec2d.length squares with **, which raises OverflowError for a part 1e300 m away;
+        # x * x is the same product and overflows to inf instead: then hypot says how far.
+        radius = max(math.sqrt(d.x * d.x + d.y * d.y) for d in offsets)
+        if math.isinf(radius):
+            radius = max(math.hypot(d.x, d.y) for d in offsets)
         return radius + self.config.open_margin
+
+    def _check_reach(self, half_gap: float) -> None:
+        """Raise InputError if jaws open to ``half_gap`` would reach past their length."""
+        reach = self.config.jaw_length / 2 - self.config.open_margin
+        if not half_gap <= reach:
+            far = f'{half_gap:.4g} m' if math.isfinite(half_gap) else 'beyond 1e+308 m'
+            raise InputError(f'the part reaches {far} from the gripper centre; the jaws reach '
+                             f'{reach:.4g} m (parameter jaw_length): place it nearer')
 
     def _open_gripper_at(self, beta: float) -> None:
         """Move the open gripper to angle beta, jaws at the part's clearance (free-space move)."""
         half_gap = self._clearance_half_gap()
-        reach = self.config.jaw_length / 2 - self.config.open_margin
-        if half_gap > reach:
-            raise InputError(f'the part reaches {half_gap:.4g} m from the gripper centre; the '
-                             f'jaws reach {reach:.4g} m (parameter jaw_length): place it nearer')
+        self._check_reach(half_gap)
         self._detach_second()
         self._float_pairs()
         self.frame.angle = beta

@@ -15,7 +15,7 @@ import numpy as np
 import pymunk
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.angles import wrap
+from orienter_nodes.geometry.angles import check_angle
 from orienter_nodes.geometry.hull import convex_hull, polygon_area
 from orienter_nodes.geometry.tolerances import AREA_RTOL
 from orienter_nodes.sim.config import GripperConfig
@@ -29,19 +29,10 @@ class PartPose(NamedTuple):
     psi: float
 
 
-def check_angle(value: float, what: str) -> float:
-    """Return ``value`` as a float if it is a finite angle, else raise InputError."""
-    try:
-        angle = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f'{what} must be a number (radians), got {value!r}') from None
-    if not math.isfinite(angle):
-        raise InputError(f'{what} must be a finite angle in radians, got {value!r}')
-    return angle
-
-
 def check_pose(pose: Sequence[float]) -> PartPose:
-    """Return ``pose`` (x, y, psi) as a PartPose if it holds three finite numbers."""
+    """Return ``pose`` (x, y, psi) as a PartPose if it holds three finite numbers, psi within
+    ``MAX_ANGLE`` (reduced into [0, 2 pi)); whether the part is in reach is the gripper's
+    check."""
     try:
         values = [float(v) for v in pose]
     except (TypeError, ValueError):
@@ -51,7 +42,7 @@ def check_pose(pose: Sequence[float]) -> PartPose:
         raise InputError(f'a part pose has 3 numbers (x, y, psi), got {len(values)}')
     if not all(math.isfinite(v) for v in values):
         raise InputError(f'a part pose must be finite, got {tuple(values)}')
-    return PartPose(values[0], values[1], float(wrap(values[2])))
+    return PartPose(values[0], values[1], check_angle(values[2], 'the part angle theta'))
 
 
 def part_outline(outline, config: GripperConfig) -> tuple[np.ndarray, np.ndarray, float]:
