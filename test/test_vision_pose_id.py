@@ -1,4 +1,4 @@
-"""Pose identification from the mark in synthetic frames (issue 5 item 5, pure pipeline)."""
+"""Pose identification from the mark in synthetic frames: the pure pipeline, render to pose."""
 
 import math
 
@@ -9,7 +9,8 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.geometry.transforms import transform_points
 from orienter_nodes.planning.registration import place_registration_mark, poses_from_two_axis_grasp
-from orienter_nodes.vision.pose_id import PoseNotIdentified, identify_from_image, identify_pose
+from orienter_nodes.vision.pose_id import (
+    check_mark, identify_from_image, identify_pose, PoseNotIdentified)
 from orienter_nodes.vision.render import CameraModel, RenderSettings, render_part
 
 CAM, SETTINGS = CameraModel(), RenderSettings()
@@ -17,7 +18,7 @@ PART = random_convex_polygon(9, np.random.default_rng(11), radius=0.03)
 
 
 def pose_set(rng, k):
-    """k poses near the camera centre, as one grasp leaves them (rao.md App. B)."""
+    """k poses near the camera centre, as one grasp leaves them (Rao 1993, App. B)."""
     return np.column_stack([rng.uniform(-0.004, 0.004, (k, 2)),
                             (np.arange(k) + rng.uniform(0, 0.5, k)) * 2 * math.pi / k])
 
@@ -68,3 +69,17 @@ def test_identify_pose_margin_and_refusals():
         identify_pose((0, 0), [], (0, 0))
     with pytest.raises(InputError, match='observed mark'):
         identify_pose((0, float('nan')), poses, (0, 0))
+
+
+def test_a_mark_the_camera_cannot_see_is_refused_naming_the_bound():
+    poses = np.array([[0, 0, 0], [0.01, 0, 0], [0, 0.03, 1.0]])
+    check_mark((0.002, 0.001), poses, CAM)
+    for mark in ((1e305, 0.0), (0.0, -0.33), (1.0, 1.0)):
+        with pytest.raises(InputError, match='field_of_view = 0.32 m'):
+            check_mark(mark, poses, CAM)
+    with pytest.raises(InputError, match=r'poses\[1\].*y in \[-0.12, 0.12\] m'):
+        check_mark((0.0, 0.1), np.array([[0, 0, 0], [0, 0.05, 0]]), CAM)
+    moved = CameraModel(centre=(1.0, 0.0))                  # the field follows the camera
+    check_mark((0.0, 0.1), np.array([[1.0, 0.0, 0.0]]), moved)
+    with pytest.raises(InputError, match='x in \\[0.84, 1.16\\] m'):
+        check_mark((0.0, 0.0), np.array([[0.0, 0.0, 0.0]]), moved)

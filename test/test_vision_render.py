@@ -93,3 +93,22 @@ def test_bad_camera_and_inputs():
         render_part([(0, 0), (1, 1)], (0, 0, 0))
     with pytest.raises(InputError, match='pose'):
         render_part([(0, 0), (1, 0), (0, 1)], (0, 0))
+
+
+def test_a_part_or_mark_beyond_the_image_arithmetic_is_refused():
+    triangle = [(0, 0), (0.02, 0), (0, 0.02)]
+    with pytest.raises(InputError, match='the mark .* too far'):
+        render_part(triangle, (0.0, 0.0, 0.0), (1e305, 0.0))
+    with pytest.raises(InputError, match='the part outline .* too far'):
+        render_part(triangle, (1e306, 0.0, 0.0), (0.0, 0.0))
+    image = render_part(triangle, (1e300, 0.0, 0.0), (0.0, 0.0))     # far but finite: no part
+    assert image.max() < RenderSettings().part_level - 20
+
+
+def test_the_field_is_the_imaged_rectangle():
+    camera = CameraModel(640, 480, 0.32, (0.1, -0.2))
+    (x0, x1), (y0, y1) = camera.field()
+    assert (x0, x1, y0, y1) == pytest.approx((-0.06, 0.26, -0.32, -0.08))
+    corners = camera.image_to_world([[0, 0], [640, 480]])
+    assert camera.in_view(corners).all()
+    assert not camera.in_view([[0.27, -0.2], [0.1, -0.07]]).any()

@@ -1,4 +1,4 @@
-"""Which of the k known poses is the part in? Nearest expected mark image (rao.md 3.7).
+"""Which of the k known poses is the part in? Nearest expected mark image (Rao 1993, Sec. 3.6).
 
 A registration mark at part-frame point p0 appears at T_i p0 in pose i.  The observed mark is
 assigned to the nearest T_i p0; the margin is the gap between the second-nearest and the nearest
@@ -41,6 +41,31 @@ def _poses(poses) -> np.ndarray:
     if arr.ndim != 2 or arr.shape[1] != 3 or len(arr) == 0 or not np.all(np.isfinite(arr)):
         raise InputError('the poses must be a non-empty list of finite (x, y, psi) triples')
     return arr
+
+
+def check_mark(mark_point: Sequence[float], poses, camera: CameraModel) -> None:
+    """Raise InputError unless the camera can see the mark ``mark_point`` (part frame, m) in
+    every known pose (k, 3): the images T_i p lie in its field (``CameraModel.field``).
+
+    That bounds the mark by the field too: the part it is painted on has its origin within the
+    field of view's size of it, or the mark would not be in the image together with the part.
+    The reasons name the bounds and the parameters that set them.
+    """
+    p = np.asarray(mark_point, dtype=float)
+    size = camera.field_of_view
+    if p.shape != (2,) or not np.all(np.isfinite(p)) or np.max(np.abs(p)) > size:
+        raise InputError(f'the mark must be a point on the part within field_of_view = {size:g} m '
+                         f'of the part-frame origin in x and y; got {tuple(map(float, p))} m '
+                         '(parameter field_of_view)')
+    images = transform_points(_poses(poses), p)
+    outside = np.flatnonzero(~camera.in_view(images))
+    if len(outside):
+        i = int(outside[0])
+        (x0, x1), (y0, y1) = camera.field()
+        raise InputError(f'in poses[{i}] the mark would be at ({images[i, 0]:.4g}, '
+                         f'{images[i, 1]:.4g}) m, outside the camera\'s field x in [{x0:g}, '
+                         f'{x1:g}] m, y in [{y0:g}, {y1:g}] m (parameters field_of_view, '
+                         'centre_x, centre_y): the camera could never see it there')
 
 
 def identify_pose(mark_world: Sequence[float], poses, mark_point: Sequence[float], *,

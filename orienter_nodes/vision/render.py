@@ -68,6 +68,19 @@ class CameraModel:
         v = 0.5 * self.height - (p[:, 1] - self.centre[1]) / s
         return np.stack([u, v], axis=1)
 
+    def field(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The imaged world rectangle, ((x_min, x_max), (y_min, y_max)) in metres."""
+        half_x = 0.5 * self.field_of_view
+        half_y = half_x * self.height / self.width
+        cx, cy = self.centre
+        return (cx - half_x, cx + half_x), (cy - half_y, cy + half_y)
+
+    def in_view(self, points) -> np.ndarray:
+        """For each world point (m, 2): True if it lies in the imaged rectangle (``field``)."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        (x0, x1), (y0, y1) = self.field()
+        return (p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1)
+
     def image_to_world(self, uv) -> np.ndarray:
         """World points of continuous image coordinates (m, 2)."""
         q = np.asarray(uv, dtype=float).reshape(-1, 2)
@@ -120,6 +133,17 @@ def pose_points(points, pose: Sequence[float]) -> np.ndarray:
     c, s = math.cos(pose[2]), math.sin(pose[2])
     return np.stack([pose[0] + c * p[:, 0] - s * p[:, 1], pose[1] + s * p[:, 0] + c * p[:, 1]],
                     axis=1)
+
+
+def _image_points(camera: CameraModel, points, pose: Sequence[float], what: str) -> np.ndarray:
+    """Image coordinates of part-frame ``points`` in ``pose``; InputError if they overflow
+    (a part or mark some 1e300 m away: no pixel arithmetic can place it)."""
+    with np.errstate(over='ignore', invalid='ignore'):
+        uv = camera.world_to_image(pose_points(points, pose))
+    if not np.all(np.isfinite(uv)):
+        raise InputError(f'{what} in pose ({pose[0]:.4g}, {pose[1]:.4g}, {pose[2]:.4g}) lies too '
+                         'far from the camera for its image coordinates to be represented')
+    return uv
 
 
 def _sample_lines(v_lo: float, v_hi: float, height: int, ss: int):
@@ -217,13 +241,13 @@ def render_part(outline, pose: Sequence[float], mark_point: Sequence[float] | No
         raise InputError(f'the pose must be a finite (x, y, psi); got {pose!r}')
     ss, w, h = settings.supersampling, camera.width, camera.height
     image = np.full((h, w), settings.background, dtype=np.float32)
-    uv = camera.world_to_image(pose_points(pts, pose))
+    uv = _image_points(camera, pts, pose, 'the part outline')
     r0, c0, cov = polygon_coverage(uv, w, h, ss)
     window = image[r0:r0 + cov.shape[0], c0:c0 + cov.shape[1]]
     window += np.float32(settings.part_level - settings.background) * cov.astype(np.float32)
     boxes = [(r0, r0 + cov.shape[0], c0, c0 + cov.shape[1])] if cov.size else []
     if mark_point is not None:
-        muv = camera.world_to_image(pose_points([mark_point], pose))[0]
+        muv = _image_points(camera, [mark_point], pose, 'the mark')[0]
         radius = settings.mark_radius / camera.pixel_size
         r0m, c0m, mcov = disc_coverage(muv, radius, w, h, ss)
         mwin = image[r0m:r0m + mcov.shape[0], c0m:c0m + mcov.shape[1]]
