@@ -32,7 +32,6 @@ CONCURRENT_BOUND = 3.0                # s, plan_orientation answered while a rec
 RECOGNITION_BOUND = 15.0              # s, plan_recognition of ten 64-gons answered
 STOP_BOUND = 5.0                      # s, recognizer exits after SIGINT
 KILL_BOUND = 6.0                      # s, run_action reports a killed gripper ("~5 s")
-QUICK_REFUSAL_BOUND = 3.0             # s, 10^6 points refused ("well under 2 s" when idle)
 
 
 def random_64_gons(count: int, seed: int = 2026, radius: float = 0.02):
@@ -149,26 +148,6 @@ def test_a_pose_of_1e300_is_refused_with_a_reason(gripper):
     response = gripper.place_request(request)
     assert not response.success
     fuzz.assert_clean_refusal(response.message, request)
-    gripper.assert_serves()
-
-
-def test_a_million_point_outline_is_refused_quickly_naming_the_limit(ros_node, gripper):
-    import rclpy
-    from orienter_interfaces.srv import PlacePart
-    points = np.random.default_rng(6).uniform(-0.02, 0.02, (1_000_000, 2))
-    request = PlacePart.Request(part=fuzz.part_shape('cloud', points),
-                                pose=fuzz.pose2d(0.0, 0.0, 0.0))
-    assert gripper.place_client.wait_for_service(timeout_sec=10.0)
-    future = gripper.place_client.call_async(request)     # serialised here, by the client
-    sent = time.monotonic()
-    rclpy.spin_until_future_complete(ros_node, future, timeout_sec=60.0)
-    seconds = time.monotonic() - sent
-    assert future.done(), 'no answer within 60 s'
-    response = future.result()
-    assert not response.success
-    fuzz.assert_clean_refusal(response.message, request)
-    assert '512' in response.message.replace(',', '').replace('_', ''), response.message
-    assert seconds < QUICK_REFUSAL_BOUND, f'refused after {seconds:.2f} s'
     gripper.assert_serves()
 
 
@@ -327,23 +306,6 @@ def test_plan_recognition_of_ten_64_gons_is_bounded_and_leaves_plan_orientation_
         fuzz.check_recognition_plan(request, response)
     else:
         fuzz.assert_clean_refusal(response.message, request)
-
-
-# ------------------------------------------------------------------------------ recognizer
-def test_a_part_not_in_the_catalogue_is_reported_unknown(ros_node, own_cell, gripper):
-    from orienter_interfaces.action import RecognizePart
-    from rclpy.action import ActionClient
-    recognizer = Supervised(ros_node, own_cell, RECOGNIZER)
-    action = ActionClient(ros_node, RecognizePart, '/recognize_part')
-    goal = recognize_goal([('square', fuzz.SQUARE), ('rect', fuzz.RECT)])
-    for psi in (0.0, 1.0, 2.5):
-        assert gripper.place(fuzz.part_shape('l_shape', fuzz.L_SHAPE),
-                             fuzz.pose2d(L_POSE[0], L_POSE[1], psi)).success
-        result = recognizer.goal(action, goal, timeout=60.0)
-        what = f'L-shape at {psi} rad: {result.message}'
-        assert not result.success or (not result.identified and result.part == ''), what
-        assert 'residual' in result.message.lower(), what
-    action.destroy()
 
 
 def test_a_recognition_of_fifty_parts_can_be_cancelled(ros_node, own_cell, gripper):

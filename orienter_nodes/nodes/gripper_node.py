@@ -112,7 +112,8 @@ class GripperNode(Node):
     def _on_place(self, request, response):
         with self.live.exclusive('place the part'):
             name = request.part.name or 'part'
-            outline = polygon_to_array(request.part.outline, f"outline of part '{name}'")
+            outline = polygon_to_array(request.part.outline, f"outline of part '{name}'",
+                                       self.sim.config.max_vertices, 'max_vertices')
             pose = self.live.place_part(outline, (request.pose.x, request.pose.y,
                                                   request.pose.theta))
             opened = self.sim.jaws.width()
@@ -180,7 +181,7 @@ class GripperNode(Node):
     def _run_plan(self, goal_handle, result) -> tuple[bool, str]:
         goal = goal_handle.request
         run = self.sim.start_plan(list(goal.gripper_angles), self.params['max_plan_length'],
-                                  goal.action)
+                                  goal.action or ExecutePlan.Goal.ACTION_SQUEEZE)
 
         def send(state) -> None:
             goal_handle.publish_feedback(ExecutePlan.Feedback(
