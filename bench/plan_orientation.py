@@ -23,6 +23,7 @@ Writes the tables to ``bench/results/plan_orientation.md``.
 """
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -192,7 +193,9 @@ def main(argv=None) -> int:
 
     parts, medians = ['# plan_orientation benchmark', '',
                       f'numpy {np.__version__}, Python {sys.version.split()[0]}; '
-                      'times are wall-clock per call.', ''], {}
+                      'times are wall-clock per call; load average at the start '
+                      f'{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores (other jobs share '
+                      'the machine: ratios measured in one run are what to compare).', ''], {}
     for section in SECTIONS:
         text, numbers = section(args)
         print(text)
