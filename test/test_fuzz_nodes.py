@@ -27,6 +27,7 @@ from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest
 
+from orienter_nodes.orchestrator.server_watch import ServerWatch
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 import strategies as fuzz
 
@@ -75,6 +76,15 @@ class Supervised:
     def __init__(self, ros_node, start, *specs: NodeSpec) -> None:
         self.node, self.specs = ros_node, specs
         self.cell = start(*specs, timeout=READY_TIMEOUT)
+        self.confirmed: set[int] = set()    # clients whose servers answered a round trip
+
+    def confirm(self, client, watch) -> None:
+        """Before a client's first request to the processes of this start: a round trip to its
+        server nodes (``ros_client.confirm_round_trip``), so the answer is not dropped."""
+        from orienter_nodes.orchestrator.ros_client import confirm_servers
+        if id(client) not in self.confirmed:
+            confirm_servers(self.node, watch(), READY_TIMEOUT)
+            self.confirmed.add(id(client))
 
     def dead(self) -> str:
         """'' while every process runs, else which died, how, and its last log lines."""
@@ -98,6 +108,7 @@ class Supervised:
             if spec.name in self.cell.processes:
                 self.cell.stop(spec.name)
         self.cell.died.clear()
+        self.confirmed.clear()
         for spec in self.specs:
             self.cell.start(spec)
         wait_until_ready(self.node, self.cell, self.specs, READY_TIMEOUT, progress=lambda m: None)
@@ -123,6 +134,7 @@ class Supervised:
         if not client.wait_for_service(timeout_sec=10.0):
             self.assert_alive()
             raise AssertionError(f"service '{client.srv_name}' is not available")
+        self.confirm(client, lambda: ServerWatch.for_service(self.node, client))
         return self.wait(client.call_async(request), timeout, f"service '{client.srv_name}'")
 
     def run(self, client, goal, timeout: float = ACTION_TIMEOUT):
@@ -131,6 +143,7 @@ class Supervised:
         if not client.wait_for_server(timeout_sec=10.0):
             self.assert_alive()
             raise AssertionError(f"action '{name}' is not available")
+        self.confirm(client, lambda: ServerWatch.for_action(self.node, client, name))
         handle = self.wait(client.send_goal_async(goal), 10.0, f"goal request of '{name}'")
         if not handle.accepted:
             return False, None

@@ -32,5 +32,26 @@ def calls_without_qos():
     return out
 
 
+def actions_without_qos():
+    """(file, line, class) of every ``ActionServer(...)`` / ``ActionClient(...)`` that does not
+    pass ``**ACTION_QOS`` (its three services would fall back to rmw's depth 10)."""
+    out = []
+    for folder in ('orienter_nodes', 'bench'):
+        for path in sorted((REPO_ROOT / folder).rglob('*.py')):
+            rel = str(path.relative_to(REPO_ROOT))
+            for node in ast.walk(ast.parse(path.read_text(), rel)):
+                if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                        and node.func.id in ('ActionServer', 'ActionClient')):
+                    continue
+                if not any(k.arg is None and 'ACTION_QOS' in ast.unparse(k.value)
+                           for k in node.keywords):
+                    out.append((rel, node.lineno, node.func.id))
+    return out
+
+
 def test_every_service_and_client_uses_the_service_qos():
     assert calls_without_qos() == []
+
+
+def test_every_action_server_and_client_uses_the_service_qos():
+    assert actions_without_qos() == []

@@ -78,7 +78,8 @@ class GripperNode(Node):
         self.server = ActionServer(
             self, ExecutePlan, 'gripper/execute_plan', execute_callback=self._execute,
             goal_callback=lambda _: GoalResponse.ACCEPT,
-            cancel_callback=lambda _: CancelResponse.ACCEPT, callback_group=group)
+            cancel_callback=lambda _: CancelResponse.ACCEPT, callback_group=group,
+            **qos.ACTION_QOS)
         self.create_timer(1.0 / p['publish_rate'], self._publish_state,
                           callback_group=MutuallyExclusiveCallbackGroup())
         self.get_logger().info(

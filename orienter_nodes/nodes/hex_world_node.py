@@ -96,7 +96,8 @@ class HexWorldNode(Node):
                                              self._on_check, qos_profile=qos.SERVICE_QOS)
         self.action = ActionServer(self, Reconfigure, 'hex/reconfigure', self._execute,
                                    goal_callback=self._on_goal,
-                                   cancel_callback=lambda goal_handle: CancelResponse.ACCEPT)
+                                   cancel_callback=lambda goal_handle: CancelResponse.ACCEPT,
+                                   **qos.ACTION_QOS)
         self.session: _Session | None = None
         self.busy = False
         self.next_run = random.SystemRandom().randrange(1, 2 ** 31)

@@ -78,3 +78,10 @@ SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SERVICE_DEPTH,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
 """Service QoS: RELIABLE, VOLATILE, KEEP_LAST(``SERVICE_DEPTH``) on both ends of a service."""
+
+ACTION_QOS = {'goal_service_qos_profile': SERVICE_QOS,
+              'result_service_qos_profile': SERVICE_QOS,
+              'cancel_service_qos_profile': SERVICE_QOS}
+"""Keyword arguments of every ``ActionServer`` and ``ActionClient`` of the cell: an action's three
+services (send goal, get result, cancel) lose calls under load exactly as plain services do, so
+they get ``SERVICE_QOS`` too; its feedback and status topics keep rclpy's defaults."""

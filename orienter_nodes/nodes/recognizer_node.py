@@ -102,14 +102,14 @@ class RecognizerNode(Node):
         self._samples_lock = threading.Lock()
         self._samples: list[float] | None = None
         self.gripper = ActionClient(self, ExecutePlan, self.params['gripper_action'],
-                                    callback_group=self.group)
+                                    callback_group=self.group, **qos.ACTION_QOS)
         self.width_sub = self.create_subscription(
             Float64, self.params['jaw_width_topic'], self._on_width, qos.JAW_WIDTH,
             callback_group=self.group)
         self.server = ActionServer(
             self, RecognizePart, 'recognize_part', execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=lambda _: CancelResponse.ACCEPT,
-            callback_group=self.group)
+            callback_group=self.group, **qos.ACTION_QOS)
         self.get_logger().info('recognizer ready: recognize_part')
 
     # ------------------------------------------------------------------ callbacks

@@ -3,8 +3,15 @@
 ``call_service`` and ``run_action`` never wait longer than their timeout, and while they wait they
 watch the server (``server_watch.ServerWatch``): a server that dies mid-call fails the call within
 about a second with ``ServerGone`` naming the server, instead of after the whole timeout.
-``service_client`` creates clients with the cell's service QoS, deep enough that a busy service
-cannot drop their responses (``nodes.qos``).
+``service_client`` and ``action_client`` create clients with the cell's service QoS, deep enough
+that a busy service cannot drop their responses (``nodes.qos``).
+
+The first call of a client waits for a round trip to the server's node (``confirm_round_trip``):
+the graph tells a client that a server is there as soon as the client has matched the server's
+endpoints, but the server may not yet have matched the client's response reader. rmw_fastrtps
+then waits 100 ms for that match and drops the response ("failed to send response (timeout):
+client will not receive response"), so the first call after a server (re)started is lost on a
+busy machine.
 """
 
 from __future__ import annotations
@@ -14,11 +21,14 @@ import weakref
 
 import rclpy
 
-from orienter_nodes.nodes.qos import SERVICE_QOS
-from orienter_nodes.orchestrator.server_watch import ServerWatch
+from orienter_nodes.nodes.qos import ACTION_QOS, SERVICE_QOS
+from orienter_nodes.orchestrator.server_watch import ServerWatch, UNKNOWN_NODE
 
 WATCH_PERIOD = 0.25
 """s between looks at the server while a call waits; a call answered sooner costs nothing."""
+
+HANDSHAKE_TIMEOUT = 10.0
+"""s at most that the first call of a client waits for ``confirm_round_trip``."""
 
 _WATCHES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 """One ``ServerWatch`` per client, built at its first call (a graph query) and kept."""
@@ -37,11 +47,53 @@ def service_client(node, srv_type, name: str):
     return node.create_client(srv_type, name, qos_profile=SERVICE_QOS)
 
 
-def client_watch(client, build) -> ServerWatch:
-    """The ``ServerWatch`` of ``client``, built by ``build()`` the first time."""
+def action_client(node, action_type, name: str, **kwargs):
+    """A client of action ``name`` whose three services use ``SERVICE_QOS``."""
+    from rclpy.action import ActionClient
+    return ActionClient(node, action_type, name, **ACTION_QOS, **kwargs)
+
+
+def confirm_round_trip(node, server_node: str, timeout: float) -> bool:
+    """True once a call to ``server_node``'s ``get_parameters`` service has been answered.
+
+    Fast DDS announces a participant's endpoints to a new peer in the order they were created,
+    and the peer takes them in that order. The probe's client is created now, after every client
+    ``node`` already has, so its answer shows that the server has matched all of those clients'
+    response readers and will not drop their responses. Each try waits at most a second (the
+    probe's own response can be the one dropped); False when ``timeout`` s pass, or when the node
+    has no parameter services, in which case the caller goes on unconfirmed.
+    """
+    from rcl_interfaces.srv import GetParameters
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        probe = node.create_client(GetParameters, f"{server_node.rstrip('/')}/get_parameters",
+                                   qos_profile=SERVICE_QOS)
+        try:
+            if not probe.wait_for_service(timeout_sec=min(1.0, timeout)):
+                return False
+            future = probe.call_async(GetParameters.Request())
+            rclpy.spin_until_future_complete(node, future, timeout_sec=1.0)
+            if future.done():
+                return True
+            probe.remove_pending_request(future)
+        finally:
+            node.destroy_client(probe)
+    return False
+
+
+def confirm_servers(node, watch: ServerWatch, timeout: float = HANDSHAKE_TIMEOUT) -> None:
+    """``confirm_round_trip`` with each server node of ``watch`` whose name the graph knows."""
+    for server in sorted({s.node for s in watch.servers if UNKNOWN_NODE not in s.node}):
+        confirm_round_trip(node, server, timeout)
+
+
+def client_watch(node, client, build) -> ServerWatch:
+    """The ``ServerWatch`` of ``client``, built by ``build()`` the first time, when a round trip
+    to each of its server nodes is also confirmed (``confirm_round_trip``)."""
     watch = _WATCHES.get(client)
     if watch is None:
         watch = _WATCHES[client] = build()
+        confirm_servers(node, watch)
     return watch
 
 
@@ -78,7 +130,7 @@ def call_service(node, client, request, timeout: float = 10.0):
     """
     if not client.wait_for_service(timeout_sec=timeout):
         raise CallTimeout(f"service '{client.srv_name}' is not available")
-    watch = client_watch(client, lambda: ServerWatch.for_service(node, client))
+    watch = client_watch(node, client, lambda: ServerWatch.for_service(node, client))
     future = client.call_async(request)
     try:
         done = wait_for_future(node, future, timeout, watch)
@@ -99,7 +151,7 @@ def run_action(node, client, goal, timeout: float = 60.0, on_feedback=None):
     name = client._action_name
     if not client.wait_for_server(timeout_sec=timeout):
         raise CallTimeout(f"action server '{name}' is not available")
-    watch = client_watch(client, lambda: ServerWatch.for_action(node, client, name))
+    watch = client_watch(node, client, lambda: ServerWatch.for_action(node, client, name))
     send = client.send_goal_async(goal, feedback_callback=on_feedback)
     if not wait_for_future(node, send, timeout, watch):
         raise CallTimeout(f"action server '{name}' did not answer the goal request")

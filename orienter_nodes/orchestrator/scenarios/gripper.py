@@ -21,7 +21,8 @@ import math
 from orienter_nodes.geometry.angles import wrap, wrap_signed
 from orienter_nodes.geometry.transforms import centred_pose
 from orienter_nodes.nodes.conversions import part_msg
-from orienter_nodes.orchestrator.ros_client import call_service, run_action, service_client
+from orienter_nodes.orchestrator.ros_client import (action_client, call_service, run_action,
+                                                   service_client)
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 
 DESCRIPTION = ('each default part dropped at a random orientation is oriented by the simulated '
@@ -48,13 +49,12 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     from geometry_msgs.msg import Pose2D
     from orienter_interfaces.action import ExecutePlan
     from orienter_interfaces.srv import PlacePart, PlanOrientation
-    from rclpy.action import ActionClient
 
     cfg = {**DEFAULTS, **(ctx.config.sections.get('gripper') or {})}
     rng = ctx.rng   # this scenario's own stream (orchestrator main)
     planner = service_client(ctx.node, PlanOrientation, '/plan_orientation')
     place = service_client(ctx.node, PlacePart, cfg['place_service'])
-    action = ActionClient(ctx.node, ExecutePlan, cfg['action'])
+    action = action_client(ctx.node, ExecutePlan, cfg['action'])
     lines = [f"{'part':<20} {'start':>7} {'steps':>5} {'final':>8} {'predicted':>9} "
              f"{'period':>7}  {'widths (mm)':<28} {'predicted':>9}  check"]
     good = 0

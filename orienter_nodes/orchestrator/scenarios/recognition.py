@@ -20,7 +20,8 @@ import math
 from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.transforms import centred_pose
 from orienter_nodes.nodes.conversions import part_msg
-from orienter_nodes.orchestrator.ros_client import call_service, run_action, service_client
+from orienter_nodes.orchestrator.ros_client import (action_client, call_service, run_action,
+                                                   service_client)
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 
 DESCRIPTION = ('a random default part at a random orientation, identified on-line from its jaw '
@@ -57,13 +58,12 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     from geometry_msgs.msg import Pose2D
     from orienter_interfaces.action import RecognizePart
     from orienter_interfaces.srv import PlacePart
-    from rclpy.action import ActionClient
 
     cfg = {**DEFAULTS, **(ctx.config.sections.get('recognition') or {})}
     parts = ctx.config.parts
     names = list(parts)
     place = service_client(ctx.node, PlacePart, cfg['place_service'])
-    action = ActionClient(ctx.node, RecognizePart, '/recognize_part')
+    action = action_client(ctx.node, RecognizePart, '/recognize_part')
     candidates = [part_msg(n, parts[n]) for n in names]
     lines = [f"{'trial':>5} {'truth':<20} {'placed':>7}  {'identified':<20} {'orient.':>8} "
              f"{'period':>7} {'grasps':>6}  widths (mm)  check"]

@@ -25,7 +25,7 @@ import yaml
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg
 from orienter_nodes.orchestrator.ros_client import (
-    call_service, CallTimeout, run_action, service_client)
+    action_client, call_service, CallTimeout, run_action, service_client)
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.swarm.canonical import chain_cells
@@ -100,9 +100,8 @@ def _check(ctx, goal, heuristic):
 
 def reconfigure(node, goal, heuristic: str, timeout: float, on_feedback=None):
     """Send one Reconfigure goal (canonical chain); returns (accepted, result)."""
-    from rclpy.action import ActionClient
     from orienter_interfaces.action import Reconfigure
-    client = ActionClient(node, Reconfigure, RECONFIGURE_ACTION)
+    client = action_client(node, Reconfigure, RECONFIGURE_ACTION)
     try:
         return run_action(node, client, Reconfigure.Goal(goal=cells_to_msg(goal),
                                                          heuristic=heuristic),
