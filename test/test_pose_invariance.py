@@ -23,7 +23,7 @@ from orienter_nodes.planning.orient import apply_plan, plan_orientation
 from orienter_nodes.planning.recognition import plan_recognition
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.planning.symmetry import squeeze_period
-from orienter_nodes.planning.two_axis import two_axis_poses
+from orienter_nodes.planning.two_axis import grasp_two_axis, two_axis_poses
 
 TWO_PI = 2 * math.pi
 SYMMETRY_TOL = 1e-5                     # the planner's default symmetry_tolerance
@@ -221,18 +221,29 @@ def test_recognition_does_not_depend_on_the_poses(seed, float32):
 
 
 # --------------------------------------------------------------------------- two-axis poses
-@settings(max_examples=300)
+def grasp_poses(points, float32, **kw):
+    """``two_axis_poses`` as ``plan_registration_mark`` calls it (the planner's default
+    ``length_tolerance``, raised for float32 coordinates)."""
+    return two_axis_poses(points, 0.3, 1.2, length_tol=DEFAULT_LENGTH_TOL,
+                          coordinate_rtol=FLOAT32_RTOL if float32 else 0.0, **kw)
+
+
+@settings(max_examples=1000)
 @given(parts.map(with_parts), poses)
 def test_two_axis_pose_count_does_not_depend_on_the_pose(part, pose):
-    """``two_axis_poses`` gives one pose per step of Gamma.  It builds its squeeze function
-    without a length tolerance, so rigid motions in float64 keep the count; float32 outlines
-    keep the step count once the squeeze function gets the length tolerance."""
+    """One pose per step of Gamma: a part anywhere, in float64 or float32, leaves a two-axis
+    grasp in as many poses as at the origin, and every initial orientation ends in one of
+    them (Rao 1993, App. B)."""
     name, outline = part
-    size, theta, distance, direction, _ = pose
-    count = len(two_axis_poses(placed(outline, size), 0.3, 1.2).poses)
-    moved = placed(outline, size, theta, distance, direction)
-    assert len(two_axis_poses(moved, 0.3, 1.2).poses) == count, name
-    rounded = placed(outline, size, theta, distance, direction, float32=True)
-    steps = SqueezeFunction.from_outline(rounded, symmetry_tol=SYMMETRY_TOL,
-                                         length_tol=DEFAULT_LENGTH_TOL).step_starts
-    assert len(steps) == count, name
+    size, float32 = pose[0], pose[-1]
+    at_origin = grasp_poses(placed(outline, size), False)
+    moved = placed(outline, *pose)
+    grasp = grasp_poses(moved, float32, centre=(0.01, -0.02))
+    assert len(grasp.poses) == len(at_origin.poses), name
+    assert sum(p.fraction for p in grasp.poses) == pytest.approx(1.0)
+    finals = grasp_two_axis(moved, STARTS[::8], 0.3, 1.2, centre=(0.01, -0.02),
+                            length_tol=DEFAULT_LENGTH_TOL,
+                            coordinate_rtol=FLOAT32_RTOL if float32 else 0.0)
+    listed = grasp.pose_array()
+    for final in finals:
+        assert final == pytest.approx(listed[grasp.index_of(final[2])], abs=1e-9), name

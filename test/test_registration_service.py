@@ -12,7 +12,8 @@ import pytest
 
 from orienter_nodes.orchestrator.ros_client import call_service
 from orienter_nodes.orchestrator.supervisor import NodeSpec
-from orienter_nodes.planning.two_axis import grasp_two_axis
+from orienter_nodes.geometry.shapes import rectangle, regular_polygon
+from orienter_nodes.planning.two_axis import grasp_two_axis, two_axis_poses
 
 pytestmark = pytest.mark.ros
 
@@ -117,6 +118,27 @@ def test_two_axis_grasp_poses_and_mark(plan):
     assert response.min_separation >= max(min_gap(poses, g) for g in grid) - FLOAT32_TOL
     assert response.admissible == (response.min_separation > 0.005)
     assert 0.0 < response.admissible_fraction <= 1.0
+
+
+@pytest.mark.parametrize('name, outline', [
+    ('square', regular_polygon(4, 0.01)), ('hexagon', regular_polygon(6, 0.01)),
+    ('rectangle', rectangle(0.02, 0.01))])
+def test_two_axis_pose_count_does_not_depend_on_where_the_outline_sits(plan, name, outline):
+    """The same part rotated and moved up to 0.1 m, its coordinates rounded to float32 by the
+    message, leaves the grasp in as many poses as the exact part at the origin: opposite edges
+    parallel only to ~1e-7 rad are still one step of the squeeze function (the planner's
+    length_tolerance)."""
+    beta, alpha = 0.3, math.pi / 2
+    expected = len(two_axis_poses(outline, beta, alpha).poses)
+    rng = np.random.default_rng(11)
+    for _ in range(10):
+        theta = rng.uniform(0, 2 * math.pi)
+        c, s = math.cos(theta), math.sin(theta)
+        moved = outline @ np.array([[c, s], [-s, c]]) + rng.uniform(-0.1, 0.1, 2)
+        response = plan(moved, gripper_angle=beta, axis_angle=alpha, sensor_accuracy=0.001)
+        assert response.success, response.message
+        assert len(response.poses) == expected, (name, theta)
+        assert sum(response.pose_fractions) == pytest.approx(1.0)
 
 
 def test_mark_radius_keeps_the_printed_mark_on_the_part(plan):

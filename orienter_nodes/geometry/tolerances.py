@@ -10,7 +10,11 @@ direction of an edge of length L whose ends may each move by the length toleranc
 about length_tol / L, because turning it by delta moves its far end by delta * L.
 """
 
+import math
+
 import numpy as np
+
+from orienter_nodes.errors import InputError
 
 ANGLE_TOL = 1e-9
 """Angles (rad) closer than this are equal: breakpoints, slopes of d, step widths, symmetry."""
@@ -50,6 +54,30 @@ def covering_length_tol(length_tol: float, magnitude: float, coordinate_rtol: fl
     far from the origin needs the larger tolerance.
     """
     return max(length_tol, ROUNDING_LENGTH_FACTOR * coordinate_rtol * magnitude)
+
+
+def check_length_tol(length_tol) -> float:
+    """``length_tol`` (m) as a float if it is a finite length >= 0, else InputError."""
+    try:
+        value = float(length_tol)
+    except (TypeError, ValueError):
+        value = math.nan
+    if not (math.isfinite(value) and value >= 0.0):
+        raise InputError(f'the length tolerance must be a finite length >= 0 (m), got '
+                         f'{length_tol!r}')
+    return value
+
+
+def outline_length_tol(points, length_tol: float, coordinate_rtol: float) -> float:
+    """``covering_length_tol`` for the outline ``points`` ((n, 2), m): ``length_tol`` (checked,
+    ``check_length_tol``) raised to cover the rounding of its largest coordinate; ``length_tol``
+    itself when the coordinates are exact (``coordinate_rtol`` 0)."""
+    length_tol = check_length_tol(length_tol)
+    if coordinate_rtol <= 0.0:
+        return float(length_tol)
+    return covering_length_tol(float(length_tol),
+                               float(np.abs(np.asarray(points, dtype=np.float64)).max()),
+                               float(coordinate_rtol))
 
 
 DIRECTION_TOL_MAX = 1e-3

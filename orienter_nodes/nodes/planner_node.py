@@ -10,7 +10,9 @@ Each service lives in its own module (``orientation_service`` ...) exposing
 service is one line in ``SERVICE_MODULES``.  It is the one node module that imports
 ``*_service`` modules (the import contracts in ``.importlinter``).  The part limits every
 service applies (``common.PART_LIMITS``: ``min_part_width``, ``max_coordinate``) are declared
-once and given to all of them.
+once, and every service gets the values of all the node's parameters: the outline precision
+``length_tolerance`` (declared with ``plan_orientation``) holds for the two-axis poses of
+``plan_registration_mark`` too.
 
 Every service and the ping have their own ``MutuallyExclusiveCallbackGroup`` on a
 ``MultiThreadedExecutor``, so a long plan of one service never queues the requests of another
@@ -47,12 +49,8 @@ class PlannerNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('planner', **kwargs)
-        limits = declare_parameters(self, PART_LIMITS)
-        shared = set(limits)
-        self.handlers = []
-        for module in SERVICE_MODULES:
-            own = declare_parameters(self, [p for p in module.PARAMS if p.name not in shared])
-            self.handlers.append(module.register(self, {**limits, **own}))
+        values = declare_parameters(self, planner_params())
+        self.handlers = [module.register(self, values) for module in SERVICE_MODULES]
         self.ping = self.create_service(Trigger, '~/ping', self._on_ping,
                                         qos_profile=SERVICE_QOS,
                                         callback_group=MutuallyExclusiveCallbackGroup())

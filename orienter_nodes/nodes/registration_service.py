@@ -1,7 +1,9 @@
 """The ``plan_registration_mark`` service: a thin wrapper around the mark-placement core.
 
 The poses come from the request, or from one two-axis grasp
-(``planning.two_axis.two_axis_poses``, Rao 1993, App. B); the mark is
+(``planning.two_axis.two_axis_poses``, Rao 1993, App. B, its steps read with the planner's
+``length_tolerance`` raised to cover the float32 outline as ``plan_orientation`` does, so the
+pose count does not depend on where the outline sits); the mark is
 ``planning.registration.place_registration_mark`` (Rao 1993, Sec. 3.6, Eqs. 3.2-3.3), exact for
 polygons and for rods (two-point outlines), with the centre kept ``mark_radius`` from the
 outline's edge.
@@ -22,6 +24,7 @@ from orienter_interfaces.srv import PlanRegistrationMark
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
     check_angle, check_coordinates, check_finite, fail, guarded, MAX_ANGLE, Param,
     ServiceHandler)
@@ -99,7 +102,9 @@ class _RegistrationHandler(ServiceHandler):
                                  'two-axis grasp needs a polygon of at least 3 (or give poses)')
             validate_outline(outline, max_vertices=p['registration_max_vertices'],
                              min_width=p['min_part_width'])
-            grasp = two_axis_poses(outline, beta, alpha, centre=centre)
+            grasp = two_axis_poses(outline, beta, alpha, centre=centre,
+                                   length_tol=p['length_tolerance'],
+                                   coordinate_rtol=FLOAT32_RTOL)
             poses = grasp.pose_array()
             if len(poses) > p['registration_max_poses']:
                 raise InputError(f'the two-axis grasp leaves {len(poses)} poses; at most '

@@ -15,13 +15,12 @@ checks the two against each other.
 from __future__ import annotations
 
 from collections.abc import Sequence
-import math
 
 import numpy as np
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.hull import convex_hull, MAX_POINTS, MAX_VERTICES
-from orienter_nodes.geometry.tolerances import ANGLE_TOL, covering_length_tol
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, check_length_tol, outline_length_tol
 from orienter_nodes.planning import _squeeze_kernel
 from orienter_nodes.planning.orient import OrientationPlan, plan_orientation
 from orienter_nodes.planning.squeeze import SqueezeFunction
@@ -76,14 +75,9 @@ def reference_plan(points, *, angle_tolerance: float = 0.0, symmetry_tol: float 
                    max_points: int = MAX_POINTS, max_vertices: int = MAX_VERTICES,
                    min_width: float = 0.0) -> tuple[OrientationPlan, int]:
     """``plan_outline`` by the Python pipeline alone, for any outline ``convex_hull`` reads."""
-    if not (math.isfinite(length_tol) and length_tol >= 0.0):
-        raise InputError(f'the length tolerance must be a finite length >= 0 (m), got '
-                         f'{length_tol!r}')
+    check_length_tol(length_tol)
     hull = convex_hull(points, max_points=max_points, max_vertices=max_vertices,
                        min_width=min_width)
-    if coordinate_rtol > 0.0:
-        length_tol = covering_length_tol(
-            length_tol, float(np.abs(np.asarray(points, dtype=np.float64)).max()),
-            coordinate_rtol)
-    squeeze = SqueezeFunction(hull, symmetry_tol=symmetry_tol, length_tol=length_tol)
+    squeeze = SqueezeFunction(hull, symmetry_tol=symmetry_tol,
+                              length_tol=outline_length_tol(points, length_tol, coordinate_rtol))
     return plan_orientation(squeeze, angle_tolerance=angle_tolerance), len(hull)

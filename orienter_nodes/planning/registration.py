@@ -465,6 +465,9 @@ def _looks_like_rod(outline) -> bool:
 
 
 def poses_from_two_axis_grasp(outline, gripper_angle: float, axis_angle: float, *,
-                              centre: Sequence[float] = (0.0, 0.0)) -> np.ndarray:
-    """All final poses (k, 3) of a part after one two-axis grasp (Rao 1993, App. B)."""
-    return two_axis_poses(outline, gripper_angle, axis_angle, centre=centre).pose_array()
+                              centre: Sequence[float] = (0.0, 0.0), length_tol: float = 0.0,
+                              coordinate_rtol: float = 0.0) -> np.ndarray:
+    """All final poses (k, 3) of a part after one two-axis grasp (Rao 1993, App. B), the
+    outline known to ``length_tol`` (m) and ``coordinate_rtol`` (``two_axis_poses``)."""
+    return two_axis_poses(outline, gripper_angle, axis_angle, centre=centre,
+                          length_tol=length_tol, coordinate_rtol=coordinate_rtol).pose_array()

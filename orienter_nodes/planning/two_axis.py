@@ -28,7 +28,7 @@ import numpy as np
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import check_angle, TWO_PI, wrap
-from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, outline_length_tol
 from orienter_nodes.geometry.transforms import check_axis_angle
 from orienter_nodes.planning.squeeze import SqueezeFunction
 
@@ -99,6 +99,22 @@ def _outline_points(outline) -> np.ndarray:
     return pts
 
 
+def _squeeze_function(points: np.ndarray, length_tol: float,
+                      coordinate_rtol: float) -> SqueezeFunction:
+    """The squeeze function of the first pair, for an outline known to ``length_tol`` (m),
+    raised to cover coordinates rounded with relative error ``coordinate_rtol``
+    (``tolerances.outline_length_tol``; docs/conventions.md, 'The length tolerance')."""
+    return SqueezeFunction.from_outline(
+        points, length_tol=outline_length_tol(points, length_tol, coordinate_rtol))
+
+
+def _absolute(beta: float, phi: np.ndarray) -> np.ndarray:
+    """Absolute orientations beta + phi in [0, 2 pi); those within ``ANGLE_TOL`` below 2 pi are
+    0, so that a pose and the final orientation of any start in its basin are one number."""
+    psi = np.atleast_1d(wrap(beta + phi))
+    return np.where(psi >= TWO_PI - ANGLE_TOL, 0.0, psi)
+
+
 def _grasp_inputs(gripper_angle, axis_angle, centre, outline, parallel_detail: str = ''):
     """(beta, alpha, centre, outline points) of a grasp, checked in this order (InputError);
     the angles reduced into [0, 2 pi) before alpha is added to beta."""
@@ -133,19 +149,22 @@ def centred_position(points: np.ndarray, psi: np.ndarray, beta: float, alpha: fl
 
 
 def two_axis_poses(outline, gripper_angle: float = 0.0, axis_angle: float = math.pi / 2, *,
-                   centre: Sequence[float] = (0.0, 0.0)) -> TwoAxisGrasp:
+                   centre: Sequence[float] = (0.0, 0.0), length_tol: float = 0.0,
+                   coordinate_rtol: float = 0.0) -> TwoAxisGrasp:
     """Every final pose of the part after one two-axis grasp, from every initial orientation.
 
     ``outline`` is the part in its own frame; ``gripper_angle`` is beta of the first jaw pair and
     ``axis_angle`` is alpha, the second pair's angle relative to the first (Rao 1993, App. B).  The
-    initial orientations are enumerated by the steps of Gamma, one pose per step.
+    initial orientations are enumerated by the steps of Gamma, one pose per step.  An outline
+    known only to ``length_tol`` (m; CAD rounding) or with coordinates rounded to relative
+    precision ``coordinate_rtol`` (``tolerances.FLOAT32_RTOL`` for ``geometry_msgs/Point32``)
+    gets the steps of the drawn part, so the pose count does not depend on where it sits.
     """
     beta, alpha, c, pts = _grasp_inputs(
         gripper_angle, axis_angle, centre, outline,
         '; the second pair must be at least 0.001 rad off the first (mod pi)')
-    g = SqueezeFunction.from_outline(pts)        # its steps cover [0, 2 pi) once
-    psi = wrap(beta + g.step_fixed)
-    psi = np.where(psi >= TWO_PI - ANGLE_TOL, 0.0, psi)
+    g = _squeeze_function(pts, length_tol, coordinate_rtol)   # its steps cover [0, 2 pi) once
+    psi = _absolute(beta, g.step_fixed)
     pos = centred_position(pts, psi, beta, alpha, c)
     poses = [TwoAxisPose(float(p[0]), float(p[1]), float(q), beta + float(b), beta + float(e))
              for p, q, b, e in zip(pos, psi, g.step_starts, g.step_ends)]
@@ -155,13 +174,15 @@ def two_axis_poses(outline, gripper_angle: float = 0.0, axis_angle: float = math
 
 def grasp_two_axis(outline, initial_psi, gripper_angle: float = 0.0,
                    axis_angle: float = math.pi / 2, *,
-                   centre: Sequence[float] = (0.0, 0.0)) -> np.ndarray:
-    """Final poses (m, 3) from initial orientations ``initial_psi`` (vectorised; App. B model)."""
+                   centre: Sequence[float] = (0.0, 0.0), length_tol: float = 0.0,
+                   coordinate_rtol: float = 0.0) -> np.ndarray:
+    """Final poses (m, 3) from initial orientations ``initial_psi`` (vectorised; App. B model),
+    the outline known to ``length_tol`` and ``coordinate_rtol`` as in ``two_axis_poses``."""
     beta, alpha, c, pts = _grasp_inputs(gripper_angle, axis_angle, centre, outline)
     psi0 = np.atleast_1d(np.asarray(initial_psi, dtype=float))
     if not np.all(np.isfinite(psi0)):
         raise InputError('the initial orientations must be finite angles')
-    g = SqueezeFunction.from_outline(pts)
-    psi = np.atleast_1d(wrap(beta + np.asarray(g(wrap(psi0 - beta)), dtype=float)))
+    g = _squeeze_function(pts, length_tol, coordinate_rtol)
+    psi = _absolute(beta, np.asarray(g(wrap(psi0 - beta)), dtype=float))
     pos = centred_position(pts, psi, beta, alpha, c)
     return np.column_stack([pos, psi])

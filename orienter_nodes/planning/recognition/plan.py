@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from typing import Mapping, Sequence
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.geometry.tolerances import ANGLE_TOL, check_length_tol
 from orienter_nodes.planning.recognition.budget import BudgetExceeded, PlanningBudget, UNLIMITED
 from orienter_nodes.planning.recognition.builder import TreeBuilder
 from orienter_nodes.planning.recognition.optimal import (
@@ -159,9 +159,7 @@ def plan_recognition(parts: PartsArg | Mapping[str, object], *, tolerance: float
     check_positive(max_parts=max_parts, max_faces=max_faces, max_total_faces=max_total_faces)
     names, outlines = validate_request(parts, tolerance, planner, max_parts, max_faces,
                                        max_total_faces, min_width)
-    if not (math.isfinite(length_tol) and length_tol >= 0.0):
-        raise InputError(f'the length tolerance must be a finite length >= 0 (m), got '
-                         f'{length_tol!r}')
+    length_tol = check_length_tol(length_tol)
     start = time.perf_counter()
     sensors = []
     try:
