@@ -39,10 +39,14 @@ scenarios: [orientation, gripper, registration, recognition, swarm]
 
 # Scenario gripper: each default part is placed (centroid at the gripper centre) at a random
 # orientation and the gripper executes its /plan_orientation plan through /gripper/execute_plan.
+# The plans are asked with angular_tolerance = max(the gripper node's angular_accuracy parameter,
+# angular_tolerance below), so every step margin covers the gripper's real angle error.
 gripper:
   orientation_tolerance: 0.017453292519943295   # rad (1 deg), final vs predicted, mod period
   width_rtol: 0.005                  # measured final width vs the plan's final_width
   timeout: 120.0                     # s, per plan
+  gripper_node: /gripper             # the node whose angular_accuracy the plans must cover
+  angular_tolerance: 0.0             # rad, least tolerance planned with (0: the gripper's)
 
 # Scenario registration: one two-axis grasp (needs the gripper's /gripper/grasp_two_axis), then
 # the camera reads the mark. Angles in rad, lengths in m.

@@ -43,9 +43,46 @@ def test_gripper_scenario_orients_every_default_part(ros_node, cell, tmp_path, s
     ctx = context(ros_node, cell, tmp_path, seed)
     result = load('gripper').run(ctx)
     assert result.ok, '\n'.join(result.lines)
-    rows = result.lines[1:1 + len(ctx.config.parts)]
+    assert result.lines[0].startswith('plans with angular_tolerance 1.000° (the angular_accuracy '
+                                      'of /gripper: 1.000°)'), result.lines[0]
+    rows = result.lines[2:2 + len(ctx.config.parts)]
     assert [row.split()[0] for row in rows] == list(ctx.config.parts)
+    for row in rows:
+        margin = row.split()[3]
+        assert margin == 'any' or float(margin.rstrip('°')) >= 1.0, row
     cell.check()
+
+
+COARSE = NodeSpec('coarse_gripper', 'orienter_nodes.nodes.gripper_node', 'config/gripper.yaml',
+                  ros_args=('-p', 'real_time:=false', '-p', 'angular_accuracy:=0.3',
+                            '-r', '__ns:=/coarse'),
+                  ready_services=('/coarse/gripper/place_part',),
+                  ready_actions=('/coarse/gripper/execute_plan',))
+"""A second gripper, 17.2 deg accurate: l_shape's shortest plan has a 2.7 deg margin, another
+plan of the same length has 18.9 deg; the trapezoid's plans have at most 14.9 deg."""
+
+
+def test_gripper_scenario_plans_with_the_accuracy_of_the_gripper_it_drives(
+        ros_node, cell, start_nodes, tmp_path):
+    coarse = start_nodes(COARSE, timeout=60.0)
+    ctx = context(ros_node, cell, tmp_path, 3)
+    names = ('rectangle_2to1', 'l_shape', 'isosceles_trapezoid')
+    ctx.config.parts = {name: ctx.config.parts[name] for name in names}
+    ctx.config.sections['gripper'] = {
+        **ctx.config.sections['gripper'], 'gripper_node': '/coarse/gripper',
+        'place_service': '/coarse/gripper/place_part', 'action': '/coarse/gripper/execute_plan'}
+    result = load('gripper').run(ctx)
+    report = '\n'.join(result.lines)
+    assert result.lines[0].startswith('plans with angular_tolerance 17.189°'), report
+    rows = result.lines[2:5]
+    assert [row.split()[0] for row in rows] == list(names), report
+    for row in rows[:2]:
+        assert float(row.split()[3].rstrip('°')) >= math.degrees(0.3), report
+        assert 'ok (' in row, report
+    assert 'refused' in rows[2], report
+    assert 'largest tolerance that works is 0.259573 rad' in rows[2], report
+    assert not result.ok
+    coarse.check()
 
 
 @pytest.mark.parametrize('seed', [0, 1, 2])

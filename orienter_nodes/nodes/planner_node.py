@@ -49,8 +49,10 @@ class PlannerNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('planner', **kwargs)
+        self.handlers = []          # destroy_node closes these, also after a bad parameter
         values = declare_parameters(self, planner_params())
-        self.handlers = [module.register(self, values) for module in SERVICE_MODULES]
+        for module in SERVICE_MODULES:
+            self.handlers.append(module.register(self, values))
         self.ping = self.create_service(Trigger, '~/ping', self._on_ping,
                                         qos_profile=SERVICE_QOS,
                                         callback_group=MutuallyExclusiveCallbackGroup())

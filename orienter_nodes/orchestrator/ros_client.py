@@ -162,3 +162,31 @@ def run_action(node, client, goal, timeout: float = 60.0, on_feedback=None):
     if not wait_for_future(node, result_future, timeout, watch):
         raise CallTimeout(f"action '{name}' did not finish within {timeout:g} s")
     return True, result_future.result().result
+
+
+class ParameterUnavailable(LookupError):
+    """A node's parameter could not be read: the node is not there or has no such parameter."""
+
+
+def get_parameter(node, node_name: str, name: str, timeout: float = 5.0):
+    """The value of parameter ``name`` of the node ``node_name`` (fully qualified, e.g.
+    ``/gripper``), read through its ``get_parameters`` service with ``call_service``.
+
+    Raises ``ParameterUnavailable`` when the node does not appear within ``timeout`` s or does
+    not have the parameter, ``CallTimeout`` when it does not answer in time.
+    """
+    from rcl_interfaces.srv import GetParameters
+    from rclpy.parameter import parameter_value_to_python
+    service = f"{node_name.rstrip('/')}/get_parameters"
+    client = service_client(node, GetParameters, service)
+    try:
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise ParameterUnavailable(f'node {node_name} is not available (no service {service} '
+                                       f'within {timeout:g} s), so its {name} is unknown')
+        response = call_service(node, client, GetParameters.Request(names=[name]), timeout)
+    finally:
+        node.destroy_client(client)
+    value = parameter_value_to_python(response.values[0]) if len(response.values) == 1 else None
+    if value is None:
+        raise ParameterUnavailable(f'node {node_name} has no parameter {name}')
+    return value

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 import importlib
+import math
 import pathlib
 from typing import Callable
 
@@ -43,6 +44,13 @@ class ScenarioResult:
     ok: bool
     lines: list[str] = field(default_factory=list)
     summary: str = ''
+
+
+def min_margin_text(margins) -> str:
+    """The smallest finite step margin of a plan in degrees ('any' for a one-squeeze plan, whose
+    only margin is inf): how far the gripper's rotations may err and the plan still holds."""
+    finite = [m for m in margins if math.isfinite(m)]
+    return f'{math.degrees(min(finite)):.2f}°' if finite else 'any'
 
 
 def load(name: str):

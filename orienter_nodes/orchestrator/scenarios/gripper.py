@@ -8,6 +8,13 @@ the predicted one (the nearest of the plan's ``final_orientations``), and the me
 beside the predicted final width.  A part passes when both agree within the ``gripper:``
 section's ``orientation_tolerance`` and ``width_rtol``.
 
+The plans are made for the gripper that executes them: the scenario reads that gripper's
+``angular_accuracy`` parameter (through its parameter service, node ``gripper_node``) and asks
+``/plan_orientation`` for ``angular_tolerance`` = max(that, the section's ``angular_tolerance``),
+so every step margin covers the gripper's real angle error (a squeeze that starts closer than that
+to an unstable equilibrium may cross it).  A part no plan can give such margins is refused by the
+planner with the largest tolerance that works, and fails.
+
 No exception is made for zero-torque stops: the cell's gripper (config/gripper.yaml,
 ``modified_grasp_delta``) runs Rao's modified grasp (Rao 1993, App. A.1), which moves a part off
 a unilaterally unstable orientation (Sec. 1.4.2, e.g. ``triangle_345`` with a leg flush) as Gamma
@@ -21,14 +28,29 @@ import math
 from orienter_nodes.geometry.angles import wrap, wrap_signed
 from orienter_nodes.geometry.transforms import centred_pose
 from orienter_nodes.nodes.conversions import part_msg
-from orienter_nodes.orchestrator.ros_client import (action_client, call_service, run_action,
-                                                   service_client)
-from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
+from orienter_nodes.orchestrator.ros_client import (
+    action_client, call_service, CallTimeout, get_parameter, ParameterUnavailable, run_action,
+    service_client)
+from orienter_nodes.orchestrator.scenarios import (min_margin_text, ScenarioContext,
+                                                  ScenarioResult)
 
 DESCRIPTION = ('each default part dropped at a random orientation is oriented by the simulated '
                'gripper executing its /plan_orientation plan')
 DEFAULTS = {'orientation_tolerance': math.radians(1.0), 'width_rtol': 0.005, 'timeout': 120.0,
-            'place_service': '/gripper/place_part', 'action': '/gripper/execute_plan'}
+            'place_service': '/gripper/place_part', 'action': '/gripper/execute_plan',
+            'gripper_node': '/gripper', 'angular_tolerance': 0.0}
+
+
+def planning_tolerance(ctx: ScenarioContext, cfg: dict) -> tuple[float, float]:
+    """(angular_tolerance to plan with, the gripper's angular_accuracy), rad: the gripper node's
+    ``angular_accuracy`` parameter, at least the section's ``angular_tolerance``.  Raises
+    ``ParameterUnavailable`` or ``CallTimeout`` when the gripper cannot be asked."""
+    accuracy = get_parameter(ctx.node, cfg['gripper_node'], 'angular_accuracy')
+    if (isinstance(accuracy, bool) or not isinstance(accuracy, (int, float))
+            or not math.isfinite(accuracy) or accuracy < 0.0):
+        raise ParameterUnavailable(f"{cfg['gripper_node']} reported angular_accuracy "
+                                   f'{accuracy!r}, not an angle (rad) >= 0')
+    return max(float(accuracy), float(cfg['angular_tolerance'])), float(accuracy)
 
 
 def orientation_check(final_psi: float, last_angle: float, predicted, period: float
@@ -55,13 +77,20 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     planner = service_client(ctx.node, PlanOrientation, '/plan_orientation')
     place = service_client(ctx.node, PlacePart, cfg['place_service'])
     action = action_client(ctx.node, ExecutePlan, cfg['action'])
-    lines = [f"{'part':<20} {'start':>7} {'steps':>5} {'final':>8} {'predicted':>9} "
-             f"{'period':>7}  {'widths (mm)':<28} {'predicted':>9}  check"]
+    try:
+        tolerance, accuracy = planning_tolerance(ctx, cfg)
+    except (ParameterUnavailable, CallTimeout) as exc:
+        why = f"cannot read the gripper's angular accuracy: {exc}"
+        return ScenarioResult('gripper', False, [f'FAILED: {why}'], why)
+    lines = [f'plans with angular_tolerance {math.degrees(tolerance):.3f}° (the angular_accuracy '
+             f"of {cfg['gripper_node']}: {math.degrees(accuracy):.3f}°)",
+             f"{'part':<20} {'start':>7} {'steps':>5} {'margin':>7} {'final':>8} "
+             f"{'predicted':>9} {'period':>7}  {'widths (mm)':<28} {'predicted':>9}  check"]
     good = 0
     for name, outline in ctx.config.parts.items():
         psi = float(rng.uniform(0.0, 2 * math.pi))
         plan = call_service(ctx.node, planner, PlanOrientation.Request(
-            part=part_msg(name, outline)), timeout=30.0)
+            part=part_msg(name, outline), angular_tolerance=tolerance), timeout=30.0)
         if not plan.success:
             lines.append(f'{name:<20} /plan_orientation refused: {plan.message}')
             continue
@@ -89,6 +118,7 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         widths = ', '.join(f'{w * 1000:.3f}' for w in result.measured_widths)
         lines.append(
             f'{name:<20} {math.degrees(psi):6.1f}° {len(plan.gripper_angles):>5} '
+            f'{min_margin_text(plan.step_margins):>7} '
             f'{math.degrees(phi):7.2f}° {math.degrees(predicted):8.2f}° '
             f'{math.degrees(plan.period):6.1f}°  {widths:<28} {plan.final_width * 1000:9.3f}  '
             + check)

@@ -13,7 +13,8 @@ import numpy as np
 
 from orienter_nodes.nodes.conversions import part_msg
 from orienter_nodes.orchestrator.ros_client import call_service, service_client
-from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
+from orienter_nodes.orchestrator.scenarios import (min_margin_text, ScenarioContext,
+                                                  ScenarioResult)
 from orienter_nodes.planning.orient import apply_plan
 from orienter_nodes.planning.squeeze import SqueezeFunction
 
@@ -27,11 +28,6 @@ def distinct_mod(angles: np.ndarray, period: float, tol: float = ORIENTATION_TOL
     r = np.sort(np.mod(angles, period))
     gaps = np.diff(np.concatenate([r, [r[0] + period]]))
     return max(1, int(np.count_nonzero(gaps > tol)))
-
-
-def _min_margin(margins) -> str:
-    finite = [m for m in margins if math.isfinite(m)]
-    return f'{math.degrees(min(finite)):.2f}°' if finite else 'any'
 
 
 def run(ctx: ScenarioContext) -> ScenarioResult:
@@ -61,7 +57,7 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         lines.append(
             f'{name:<20} {response.hull_vertices:>4} {response.plan_length:>5}  {angles:<34} '
             f'{math.degrees(response.period):>6.1f}° {response.final_width * 1000:>9.3f} mm '
-            f'{_min_margin(response.step_margins):>10}  '
+            f'{min_margin_text(response.step_margins):>10}  '
             + (f'1 final orientation from {CHECK_STARTS} starts' if good
                else f'FAILED: {n_final} final orientations'))
         if ctx.plots:

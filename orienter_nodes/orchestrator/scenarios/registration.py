@@ -26,7 +26,8 @@ import numpy as np
 from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.geometry.transforms import centred_pose
 from orienter_nodes.nodes.conversions import part_msg
-from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, service_client
+from orienter_nodes.orchestrator.ros_client import (
+    call_service, CallTimeout, get_parameter, ParameterUnavailable, service_client)
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.planning.two_axis import jaw_normal
 from orienter_nodes.vision.render import pose_points
@@ -101,13 +102,14 @@ def _camera_mark_radius(ctx, cfg) -> float:
     """The printed mark's radius (m): the section's ``mark_radius``, else the camera's."""
     if cfg.get('mark_radius') is not None:
         return float(cfg['mark_radius'])
-    from rcl_interfaces.srv import GetParameters
-    name = '/camera/get_parameters'
-    with _client(ctx, GetParameters, name) as client:
-        response = _request(ctx, client, name, GetParameters.Request(names=['mark_radius']))
-    if len(response.values) != 1 or not math.isfinite(response.values[0].double_value):
-        raise ScenarioFailed('the camera did not report its mark_radius parameter')
-    return float(response.values[0].double_value)
+    try:
+        value = get_parameter(ctx.node, '/camera', 'mark_radius', SERVICE_WAIT)
+    except (ParameterUnavailable, CallTimeout) as exc:
+        raise ScenarioFailed(f'the camera did not report its mark_radius parameter: {exc}'
+                             ) from None
+    if not isinstance(value, float) or not math.isfinite(value):
+        raise ScenarioFailed(f'the camera reported mark_radius {value!r}, not a length (m)')
+    return value
 
 
 def _place(ctx, cfg, name, outline, rng) -> tuple[float, float, float] | None:
