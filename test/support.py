@@ -52,3 +52,43 @@ def zoom_grid_search(envelope, poly, feasible, grid, zoom_rounds):
             return best_val, None
         centre, half = best_pt, half * 4.0 / grid
     return best_val, best_pt
+
+
+def spin_for(node, seconds):
+    """Let ``node`` receive messages for ``seconds`` s."""
+    import time
+
+    import rclpy
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.01)
+
+
+class PartPoseReader:
+    """The gripper's ground truth ``/gripper/part_pose`` (``geometry_msgs/Pose2D``), as a
+    subscriber in another process sees it."""
+
+    def __init__(self, node, topic='/gripper/part_pose'):
+        from geometry_msgs.msg import Pose2D
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        self.node = node
+        self.seen = []
+        self.sub = node.create_subscription(
+            Pose2D, topic, self.seen.append,
+            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+
+    def current(self, timeout=5.0):
+        """The newest pose of those arriving within 0.1 s of the first one after this call (the
+        gripper publishes at publish_rate), or None if none arrives within ``timeout`` s."""
+        import time
+
+        import rclpy
+        self.seen.clear()
+        deadline = time.monotonic() + timeout
+        while not self.seen and time.monotonic() < deadline:
+            rclpy.spin_once(self.node, timeout_sec=0.02)
+        spin_for(self.node, 0.1)
+        return self.seen[-1] if self.seen else None
+
+    def close(self):
+        self.node.destroy_subscription(self.sub)

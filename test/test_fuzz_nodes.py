@@ -30,6 +30,7 @@ import pytest
 from orienter_nodes.orchestrator.server_watch import ServerWatch
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 import strategies as fuzz
+from support import PartPoseReader, spin_for
 
 pytestmark = pytest.mark.ros
 
@@ -51,14 +52,6 @@ def budget(test: str):
     return settings(max_examples=max(1, round(FUZZ_EXAMPLES * SHARES[test])), deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                            HealthCheck.large_base_example])
-
-
-def spin_for(node, seconds: float) -> None:
-    """Let ``node`` receive messages for ``seconds`` s."""
-    import rclpy
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        rclpy.spin_once(node, timeout_sec=0.02)
 
 
 def same_angle(a: float, b: float, tol: float = 1e-9) -> bool:
@@ -252,17 +245,12 @@ class Gripper:
     the bounds of its workspace."""
 
     def __init__(self, ros_node, start) -> None:
-        from geometry_msgs.msg import Pose2D
         from orienter_interfaces.action import ExecutePlan
         from orienter_interfaces.srv import GraspTwoAxis, PlacePart
         from rclpy.action import ActionClient
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
         self.nodes = Supervised(ros_node, start, GRIPPER)
         self.node = ros_node
-        self.poses_seen = []
-        self.pose_sub = ros_node.create_subscription(
-            Pose2D, '/gripper/part_pose', self.poses_seen.append,
-            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        self.poses = PartPoseReader(ros_node)
         self.place_client = ros_node.create_client(PlacePart, '/gripper/place_part')
         self.grasp_client = ros_node.create_client(GraspTwoAxis, '/gripper/grasp_two_axis')
         self.action = ActionClient(ros_node, ExecutePlan, '/gripper/execute_plan')
@@ -272,16 +260,9 @@ class Gripper:
         self.reach = p['jaw_length'] / 2 + p['max_part_size']      # farthest a part pose, m
 
     def part_pose(self, timeout: float = 5.0):
-        """The current /gripper/part_pose (the gripper publishes it at once after every change
-        and at publish_rate): the newest of those arriving within 0.1 s of the first one after
-        this call, or None if none arrives within ``timeout`` s."""
-        import rclpy
-        self.poses_seen.clear()
-        deadline = time.monotonic() + timeout
-        while not self.poses_seen and time.monotonic() < deadline:
-            rclpy.spin_once(self.node, timeout_sec=0.02)
-        spin_for(self.node, 0.1)
-        return self.poses_seen[-1] if self.poses_seen else None
+        """The current /gripper/part_pose (``PartPoseReader.current``; the gripper publishes it
+        at once after every change and at publish_rate)."""
+        return self.poses.current(timeout)
 
     def place(self, part, pose):
         from orienter_interfaces.srv import PlacePart

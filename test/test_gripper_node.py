@@ -22,6 +22,7 @@ from orienter_nodes.orchestrator.ros_client import call_service, run_action
 from orienter_nodes.geometry.transforms import centred_pose
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.planning.orient import plan_orientation
+from support import spin_for
 
 pytestmark = pytest.mark.ros
 
@@ -85,13 +86,6 @@ def fast(ros_node, cell):
 @pytest.fixture(scope='module')
 def rt(ros_node, cell):
     return Gripper(ros_node, '/rt')
-
-
-def spin_for(node, seconds):
-    import rclpy
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        rclpy.spin_once(node, timeout_sec=0.01)
 
 
 # ------------------------------------------------------------------------------ refusals
