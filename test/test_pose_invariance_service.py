@@ -43,20 +43,39 @@ def test_cad_rounded_hex_nut_is_one_squeeze_and_absorbs_the_tolerance(planner):
     assert len(response.final_orientations) == 6
 
 
-@pytest.mark.parametrize('k', [4, 6, 8, 12, 16])
-def test_even_regular_polygons_at_random_poses_get_one_squeeze(planner, k):
-    """The user's report: rotated and off the origin, these got period 180 deg and several
-    squeezes."""
+POSES_PER_POLYGON = 50
+
+
+def regular_period(k: int) -> float:
+    """Period of Gamma of a regular k-gon: 2 pi / (k (1 + k mod 2)) (Rao 1993, Ch. 3 intro)."""
+    return 2 * math.pi / (k * (1 + k % 2))
+
+
+def regular_width(k: int, circumradius: float) -> float:
+    """Smallest width of a regular k-gon: across flats (even k) or flat to vertex (odd k)."""
+    apothem = circumradius * math.cos(math.pi / k)
+    return 2 * apothem if k % 2 == 0 else circumradius + apothem
+
+
+@pytest.mark.parametrize('k', range(3, 25))
+def test_regular_polygons_at_random_poses_get_one_squeeze_and_their_period(planner, k):
+    """The user's report: rotated and off the origin (size 10-200 mm, centre up to 0.1 m away,
+    float32 points), even-sided ones got period 180 deg and several squeezes."""
     rng = np.random.default_rng(k)
-    for _ in range(5):
+    for _ in range(POSES_PER_POLYGON):
         theta, size = rng.uniform(0, 2 * math.pi), rng.uniform(0.01, 0.2)
+        distance, direction = rng.uniform(0, 0.1), rng.uniform(0, 2 * math.pi)
         c, s = math.cos(theta), math.sin(theta)
         outline = (regular_polygon(k, size / 2) @ np.array([[c, s], [-s, c]])
-                   + rng.uniform(-0.1, 0.1, 2))
+                   + distance * np.array([math.cos(direction), math.sin(direction)]))
         response = planner(outline)
-        assert response.success, response.message
-        assert response.plan_length == 1
-        assert response.period == pytest.approx(2 * math.pi / k, abs=1e-9)
+        where = f'{k}-gon, {size * 1e3:.1f} mm, turned {theta:.4f} rad, {distance:.4f} m out'
+        assert response.success, f'{where}: {response.message}'
+        assert response.plan_length == 1, where
+        assert response.period == pytest.approx(regular_period(k), abs=1e-9), where
+        assert len(response.final_orientations) == round(2 * math.pi / regular_period(k))
+        assert response.final_width == pytest.approx(regular_width(k, size / 2), abs=2e-6), \
+            where
 
 
 def test_length_tolerance_is_declared_with_a_range(ros_node, planner):
