@@ -8,7 +8,7 @@ from orienter_interfaces.srv import PlanOrientation
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry import shapes
 from orienter_nodes.nodes import orientation_service
-from orienter_nodes.nodes.common import Param, PART_LIMITS
+from orienter_nodes.nodes.common import check_coordinates, Param, PART_LIMITS
 from orienter_nodes.nodes.conversions import part_msg, polygon_msg, polygon_to_array
 
 
@@ -80,3 +80,23 @@ def test_refusals_name_the_parameter_that_bounds_them():
     big = polygon_msg(shapes.regular_polygon(8, 0.02))
     with pytest.raises(InputError, match=r'at most 5 are accepted \(parameter recognition_max'):
         polygon_to_array(big, 'outline', 5, 'recognition_max_outline_points')
+
+
+@pytest.mark.parametrize('bad, index', [((0.0, -100.5), 1), ((1e300, 0.0), 1), ((-101.0, 0.0), 2)])
+def test_a_point_outside_the_workspace_is_refused_by_number(bad, index):
+    points = np.array([[0.01, 0.02], [0.0, 0.0], [99.0, -100.0]])
+    points[index] = bad
+    with pytest.raises(InputError, match=f'point {index} of the outline, .* within 100 m'):
+        check_coordinates(points, 'outline', 100.0)
+
+
+@pytest.mark.parametrize('value', [float('nan'), float('inf'), -float('inf')])
+def test_points_within_the_workspace_and_non_finite_ones_are_left_to_the_core(value):
+    points = np.array([[100.0, -100.0], [0.0, 0.0], [0.0, 0.0]])
+    check_coordinates(points, 'outline', 100.0)
+    points[1, 0] = value
+    check_coordinates(points, 'outline', 100.0)
+    points[2] = (0.0, 101.0)
+    with pytest.raises(InputError, match='point 2 '):
+        check_coordinates(points, 'outline', 100.0)
+    check_coordinates(np.zeros((0, 2)), 'outline', 100.0)

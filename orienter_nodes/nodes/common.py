@@ -146,6 +146,8 @@ them once for all its services; the recognition parameters include them)."""
 def check_coordinates(points: np.ndarray, what: str, bound: float) -> None:
     """InputError naming the first finite coordinate of ``points`` ((n, 2), m) beyond
     ``bound`` (the ``max_coordinate`` parameter); non-finite values are left to the core."""
+    if np.abs(points).max(initial=0.0) <= bound:      # the usual case, and cheap; NaN fails it
+        return
     with np.errstate(invalid='ignore'):
         beyond = np.flatnonzero(np.any(np.abs(points) > bound, axis=1)
                                 & np.all(np.isfinite(points), axis=1))

@@ -47,14 +47,24 @@ def digest(coordinates, *numbers: float) -> bytes:
     return h.digest()
 
 
+LEAF_TYPES = frozenset((float, int, bool, str, bytes, type(None)))
+"""Types that hold no other objects: counted at every occurrence (a number shared by two
+places is counted twice, which only overstates the bytes), without the bookkeeping of
+containers; a plan is mostly floats."""
+
+
 def deep_size(value: Any) -> int:
     """Bytes held by ``value``: ``sys.getsizeof`` of it and of everything it contains (tuples,
-    lists, dicts, dataclass fields, numpy arrays' buffers), each object counted once."""
+    lists, dicts, dataclass fields, numpy arrays' buffers), each container counted once, each
+    leaf (``LEAF_TYPES``) wherever it occurs."""
     seen: set[int] = set()
     total = 0
     stack = [value]
     while stack:
         item = stack.pop()
+        if type(item) in LEAF_TYPES:
+            total += sys.getsizeof(item)
+            continue
         if id(item) in seen:
             continue
         seen.add(id(item))
@@ -94,8 +104,10 @@ class PlanCache:
 
     def put(self, key: Hashable, value: Any) -> None:
         """Store ``value`` under ``key``, then drop the least recently used beyond the bounds."""
+        if self.max_entries < 1:
+            return
         size = deep_size(key) + deep_size(value) + ENTRY_OVERHEAD
-        if self.max_entries < 1 or size > self.max_bytes:
+        if size > self.max_bytes:
             return
         old = self._entries.pop(key, None)
         if old is not None:
