@@ -231,19 +231,20 @@ def grasp_poses(points, float32, **kw):
 @settings(max_examples=1000)
 @given(parts.map(with_parts), poses)
 def test_two_axis_pose_count_does_not_depend_on_the_pose(part, pose):
-    """One pose per step of Gamma: a part anywhere, in float64 or float32, leaves a two-axis
-    grasp in as many poses as at the origin, and every initial orientation ends in one of
-    them (Rao 1993, App. B)."""
+    """One pose per step of Gamma: a part anywhere, in float64 and rounded to float32, leaves a
+    two-axis grasp in as many poses as at the origin, and every initial orientation ends in one
+    of them (Rao 1993, App. B)."""
     name, outline = part
-    size, float32 = pose[0], pose[-1]
+    size = pose[0]
     at_origin = grasp_poses(placed(outline, size), False)
-    moved = placed(outline, *pose)
-    grasp = grasp_poses(moved, float32, centre=(0.01, -0.02))
-    assert len(grasp.poses) == len(at_origin.poses), name
-    assert sum(p.fraction for p in grasp.poses) == pytest.approx(1.0)
-    finals = grasp_two_axis(moved, STARTS[::8], 0.3, 1.2, centre=(0.01, -0.02),
-                            length_tol=DEFAULT_LENGTH_TOL,
-                            coordinate_rtol=FLOAT32_RTOL if float32 else 0.0)
-    listed = grasp.pose_array()
-    for final in finals:
-        assert final == pytest.approx(listed[grasp.index_of(final[2])], abs=1e-9), name
+    for float32 in (False, True):
+        moved = placed(outline, *pose[:4], float32)
+        grasp = grasp_poses(moved, float32, centre=(0.01, -0.02))
+        assert len(grasp.poses) == len(at_origin.poses), (name, float32)
+        assert sum(p.fraction for p in grasp.poses) == pytest.approx(1.0)
+        finals = grasp_two_axis(moved, STARTS[::8], 0.3, 1.2, centre=(0.01, -0.02),
+                                length_tol=DEFAULT_LENGTH_TOL,
+                                coordinate_rtol=FLOAT32_RTOL if float32 else 0.0)
+        listed = grasp.pose_array()
+        for final in finals:
+            assert final == pytest.approx(listed[grasp.index_of(final[2])], abs=1e-9), name
