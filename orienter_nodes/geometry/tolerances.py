@@ -74,8 +74,8 @@ def outline_length_tol(points, length_tol: float, coordinate_rtol: float) -> flo
     itself when the coordinates are exact (``coordinate_rtol`` 0)."""
     length_tol = check_length_tol(length_tol)
     if coordinate_rtol <= 0.0:
-        return float(length_tol)
-    return covering_length_tol(float(length_tol),
+        return length_tol
+    return covering_length_tol(length_tol,
                                float(np.abs(np.asarray(points, dtype=np.float64)).max()),
                                float(coordinate_rtol))
 
