@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from orienter_nodes.orchestrator import config as cell_config
+from orienter_nodes.orchestrator.ros_client import get_parameter, ParameterUnavailable
 from orienter_nodes.orchestrator.scenarios import load, ScenarioContext
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 
@@ -83,6 +84,19 @@ def test_gripper_scenario_plans_with_the_accuracy_of_the_gripper_it_drives(
     assert 'largest tolerance that works is 0.259573 rad' in rows[2], report
     assert not result.ok
     coarse.check()
+
+
+def test_a_gripper_whose_accuracy_cannot_be_read_fails_the_scenario_with_the_reason(
+        ros_node, cell, tmp_path):
+    with pytest.raises(ParameterUnavailable, match='/gripper has no parameter no_such_thing'):
+        get_parameter(ros_node, '/gripper', 'no_such_thing')
+    ctx = context(ros_node, cell, tmp_path, 0)
+    ctx.config.sections['gripper'] = {**ctx.config.sections['gripper'],
+                                      'gripper_node': '/no_gripper'}
+    result = load('gripper').run(ctx)
+    assert not result.ok
+    assert result.summary.startswith("cannot read the gripper's angular accuracy: node "
+                                     '/no_gripper is not available'), result.summary
 
 
 @pytest.mark.parametrize('seed', [0, 1, 2])
