@@ -22,7 +22,7 @@ from orienter_interfaces.srv import PlanOrientation
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 
-from orienter_nodes.nodes.common import spin_node  # noqa: E402
+from orienter_nodes.nodes.executable import spin_node  # noqa: E402
 from orienter_nodes.nodes.planner_node import PlannerNode  # noqa: E402
 from orienter_nodes.nodes.qos import SERVICE_QOS  # noqa: E402
 

@@ -14,7 +14,6 @@ within ``max_residual``.
 
 from __future__ import annotations
 
-import array
 import math
 
 from geometry_msgs.msg import Point, PointStamped, Pose2D
@@ -23,12 +22,15 @@ from orienter_interfaces.srv import CapturePose, SetRegistrationMark
 import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Image
+from std_msgs.msg import Header
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import (
-    check_finite, declare_parameters, fail, guarded, Param, spin_node)
-from orienter_nodes.nodes.conversions import polygon_to_array, poses_from_msgs
+    check_finite, declare_parameters, fail, guarded, Param)
+from orienter_nodes.nodes.executable import spin_node
+from orienter_nodes.nodes.conversions import (
+    image_msg, polygon_to_array, pose2d_msg, pose_estimate_msg, poses_from_msgs)
 from orienter_nodes.vision.blob import find_mark
 from orienter_nodes.vision.pose_id import identify_pose
 from orienter_nodes.vision.render import CameraModel, render_part, RenderSettings
@@ -152,31 +154,20 @@ class CameraNode(Node):
         pose = self.pose
         image = render_part(self.outline, pose, self.mark, camera=self.camera,
                             settings=self.settings, rng=self.rng)
-        stamp = self.get_clock().now().to_msg()
-        frame_id = self.params['frame_id']
+        stamp, frame_id = self.get_clock().now().to_msg(), self.params['frame_id']
         if self.params['publish_image']:
-            self.image_pub.publish(self._image_msg(image, stamp, frame_id))
+            self.image_pub.publish(image_msg(image, stamp, frame_id))
         blob = find_mark(image, self.settings.mark_threshold,
                          blur_sigma=self.settings.blur_sigma)
         world = self.camera.image_to_world([[blob.u, blob.v]])[0]
         mark = Point(x=float(world[0]), y=float(world[1]), z=0.0)
-        self.mark_pub.publish(PointStamped(header=_header(stamp, frame_id), point=mark))
+        self.mark_pub.publish(PointStamped(header=Header(stamp=stamp, frame_id=frame_id),
+                                           point=mark))
         ident = identify_pose(world, self.poses, self.mark,
                               max_residual=self.params['max_residual'])
-        estimate = PoseEstimate(
-            header=_header(stamp, frame_id),
-            pose=Pose2D(x=ident.pose[0], y=ident.pose[1], theta=ident.pose[2]),
-            pose_index=ident.index, margin=float(ident.margin), residual=float(ident.distance),
-            mark=mark, pose_count=len(self.poses), mark_pixels=blob.pixels,
-            mark_contrast=float(blob.contrast))
+        estimate = pose_estimate_msg(ident, blob, mark, len(self.poses), stamp, frame_id)
         self.estimate_pub.publish(estimate)
         return estimate
-
-    def _image_msg(self, image: np.ndarray, stamp, frame_id: str) -> Image:
-        msg = Image(header=_header(stamp, frame_id), height=image.shape[0],
-                    width=image.shape[1], encoding='mono8', is_bigendian=0, step=image.shape[1])
-        msg.data = array.array('B', image.tobytes())
-        return msg
 
     def _on_timer(self) -> None:
         if self.outline is None or self.pose is None or self.mark is None:
@@ -190,18 +181,13 @@ class CameraNode(Node):
     @guarded(fail)
     def _on_capture(self, request, response):
         if self.pose is not None:        # also on a refusal: which pose the frame showed
-            response.rendered_pose = Pose2D(x=self.pose[0], y=self.pose[1], theta=self.pose[2])
+            response.rendered_pose = pose2d_msg(self.pose)
         estimate = self.frame()
         response.success = True
         response.estimate = estimate
         response.message = (f'pose {estimate.pose_index} of {estimate.pose_count}: residual '
                             f'{estimate.residual:.3g} m, margin {estimate.margin:.3g} m')
         return response
-
-
-def _header(stamp, frame_id: str):
-    from std_msgs.msg import Header
-    return Header(stamp=stamp, frame_id=frame_id)
 
 
 def main(args=None) -> int:

@@ -1,8 +1,8 @@
-"""Glue shared by every node: parameter declaration, guarded service callbacks, main().
+"""Glue shared by every node: parameter declaration, guarded callbacks, request checks, goal ends.
 
 Nodes stay thin: they declare parameters (with descriptors), convert messages to core types
 (``conversions``), call the ROS-free core and convert back. The pieces every node needs live here
-once.
+once; the executables' ``main()`` is in ``executable``.
 """
 
 from __future__ import annotations
@@ -10,16 +10,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 import functools
 import math
-import pathlib
-import sys
 import traceback
 from typing import Any, Callable, Iterable
 
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-import rclpy
-import rclpy.executors
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from orienter_nodes.errors import InputError
@@ -102,6 +97,16 @@ def guarded(fill_failure: Callable[[Any, str], Any]):
     return wrap
 
 
+def settle_goal(goal_handle, succeeded: bool) -> None:
+    """Report an action goal's end: succeeded; else canceled if one was asked; else aborted."""
+    if succeeded:
+        goal_handle.succeed()
+    elif goal_handle.is_cancel_requested:
+        goal_handle.canceled()
+    else:
+        goal_handle.abort()
+
+
 def fail(response, message: str):
     """Fill the common ``success`` / ``message`` fields of a refused response."""
     response.success = False
@@ -154,60 +159,3 @@ def check_coordinates(points: np.ndarray, what: str, bound: float) -> None:
         raise InputError(f'point {i} of the {what}, ({points[i, 0]:.6g}, {points[i, 1]:.6g}) m, '
                          f'lies outside the workspace: every coordinate must be within '
                          f'{bound:g} m of the origin (parameter max_coordinate)')
-
-
-def parse_node_args(argv, prog: str, doc: str | None, params: Iterable[Param] = ()):
-    """``--help`` for a node executable: its docstring and parameters; ROS arguments pass through.
-
-    Anything after ``--ros-args`` goes to rclpy; any other argument than ``-h/--help`` is an
-    error with a usage line, so a typo does not start a node that ignores it.
-    """
-    import argparse
-    import textwrap
-    from rclpy.utilities import remove_ros_args
-
-    lines = [f'  {p.name} (default {p.default!r}): {p.description}' for p in params]
-    epilog = ('parameters (config/*.yaml as "node_name: ros__parameters:", or '
-              '--ros-args -p name:=value):\n'
-              + '\n'.join(textwrap.fill(line, 99, subsequent_indent='      ') for line in lines)
-              if lines else None)
-    summary = (doc or '').strip().split('\n\n')[0]
-    parser = argparse.ArgumentParser(
-        prog=prog, description=summary, epilog=epilog,
-        usage=f'{prog} [-h] [--ros-args ROS_ARGS ...]',
-        formatter_class=argparse.RawDescriptionHelpFormatter)
-    return parser.parse_args(remove_ros_args(list(argv))[1:])
-
-
-def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None, *,
-              doc: str | None = None, params: Iterable[Param] = ()) -> int:
-    """Create a node, spin it until Ctrl-C / SIGTERM, then shut down cleanly. Returns an exit code.
-
-    ``executor_factory`` (e.g. ``lambda: MultiThreadedExecutor(num_threads=4)``) is for nodes whose
-    callbacks wait on other callbacks; the default is a single-threaded executor. ``doc`` and
-    ``params`` make the executable's ``--help``.
-    """
-    argv = args if args is not None else sys.argv
-    parse_node_args(argv, pathlib.Path(argv[0]).name if argv else 'node', doc, params)
-    rclpy.init(args=argv)
-    node = None
-    executor = executor_factory() if executor_factory is not None else \
-        rclpy.executors.SingleThreadedExecutor()
-    try:
-        node = node_factory()
-        executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        # rclpy's RCLError (a RuntimeError): SIGINT shut the context down while the executor
-        # was building its wait set, the same clean shutdown reported late. Anything raised
-        # while the context is still valid is a real error.
-        if rclpy.ok():
-            raise
-    finally:
-        executor.shutdown()
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0

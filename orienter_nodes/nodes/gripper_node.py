@@ -27,11 +27,10 @@ from std_msgs.msg import Float64
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
-from orienter_nodes.nodes.conversions import polygon_to_array
-from orienter_nodes.sim import GripperConfig, GripperSim, LiveGripper, Stopped
-
-JOINT_NAMES = ('left_jaw_joint', 'right_jaw_joint')
+from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, settle_goal
+from orienter_nodes.nodes.executable import spin_node
+from orienter_nodes.nodes.conversions import joint_state_msg, polygon_to_array, pose2d_msg
+from orienter_nodes.sim import GripperConfig, GripperSim, LiveGripper, SHUTTING_DOWN, Stopped
 
 PARAMS = (
     Param('publish_rate', 50.0, 'Rate (Hz, wall clock) of jaw_width, gripper/joint_states and '
@@ -44,11 +43,6 @@ PARAMS = (
     Param('centre_y', 0.0, 'World y of the gripper centre, m.', read_only=True),
 ) + tuple(Param(name, default, description, read_only=True)     # ranges: GripperConfig
           for name, default, description in GripperConfig.parameters())
-
-
-def pose_msg(pose) -> Pose2D:
-    """``geometry_msgs/Pose2D`` from a (x, y, psi) pose."""
-    return Pose2D(x=float(pose[0]), y=float(pose[1]), theta=float(pose[2]))
 
 
 class GripperNode(Node):
@@ -97,15 +91,13 @@ class GripperNode(Node):
         """Timer: publish the jaw width (a held rest reading first), joint states, part pose."""
         width, pose = self.live.sample()
         self.width_pub.publish(Float64(data=float(width)))
-        joints = JointState(name=list(JOINT_NAMES), position=[width / 2, width / 2])
-        joints.header.stamp = self.get_clock().now().to_msg()
-        self.joint_pub.publish(joints)
+        self.joint_pub.publish(joint_state_msg(width, self.get_clock().now().to_msg()))
         if pose is not None:
-            self.pose_pub.publish(pose_msg(pose))
+            self.pose_pub.publish(pose2d_msg(pose))
 
     def _pose_changed(self) -> Pose2D:
         """Publish the part's current pose at once (after a place, plan or grasp)."""
-        msg = pose_msg(self.live.part_pose())
+        msg = pose2d_msg(self.live.part_pose())
         self.pose_pub.publish(msg)
         return msg
 
@@ -134,7 +126,7 @@ class GripperNode(Node):
             try:
                 grasp = self.live.drive(run)
             except Stopped:
-                return fail(response, 'the gripper node is shutting down')
+                return fail(response, SHUTTING_DOWN)
             response.final_pose = self._pose_changed()
         response.first_pair_width = float(grasp.first_width)
         response.second_pair_width = float(grasp.second_width)
@@ -153,12 +145,9 @@ class GripperNode(Node):
             except InputError as exc:
                 message = f'refused: {exc}'
             except Stopped:
-                message = 'canceled'
-                if self.live.stopping.is_set():
-                    message = 'the gripper node is shutting down'
-                else:
-                    self.live.open_jaws()
-                    self._pose_changed()
+                message = self.live.stopped()
+                if not self.live.stopping.is_set():
+                    self._pose_changed()        # the jaws opened: the part is free
             except Exception as exc:  # noqa: B902 - a node must never die on one goal
                 self.get_logger().error(f'internal error: {exc}\n{traceback.format_exc()}')
                 message = f'internal error: {type(exc).__name__}: {exc}'
@@ -173,8 +162,7 @@ class GripperNode(Node):
         else:
             log.warning(f'execute_plan: {message}')
         try:
-            (goal_handle.succeed if ok else goal_handle.canceled
-             if goal_handle.is_cancel_requested else goal_handle.abort)()
+            settle_goal(goal_handle, ok)
         except Exception as exc:  # noqa: B902 - e.g. the context is already shut down
             log.debug(f'could not report the goal state: {exc}')
         return result

@@ -1,16 +1,15 @@
 """Node ``hex_world``: true occupancy of the hex lattice and the synchronous rounds.
 
 Interfaces: the ``/hex/...`` rows of the README's interface table; a run is described in the
-README's "Hex-module swarm".  Each ``hex/reconfigure`` goal is one ``swarm.run.ReconfigurationRun``
-(world, stopping rules, move log); this node gathers the modules' intents, asks the run to step,
-publishes sensing, ticks and feedback, and converts.  All of it happens in callbacks of the
-single-threaded executor; the action callback only awaits the end of its run.
+README's "Hex-module swarm".  Each ``hex/reconfigure`` goal is a ``swarm.run.ReconfigurationRun``
+(world, stopping rules, move log) in a ``swarm.gathering.GatheredRun`` (handshake, deadlines, the
+end); this node files the modules' intents, publishes sensing, ticks and feedback, and converts,
+in callbacks of one single-threaded executor; the action callback awaits the end of its run.
 """
 
 from __future__ import annotations
 
 import random
-import time
 import traceback
 
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
@@ -22,12 +21,14 @@ from orienter_interfaces.msg import ModuleIntent, ModuleSensing, SwarmAssignment
 from orienter_interfaces.srv import CheckAdmissible
 
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
-from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg, check_response, \
-    move_from_intent, reconfigure_result, sensing_msg
+from orienter_nodes.nodes.common import declare_parameters, guarded, Param, settle_goal
+from orienter_nodes.nodes.executable import spin_node
+from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg, check_failure, \
+    check_response, move_from_intent, reconfigure_feedback, reconfigure_result, sensing_msg
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
-from orienter_nodes.swarm.placed_goal import GoalRefused, INVALID_REQUEST, prepare_goal
-from orienter_nodes.swarm.run import COMPLETE, ReconfigurationRun, RoundIntents
+from orienter_nodes.swarm.placed_goal import GoalRefused, prepare_goal
+from orienter_nodes.swarm.gathering import GatheredRun, HANDSHAKE_DONE
+from orienter_nodes.swarm.run import ReconfigurationRun
 from orienter_nodes.swarm.world import STALL_ROUNDS
 
 PARAMS = (
@@ -58,28 +59,6 @@ PARAMS = (
 WATCHDOG_PERIOD = 0.02
 
 
-def _fail_check(response, message: str):
-    fail(response, message)
-    response.admissible = False
-    response.refusal_case = 'internal_error' if message.startswith('internal') else \
-        INVALID_REQUEST
-    return response
-
-
-class _Session:
-    """One Reconfigure goal in progress: its run, the round being gathered, and its end."""
-
-    def __init__(self, run_id: int, goal_handle, run: ReconfigurationRun) -> None:
-        self.id, self.goal_handle, self.run = run_id, goal_handle, run
-        self.round: RoundIntents | None = None      # being gathered; round 0 = the handshake
-        self.started, self.logged_violations = time.monotonic(), 0
-        self.end = Future()                         # (success, message, unresponsive modules)
-
-    def finish(self, success: bool, message: str, unresponsive=()) -> None:
-        self.round = None
-        self.end.set_result((success, message, sorted(unresponsive)))
-
-
 class HexWorldNode(Node):
     """Checks goals and runs one reconfiguration at a time (see the module docstring)."""
 
@@ -98,8 +77,8 @@ class HexWorldNode(Node):
                                    goal_callback=self._on_goal,
                                    cancel_callback=lambda goal_handle: CancelResponse.ACCEPT,
                                    **qos.ACTION_QOS)
-        self.session: _Session | None = None
-        self.busy = False
+        self.session: GatheredRun | None = None
+        self.goal_handle, self.end, self.busy = None, Future(), False    # end: the RunEnding
         self.next_run = random.SystemRandom().randrange(1, 2 ** 31)
         self.watchdog = self.create_timer(WATCHDOG_PERIOD, self._on_watchdog)
         self.get_logger().info('hex_world ready: hex/reconfigure, hex/check_admissible')
@@ -109,13 +88,12 @@ class HexWorldNode(Node):
         return heuristic, prepare_goal(cells_from_msg(request.goal), cells_from_msg(request.chain),
                                        n, heuristic, self.params['max_modules'], admissible_only)
 
-    @guarded(_fail_check)
+    @guarded(check_failure)
     def _on_check(self, request, response):
         try:
             heuristic, prepared = self._prepare(request, request.n, admissible_only=False)
         except GoalRefused as exc:
-            _fail_check(response, str(exc)).refusal_case = exc.case
-            return response
+            return check_failure(response, str(exc), exc.case)
         return check_response(response, prepared, heuristic)
 
     def _on_goal(self, goal_request):
@@ -133,7 +111,7 @@ class HexWorldNode(Node):
             self.busy = False
 
     async def _run(self, goal_handle):
-        log = self.get_logger()
+        log, p = self.get_logger(), self.params
         try:
             heuristic, prepared = self._prepare(goal_handle.request, 0)
         except GoalRefused as exc:
@@ -141,104 +119,76 @@ class HexWorldNode(Node):
             goal_handle.abort()
             return Reconfigure.Result(message=f'refused: {exc}')
         run = ReconfigurationRun(prepared.goal, goal_handle.request.max_rounds or None,
-                                 self.params['stall_rounds'], prepared.placement, log_moves=True)
-        s = self.session = _Session(self.next_run, goal_handle, run)
-        self.next_run = self.next_run % (2 ** 32 - 1) + 1
+                                 p['stall_rounds'], prepared.placement, log_moves=True)
+        run_id, self.next_run = self.next_run, self.next_run % (2 ** 32 - 1) + 1
         for i in range(len(self.sensing_pubs), run.n):               # ids 0.. have one each
             self.sensing_pubs[i] = self.create_publisher(
                 ModuleSensing, f'hex/module_{i}/sensing', qos.SWARM_SENSING)
         self.assignment_pub.publish(SwarmAssignment(
-            run=s.id, n=run.n, goal=cells_to_msg(sorted(run.goal)), heuristic=heuristic))
-        log.info(f'run {s.id}: {run.n} modules, heuristic {heuristic}, substrate path '
+            run=run_id, n=run.n, goal=cells_to_msg(sorted(run.goal)), heuristic=heuristic))
+        log.info(f'run {run_id}: {run.n} modules, heuristic {heuristic}, substrate path '
                  f'{len(prepared.admissibility.path)} cells; waiting for the modules')
-        s.round = RoundIntents(0, run.n, self.params['assignment_timeout'])
-        success, message, unresponsive = await s.end
-        if success:
-            log.info(f'run {s.id}: {message}')
-            goal_handle.succeed()
+        self.goal_handle, self.end = goal_handle, Future()
+        self.session = GatheredRun(run_id, run, p['assignment_timeout'], p['round_timeout'],
+                                   p['max_logged_violations'])
+        ending = await self.end
+        if ending.success:      # rclpy: one call site, one severity
+            log.info(f'run {run_id}: {ending.message}')
         else:
-            log.error(f'run {s.id}: {message}')
-            if goal_handle.is_cancel_requested:
-                goal_handle.canceled()
-            else:
-                goal_handle.abort()
-        return reconfigure_result(s.id, run, success, message, unresponsive)
+            log.error(f'run {run_id}: {ending.message}')
+        settle_goal(goal_handle, ending.success)
+        return reconfigure_result(run_id, run, ending.success, ending.message,
+                                  ending.unresponsive)
 
     def _on_intent(self, msg: ModuleIntent) -> None:
-        s = self.session
-        if s is not None and s.round is not None and (msg.run, msg.round) == (s.id, s.round.round):
-            s.round.add(msg.module_id, msg)          # anything else is stale, early or foreign
+        g = self.session
+        if g is not None and g.accepts(msg.run, msg.round):
+            g.round.add(msg.module_id, msg)      # anything else is stale, early or foreign
             self._on_watchdog()
 
     def _on_watchdog(self) -> None:
-        """End the round being gathered once it is complete (round 0: and every module's sensing
-        topic has its subscriber) or overdue."""
-        s = self.session
-        if s is None or s.round is None:
-            return
-        ready = s.round.complete and (s.round.round > 0 or all(
-            self.sensing_pubs[i].get_subscription_count() > 0 for i in range(s.run.n)))
-        if not ready and not s.round.overdue():
+        """Close the round being gathered once it is complete or overdue (``GatheredRun``)."""
+        g = self.session
+        if g is None:
             return
         try:
-            self._end_round(s, ready)
+            closed = g.close_round(lambda: all(
+                self.sensing_pubs[i].get_subscription_count() > 0 for i in range(g.run.n)))
+            if closed is not None and closed[0] == HANDSHAKE_DONE:
+                self.get_logger().info(f'run {g.id}: all {g.run.n} modules ready after '
+                                       f'{g.elapsed():.2f} s')
+                self._start_round(g)
+            elif closed is not None:
+                self._step(g, closed[1])
         except Exception as exc:  # noqa: B902 - a node must never die on one run
-            self.get_logger().error(f'run {s.id}: internal error: {exc}\n{traceback.format_exc()}')
-            if not s.end.done():
-                s.finish(False, f'internal error: {type(exc).__name__}: {exc}')
+            self.get_logger().error(f'run {g.id}: internal error: {exc}\n'
+                                    f'{traceback.format_exc()}')
+            g.finish(False, f'internal error: {type(exc).__name__}: {exc}')
+        if g.ending is not None and not self.end.done():
+            self.end.set_result(g.ending)
 
-    def _end_round(self, s: _Session, ready: bool) -> None:
-        number, missing = s.round.round, s.round.missing()
-        timeout = self.params['assignment_timeout']
-        if number == 0 and missing:
-            s.finish(False, f'modules {missing} did not acknowledge the assignment within '
-                     f'{timeout:g} s (parameter assignment_timeout; are their processes '
-                     'running?); no module moved', missing)
-        elif number == 0 and not ready:
-            s.finish(False, 'not every module subscribed to its sensing topic within '
-                     f'{timeout:g} s; no module moved')
-        elif missing:
-            s.finish(False, f'module(s) {missing} stopped answering: no intent for round '
-                     f'{number} within {self.params["round_timeout"]:g} s (parameter '
-                     'round_timeout); run aborted', missing)
-        elif number == 0:
-            self.get_logger().info(f'run {s.id}: all {s.run.n} modules ready after '
-                                   f'{time.monotonic() - s.started:.2f} s')
-            self._start_round(s)
-        else:
-            self._step(s, s.round)
-
-    def _step(self, s: _Session, gathered: RoundIntents) -> None:
-        run, world, log, p = s.run, s.run.world, self.get_logger(), self.params
-        report = run.step({i: move_from_intent(m) for i, m in gathered.intents.items()},
-                          [m for m in map(move_from_intent, gathered.extra) if m is not None])
+    def _step(self, g: GatheredRun, gathered) -> None:
+        log, p, world = self.get_logger(), self.params, g.run.world
+        report, to_log = g.step(gathered, move_from_intent, self.goal_handle.is_cancel_requested)
         r = report.round
-        for v in report.rejected[:p['max_logged_violations'] - s.logged_violations]:
-            log.warning(f'run {s.id} round {r}: rejected move of module {v.move.module_id}: '
+        for v in to_log:
+            log.warning(f'run {g.id} round {r}: rejected move of module {v.move.module_id}: '
                         f'{v.reason}')
-            s.logged_violations += 1
         if r % p['feedback_every'] == 0 or report.complete:
-            s.goal_handle.publish_feedback(Reconfigure.Feedback(
-                round=r, moves=world.moves, violations=world.violations,
-                modules_done=sum(1 for m in gathered.intents.values() if m.done)))
+            self.goal_handle.publish_feedback(
+                reconfigure_feedback(report, world, gathered.intents))
         if p['log_every'] and r % p['log_every'] == 0:
-            log.info(f'run {s.id} round {r}: {world.moves} moves, {world.violations} violations, '
-                     f'{world.on_goal}/{run.n} goal cells filled')
-        if run.outcome is not None:
-            s.finish(run.outcome == COMPLETE, run.message(time.monotonic() - s.started))
-        elif s.goal_handle.is_cancel_requested:
-            s.finish(False, f'canceled at round {r}')
-        else:
-            self._start_round(s)
+            log.info(f'run {g.id} round {r}: {g.run.message()}')
+        if g.ending is None:
+            self._start_round(g)
 
-    def _start_round(self, s: _Session) -> None:
+    def _start_round(self, g: GatheredRun) -> None:
         """Send every module its sensing for the next round and the tick; gather the intents."""
-        run, r = s.run, s.run.round + 1
+        run, r = g.run, g.next_round()
         for i in range(run.n):
-            self.sensing_pubs[i].publish(sensing_msg(s.id, r, *run.sensing(i)))
-        self.tick_pub.publish(SwarmRound(run=s.id, round=r, n=run.n, moves=run.world.moves,
+            self.sensing_pubs[i].publish(sensing_msg(g.id, r, *run.sensing(i)))
+        self.tick_pub.publish(SwarmRound(run=g.id, round=r, n=run.n, moves=run.world.moves,
                                          violations=run.world.violations))
-        s.round = RoundIntents(r, run.n, self.params['round_timeout'])
 
 
 def main(args=None) -> int:

@@ -25,7 +25,8 @@ from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from orienter_nodes.nodes import orientation_service, recognition_service, registration_service
-from orienter_nodes.nodes.common import declare_parameters, PART_LIMITS, spin_node
+from orienter_nodes.nodes.common import declare_parameters, PART_LIMITS
+from orienter_nodes.nodes.executable import spin_node
 from orienter_nodes.nodes.qos import SERVICE_QOS
 
 SERVICE_MODULES = (orientation_service, registration_service, recognition_service)

@@ -1,30 +1,20 @@
 """Node ``recognizer``: identify the part in the simulated gripper from its jaw widths.
 
-Interfaces: the rows of node ``recognizer`` in the README's "Interfaces" table (it serves the
-``recognize_part`` action and uses the gripper's ``gripper/execute_plan`` action and
-``jaw_width`` topic, relative names; QoS from ``nodes.qos``).
+Interfaces: the rows of node ``recognizer`` in the README's "Interfaces" table; what a goal does
+is in the README's "Recognizing a part".  The candidates get a recognition tree from the ROS-free
+core (``planning.recognition``, Rao 1993, Sec. 2.2, with the planner's ``recognition_*``
+limits), walked on-line (Sec. 2.2.4) by ``OnlineRecognizer``: per grasp node the gripper angle
+grows by ``rotate_by`` (beta += rotate_by) and one ``ExecutePlan`` goal squeezes there.  One goal
+at a time; cancelable between grasps.
 
-A goal's candidate parts get a recognition tree from the ROS-free core
-(``planning.recognition``, Rao 1993, Sec. 2.2; the same ``recognition_*`` limits as the planner's
-``plan_recognition``), which then runs on-line (Rao 1993, Sec. 2.2.4): for each grasp node rotate
-the gripper by the node's ``rotate_by`` (the recognizer keeps the absolute gripper angle:
-beta += rotate_by), squeeze through the gripper's ``ExecutePlan`` action (one angle per goal),
-read the width and narrow the candidates with ``OnlineRecognizer``.  One goal at a time (the
-gripper holds one part); a second goal is rejected while one runs.  Cancelable between grasps.
+**Which width is read.** A grasp's width is its ``ExecutePlan`` result's ``measured_widths[0]``,
+the gripper's reading at rest.  The ``jaw_width`` stream cross-checks it
+(``planning.recognition.confirm_reading``): at least one sample must arrive during the grasp,
+and one within ``width_match_tolerance`` confirms it (not guaranteed as fast as possible: the
+jaws reopen before the result); ``require_width_match`` makes an unconfirmed grasp an error.
 
-**Which width is read.** The width of a grasp is the ``measured_widths[0]`` of that grasp's
-``ExecutePlan`` result: the gripper's own reading at the end of the squeeze, once the jaws and
-the part are at rest.  The ``jaw_width`` stream is the cross-check: it must deliver at least one
-sample while the grasp runs (else the grasp fails: the sensor is not publishing), and a grasp
-counts as *confirmed* when a sample within ``width_match_tolerance`` of the reading arrived
-(``ExecutePlan`` releases the jaws at the end, so the last sample is the open width; a sample of
-the closed jaws arrives only when the topic's rate samples the rest window, which is not
-guaranteed in the gripper's as-fast-as-possible mode).  The result message says how many grasps
-were confirmed; ``require_width_match`` makes an unconfirmed grasp an error.
-
-Every goal callback runs on a ``MultiThreadedExecutor`` in one ``ReentrantCallbackGroup``: the
-execute callback waits (bounded by ``grasp_timeout``) on futures that other threads complete; it
-never spins.
+Callbacks run on a ``MultiThreadedExecutor``, one ``ReentrantCallbackGroup``; ``_execute`` waits
+(``grasp_timeout``) on futures that other threads complete, never spinning.
 """
 
 from __future__ import annotations
@@ -44,9 +34,11 @@ from std_msgs.msg import Float64
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
 from orienter_nodes.nodes import qos, recognition_params
-from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
-from orienter_nodes.nodes.conversions import recognition_plan_from_msgs, recognition_plan_summary
-from orienter_nodes.planning.recognition import OnlineRecognizer
+from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, settle_goal
+from orienter_nodes.nodes.executable import spin_node
+from orienter_nodes.nodes.conversions import (
+    fill_recognition_result, recognition_plan_from_msgs, recognition_plan_summary)
+from orienter_nodes.planning.recognition import confirm_reading, OnlineRecognizer
 
 PARAMS = (
     Param('gripper_action', 'gripper/execute_plan',
@@ -98,8 +90,7 @@ class RecognizerNode(Node):
         self.params = declare_parameters(self, NODE_PARAMS)
         self.group = ReentrantCallbackGroup()
         self.gripper_angle = float(wrap(self.params['initial_gripper_angle']))
-        self._busy = threading.Lock()
-        self._samples_lock = threading.Lock()
+        self._busy, self._samples_lock = threading.Lock(), threading.Lock()
         self._samples: list[float] | None = None
         self.gripper = ActionClient(self, ExecutePlan, self.params['gripper_action'],
                                     callback_group=self.group, **qos.ACTION_QOS)
@@ -112,7 +103,6 @@ class RecognizerNode(Node):
             callback_group=self.group, **qos.ACTION_QOS)
         self.get_logger().info('recognizer ready: recognize_part')
 
-    # ------------------------------------------------------------------ callbacks
     def _on_width(self, msg: Float64) -> None:
         with self._samples_lock:
             if self._samples is not None:
@@ -128,15 +118,9 @@ class RecognizerNode(Node):
         result = RecognizePart.Result()
         with self._busy:
             self._recognize(goal_handle, result)     # guarded: a failure fills the result
-        if goal_handle.is_cancel_requested and not result.success:
-            goal_handle.canceled()
-        elif result.success:
-            goal_handle.succeed()
-        else:
-            goal_handle.abort()
+        settle_goal(goal_handle, result.success)
         return result
 
-    # ------------------------------------------------------------------ the on-line walk
     @guarded(fail)
     def _recognize(self, goal_handle, result) -> None:
         goal = goal_handle.request
@@ -167,38 +151,11 @@ class RecognizerNode(Node):
                 grasp_index=len(result.widths) - 1, jaw_width=width, gripper_angle=beta,
                 remaining_parts=list(dict.fromkeys(c.part for c in remaining)),
                 remaining_states=len(remaining)))
-        self._fill_result(result, run.result(), plan.tree.nodes[run.node].reason, pose)
+        fill_recognition_result(result, run.result(), plan.tree.nodes[run.node].reason, pose,
+                                self.gripper_angle)
         result.message += (f'; {result.grasps} grasp(s), {confirmed} confirmed on '
                            f"{self.params['jaw_width_topic']}")
         self.get_logger().info(result.message)
-
-    def _fill_result(self, result, ident, reason: str, pose) -> None:
-        result.success = True
-        result.identified = ident.identified
-        result.part = ident.part or ''
-        result.candidate_parts = [c.part for c in ident.candidates]
-        result.candidate_orientations = [float(c.orientation) for c in ident.candidates]
-        result.candidate_periods = [float(c.period) for c in ident.candidates]
-        result.reason = reason
-        result.grasps = ident.grasps
-        result.final_pose = pose
-        if ident.orientation is not None:
-            c = ident.candidates[0]
-            result.orientation_known = True
-            result.orientation = float(c.orientation)
-            result.period = float(c.period)
-            result.world_orientation = float(wrap(self.gripper_angle + c.orientation, c.period))
-        if ident.identified:
-            what = f"identified '{ident.part}'"
-            if result.orientation_known:
-                what += (f' at {math.degrees(result.orientation):.2f} deg to the gripper '
-                         f'(mod {math.degrees(result.period):.1f} deg)')
-            else:
-                what += f' (orientation one of {len(ident.candidates)})'
-        else:
-            what = 'indistinguishable: ' + ', '.join(ident.parts) + (f' ({reason})' if reason
-                                                                     else '')
-        result.message = what
 
     def _grasp(self, beta: float) -> tuple[float, Pose2D, bool]:
         """One ExecutePlan goal at ``beta``: (reading, final pose, confirmed on jaw_width)."""
@@ -227,14 +184,9 @@ class RecognizerNode(Node):
             raise GraspFailed(f'the gripper returned {len(outcome.measured_widths)} widths '
                               'for one grasp')
         width = float(outcome.measured_widths[0])
-        if not samples:
-            raise GraspFailed(f"no {self.params['jaw_width_topic']} sample arrived during the "
-                              'grasp: is the gripper publishing the jaw width?')
-        matched = min(abs(s - width) for s in samples) <= self.params['width_match_tolerance']
-        if not matched and self.params['require_width_match']:
-            closest = min(samples, key=lambda s: abs(s - width))
-            raise GraspFailed(f"no {self.params['jaw_width_topic']} sample matches the reading "
-                              f'{width:.6g} m (closest {closest:.6g} m)')
+        matched = confirm_reading(width, samples, self.params['width_match_tolerance'],
+                                  self.params['require_width_match'],
+                                  self.params['jaw_width_topic'])
         return width, outcome.final_pose, matched
 
 

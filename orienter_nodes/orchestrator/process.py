@@ -4,7 +4,7 @@ Every child runs in its own process group (a Ctrl-C in the terminal reaches the 
 only, which then stops the children in order) and dies with the orchestrator: the Linux
 parent-death signal (``prctl(PR_SET_PDEATHSIG)``) sends it SIGTERM when the orchestrator is gone,
 even by ``kill -9``, so no node outlives its cell to answer calls for a cell that is gone. SIGTERM,
-not SIGKILL: every node stops on it as on Ctrl-C (``common.spin_node``) once its current callback
+not SIGKILL: every node stops on it as on Ctrl-C (``executable.spin_node``) once its current callback
 returns, and leaves DDS cleanly, so other programs see it go at once instead of after its
 participant's lease (20 s) and no shared-memory segments are left behind. The kernel sends the
 signal when the *thread* that forked the child exits, so children are forked only by threads that

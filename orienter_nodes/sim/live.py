@@ -24,6 +24,10 @@ CACHE_STEPS = 16
 """Physics steps between refreshes of the cached part pose and stop checks."""
 
 
+SHUTTING_DOWN = 'the gripper node is shutting down'
+"""Why a job stopped when the gripper itself is stopping."""
+
+
 class Stopped(Exception):
     """The run was canceled or the gripper is shutting down."""
 
@@ -143,6 +147,13 @@ class LiveGripper:
             with contextlib.suppress(Stopped):
                 self.drive(self.sim.start_release())
         self._width = self.sim.jaws.width()
+
+    def stopped(self) -> str:
+        """After a job raised ``Stopped``: why, for its result; a cancel also opens the jaws."""
+        if self.stopping.is_set():
+            return SHUTTING_DOWN
+        self.open_jaws()
+        return 'canceled'
 
     def check(self) -> None:
         """Raise ``Stopped`` once the gripper is stopping (``stop()`` or ``alive()`` False)."""

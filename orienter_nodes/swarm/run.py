@@ -16,14 +16,14 @@ gathers them from the module nodes; both hand them to the run one round at a tim
   ``final_cells`` map the run back to the caller's placement.
 
 ``RoundIntents`` holds what a driver that collects intents from elsewhere (the ROS node) has
-gathered for a round; ``replay_frames`` rebuilds every round's cells from the start cells and a
-move log.
+gathered for a round (``gathering.GatheredRun`` runs the protocol around it);
+``replay_frames`` rebuilds every round's cells from the start cells and a move log.
 """
 
 from __future__ import annotations
 
 import time
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any, Callable, Iterable, Mapping, Sequence
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.swarm.canonical import chain_cells
@@ -103,7 +103,8 @@ class ReconfigurationRun:
         return report
 
     def message(self, wall_time: float | None = None) -> str:
-        """The outcome in one sentence; ``wall_time`` (s) is added to a completion."""
+        """The outcome in one sentence (while running: the totals so far); ``wall_time`` (s) is
+        added to a completion."""
         world, outcome = self.world, self.outcome
         if outcome == COMPLETE:
             took = '' if wall_time is None else f' ({wall_time:.2f} s)'
@@ -114,7 +115,8 @@ class ReconfigurationRun:
                     f'({world.on_goal}/{self.n} goal cells filled)')
         if outcome == ROUND_LIMIT:
             return f'round limit {self.max_rounds} reached before the goal'
-        return f'running: {world.round} rounds so far'
+        return (f'{world.moves} moves, {world.violations} violations, '
+                f'{world.on_goal}/{self.n} goal cells filled')
 
     def move_log(self) -> list[tuple[int, Move]]:
         """Every accepted move as (round, move), in order, in the caller's frame."""
@@ -137,13 +139,16 @@ class RoundIntents:
 
     One intent per module 0..n-1 goes to ``intents``; one of an unknown module or a second one
     of a module goes to ``extra`` (the world rejects those and counts them as violations).
-    ``deadline`` is a ``time.monotonic`` time after which the missing modules are overdue.
+    ``deadline`` is a ``clock()`` time (default ``time.monotonic``) after which the missing
+    modules are overdue.
     """
 
-    def __init__(self, round_number: int, n: int, timeout: float) -> None:
+    def __init__(self, round_number: int, n: int, timeout: float,
+                 clock: Callable[[], float] = time.monotonic) -> None:
         self.round = round_number
         self.n = n
-        self.deadline = time.monotonic() + timeout
+        self._clock = clock
+        self.deadline = clock() + timeout
         self.intents: dict[int, Any] = {}
         self.extra: list[Any] = []
 
@@ -166,7 +171,7 @@ class RoundIntents:
 
     def overdue(self) -> bool:
         """True once the deadline has passed."""
-        return time.monotonic() > self.deadline
+        return self._clock() > self.deadline
 
 
 def replay_frames(start: Sequence[Cell], moves: Iterable[tuple[int, int, int]],

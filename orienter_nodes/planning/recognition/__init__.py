@@ -11,7 +11,8 @@ bounded by).
 from orienter_nodes.planning.recognition.budget import (
     BudgetExceeded, PlanningBudget, PlanningCancelled)
 from orienter_nodes.planning.recognition.online import (
-    AnalyticGripper, Identification, OnlineRecognizer, UnexpectedWidth, identify, run_plan)
+    AnalyticGripper, confirm_reading, Identification, OnlineRecognizer, UnexpectedWidth, identify,
+    run_plan)
 from orienter_nodes.planning.recognition.plan import (
     RecognitionPlan, plan_from_sensors, plan_recognition)
 from orienter_nodes.planning.recognition.sensor import (
@@ -21,6 +22,7 @@ from orienter_nodes.planning.recognition.tree import Candidate, RecognitionTree,
 __all__ = [
     'AnalyticGripper', 'BudgetExceeded', 'Candidate', 'Identification', 'OnlineRecognizer',
     'PlanningBudget', 'PlanningCancelled', 'RecognitionPlan', 'RecognitionTree',
-    'SensorFunction', 'TreeNode', 'UnexpectedWidth', 'from_rao_angle', 'identify',
+    'SensorFunction', 'TreeNode', 'UnexpectedWidth', 'confirm_reading', 'from_rao_angle',
+    'identify',
     'plan_from_sensors', 'plan_recognition', 'run_plan', 'to_rao_angle',
 ]

@@ -13,7 +13,7 @@ true part at its true relative orientation.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable, Iterable
+from typing import Callable, Iterable, Sequence
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.planning.recognition.sensor import FULL_TURN
@@ -106,6 +106,25 @@ class OnlineRecognizer:
             raise InputError('the plan is not finished; more readings are needed')
         return Identification(tuple(self.candidates), tuple(self.widths), tuple(self.rotations),
                               self.node)
+
+
+def confirm_reading(width: float, samples: Sequence[float], tolerance: float, required: bool,
+                    stream: str = 'the width stream') -> bool:
+    """True when a sample of the width stream lies within ``tolerance`` (m) of the grasp's
+    reading ``width``: the stream confirms the reading.
+
+    No sample at all means the sensor is not publishing: an ``InputError``.  An unconfirmed
+    reading is an ``InputError`` only when ``required``; ``stream`` names the stream in it.
+    """
+    if not samples:
+        raise InputError(f'no {stream} sample arrived during the grasp: is the gripper '
+                         'publishing the jaw width?')
+    closest = min(samples, key=lambda s: abs(s - width))
+    matched = abs(closest - width) <= tolerance
+    if not matched and required:
+        raise InputError(f'no {stream} sample matches the reading {width:.6g} m (closest '
+                         f'{closest:.6g} m)')
+    return matched
 
 
 def identify(tree: RecognitionTree, widths: Iterable[float]) -> Identification:

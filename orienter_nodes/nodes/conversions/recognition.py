@@ -1,77 +1,22 @@
-"""Message conversions between orienter_interfaces / geometry_msgs and the core's plain types."""
+"""Recognition requests and plans: ``PartShape[]`` in, ``RecognitionNode[]`` and groups out."""
 
 from __future__ import annotations
 
-from typing import Callable, Iterable, Sequence
+import math
+from typing import Callable, Sequence
 
-from geometry_msgs.msg import Point32, Polygon, Pose2D
 import numpy as np
-from orienter_interfaces.action import Reconfigure
-from orienter_interfaces.msg import (
-    HexCell, IndistinguishableGroup, ModuleIntent, ModuleSensing, PartShape, RecognitionNode)
+from orienter_interfaces.msg import IndistinguishableGroup, RecognitionNode
 from orienter_interfaces.srv import PlanRecognition
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import wrap
 from orienter_nodes.nodes.common import check_coordinates, check_finite
+from orienter_nodes.nodes.conversions.shapes import polygon_to_array
 from orienter_nodes.nodes.recognition_params import PREFIX
 from orienter_nodes.planning.recognition import (
     plan_recognition, PlanningBudget, RecognitionPlan, RecognitionTree)
-from orienter_nodes.swarm.controller import Move
 
-# --- outlines and parts ---
-
-
-def polygon_coordinates(polygon, what: str = 'outline', max_points: int | None = None,
-                        param: str = 'max_outline_points') -> tuple[list[float], list[float]]:
-    """The x and y coordinates of a ``geometry_msgs/Polygon`` as lists, bounding its size first
-    (``max_points``, the value of the node parameter named ``param``)."""
-    points = polygon.points
-    n = len(points)
-    if max_points is not None and n > max_points:
-        raise InputError(f'the {what} has {n} points; at most {max_points} are accepted '
-                         f'(parameter {param})')
-    return [p.x for p in points], [p.y for p in points]
-
-
-def polygon_to_array(polygon, what: str = 'outline', max_points: int | None = None,
-                     param: str = 'max_outline_points') -> np.ndarray:
-    """Convert a ``geometry_msgs/Polygon`` to an (n, 2) float64 array, bounding its size first."""
-    return np.array(polygon_coordinates(polygon, what, max_points, param),
-                    dtype=np.float64).T.copy()
-
-
-def polygon_msg(points) -> Polygon:
-    """``geometry_msgs/Polygon`` from an (n, 2) array of metres."""
-    return Polygon(points=[Point32(x=float(x), y=float(y), z=0.0) for x, y in points])
-
-
-def part_msg(name: str, points) -> PartShape:
-    """``orienter_interfaces/PartShape`` from a name and an outline (metres, part frame)."""
-    return PartShape(name=name, outline=polygon_msg(points))
-
-
-# --- poses ---
-
-
-def poses_from_msgs(poses, max_poses: int, param: str) -> np.ndarray:
-    """(k, 3) array of (x, y, theta) from ``geometry_msgs/Pose2D[]``, finite and at most
-    ``max_poses`` (the value of the node parameter named ``param``)."""
-    if len(poses) > max_poses:
-        raise InputError(f'{len(poses)} poses given; at most {max_poses} are accepted '
-                         f'(parameter {param})')
-    arr = np.array([(p.x, p.y, p.theta) for p in poses], dtype=float).reshape(-1, 3)
-    bad = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))
-    if len(bad):
-        raise InputError(f'poses[{int(bad[0])}] must have a finite x, y (m) and theta (rad)')
-    return arr
-
-
-def pose_msgs(poses: np.ndarray) -> list[Pose2D]:
-    """``geometry_msgs/Pose2D[]`` from rows (x, y, theta)."""
-    return [Pose2D(x=float(x), y=float(y), theta=float(t)) for x, y, t in poses]
-
-
-# --- recognition plans ---
 
 FLOAT32_WIDTH_RTOL = 8 * 2.0 ** -24
 """Width resolution of float32 outlines, relative to the largest coordinate (see
@@ -174,68 +119,33 @@ def recognition_plan_summary(plan: RecognitionPlan) -> str:
     return text + f'; planned in {plan.seconds * 1000:.1f} ms'
 
 
-# --- hex swarm ---
-
-
-def cells_from_msg(cells) -> list[tuple[int, int]]:
-    """``HexCell[]`` -> list of (x, y)."""
-    return [(int(c.x), int(c.y)) for c in cells]
-
-
-def cells_to_msg(cells: Iterable[tuple[int, int]]) -> list:
-    """(x, y) pairs -> ``HexCell[]``."""
-    return [HexCell(x=int(x), y=int(y)) for x, y in cells]
-
-
-def move_from_intent(msg) -> Move | None:
-    """``ModuleIntent`` -> the core's ``Move``, or None when the module stays."""
-    if not msg.move:
-        return None
-    return Move(msg.module_id, msg.direction, (msg.pivot.x, msg.pivot.y))
-
-
-def intent_to_msg(run: int, round_number: int, module_id: int, move: Move | None = None,
-                  done: bool = False):
-    """A ``ModuleIntent``: stay, or ``move`` (its direction and pivot); ``done`` as given."""
-    msg = ModuleIntent(run=run, round=round_number, module_id=module_id, move=move is not None,
-                       done=done)
-    if move is not None:
-        msg.direction = move.direction
-        msg.pivot = HexCell(x=int(move.pivot[0]), y=int(move.pivot[1]))
-    return msg
-
-
-def sensing_msg(run_id: int, round_number: int, cell: tuple[int, int], contacts: int):
-    """A ``ModuleSensing``: the module's cell and its six contact sensors for a round."""
-    return ModuleSensing(run=run_id, round=round_number, cell=HexCell(x=cell[0], y=cell[1]),
-                         contacts=contacts)
-
-
-def check_response(response, prepared, heuristic: str):
-    """Fill a ``CheckAdmissible`` response from a checked goal (``swarm.placed_goal``)."""
-    result = prepared.admissibility
-    response.success = True
-    response.admissible = result.admissible
-    if result.admissible:
-        response.substrate_path = cells_to_msg(prepared.substrate_path_user())
-        response.message = (f'admissible: substrate path of {len(result.path)} cells '
-                            f'(heuristic {heuristic})')
+def fill_recognition_result(result, ident, reason: str, final_pose, gripper_angle: float):
+    """Fill a ``RecognizePart`` result from the core's ``Identification`` (``reason``: the
+    leaf's, ``gripper_angle``: rad, world, of the last grasp) with a sentence for a person."""
+    result.success = True
+    result.identified = ident.identified
+    result.part = ident.part or ''
+    result.candidate_parts = [c.part for c in ident.candidates]
+    result.candidate_orientations = [float(c.orientation) for c in ident.candidates]
+    result.candidate_periods = [float(c.period) for c in ident.candidates]
+    result.reason = reason
+    result.grasps = ident.grasps
+    result.final_pose = final_pose
+    if ident.orientation is not None:
+        c = ident.candidates[0]
+        result.orientation_known = True
+        result.orientation = float(c.orientation)
+        result.period = float(c.period)
+        result.world_orientation = float(wrap(gripper_angle + c.orientation, c.period))
+    if ident.identified:
+        what = f"identified '{ident.part}'"
+        if result.orientation_known:
+            what += (f' at {math.degrees(result.orientation):.2f} deg to the gripper '
+                     f'(mod {math.degrees(result.period):.1f} deg)')
+        else:
+            what += f' (orientation one of {len(ident.candidates)})'
     else:
-        response.message = result.refusal.message()
-        response.refusal_case = result.refusal.case
-        x, y = prepared.refusal_cell_user()
-        response.refusal_cell = HexCell(x=x, y=y)
-        response.has_refusal_cell = True
-    return response
-
-
-def reconfigure_result(run_id: int, run, success: bool, message: str, unresponsive=()):
-    """The ``Reconfigure`` result of a finished ``swarm.run.ReconfigurationRun``, caller's frame."""
-    world = run.world
-    return Reconfigure.Result(
-        success=success, message=message, rounds=world.round, moves=world.moves,
-        violations=world.violations, stalls=int(world.stalled),
-        final_cells=cells_to_msg(run.final_cells()), unresponsive_modules=list(unresponsive),
-        accepted_moves=[intent_to_msg(run_id, r, move.module_id, move)
-                        for r, move in run.move_log()])
-
+        what = 'indistinguishable: ' + ', '.join(ident.parts) + (f' ({reason})' if reason
+                                                                 else '')
+    result.message = what
+    return result

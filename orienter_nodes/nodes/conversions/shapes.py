@@ -1,0 +1,56 @@
+"""Outlines, parts, poses: ``geometry_msgs/Polygon``, ``PartShape``, ``Pose2D`` <-> arrays."""
+
+from __future__ import annotations
+
+from geometry_msgs.msg import Point32, Polygon, Pose2D
+import numpy as np
+from orienter_interfaces.msg import PartShape
+
+from orienter_nodes.errors import InputError
+
+
+def polygon_coordinates(polygon, what: str = 'outline', max_points: int | None = None,
+                        param: str = 'max_outline_points') -> tuple[list[float], list[float]]:
+    """The x and y coordinates of a ``geometry_msgs/Polygon`` as lists, bounding its size first
+    (``max_points``, the value of the node parameter named ``param``)."""
+    points = polygon.points
+    n = len(points)
+    if max_points is not None and n > max_points:
+        raise InputError(f'the {what} has {n} points; at most {max_points} are accepted '
+                         f'(parameter {param})')
+    return [p.x for p in points], [p.y for p in points]
+
+
+def polygon_to_array(polygon, what: str = 'outline', max_points: int | None = None,
+                     param: str = 'max_outline_points') -> np.ndarray:
+    """Convert a ``geometry_msgs/Polygon`` to an (n, 2) float64 array, bounding its size first."""
+    return np.array(polygon_coordinates(polygon, what, max_points, param),
+                    dtype=np.float64).T.copy()
+
+
+def polygon_msg(points) -> Polygon:
+    """``geometry_msgs/Polygon`` from an (n, 2) array of metres."""
+    return Polygon(points=[Point32(x=float(x), y=float(y), z=0.0) for x, y in points])
+
+
+def part_msg(name: str, points) -> PartShape:
+    """``orienter_interfaces/PartShape`` from a name and an outline (metres, part frame)."""
+    return PartShape(name=name, outline=polygon_msg(points))
+
+
+def poses_from_msgs(poses, max_poses: int, param: str) -> np.ndarray:
+    """(k, 3) array of (x, y, theta) from ``geometry_msgs/Pose2D[]``, finite and at most
+    ``max_poses`` (the value of the node parameter named ``param``)."""
+    if len(poses) > max_poses:
+        raise InputError(f'{len(poses)} poses given; at most {max_poses} are accepted '
+                         f'(parameter {param})')
+    arr = np.array([(p.x, p.y, p.theta) for p in poses], dtype=float).reshape(-1, 3)
+    bad = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))
+    if len(bad):
+        raise InputError(f'poses[{int(bad[0])}] must have a finite x, y (m) and theta (rad)')
+    return arr
+
+
+def pose_msgs(poses: np.ndarray) -> list[Pose2D]:
+    """``geometry_msgs/Pose2D[]`` from rows (x, y, theta)."""
+    return [Pose2D(x=float(x), y=float(y), theta=float(t)) for x, y, t in poses]
