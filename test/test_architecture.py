@@ -1,7 +1,10 @@
-"""The import contracts of ``.importlinter`` hold: layers, a ROS-free core, independent node and
-scenario modules, no import cycles inside a package."""
+"""The house rules hold: the import contracts of ``.importlinter`` (layers, a ROS-free core,
+independent node and scenario modules, no import cycles inside a package), and node modules that
+stay thin (at most 200 lines, no loop over rounds or physics steps)."""
 
+import ast
 import pathlib
+import re
 import subprocess
 import sys
 
@@ -18,3 +21,48 @@ def test_every_import_contract_is_kept():
     assert result.returncode == 0, report
     contracts = (REPO_ROOT / '.importlinter').read_text().count('[importlinter:contract:')
     assert f'Contracts: {contracts} kept, 0 broken.' in report, report
+
+
+NODES_DIR = REPO_ROOT / 'orienter_nodes' / 'nodes'
+MAX_NODE_MODULE_LINES = 200
+#: A call in a loop of a node module that names one of these words (``world.step``,
+#: ``_start_round``, ``simulate``, ``run_rounds``) drives rounds or physics steps, which belong
+#: in the core (``swarm.gathering``, ``sim.live``).
+STEPPING_WORDS = re.compile(r'(^|_)(step|steps|round|rounds|simulate|tick|ticks)($|_)')
+
+
+def _called_name(call: ast.Call) -> str:
+    func = call.func
+    return func.attr if isinstance(func, ast.Attribute) else getattr(func, 'id', '')
+
+
+def stepping_loops(source: str) -> list[str]:
+    """'line: name' of every call named by ``STEPPING_WORDS`` inside a ``for``/``while`` loop."""
+    found = []
+    for loop in ast.walk(ast.parse(source)):
+        if isinstance(loop, (ast.For, ast.AsyncFor, ast.While)):
+            for node in ast.walk(loop):
+                if isinstance(node, ast.Call) and STEPPING_WORDS.search(_called_name(node)):
+                    found.append(f'{node.lineno}: {_called_name(node)}')
+    return found
+
+
+def test_every_module_of_the_nodes_package_is_at_most_200_lines():
+    sizes = {str(p.relative_to(REPO_ROOT)): len(p.read_text().splitlines())
+             for p in sorted(NODES_DIR.rglob('*.py'))}
+    assert len(sizes) >= 10
+    too_long = {path: n for path, n in sizes.items() if n > MAX_NODE_MODULE_LINES}
+    assert not too_long, f'node modules over {MAX_NODE_MODULE_LINES} lines: {too_long}'
+
+
+def test_the_stepping_loop_check_finds_a_round_loop_and_a_physics_loop():
+    assert stepping_loops('while not run.done:\n    run.step(intents)\n') == ['2: step']
+    assert stepping_loops('for r in range(9):\n    self._start_round(r)\n') == \
+        ['2: _start_round']
+    assert stepping_loops('def f(run):\n    run.step({})\n    for v in x:\n        log(v)\n') == []
+
+
+def test_no_node_module_loops_over_rounds_or_physics_steps():
+    loops = {str(p.relative_to(REPO_ROOT)): stepping_loops(p.read_text())
+             for p in sorted(NODES_DIR.rglob('*.py'))}
+    assert not {path: found for path, found in loops.items() if found}

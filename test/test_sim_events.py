@@ -8,7 +8,7 @@ import pytest
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import default_part_set, regular_polygon
 from orienter_nodes.sim import (GripperConfig, GripperSim, LiveGripper, RealTimePacer,
-                                RestEvent, SimState, Stopped)
+                                RestEvent, SHUTTING_DOWN, SimState, Stopped)
 
 PENTAGON = regular_polygon(5, 0.015)
 PLAN = [0.0, 1.0, 2.2]
@@ -176,3 +176,16 @@ def test_the_live_gripper_runs_one_job_at_a_time_and_stops_on_request():
     with pytest.raises(Stopped):
         stopped.drive(stopped.sim.start_squeeze(0.3))
     assert stopped.stopping.is_set()
+
+
+def test_a_stopped_job_says_why_and_a_cancel_opens_the_jaws():
+    live = LiveGripper(GripperSim(), False, 0.02)
+    live.place_part(PENTAGON, (0.0, 0.0, 0.4))
+    opened = live.sim.jaws.width()
+    with pytest.raises(Stopped):
+        live.drive(live.sim.start_squeeze(0.3), cancel=lambda: True)
+    assert live.sim.jaws.width() < opened
+    assert live.stopped() == 'canceled'
+    assert live.sim.jaws.width() == pytest.approx(opened, rel=1e-3)    # the part is free
+    live.stop()
+    assert live.stopped() == SHUTTING_DOWN
