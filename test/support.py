@@ -17,9 +17,9 @@ def random_poses(rng, k):
     return np.column_stack([rng.normal(0, 1.0, (k, 2)), rng.uniform(0, 2 * math.pi, k)])
 
 
-def e8_parts(d1, d2):
-    """rao.md E8: equilateral triangle of altitude d1, a house of widths d1 / d2, a square of
-    side d2."""
+def fig_2_7_parts(d1, d2):
+    """Rao 1993, Fig. 2.7: equilateral triangle of altitude d1, a house of widths d1 / d2, a
+    square of side d2."""
     side = 2 * d1 / math.sqrt(3)
     return {
         'triangle': [(0, 0), (side, 0), (side / 2, d1)],

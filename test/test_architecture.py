@@ -66,3 +66,29 @@ def test_no_node_module_loops_over_rounds_or_physics_steps():
     loops = {str(p.relative_to(REPO_ROOT)): stepping_loops(p.read_text())
              for p in sorted(NODES_DIR.rglob('*.py'))}
     assert not {path: found for path, found in loops.items() if found}
+
+
+#: Files outside the repository that a citation must not send a reader to: the team's notes.
+UNREACHABLE_REFERENCES = re.compile(r'\b(rao|hex)\.md\b|/shared/')
+
+
+def unreachable_references(text: str) -> list[str]:
+    """The lines of ``text`` that cite a file outside the repository."""
+    return [line.strip() for line in text.splitlines() if UNREACHABLE_REFERENCES.search(line)]
+
+
+def test_the_reference_check_finds_a_citation_of_a_digest():
+    assert unreachable_references('x\n"""See rao.md E8."""\n') == ['"""See rao.md E8."""']
+    assert unreachable_references('# hex.md Sec. V\n') == ['# hex.md Sec. V']
+    assert unreachable_references('Rao 1993, Fig. 2.7; swarm/hex.py; docs/references.md') == []
+
+
+def test_no_file_of_the_package_its_config_or_docs_cites_a_file_outside_the_repository():
+    files = [REPO_ROOT / 'README.md', *sorted((REPO_ROOT / 'docs').rglob('*.md')),
+             *sorted((REPO_ROOT / 'config').glob('*.yaml')),
+             *sorted(p for p in (REPO_ROOT / 'orienter_nodes').rglob('*')
+                     if p.suffix in ('.py', '.c', '.md', '.yaml'))]
+    assert len(files) > 50
+    found = {str(p.relative_to(REPO_ROOT)): unreachable_references(p.read_text())
+             for p in files}
+    assert not {path: lines for path, lines in found.items() if lines}

@@ -17,7 +17,7 @@ from orienter_nodes.planning.recognition.stable_graph import StableDiameterGraph
 from orienter_nodes.planning.recognition.twins import (
     migration_range, second_grasp_breaking_set)
 from orienter_nodes.planning.squeeze import SqueezeFunction
-from support import e8_parts
+from support import fig_2_7_parts
 
 DEG = math.pi / 180
 D1, D2 = 1.0, 1.5
@@ -48,7 +48,7 @@ def ends_in_right_leaf(plan, outlines, initial):
 
 # ------------------------------------------------------------- Sec. 2.2, Figs. 2.7, 2.9, 2.10
 def test_fig_2_7_triangle_house_square_grasp_rotate_90_grasp():
-    parts = e8_parts(D1, D2)
+    parts = fig_2_7_parts(D1, D2)
     plan = plan_recognition(parts)
     tree = plan.tree
     assert plan.n_stable == 7                       # v1..v7 of Fig. 2.9
@@ -70,7 +70,7 @@ def test_fig_2_7_triangle_house_square_grasp_rotate_90_grasp():
 
 
 def test_fig_2_7_optimal_planner_gives_the_same_depth():
-    plan = plan_recognition(e8_parts(D1, D2), planner='optimal')
+    plan = plan_recognition(fig_2_7_parts(D1, D2), planner='optimal')
     assert plan.depth == 2
     assert identify(plan.tree, [D1, D1]).part == 'triangle'
     assert identify(plan.tree, [D2, D1]).part == 'house'

@@ -15,7 +15,7 @@ from orienter_nodes.orchestrator.ros_client import call_service
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.planning.recognition import AnalyticGripper
 from orienter_nodes.planning.squeeze import SqueezeFunction
-from support import e8_parts
+from support import fig_2_7_parts
 
 pytestmark = pytest.mark.ros
 
@@ -57,7 +57,7 @@ def walk(nodes, gripper):
 
 
 def test_e8_set_gets_a_depth_two_tree_that_identifies_every_start(plan):
-    parts = e8_parts(D1, D2)
+    parts = fig_2_7_parts(D1, D2)
     response = plan(list(parts.items()))
     assert response.success, response.message
     assert response.depth == 2 and len(response.nodes) == 7
@@ -80,7 +80,7 @@ def test_e8_set_gets_a_depth_two_tree_that_identifies_every_start(plan):
 
 
 def test_optimal_planner_over_dds_is_as_short(plan):
-    response = plan(list(e8_parts(D1, D2).items()), planner='optimal')
+    response = plan(list(fig_2_7_parts(D1, D2).items()), planner='optimal')
     assert response.success, response.message
     assert response.depth == 2
 

@@ -57,7 +57,7 @@ def test_merge_handles_two_crossings():
 
 
 def test_rotations_about_the_centre_put_the_mark_at_an_end():
-    """E19 / Fig. 3.27: poses rotating the rod about its centre."""
+    """Rao 1993, Fig. 3.27: poses rotating the rod about its centre."""
     length, poses = 4.0, []
     for t in (0.0, 1.0, 2.5):
         c, s = math.cos(t), math.sin(t)

@@ -1,8 +1,8 @@
 """Angle wrapping that never returns the range's upper end (np.mod(-1e-17, 2 pi) is 2 pi).
 
 ``wrap`` takes numpy scalars and arrays and returns numpy values; ``wrap_float`` is the same
-reduction for one Python float, without numpy's per-call overhead (the small-polygon paths and
-plan recovery call it once per vertex or step).  ``check_angle`` validates an angle a client
+reduction for one Python float, without numpy's per-call overhead (plan recovery calls it once
+per gripper angle and final orientation, request checks once per angle).  ``check_angle`` validates an angle a client
 sends and reduces it the same way.
 """
 
