@@ -1,7 +1,9 @@
 """The orchestrator ``orienter_cell`` as a user runs it: a real process starting real nodes."""
 
+import importlib
 import os
 import pathlib
+import re
 import signal
 import subprocess
 import sys
@@ -202,6 +204,27 @@ def test_every_node_executable_has_help_and_refuses_unknown_arguments(module, li
     bad = subprocess.run([sys.executable, '-m', module, '--no-such-option'],
                          capture_output=True, text=True, timeout=30)
     assert bad.returncode == 2 and 'unrecognized arguments' in bad.stderr
+
+
+@pytest.mark.parametrize('module, factory', [
+    ('planner_node', 'PlannerNode'), ('gripper_node', 'GripperNode'),
+    ('camera_node', 'CameraNode'), ('recognizer_node', 'RecognizerNode'),
+    ('hex_world_node', 'HexWorldNode'), ('hex_module_node', 'HexModuleNode')])
+def test_every_node_executable_helps_with_every_parameter_its_node_declares(
+        ros_node, module, factory):
+    """The node, built in this process, declares exactly the parameters its ``--help`` lists."""
+    node_class = getattr(importlib.import_module(f'orienter_nodes.nodes.{module}'), factory)
+    args = (3,) if module == 'hex_module_node' else ()
+    node = node_class(*args, namespace='/help_check')
+    try:
+        declared = set(node.list_parameters([], 0).names)
+    finally:
+        node.destroy_node()
+    declared -= set(ros_node.list_parameters([], 0).names)       # rclpy's own: use_sim_time
+    helped = subprocess.run([sys.executable, '-m', f'orienter_nodes.nodes.{module}', '--help'],
+                            capture_output=True, text=True, timeout=30)
+    listed = set(re.findall(r'^  (\w+) \(default ', helped.stdout, re.M))
+    assert declared and listed == declared, helped.stdout
 
 
 STAND_IN = '''

@@ -17,20 +17,25 @@ from rclpy.utilities import remove_ros_args
 from orienter_nodes.nodes.common import Param
 
 
+def parameters_help(params: Iterable[Param]) -> str | None:
+    """The parameters section of a ``--help``: name, default and description of each."""
+    lines = [f'  {p.name} (default {p.default!r}): {p.description}' for p in params]
+    if not lines:
+        return None
+    return ('parameters (config/*.yaml as "node_name: ros__parameters:", or '
+            '--ros-args -p name:=value):\n'
+            + '\n'.join(textwrap.fill(line, 99, subsequent_indent='      ') for line in lines))
+
+
 def parse_node_args(argv, prog: str, doc: str | None, params: Iterable[Param] = ()):
     """``--help`` for a node executable: its docstring and parameters; ROS arguments pass through.
 
     Anything after ``--ros-args`` goes to rclpy; any other argument than ``-h/--help`` is an
     error with a usage line, so a typo does not start a node that ignores it.
     """
-    lines = [f'  {p.name} (default {p.default!r}): {p.description}' for p in params]
-    epilog = ('parameters (config/*.yaml as "node_name: ros__parameters:", or '
-              '--ros-args -p name:=value):\n'
-              + '\n'.join(textwrap.fill(line, 99, subsequent_indent='      ') for line in lines)
-              if lines else None)
     summary = (doc or '').strip().split('\n\n')[0]
     parser = argparse.ArgumentParser(
-        prog=prog, description=summary, epilog=epilog,
+        prog=prog, description=summary, epilog=parameters_help(params),
         usage=f'{prog} [-h] [--ros-args ROS_ARGS ...]',
         formatter_class=argparse.RawDescriptionHelpFormatter)
     return parser.parse_args(remove_ros_args(list(argv))[1:])

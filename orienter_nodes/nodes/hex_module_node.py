@@ -33,6 +33,7 @@ from orienter_interfaces.msg import ModuleIntent, ModuleSensing, SwarmAssignment
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, Param
+from orienter_nodes.nodes.executable import parameters_help
 from orienter_nodes.nodes.conversions import cells_from_msg, intent_to_msg
 from orienter_nodes.swarm.controller import DONE, goal_ordering, ModuleController
 
@@ -109,7 +110,8 @@ def build_parser() -> argparse.ArgumentParser:
     """Arguments of the module host process."""
     parser = argparse.ArgumentParser(
         prog='hex_module', description='Host the hex module nodes first_id .. first_id+count-1 '
-        'in one process on one executor.')
+        'in one process on one executor.', epilog=parameters_help(PARAMS),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--first-id', type=int, default=0, help='id of the first module (>= 0)')
     parser.add_argument('--count', type=int, default=1,
                         help=f'number of modules (1..{MAX_MODULES_PER_PROCESS})')
