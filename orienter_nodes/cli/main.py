@@ -1,4 +1,4 @@
-"""``orienter``: call the cell's services and watch its topics from a shell.
+"""``orienter``: call the cell's services, watch its topics and plot a part's plan from a shell.
 
 The ROS 2 command line (ros2cli) is not installable here, so this client reproduces the two verbs
 cell software scripts most, with the same YAML request syntax and the same printout:
@@ -8,6 +8,7 @@ cell software scripts most, with the same YAML request syntax and the same print
           {x: 0.02, y: 0.02}, {x: 0.0, y: 0.02}]}}}"
     orienter topic echo /jaw_width --once
     orienter service list / orienter topic list
+    orienter plot my_part.yaml          (the orienting plan of a part file, as a PNG)
 
 Unlike ``ros2 service call`` it never waits forever: ``--timeout`` bounds discovery and the call,
 and a timeout exits with status 2.
@@ -20,13 +21,15 @@ import sys
 
 from orienter_nodes.cli import EXIT_BAD_INPUT
 from orienter_nodes.cli.message_yaml import FieldError
-from orienter_nodes.cli.verb import service_call, service_list, topic_echo, topic_list
+from orienter_nodes.cli.verb import plot, service_call, service_list, topic_echo, topic_list
 
 COMMANDS = {
     'service': ('call or list services', {'call': service_call, 'list': service_list}),
     'topic': ('echo or list topics', {'echo': topic_echo, 'list': topic_list}),
+    'plot': ('plot the orienting plan of a part file', plot),
 }
-"""command -> (its help line, {verb: verb module}); a new verb is a module and one entry here."""
+"""command -> (its help line, {verb: verb module}, or the module of a command without verbs);
+a new verb is a module and one entry here."""
 
 
 def _choices(names) -> str:
@@ -40,6 +43,12 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split('\n\n', 1)[1])
     commands = parser.add_subparsers(dest='command', required=True, metavar=_choices(COMMANDS))
     for command, (command_help, verbs) in COMMANDS.items():
+        if not isinstance(verbs, dict):             # a command without verbs
+            command_parser = commands.add_parser(command, help=verbs.HELP,
+                                                 description=verbs.DESCRIPTION)
+            verbs.add_arguments(command_parser)
+            command_parser.set_defaults(func=verbs.main)
+            continue
         command_parser = commands.add_parser(command, help=command_help)
         verb_parsers = command_parser.add_subparsers(dest='verb', required=True,
                                                      metavar=_choices(verbs))

@@ -68,7 +68,8 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
             from orienter_nodes.viz.orientation_plots import plot_diameter_and_squeeze
             from orienter_nodes.planning.orient import plan_orientation
             plot_diameter_and_squeeze(squeeze, ctx.out_dir / f'orientation_{name}.png',
-                                      plan=plan_orientation(squeeze))
+                                      plan=plan_orientation(squeeze), name=name,
+                                      outline=outline)
     summary = (f'{len(ctx.config.parts)} parts planned, every plan leaves one orientation '
                'modulo the period' if ok else 'some plans failed the check')
     if ctx.plots:

@@ -170,7 +170,8 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         lines.append(f'round {r}:')
         lines.extend('  ' + row for row in ascii_frame(frames[r], goal, moved).splitlines())
     if ctx.plots:
-        sheet = contact_sheet(frames, goal, ctx.out_dir / 'swarm_rounds.png')
+        sheet = contact_sheet(frames, goal, ctx.out_dir / 'swarm_rounds.png',
+                              title=f'hex swarm reconfiguration, heuristic {heuristic}')
         lines.append(f'contact sheet of {len(frames)} rounds: {sheet}')
     ok = (result.success and result.violations == 0 and set(final) == set(goal)
           and len(set(final)) == n and consistent)

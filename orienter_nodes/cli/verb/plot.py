@@ -1,0 +1,91 @@
+"""``orienter plot PART.yaml``: the orienting plan of your own part, as the cell's plots show it.
+
+The file holds one part in the ``PartShape`` syntax that ``orienter service call`` takes for
+``/plan_orientation`` (``{name: bracket, outline: {points: [{x: 0.0, y: 0.0}, ...]}}``, metres,
+part frame; the whole request ``{part: {...}}`` is read too).  The plan is made in this process
+with the planner's defaults (Algorithm A, Rao 1993, Sec. 3.1.1; the length tolerance of
+``config/planner.yaml``), no ROS graph needed, and drawn by ``viz.orientation_plots``: d and
+Gamma with the plan's squeezes, the outline at the final orientation between the jaws.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+import sys
+
+from orienter_nodes.cli import EXIT_BAD_INPUT
+from orienter_nodes.cli.message_yaml import FieldError, set_message_fields, values_from_yaml
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.hull import convex_hull
+from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL
+from orienter_nodes.nodes.conversions import polygon_to_array
+from orienter_nodes.planning.orient import plan_orientation
+from orienter_nodes.planning.squeeze import SqueezeFunction
+
+HELP = 'plot the orienting plan of your own part (a PartShape YAML file)'
+DESCRIPTION = __doc__.split('\n\n')[1]
+
+#: The planner's ``symmetry_tolerance`` (rad, ``config/planner.yaml``).
+SYMMETRY_TOL = 1e-5
+#: Most outline points a part file may hold.
+MAX_POINTS = 100_000
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument('part_file', help="YAML file with one PartShape ('-': standard input)")
+    parser.add_argument('-o', '--output', default=None,
+                        help='PNG to write (default out/orientation_<name>.png)')
+    parser.add_argument('--length-tolerance', type=float, default=DEFAULT_LENGTH_TOL,
+                        help='m: how exactly the outline is known; points and widths closer '
+                        f'are one (default {DEFAULT_LENGTH_TOL:g}, the planner\'s)')
+    parser.add_argument('--angular-tolerance', type=float, default=0.0,
+                        help='rad: gripper-angle error each squeeze must absorb (default 0)')
+
+
+def read_part(text: str):
+    """The ``PartShape`` message of a part file's text (``FieldError`` when it does not fit)."""
+    from orienter_interfaces.msg import PartShape
+    values = values_from_yaml(text)
+    if isinstance(values, dict) and set(values) == {'part'}:
+        values = values['part']                     # a whole PlanOrientation request
+    if not isinstance(values, dict):
+        raise FieldError('a part file holds one PartShape mapping: {name: ..., outline: '
+                         '{points: [{x: ..., y: ...}, ...]}}')
+    part = PartShape()
+    set_message_fields(part, values)
+    return part
+
+
+def main(args) -> int:
+    text = sys.stdin.read() if args.part_file == '-' else _read(args.part_file)
+    if text is None:
+        return EXIT_BAD_INPUT
+    part = read_part(text)
+    name = part.name or ('part' if args.part_file == '-' else Path(args.part_file).stem)
+    try:
+        outline = polygon_to_array(part.outline, f"outline of part '{name}'", MAX_POINTS)
+        squeeze = SqueezeFunction(convex_hull(outline), symmetry_tol=SYMMETRY_TOL,
+                                  length_tol=args.length_tolerance)
+        plan = plan_orientation(squeeze, angle_tolerance=args.angular_tolerance)
+    except InputError as exc:
+        print(f'error: {exc}', file=sys.stderr)
+        return EXIT_BAD_INPUT
+    from orienter_nodes.viz.orientation_plots import plot_diameter_and_squeeze
+    path = plot_diameter_and_squeeze(
+        squeeze, args.output or Path('out') / f'orientation_{name}.png', plan, name=name,
+        outline=outline)
+    angles = ', '.join(f'{math.degrees(b):.1f}' for b in plan.gripper_angles)
+    print(f"part '{name}': {len(squeeze.hull)}-vertex hull, {plan.length} squeeze(s) at "
+          f'{angles} deg, final width {plan.final_width * 1000:.3f} mm, period '
+          f'{math.degrees(plan.period):.1f} deg')
+    print(f'figure: {path}')
+    return 0
+
+
+def _read(path: str) -> str | None:
+    try:
+        return Path(path).read_text()
+    except OSError as exc:
+        print(f'error: cannot read the part file: {exc}', file=sys.stderr)
+        return None
