@@ -47,16 +47,57 @@ def test_message_to_yaml_prints_block_yaml():
     assert message_to_ordered_dict(msg)['gripper_angles'] == [0.5, 1.0]
 
 
-def _cli(*args, timeout=60):
+def _cli(*args, timeout=60, stdin=None):
     return subprocess.run([sys.executable, '-m', 'orienter_nodes.cli.main', *args],
-                          capture_output=True, text=True, timeout=timeout, env=dict(os.environ))
+                          capture_output=True, text=True, timeout=timeout, env=dict(os.environ),
+                          input=stdin)
 
 
 @pytest.mark.parametrize('verb', [[], ['service'], ['service', 'call'], ['topic', 'echo'],
-                                  ['service', 'list'], ['topic', 'list']])
+                                  ['service', 'list'], ['topic', 'list'], ['plot']])
 def test_every_verb_has_help(verb):
     result = _cli(*verb, '--help')
     assert result.returncode == 0 and 'usage: orienter' in result.stdout
+
+
+PART_FILE = """# a user's bracket, metres, part frame
+name: bracket
+outline:
+  points: [{x: 0.0, y: 0.0}, {x: 0.05, y: 0.0}, {x: 0.05, y: 0.012}, {x: 0.014, y: 0.012},
+           {x: 0.014, y: 0.03}, {x: 0.0, y: 0.03}]
+"""
+
+
+def test_plot_draws_the_plan_of_a_users_part_file(tmp_path):
+    from orienter_nodes.planning.orient import plan_orientation
+    from orienter_nodes.planning.squeeze import SqueezeFunction
+    (tmp_path / 'bracket.yaml').write_text(PART_FILE)
+    result = _cli('plot', str(tmp_path / 'bracket.yaml'), '-o', str(tmp_path / 'b.png'))
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / 'b.png').read_bytes()[:4] == b'\x89PNG'
+    outline = [(0.0, 0.0), (0.05, 0.0), (0.05, 0.012), (0.014, 0.012), (0.014, 0.03),
+               (0.0, 0.03)]
+    plan = plan_orientation(SqueezeFunction.from_outline(outline))
+    angles = ', '.join(f'{math.degrees(b):.1f}' for b in plan.gripper_angles)
+    assert f"part 'bracket': 5-vertex hull, {plan.length} squeeze(s) at {angles} deg" \
+        in result.stdout
+    assert f'final width {plan.final_width * 1000:.3f} mm' in result.stdout
+    points = ', '.join(f'{{x: {x}, y: {y}}}' for x, y in outline)
+    request = f'{{part: {{name: bracket, outline: {{points: [{points}]}}}}}}'
+    whole = _cli('plot', '-', '-o', str(tmp_path / 'r.png'), stdin=request)
+    assert whole.returncode == 0 and f'{plan.length} squeeze(s) at {angles}' in whole.stdout
+
+
+@pytest.mark.parametrize('text, reason', [
+    ('name: rod\noutline: {points: [{x: 0.0, y: 0.0}, {x: 0.01, y: 0.0}]}', 'at least 3'),
+    ('name: q\noutline: {pts: []}', "no field 'outline.pts'"),
+    ('[1, 2]', 'one PartShape mapping'),
+    ('name: [unclosed', 'not valid YAML')])
+def test_plot_refuses_a_bad_part_file_with_the_reason(tmp_path, text, reason):
+    (tmp_path / 'bad.yaml').write_text(text)
+    result = _cli('plot', str(tmp_path / 'bad.yaml'), '-o', str(tmp_path / 'bad.png'))
+    assert result.returncode == 3 and reason in result.stderr, result.stderr
+    assert not (tmp_path / 'bad.png').exists()
 
 
 @pytest.mark.ros
