@@ -172,7 +172,7 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     if ctx.plots:
         sheet = contact_sheet(frames, goal, ctx.out_dir / 'swarm_rounds.png',
                               title=f'hex swarm reconfiguration, heuristic {heuristic}')
-        lines.append(f'contact sheet of {len(frames)} rounds: {sheet}')
+        lines.append(f'contact sheet of the start and rounds 1-{result.rounds}: {sheet}')
     ok = (result.success and result.violations == 0 and set(final) == set(goal)
           and len(set(final)) == n and consistent)
     lines.append(f'totals: rounds {result.rounds}, moves {result.moves}, violations '
