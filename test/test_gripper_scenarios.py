@@ -1,6 +1,6 @@
-"""End to end: the ``gripper`` and ``registration`` scenarios on real node processes (issue 3
-Deliver 3, issue 5 Deliver 4): planner, camera and the simulated gripper (as fast as possible),
-over DDS, with nothing played by the test process.
+"""End to end: the ``gripper`` and ``registration`` scenarios on real node processes: planner,
+camera and the simulated gripper (as fast as possible), over DDS, with nothing played by the
+test process.
 """
 
 import math

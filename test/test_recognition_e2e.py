@@ -2,7 +2,7 @@
 as fast as possible), over DDS.
 
 Parts placed through ``/gripper/place_part`` at random orientations are identified on-line from
-their measured widths (issue 4: >= 98 % of 100 trials on a random set of 5 parts, no sensor
+their measured widths (at least 98 % of 100 trials on a random set of 5 parts, no sensor
 noise), and the ``recognition`` scenario passes on the default part set.
 """
 
