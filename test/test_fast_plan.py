@@ -59,11 +59,22 @@ def both_ways(points, **kw):
     return out
 
 
-def assert_angles_close(a, b):
+def assert_angles_close(a, b, period: float = TWO_PI):
+    """Equal angles modulo ``period`` (a part with symmetry period T has the same steps every T,
+    so two planners may name a step by different, equivalent intervals)."""
     a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
     assert a.shape == b.shape
-    gap = np.abs(np.remainder(a - b + math.pi, TWO_PI) - math.pi)
+    gap = np.abs(np.remainder(a - b + period / 2, period) - period / 2)
     assert (gap <= ANGLE_ATOL).all(), (a, b)
+
+
+def assert_same_angle_sets(a, b):
+    """The same orientations modulo 2 pi, in any order (one planner may list 2 pi - 1e-16 last
+    where the other lists 0 first)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    assert a.shape == b.shape
+    gap = np.abs(np.remainder(a[:, None] - b[None, :] + math.pi, TWO_PI) - math.pi)
+    assert (gap.min(axis=1) <= ANGLE_ATOL).all() and (gap.min(axis=0) <= ANGLE_ATOL).all(), (a, b)
 
 
 def assert_same_plan(fast, reference):
@@ -75,12 +86,12 @@ def assert_same_plan(fast, reference):
     assert plan.length == expected.length
     assert plan.period == pytest.approx(expected.period, abs=1e-12)
     assert_angles_close(plan.gripper_angles, expected.gripper_angles)
-    assert_angles_close(plan.final_orientations, expected.final_orientations)
+    assert_same_angle_sets(plan.final_orientations, expected.final_orientations)
     assert plan.final_width == pytest.approx(expected.final_width, rel=1e-12)
     assert plan.margins[0] == expected.margins[0] == math.inf
     np.testing.assert_allclose(plan.margins[1:], expected.margins[1:], atol=ANGLE_ATOL)
-    assert_angles_close(plan.intervals, expected.intervals)
-    assert_angles_close(plan.images, expected.images)
+    assert_angles_close(plan.intervals, expected.intervals, expected.period)
+    assert_angles_close(plan.images, expected.images, expected.period)
     assert plan.angle_tolerance == expected.angle_tolerance
 
 
