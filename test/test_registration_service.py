@@ -16,7 +16,10 @@ from orienter_nodes.planning.two_axis import grasp_two_axis
 
 pytestmark = pytest.mark.ros
 
+# The dissertation's examples are unit-free (the square [0, 10]^2 of Fig. 3.33), so the planner
+# takes parts of up to 100 m here instead of what a gripper holds (max_part_size, 0.5 m).
 PLANNER = NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
+                   ros_args=('-p', 'max_part_size:=100.0'),
                    ready_services=('/plan_registration_mark',))
 # Rao 1993, Sec. 3.6.6: (X, Y, theta), T p = R(theta) p + (X, Y); the part is the square
 # [0, 10]^2 of Fig. 3.33 (units taken as metres here).

@@ -100,6 +100,38 @@ def minimum_width(hull: np.ndarray) -> float:
     return float(height.max(axis=1).min())
 
 
+def maximum_width(points) -> float:
+    """The part's size: the largest distance between two of its points, which is the largest
+    width between parallel jaws, the maximum of its diameter function (Rao 1993, Sec. 1.4.1).
+
+    Exact and independent of the pose: the hull's vertex pairs are compared, a block of rows at
+    a time so that memory stays linear.
+    """
+    pts = np.asarray(points, dtype=np.float64)
+    hull = convex_hull(pts, max_points=len(pts), max_vertices=len(pts))
+    best = 0.0
+    for start in range(0, len(hull), 256):
+        gap = hull[start:start + 256, None, :] - hull[None, :, :]
+        best = max(best, float(np.einsum('ijk,ijk->ij', gap, gap).max()))
+    return float(np.sqrt(best))
+
+
+def exceeds_size(points, size: float) -> float | None:
+    """The size (``maximum_width``) of ``points`` when it is above ``size`` (m), else None.
+
+    Cheap for the parts a cell sees: when the bounding box's diagonal is within ``size`` the part
+    is, and nothing else is computed.  Otherwise the hull is built (so an outline that is no
+    part at all gets ``convex_hull``'s reason) and measured."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if len(pts) == 0:
+        return None                     # no part at all: the planner says why
+    extent = pts.max(axis=0) - pts.min(axis=0)
+    if float(np.hypot(extent[0], extent[1])) <= size:
+        return None
+    width = maximum_width(pts)
+    return width if width > size else None
+
+
 def polygon_area(vertices: np.ndarray) -> float:
     """Signed area of a polygon (shoelace formula); positive when counter-clockwise."""
     x, y = vertices[:, 0], vertices[:, 1]

@@ -19,21 +19,41 @@ from rclpy.node import Node
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap_float
+from orienter_nodes.geometry.hull import exceeds_size
 
 
 @dataclass(frozen=True)
 class Param:
-    """One declared parameter: name, default (its type fixes the parameter type), description."""
+    """One declared parameter: name, default (its type fixes the parameter type), description,
+    range [low, high] and whether it may change while the node runs.
+
+    A parameter is read-only (``set_parameters`` refuses it, naming it) unless it is ``dynamic``:
+    then the node reads it at each use from the dictionary ``declare_parameters`` returned, so a
+    new value, checked against the type and range by rclpy, is honoured at once.
+    """
 
     name: str
     default: Any
     description: str
     low: float | None = None
     high: float | None = None
-    read_only: bool = False
+    dynamic: bool = False
+
+    @property
+    def type_name(self) -> str:
+        return {bool: 'bool', int: 'integer', float: 'double', str: 'string'}.get(
+            type(self.default), type(self.default).__name__)
+
+    def help_line(self) -> str:
+        """``name (type, default, range, read-only or dynamic): description`` for ``--help``."""
+        facts = [self.type_name, f'default {self.default!r}']
+        if self.low is not None and self.high is not None and not isinstance(self.default, bool):
+            facts.append(f'range [{self.low:g}, {self.high:g}]')
+        facts.append('dynamic' if self.dynamic else 'read-only')
+        return f"  {self.name} ({', '.join(facts)}): {self.description}"
 
     def descriptor(self) -> ParameterDescriptor:
-        desc = ParameterDescriptor(description=self.description, read_only=self.read_only)
+        desc = ParameterDescriptor(description=self.description, read_only=not self.dynamic)
         if self.low is not None and self.high is not None:
             if isinstance(self.default, bool):
                 pass
@@ -46,12 +66,59 @@ class Param:
         return desc
 
 
-def declare_parameters(node: Node, params: Iterable[Param]) -> dict[str, Any]:
-    """Declare every parameter with its descriptor and return {name: current value}."""
-    values = {}
+class LiveParameters(dict):
+    """{name: value} of a node's declared parameters, kept current: a dynamic parameter set
+    while the node runs is written here once rclpy has accepted it, and the callbacks given to
+    ``on_change`` are told the names that changed (e.g. to drop plans made with old values)."""
+
+    def __init__(self, values=()) -> None:
+        super().__init__(values)
+        self._listeners: list[Callable[[set[str]], None]] = []
+
+    def on_change(self, callback: Callable[[set[str]], None]) -> None:
+        self._listeners.append(callback)
+
+    def changed(self, values: dict[str, Any]) -> None:
+        self.update(values)
+        for callback in self._listeners:
+            callback(set(values))
+
+
+def declare_parameters(node: Node, params: Iterable[Param]) -> LiveParameters:
+    """Declare every parameter with its descriptor and return its ``LiveParameters``.
+
+    An integer given for a double parameter (``contact_friction: 1`` in a params file, or
+    ``-p name:=1``) is taken as that double, at start and at run time, instead of failing on the
+    type as rclpy does.
+    """
+    from rclpy.parameter import Parameter
+    params = list(params)
+    doubles = {p.name for p in params if isinstance(p.default, float)}
+    overrides = getattr(node, '_parameter_overrides', {})
+    for name in doubles & set(overrides):
+        if overrides[name].type_ == Parameter.Type.INTEGER:
+            overrides[name] = Parameter(name, Parameter.Type.DOUBLE, float(overrides[name].value))
+
+    def as_doubles(changes):
+        return [Parameter(c.name, Parameter.Type.DOUBLE, float(c.value))
+                if c.name in doubles and c.type_ == Parameter.Type.INTEGER else c
+                for c in changes]
+    node.add_pre_set_parameters_callback(as_doubles)
+    values = LiveParameters()
     for p in params:
         values[p.name] = node.declare_parameter(p.name, p.default, p.descriptor()).value
+    dynamic = {p.name for p in params if p.dynamic}
+    if dynamic:
+        node.add_post_set_parameters_callback(lambda changes: values.changed(
+            {c.name: c.value for c in changes if c.name in dynamic}))
     return values
+
+
+def unknown_parameters(node: Node) -> list[str]:
+    """Names given to ``node`` (params file, ``-p``) that it does not declare: misspellings,
+    which rclpy would otherwise ignore without a word."""
+    declared = set(node._parameters)
+    return sorted(set(getattr(node, '_parameter_overrides', {})) - declared)
 
 
 class ServiceHandler:
@@ -64,7 +131,7 @@ class ServiceHandler:
 
     def __init__(self, node: Node, params: dict[str, Any]) -> None:
         self.node = node
-        self.params = params
+        self.params = params if isinstance(params, LiveParameters) else LiveParameters(params)
         self.service = None
 
     def get_logger(self):
@@ -138,14 +205,42 @@ PART_LIMITS = (
     Param('min_part_width', 1e-3,
           'Thinnest part (m) a plan is made for: the minimum width of its convex hull (the '
           'minimum of its diameter function), what parallel jaws can still hold. The same '
-          "default as the gripper's min_part_width (config/gripper.yaml).", 0.0, 0.1),
+          "default as the gripper's min_part_width (config/gripper.yaml).", 0.0, 0.1,
+          dynamic=True),
+    Param('max_part_size', 0.5,
+          'Largest part (m) a plan is made for: the largest distance between two points of its '
+          'outline, what a parallel-jaw gripper can hold. A part beyond it is refused with a '
+          'hint when its size suggests coordinates in millimetres (the interface takes metres).',
+          1e-3, 100.0, dynamic=True),
     Param('max_coordinate', 100.0,
           'Largest |x| or |y| (m) of an outline point, pose or gripper centre in a plan '
           "request: the workspace, far beyond any cell's reach; there float32 outlines "
-          '(geometry_msgs/Point32) still resolve 8 um.', 1e-3, 1e6),
+          '(geometry_msgs/Point32) still resolve 8 um.', 1e-3, 1e6, dynamic=True),
 )
 """Bounds every plan service applies to the parts and poses it is given (planner_node declares
 them once for all its services; the recognition parameters include them)."""
+
+
+def check_part_outline(points: np.ndarray, what: str, params) -> None:
+    """The part limits (``PART_LIMITS``) every plan service applies to an outline before
+    planning: coordinates within ``max_coordinate``, size within ``max_part_size``."""
+    check_coordinates(points, what, params['max_coordinate'])
+    check_part_size(points, what, params['max_part_size'])
+
+
+def check_part_size(points: np.ndarray, what: str, max_size: float) -> None:
+    """InputError when the part ``points`` ((n, 2), m) is larger than ``max_size`` (the
+    ``max_part_size`` parameter), saying how large it is and, when the size in metres reads like
+    a size in millimetres (1000 times too large), that the interface takes metres."""
+    size = exceeds_size(points, max_size)
+    if size is None:
+        return
+    hint = ''
+    if 1e-3 <= size / 1000.0 <= max_size:
+        hint = (f'; were its coordinates given in millimetres? The interface takes metres: '
+                f'{size / 1000.0:.4g} m would be {size:.4g} mm')
+    raise InputError(f'the {what} is {size:.4g} m across, larger than the largest part '
+                     f'{max_size:g} m (parameter max_part_size) a parallel-jaw gripper holds{hint}')
 
 
 def check_coordinates(points: np.ndarray, what: str, bound: float) -> None:

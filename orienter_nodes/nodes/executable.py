@@ -14,16 +14,18 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
-from orienter_nodes.nodes.common import Param
+from orienter_nodes.nodes.common import Param, unknown_parameters
 
 
 def parameters_help(params: Iterable[Param]) -> str | None:
-    """The parameters section of a ``--help``: name, default and description of each."""
-    lines = [f'  {p.name} (default {p.default!r}): {p.description}' for p in params]
+    """The parameters section of a ``--help``: one ``Param.help_line`` each (name, type,
+    default, range, read-only or dynamic, description)."""
+    lines = [p.help_line() for p in params]
     if not lines:
         return None
-    return ('parameters (config/*.yaml as "node_name: ros__parameters:", or '
-            '--ros-args -p name:=value):\n'
+    return ('parameters (config/*.yaml as "node_name: ros__parameters:", or --ros-args -p '
+            'name:=value; read-only ones are fixed at start, dynamic ones may be set while the '
+            'node runs):\n'
             + '\n'.join(textwrap.fill(line, 99, subsequent_indent='      ') for line in lines))
 
 
@@ -57,6 +59,13 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
         rclpy.executors.SingleThreadedExecutor()
     try:
         node = node_factory()
+        unknown = unknown_parameters(node)
+        if unknown:
+            node.get_logger().fatal(
+                f"unknown parameter(s) {', '.join(unknown)}: node '{node.get_name()}' has no "
+                f'such parameter (misspelt? `{pathlib.Path(argv[0]).name} --help` lists them); '
+                'not starting')
+            return 2
         executor.add_node(node)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -34,14 +34,14 @@ from orienter_nodes.sim import GripperConfig, GripperSim, LiveGripper, SHUTTING_
 
 PARAMS = (
     Param('publish_rate', 50.0, 'Rate (Hz, wall clock) of jaw_width, gripper/joint_states and '
-          'gripper/part_pose.', 0.1, 1000.0, read_only=True),
+          'gripper/part_pose.', 0.1, 1000.0),
     Param('real_time', True, 'Pace the simulation to the wall clock (true) or run it as fast '
-          'as possible (false).', read_only=True),
+          'as possible (false).'),
     Param('max_plan_length', 100, 'Most gripper angles one ExecutePlan goal may hold.',
-          1, 100_000, read_only=True),
-    Param('centre_x', 0.0, 'World x of the gripper centre, m.', read_only=True),
-    Param('centre_y', 0.0, 'World y of the gripper centre, m.', read_only=True),
-) + tuple(Param(name, default, description, read_only=True)     # ranges: GripperConfig
+          1, 100_000),
+    Param('centre_x', 0.0, 'World x of the gripper centre, m.'),
+    Param('centre_y', 0.0, 'World y of the gripper centre, m.'),
+) + tuple(Param(name, default, description)     # ranges: GripperConfig
           for name, default, description in GripperConfig.parameters())
 
 

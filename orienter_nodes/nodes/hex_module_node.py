@@ -32,7 +32,7 @@ from orienter_interfaces.msg import ModuleIntent, ModuleSensing, SwarmAssignment
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import declare_parameters, Param
+from orienter_nodes.nodes.common import declare_parameters, Param, unknown_parameters
 from orienter_nodes.nodes.executable import parameters_help
 from orienter_nodes.nodes.conversions import cells_from_msg, intent_to_msg
 from orienter_nodes.swarm.controller import DONE, goal_ordering, ModuleController
@@ -41,7 +41,7 @@ from orienter_nodes.swarm.controller import DONE, goal_ordering, ModuleControlle
 MAX_MODULES_PER_PROCESS = 1000
 PARAMS = (
     Param('module_id', 0, 'This module\'s id = its index in the chain (set by the host process).',
-          0, 1_000_000, read_only=True),
+          0, 1_000_000),
     Param('log_decisions', False, 'Log every move this module decides (debugging).'),
 )
 
@@ -133,6 +133,11 @@ def main(args=None) -> int:
             node = HexModuleNode(module_id)
             nodes.append(node)
             executor.add_node(node)
+        unknown = unknown_parameters(nodes[0])
+        if unknown:
+            nodes[0].get_logger().fatal(f"unknown parameter(s) {', '.join(unknown)}: a hex module "
+                                        'has no such parameter (hex_module --help); not starting')
+            return 2
         nodes[0].get_logger().info(f'hosting modules {opts.first_id}..'
                                    f'{opts.first_id + opts.count - 1}')
         executor.spin()

@@ -24,7 +24,7 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL, FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
-    check_coordinates, check_finite, fail, guarded, Param, ServiceHandler)
+    check_finite, check_part_outline, fail, guarded, Param, ServiceHandler)
 from orienter_nodes.nodes.conversions import polygon_coordinates
 from orienter_nodes.nodes.plan_cache import digest, PlanCache
 from orienter_nodes.nodes.qos import SERVICE_QOS
@@ -32,27 +32,35 @@ from orienter_nodes.planning.fast_plan import plan_outline
 
 PARAMS = (
     Param('max_outline_points', 100_000,
-          'Largest number of outline points accepted in one request.', 3, 10_000_000),
+          'Largest number of outline points accepted in one request.', 3, 10_000_000,
+          dynamic=True),
     Param('max_hull_vertices', 1024,
-          'Largest convex hull (vertices) the planner accepts.', 3, 100_000),
+          'Largest convex hull (vertices) the planner accepts.', 3, 100_000, dynamic=True),
     Param('length_tolerance', DEFAULT_LENGTH_TOL,
           'How far (m) the outline\'s points may be from the part\'s drawing (CAD precision); '
           'edges parallel, extrema and symmetric features equal within it are planned as one, '
           'so a part gets the same plan at any pose. Raised per request to cover the float32 '
-          'rounding of its coordinates (geometry_msgs/Point32).', 0.0, 1e-3),
+          'rounding of its coordinates (geometry_msgs/Point32).', 0.0, 1e-3, dynamic=True),
     Param('symmetry_tolerance', 1e-5,
           'Extra slack (rad) when two squeeze steps are compared to detect the symmetry period, '
-          'on top of what length_tolerance implies for them.', 1e-12, 1e-2),
+          'on top of what length_tolerance implies for them.', 1e-12, 1e-2, dynamic=True),
     Param('max_angular_tolerance', 0.5,
-          'Largest angular_tolerance (rad) a request may ask for.', 0.0, math.pi / 2),
+          'Largest angular_tolerance (rad) a request may ask for.', 0.0, math.pi / 2,
+          dynamic=True),
     Param('plan_cache_size', 256,
           'Plans kept for parts asked for again (same outline, same tolerance); a feeding cell '
-          'sees the same part types over and over. 0 disables the cache.', 0, 100_000),
+          'sees the same part types over and over. 0 disables the cache.', 0, 100_000,
+          dynamic=True),
     Param('plan_cache_bytes', 4_000_000,
           'Bytes the kept plans may take in all (keys are 16-byte digests of the outline, so an '
           'entry is a plan: about 1-3 kB); the least recently used go first. 0 disables the '
-          'cache.', 0, 1_000_000_000),
+          'cache.', 0, 1_000_000_000, dynamic=True),
 )
+"""All dynamic: a new value applies to the next request, and the kept plans, made with the old
+values, are dropped (``_OrientationHandler.reset_cache``)."""
+
+PLAN_INPUTS = {p.name for p in PARAMS} | {'min_part_width', 'max_part_size'}
+"""The parameters a kept plan depends on (the cache's own size among them)."""
 
 SUPPORTED_ACTIONS = (PlanOrientation.Request.ACTION_SQUEEZE,)
 
@@ -71,7 +79,14 @@ def register(node, params):
 class _OrientationHandler(ServiceHandler):
     def __init__(self, node, params) -> None:
         super().__init__(node, params)
-        self.plan_cache = PlanCache(params['plan_cache_size'], params['plan_cache_bytes'])
+        self.reset_cache()
+        self.params.on_change(lambda names: self.reset_cache() if names & PLAN_INPUTS else None)
+
+    def reset_cache(self) -> None:
+        """A new, empty plan cache of the current size (a request being served when the
+        parameters change finishes with the old one, which is then dropped)."""
+        self.plan_cache = PlanCache(self.params['plan_cache_size'],
+                                    self.params['plan_cache_bytes'])
 
     def _plan(self, xs: list, ys: list, coordinates: np.ndarray, tol: float):
         """(plan, hull vertices) of the outline ``xs``, ``ys`` (``coordinates``: the same as an
@@ -104,7 +119,7 @@ class _OrientationHandler(ServiceHandler):
         xs, ys = polygon_coordinates(request.part.outline, what,
                                      self.params['max_outline_points'])
         coordinates = np.array((xs, ys), dtype=np.float64)
-        check_coordinates(coordinates.T, what, self.params['max_coordinate'])
+        check_part_outline(coordinates.T, what, self.params)
         plan, hull_vertices = self._plan(xs, ys, coordinates, tol)
         # The plan's fields are already Python floats (OrientationPlan); array('d') is what the
         # message stores, so the setters take it as it is.

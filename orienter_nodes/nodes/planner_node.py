@@ -48,12 +48,8 @@ class PlannerNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('planner', **kwargs)
-        limits = declare_parameters(self, PART_LIMITS)
-        shared = set(limits)
-        self.handlers = []
-        for module in SERVICE_MODULES:
-            own = declare_parameters(self, [p for p in module.PARAMS if p.name not in shared])
-            self.handlers.append(module.register(self, {**limits, **own}))
+        self.params = declare_parameters(self, planner_params())
+        self.handlers = [module.register(self, self.params) for module in SERVICE_MODULES]
         self.ping = self.create_service(Trigger, '~/ping', self._on_ping,
                                         qos_profile=SERVICE_QOS,
                                         callback_group=MutuallyExclusiveCallbackGroup())

@@ -42,9 +42,9 @@ from orienter_nodes.planning.recognition import confirm_reading, OnlineRecognize
 
 PARAMS = (
     Param('gripper_action', 'gripper/execute_plan',
-          'ExecutePlan action of the gripper (relative name).', read_only=True),
+          'ExecutePlan action of the gripper (relative name).'),
     Param('jaw_width_topic', 'jaw_width',
-          'Jaw-width topic of the gripper (std_msgs/Float64, m; relative name).', read_only=True),
+          'Jaw-width topic of the gripper (std_msgs/Float64, m; relative name).'),
     Param('initial_gripper_angle', 0.0,
           'Gripper angle (rad, world) assumed before the first grasp; the first grasp of a plan '
           'may be made at any angle.', -2 * math.pi, 2 * math.pi),

@@ -23,8 +23,8 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.common import (
-    check_angle, check_coordinates, check_finite, fail, guarded, MAX_ANGLE, Param,
-    ServiceHandler)
+    check_angle, check_coordinates, check_finite, check_part_outline, fail, guarded, MAX_ANGLE,
+    Param, ServiceHandler)
 from orienter_nodes.nodes.conversions import polygon_to_array, pose_msgs, poses_from_msgs
 from orienter_nodes.nodes.qos import SERVICE_QOS
 from orienter_nodes.planning.registration import place_registration_mark, validate_outline
@@ -76,7 +76,7 @@ class _RegistrationHandler(ServiceHandler):
         what = f"outline of part '{name}'"
         outline = polygon_to_array(request.part.outline, what, p['registration_max_vertices'],
                                    'registration_max_vertices')
-        check_coordinates(outline, what, p['max_coordinate'])
+        check_part_outline(outline, what, p)
         accuracy = check_finite(request.sensor_accuracy, 'sensor_accuracy', 0.0,
                                 p['registration_max_sensor_accuracy'])
         radius = check_finite(request.mark_radius, 'mark_radius', 0.0,

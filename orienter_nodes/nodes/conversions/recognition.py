@@ -11,7 +11,7 @@ from orienter_interfaces.srv import PlanRecognition
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
-from orienter_nodes.nodes.common import check_coordinates, check_finite
+from orienter_nodes.nodes.common import check_finite, check_part_outline
 from orienter_nodes.nodes.conversions.shapes import polygon_to_array
 from orienter_nodes.nodes.recognition_params import PREFIX
 from orienter_nodes.planning.recognition import (
@@ -66,7 +66,7 @@ def recognition_arguments(parts: Sequence, sensor_tolerance: float, planner: str
                              params[PREFIX + 'max_sensor_tolerance'])
     named = parts_from_msgs(parts, params)
     for name, outline in named:
-        check_coordinates(outline, f"outline of part '{name}'", params['max_coordinate'])
+        check_part_outline(outline, f"outline of part '{name}'", params)
     symmetry_tol = params[PREFIX + 'symmetry_tolerance']
     return dict(
         parts=named, tolerance=max(tolerance, outline_width_resolution([o for _, o in named])),
