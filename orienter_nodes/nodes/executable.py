@@ -14,7 +14,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
-from orienter_nodes.nodes.common import Param, unknown_parameters
+from orienter_nodes.nodes.parameters import Param, unknown_parameters
 
 
 def parameters_help(params: Iterable[Param]) -> str | None:
