@@ -87,7 +87,7 @@ def plan_orientation(squeeze_or_outline, *, angle_tolerance: float = 0.0) -> Ori
     """
     squeeze = (squeeze_or_outline if isinstance(squeeze_or_outline, SqueezeFunction)
                else SqueezeFunction.from_outline(squeeze_or_outline))
-    tol = _checked_tolerance(angle_tolerance)
+    tol = checked_angle_tolerance(angle_tolerance)
     steps = _StepArrays(squeeze)
     stages = _algorithm_a(steps, tol)
     if stages is None:
@@ -128,7 +128,9 @@ def largest_angle_tolerance(squeeze: SqueezeFunction) -> float:
 def apply_plan(squeeze: SqueezeFunction, gripper_angles, psi0):
     """Part orientation after squeezing at each gripper angle in turn (vectorised over psi0).
 
-    A squeeze at beta maps psi -> beta + Gamma(psi - beta) (docs/conventions.md).
+    A squeeze at beta maps psi -> beta + Gamma(psi - beta) (docs/conventions.md).  ``squeeze``
+    may be any transfer function called on relative orientations: a ``StepRampFunction``
+    (``planning.step_ramp``) applies a squeeze or push-grasp plan of a curved part the same way.
     """
     psi = wrap(np.asarray(psi0, dtype=np.float64))
     for beta in gripper_angles:
@@ -136,7 +138,7 @@ def apply_plan(squeeze: SqueezeFunction, gripper_angles, psi0):
     return psi
 
 
-def _checked_tolerance(angle_tolerance) -> float:
+def checked_angle_tolerance(angle_tolerance) -> float:
     try:
         tol = float(angle_tolerance)
     except (TypeError, ValueError):
@@ -208,23 +210,36 @@ def _recover_plan(steps: _StepArrays, stages: list[tuple[int, int]],
     fixed_ext, ends_ext = steps.fixed_ext, steps.ends_ext
     intervals = [(starts[i], float(ends_ext[j])) for i, j in stages]
     images = [(fixed[i], float(fixed_ext[j])) for i, j in stages]
+    final_fixed = fixed[stages[0][0]]
+    return plan_from_intervals(intervals, images, steps.period, final_fixed,
+                               float(steps.squeeze.diameter(final_fixed)), tol)
+
+
+def plan_from_intervals(intervals: list[tuple[float, float]], images: list[tuple[float, float]],
+                        period: float, final: float, final_width: float,
+                        tol: float) -> OrientationPlan:
+    """The ``OrientationPlan`` of stages Phi_1..Phi_N (``intervals``, (start, end)) and their
+    images Gamma(Phi_j) (``images``): gripper angles by Rao 1993, Eq. 3.1, margins, and the
+    final orientations ``final`` + k ``period`` (the value of the step Phi_1).
+
+    Shared by Algorithm A and Algorithm A' (Rao 1993, Sec. 3.2: A' outputs intervals the same
+    way, so Eq. 3.1 converts them unchanged).
+    """
     betas = [0.0]                               # beta_N, then beta_{N-1}, ..., beta_1
     slacks = []
-    for k in range(len(stages) - 2, -1, -1):
+    for k in range(len(intervals) - 2, -1, -1):
         phi_left, phi_right = intervals[k]
         image_left, image_right = images[k + 1]
         slack = 0.5 * ((phi_right - phi_left) - (image_right - image_left))
         betas.append(image_left - phi_left - slack + betas[-1])
         slacks.append(slack)
-    period = steps.period
     copies = round(TWO_PI / period)
-    final_fixed = fixed[stages[0][0]]
-    final = sorted(wrap_float(final_fixed + period * k) for k in range(copies))
+    final_orientations = sorted(wrap_float(final + period * k) for k in range(copies))
     return OrientationPlan(
         gripper_angles=tuple(wrap_float(beta) for beta in betas),
-        final_orientations=tuple(final),
+        final_orientations=tuple(final_orientations),
         period=float(period),
-        final_width=float(steps.squeeze.diameter(final_fixed)),
+        final_width=float(final_width),
         margins=(math.inf, *slacks),
         intervals=tuple(intervals),
         images=tuple(images),

@@ -1,0 +1,272 @@
+"""Algorithm A': the shortest plan from any step-ramp transfer function (Rao 1993, Sec. 3.2).
+
+Algorithm A (Goldberg 1993; ``planning.orient``) with one change: an *interval* [b, c) needs only
+one end at a piece boundary, the other may lie inside a ramp.  Phi_1 is the widest step; then
+Phi_{i+1} is the widest interval whose image is narrower than Phi_i (|Gamma(Phi)| < |Phi_i|,
+widths at most the period T), until |Phi_N| = T.  The plan comes from the intervals by Eq. 3.1
+(``orient.plan_from_intervals``, shared with Algorithm A), is complete (Thm 13) and the shortest
+(Thm 14).  N is not bounded by the number of pieces (Thm 12): a single step of width 2z beside a
+ramp grows each interval by z, N ~ (pi - 2z) / z.
+
+Two implementations of the iteration (Thm 11):
+
+* **box placement**, O(n) per iteration: a square of side |Phi_i| - slack is set with its
+  bottom-left corner on the graph of F at every piece's left end (the widest interval to the
+  right whose image fits), and with its top-right corner at every piece's right end (the widest
+  to the left).  Where the box's edge crosses a ramp the interval ends at the crossing.
+* **measure space**, O(n^2 log n) once, then O(log n) per iteration: every fixed interval (both
+  ends at piece boundaries) is a point (|Phi|, |Gamma(Phi)|), every variable interval (one end
+  sliding through a ramp) a slope-1 segment; their envelope E(y) = the widest interval with
+  image at most y is built by sorting and a sweep, and each iteration reads E(|Phi_i| - slack).
+
+``method='auto'`` runs the box method for about 2 n log n iterations and then switches to the
+measure space (Thm 11: O(min(N n, N + n^2 log n))).  On a polygon (no ramps) the box method is
+exactly Algorithm A: the same candidates, the same ties (``ANGLE_TOL``, the earliest start
+wins), so the same plan.
+"""
+
+import heapq
+import math
+
+import numpy as np
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import TWO_PI, wrap, wrap_float
+from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.planning.orient import (apply_plan, checked_angle_tolerance, OrientationPlan,
+                                            plan_from_intervals, STRICT_SLACK)
+from orienter_nodes.planning.step_ramp import StepRampFunction
+
+METHODS = ('auto', 'box', 'measure')
+
+__all__ = ['METHODS', 'algorithm_a_prime', 'apply_plan', 'plan_step_ramp', 'Stage']
+
+Stage = tuple[float, float, float, float]
+"""(start, end, image start, image end) of one interval Phi and its image, lifted (rad)."""
+
+
+def plan_step_ramp(fn: StepRampFunction, *, diameter=None, method: str = 'auto',
+                   angle_tolerance: float = 0.0) -> OrientationPlan:
+    """The shortest plan for transfer function ``fn`` as an ``OrientationPlan``.
+
+    ``diameter`` (callable, optional) gives ``final_width`` at the final orientation (NaN
+    without it).  A function without steps (constant width) is always oriented: the plan has
+    no actions, no final orientations and period 0 (Rao 1993, Sec. 3.2, footnote).  Raises
+    ``InputError`` for an unknown method, a bad tolerance or a tolerance no plan absorbs.
+    """
+    tol = checked_angle_tolerance(angle_tolerance)
+    if not fn.has_steps:
+        width = float(diameter(0.0)) if diameter is not None else math.nan
+        return OrientationPlan(gripper_angles=(), final_orientations=(), period=0.0,
+                               final_width=width, margins=(), intervals=(), images=(),
+                               angle_tolerance=tol)
+    stages = algorithm_a_prime(fn, method=method, angle_tolerance=tol)
+    if stages is None:
+        raise InputError(f'no plan absorbs an angle tolerance of {tol:.6g} rad '
+                         f'({math.degrees(tol):.4g} deg) for this part')
+    final = wrap_float(stages[0][2])
+    width = float(diameter(final)) if diameter is not None else math.nan
+    return plan_from_intervals([(s[0], s[1]) for s in stages], [(s[2], s[3]) for s in stages],
+                               fn.period, final, width, tol)
+
+
+def algorithm_a_prime(fn: StepRampFunction, *, method: str = 'auto',
+                      angle_tolerance: float = 0.0, switch_after: int | None = None):
+    """Stages Phi_1..Phi_N of Algorithm A' (list of ``Stage``), or None when the tolerance
+    blocks every plan.  ``switch_after``: box iterations before ``auto`` switches to the
+    measure space (default about 2 n log2 n, n pieces per turn)."""
+    if method not in METHODS:
+        raise InputError(f'unknown method {method!r}; use one of {", ".join(METHODS)}')
+    if not fn.has_steps:
+        raise InputError('the transfer function has no step: the part is always oriented')
+    pieces = _Pieces(fn)
+    need = max(2.0 * angle_tolerance, STRICT_SLACK)
+    n = len(fn.starts)
+    if switch_after is None:
+        switch_after = math.ceil(2 * n * math.log2(n + 1))
+    use_box = method != 'measure'
+    space = None if use_box else _MeasureSpace(pieces)
+    stages = [pieces.widest_step()]
+    width = stages[0][1] - stages[0][0]
+    period = fn.period
+    while width < period - ANGLE_TOL:
+        if width < need:
+            return None
+        if use_box and method == 'auto' and len(stages) > switch_after:
+            use_box = False
+            space = _MeasureSpace(pieces)
+        stage = pieces.box_step(width - need) if use_box else space.step(width - need)
+        if stage is None or stage[1] - stage[0] <= width + ANGLE_TOL:
+            return None
+        stages.append(stage)
+        width = stage[1] - stage[0]
+    return stages
+
+
+class _Pieces:
+    """The pieces over two turns (index k + n is piece k one turn later), lifted."""
+
+    def __init__(self, fn: StepRampFunction):
+        self.fn = fn
+        self.n = n = len(fn.starts)
+        self.period = fn.period
+        self.per_period = fn.pieces_per_period()
+        two = lambda a: np.concatenate((a, a + TWO_PI))          # noqa: E731
+        self.starts, self.ends = two(fn.starts), two(fn.ends)
+        self.ramp = np.concatenate((fn.ramp, fn.ramp))
+        self.low, self.high = two(fn.low), two(fn.high)
+        self.first = slice(0, n)
+
+    def widest_step(self) -> Stage:
+        """Phi_1: the widest step (ties within ``ANGLE_TOL``: the first)."""
+        widths = np.where(self.fn.ramp, -1.0, self.fn.ends - self.fn.starts)
+        k = int(np.argmax(widths >= widths.max() - ANGLE_TOL))
+        v = float(self.fn.values[k])
+        return float(self.fn.starts[k]), float(self.fn.ends[k]), v, v
+
+    def value_before(self, x):
+        """F(x-) (lifted) for x inside the two turns."""
+        k = np.searchsorted(self.starts, x, side='left') - 1
+        return np.where(self.ramp[k], x, self.high[k])
+
+    def value_at(self, x):
+        """F(x) (lifted) for x inside the two turns."""
+        k = np.searchsorted(self.starts, x, side='right') - 1
+        return np.where(self.ramp[k], x, self.low[k])
+
+    def box_step(self, reach: float) -> Stage | None:
+        """The widest interval with image at most ``reach``, over all bottom-left and
+        top-right box placements (Rao 1993, Thm 11, the box-placement implementation)."""
+        n, period = self.n, self.period
+        s, e, ramp, low, high = self.starts, self.ends, self.ramp, self.low, self.high
+        # Bottom-left corner at (s_i, F(s_i)): the last piece whose lowest value fits.
+        level = low[:n] + reach
+        j = np.searchsorted(low, level, side='right') - 1
+        end = np.where(ramp[j], np.minimum(level, e[j]), e[j])
+        end = np.minimum(end, s[:n] + period)
+        bl_start = s[:n]
+        # Top-right corner at (e_j, F(e_j-)), e_j one turn on: the first piece that reaches.
+        level = high[n:] - reach
+        i = np.searchsorted(high, level, side='left')
+        start = np.where(ramp[i], np.maximum(level, s[i]), s[i])
+        tr_end = e[n:]
+        start = np.maximum(start, tr_end - period)
+        starts = np.concatenate((bl_start, start))
+        ends = np.concatenate((end, tr_end))
+        widths = ends - starts
+        best = widths.max()
+        if not np.isfinite(best):
+            return None
+        tied = np.flatnonzero(widths >= best - ANGLE_TOL)
+        order = np.lexsort((tied, wrap(starts[tied])))          # earliest start, BL first
+        k = int(tied[order[0]])
+        lo, hi = float(starts[k]), float(ends[k])
+        return lo, hi, float(self.value_at(lo)), float(self.value_before(hi))
+
+
+class _MeasureSpace:
+    """The envelope of all intervals in measure space (Rao 1993, Thm 11, the measure-space
+    implementation, Fig. 3.7): E(y) = the widest interval whose image is at most y.
+
+    Points (fixed intervals, and the far ends of variable ones) give a staircase, the running
+    maximum of width by image; the slope-1 segments of variable intervals add y + (width -
+    image) over their image range, the largest such offset per gap found by a sweep.
+    """
+
+    def __init__(self, pieces: _Pieces):
+        self.pieces = pieces
+        n, m, period = pieces.n, pieces.per_period, pieces.period
+        s, e, ramp, low, high = (pieces.starts, pieces.ends, pieces.ramp, pieces.low,
+                                 pieces.high)
+        i = np.repeat(np.arange(n), m)
+        j = i + np.tile(np.arange(m), n)
+        ok = e[j] - s[i] <= period + ANGLE_TOL
+        i, j = i[ok], j[ok]
+        # Fixed intervals [s_i, e_j): points (width, image).
+        point_a = e[j] - s[i]
+        point_b = high[j] - low[i]
+        point_lo, point_hi = s[i], e[j]
+        # Variable intervals, left end s_i, right end in ramp k = j (j >= i).
+        bl = ramp[j]
+        bl_i, bl_k = i[bl], j[bl]
+        # Variable intervals, left end in ramp k = i, right end e_j (j >= k).
+        tr = ramp[i]
+        tr_k, tr_j = i[tr], j[tr]
+        # Segments: start point (a0, b0), length c, and how a point on it maps to an interval.
+        seg_a0 = np.concatenate((s[bl_k] - s[bl_i], e[tr_j] - e[tr_k]))
+        seg_b0 = np.concatenate((s[bl_k] - low[bl_i], high[tr_j] - e[tr_k]))
+        seg_c = np.concatenate((e[bl_k] - s[bl_k], e[tr_k] - s[tr_k]))
+        seg_c = np.minimum(seg_c, period - seg_a0)
+        self.seg_kind = np.concatenate((np.zeros(len(bl_k), int), np.ones(len(tr_k), int)))
+        self.seg_anchor = np.concatenate((s[bl_i], e[tr_j]))       # the fixed end
+        self.seg_base = np.concatenate((s[bl_k], e[tr_k]))         # where the sliding end starts
+        # All points: fixed intervals and the far ends of the segments.
+        a = np.concatenate((point_a, seg_a0 + seg_c))
+        b = np.concatenate((point_b, seg_b0 + seg_c))
+        self._point_interval = (np.concatenate((point_lo, np.full(len(seg_c), np.nan))),
+                                np.concatenate((point_hi, np.full(len(seg_c), np.nan))))
+        self._n_fixed = len(point_a)
+        self.seg_a0, self.seg_b0, self.seg_c = seg_a0, seg_b0, seg_c
+        ys = np.unique(np.concatenate((b, seg_b0, seg_b0 + seg_c)))
+        self.ys = ys
+        order = np.argsort(b, kind='stable')
+        runmax = np.maximum.accumulate(a[order])
+        arg = np.maximum.accumulate(np.where(a[order] >= runmax, np.arange(len(a)), 0))
+        count = np.searchsorted(b[order], ys, side='right')
+        self.flat = np.where(count > 0, runmax[np.maximum(count - 1, 0)], -np.inf)
+        self.flat_id = order[arg[np.maximum(count - 1, 0)]]
+        self.diag, self.diag_id = self._diagonals(ys, seg_a0 - seg_b0, seg_b0, seg_b0 + seg_c)
+        self._a, self._b = a, b
+
+    @staticmethod
+    def _diagonals(ys, offset, lo, hi):
+        """Per gap [ys[g], ys[g + 1]): the largest offset of a segment covering it, by a sweep."""
+        g_lo = np.searchsorted(ys, lo, side='left')
+        g_hi = np.searchsorted(ys, hi, side='left')         # the gap starting at hi is out
+        best = np.full(len(ys), -np.inf)
+        best_id = np.full(len(ys), -1)
+        order = np.argsort(g_lo, kind='stable').tolist()
+        g_lo, g_hi, offset = g_lo.tolist(), g_hi.tolist(), offset.tolist()
+        heap: list[tuple[float, int]] = []
+        pos = 0
+        for g in range(len(ys)):
+            while pos < len(order) and g_lo[order[pos]] <= g:
+                k = order[pos]
+                heapq.heappush(heap, (-offset[k], k))
+                pos += 1
+            while heap and g_hi[heap[0][1]] <= g:
+                heapq.heappop(heap)
+            if heap:
+                best[g], best_id[g] = -heap[0][0], heap[0][1]
+        return best, best_id
+
+    def step(self, reach: float) -> Stage | None:
+        """E(reach) and the interval that attains it."""
+        g = int(np.searchsorted(self.ys, reach, side='right')) - 1
+        if g < 0:
+            return None
+        flat, diag = self.flat[g], reach + self.diag[g]
+        pieces = self.pieces
+        if flat >= diag - ANGLE_TOL and np.isfinite(flat):
+            k = int(self.flat_id[g])
+            if k < self._n_fixed:
+                lo, hi = float(self._point_interval[0][k]), float(self._point_interval[1][k])
+            else:
+                lo, hi = self._segment_interval(k - self._n_fixed, float(self.seg_c[
+                    k - self._n_fixed]))
+        elif np.isfinite(diag):
+            k = int(self.diag_id[g])
+            lo, hi = self._segment_interval(k, reach - float(self.seg_b0[k]))
+        else:
+            return None
+        lo_w = wrap_float(lo)
+        shift = lo - lo_w
+        lo, hi = lo - shift, hi - shift
+        return lo, hi, float(pieces.value_at(lo)), float(pieces.value_before(hi))
+
+    def _segment_interval(self, k: int, t: float) -> tuple[float, float]:
+        """The interval at distance t along segment k."""
+        t = min(max(t, 0.0), float(self.seg_c[k]))
+        if self.seg_kind[k] == 0:                   # left end fixed, right end in a ramp
+            return float(self.seg_anchor[k]), float(self.seg_base[k]) + t
+        return float(self.seg_base[k]) - t, float(self.seg_anchor[k])

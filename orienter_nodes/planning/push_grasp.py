@@ -1,0 +1,46 @@
+"""Push-grasp actions and their plans (Rao 1993, Sec. 3.4, after Brost 1988).
+
+A push-grasp at gripper angle beta: the gripper turns to beta and moves along its +y axis, so
+its lower jaw pushes the part (far enough to bring a stable edge flush before the other jaw
+touches); then the jaws close, and open again.  Pushing minimises the radius function, the
+distance from the centre of mass to the pushing jaw (Fact 2), so the push maps psi to
+beta + p(psi - beta) with p the step-ramp function of the radius (steps between maxima of r,
+values at its minima, ramps where r is constant).  The squeeze that follows minimises the
+diameter (Fact 3): the push-grasp function is Gamma o p.  The radius has period 2 pi unless the
+part is rotationally symmetric, convex and homogeneous, so a push-grasp plan by Algorithm A'
+(which needs no fixed points inside the steps) leaves one orientation over 2 pi where a squeeze
+plan leaves two 180 deg apart.
+"""
+
+from orienter_nodes.geometry.gp_diameter import radius_function
+from orienter_nodes.geometry.gp_hull import gp_convex_hull
+from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.angles import TWO_PI
+from orienter_nodes.planning.algorithm_a_prime import plan_step_ramp
+from orienter_nodes.planning.orient import OrientationPlan
+from orienter_nodes.planning.step_ramp import compose, squeeze_function, StepRampFunction
+
+
+def push_function(part: GPPart, centre_of_mass=None) -> StepRampFunction:
+    """p of ``part`` pushed by the lower jaw (Fact 2); the centre of mass defaults to that of
+    the uniform part (``GPPart.centre_of_mass``)."""
+    com = part.centre_of_mass() if centre_of_mass is None else centre_of_mass
+    radius = radius_function(gp_convex_hull(part), com)
+    return StepRampFunction.from_runs(radius.monotone_runs(), TWO_PI)
+
+
+def push_grasp_function(part: GPPart, centre_of_mass=None) -> StepRampFunction:
+    """Gamma o p (Fact 3): a push-grasp at beta maps psi to beta + (Gamma o p)(psi - beta)."""
+    squeeze, _ = squeeze_function(part)
+    return compose(squeeze, push_function(part, centre_of_mass))
+
+
+def plan_push_grasp(part: GPPart, centre_of_mass=None, *, method: str = 'auto',
+                    angle_tolerance: float = 0.0) -> OrientationPlan:
+    """The shortest push-grasp plan (Algorithm A' on Gamma o p): push angles in execution order,
+    final orientation(s) relative to the last one, period of Gamma o p (2 pi for an asymmetric
+    part), final jaw width."""
+    squeeze, diameter = squeeze_function(part)
+    fn = compose(squeeze, push_function(part, centre_of_mass))
+    return plan_step_ramp(fn, diameter=diameter, method=method,
+                          angle_tolerance=angle_tolerance)
