@@ -51,10 +51,16 @@ class MonotoneRun:
 
 class SinusoidPieces:
     """f(phi) = w_k . u(phi) + R_k on piece k = [breakpoints[k], breakpoints[k + 1]), over one
-    ``period`` (the last piece wraps).  ``scale``: the part's size, for the flatness tolerance.
+    ``period`` (the last piece wraps).  ``scale``: the part's size; ``length_tol`` (m): how far
+    the outline may be from the drawing (docs/conventions.md, 'Tolerances').  A piece is flat
+    when |w| is within max(``LENGTH_RTOL`` * scale, length_tol) (two arcs concentric in the
+    drawing stay concentric after rounding), and a monotone run narrower than
+    max(``ANGLE_TOL``, length_tol / scale) joins its predecessor (no sliver steps).
     """
 
-    def __init__(self, breakpoints, chords, constants, period: float, scale: float):
+    def __init__(self, breakpoints, chords, constants, period: float, scale: float,
+                 length_tol: float = 0.0):
+        self.length_tol = float(length_tol)
         self.breakpoints = np.asarray(breakpoints, dtype=np.float64)
         self.chords = np.asarray(chords, dtype=np.float64)
         self.constants = np.asarray(constants, dtype=np.float64)
@@ -81,7 +87,8 @@ class SinusoidPieces:
 
     def flat(self) -> np.ndarray:
         """Per piece: True where f is constant (|w| within ``LENGTH_RTOL`` of the scale)."""
-        return np.hypot(self.chords[:, 0], self.chords[:, 1]) <= LENGTH_RTOL * self.scale
+        return (np.hypot(self.chords[:, 0], self.chords[:, 1])
+                <= max(LENGTH_RTOL * self.scale, self.length_tol))
 
     def monotone_runs(self) -> list[MonotoneRun]:
         """The maximal runs of constant slope sign over one period, cyclically merged.
@@ -108,9 +115,10 @@ class SinusoidPieces:
                 mid = 0.5 * (a + b)
                 slope = wx * math.cos(mid) - wy * math.sin(mid)
                 cells.append((a, b, 1 if slope > 0.0 else -1))
+        sliver = max(ANGLE_TOL, self.length_tol / self.scale)
         runs: list[list] = []
         for a, b, s in cells:
-            if runs and (runs[-1][2] == s or b - a < ANGLE_TOL):
+            if runs and (runs[-1][2] == s or b - a < sliver):
                 runs[-1][1] = b
             else:
                 runs.append([a, b, s])
@@ -136,24 +144,26 @@ class SinusoidPieces:
         return np.sort(minima), np.sort(maxima), sorted(flats)
 
 
-def gp_diameter_function(hull: SupportPieces) -> SinusoidPieces:
+def gp_diameter_function(hull: SupportPieces, length_tol: float = 0.0) -> SinusoidPieces:
     """The diameter function d of a convex GP-part (period pi), exact with flat regions."""
-    return _contact_pieces(hull, HALF_TURN, lambda top, bottom: (
+    return _contact_pieces(hull, HALF_TURN, length_tol, lambda top, bottom: (
         hull.centres[top] - hull.centres[bottom], hull.radii[top] + hull.radii[bottom]))
 
 
-def radius_function(hull: SupportPieces, centre_of_mass) -> SinusoidPieces:
+def radius_function(hull: SupportPieces, centre_of_mass,
+                    length_tol: float = 0.0) -> SinusoidPieces:
     """The radius function r of Rao 1993, Sec. 3.4 (period 2 pi): the distance from the centre
     of mass to the pushing jaw, the gripper's lower jaw (the one at -u(phi)), which a push along
     the gripper's +y axis brings against the part."""
     m = np.asarray(centre_of_mass, dtype=np.float64)
     if m.shape != (2,) or not np.all(np.isfinite(m)):
         raise InputError(f'the centre of mass must be a finite (x, y); got {centre_of_mass!r}')
-    return _contact_pieces(hull, TWO_PI, lambda top, bottom: (
+    return _contact_pieces(hull, TWO_PI, length_tol, lambda top, bottom: (
         m - hull.centres[bottom], hull.radii[bottom]))
 
 
-def _contact_pieces(hull: SupportPieces, period: float, combine) -> SinusoidPieces:
+def _contact_pieces(hull: SupportPieces, period: float, length_tol: float,
+                    combine) -> SinusoidPieces:
     """Pieces of a function of the two contacts (support at u(phi) and at -u(phi)).
 
     The support at u(phi) changes piece at phi = pi / 2 - alpha_k, the one at -u(phi) at
@@ -172,4 +182,4 @@ def _contact_pieces(hull: SupportPieces, period: float, combine) -> SinusoidPiec
     top = hull.piece_at(0.5 * math.pi - mid)
     bottom = hull.piece_at(-0.5 * math.pi - mid)
     chords, constants = combine(top, bottom)
-    return SinusoidPieces(cuts, chords, constants, period, hull.scale)
+    return SinusoidPieces(cuts, chords, constants, period, hull.scale, length_tol)
