@@ -34,7 +34,7 @@ def _sampled_extent(part, phi, per_turn=40000):
     ([(0, 0), (1, 0), (1, 0), (0, 1)], None, 'repeats a vertex'),
     ([(0, 0), (1, 0), (2, 0)], None, 'no area'),
     ([(0, 0), (1, 0), (0, 1)], [0, 2e3, 0], 'at most'),
-    ([(0, 0), (1, 0)], [0, 1], 'at least 3'),
+    ([(0, 0), (1, 0)], [0, 0], 'at least 3'),
     ([[0, 0, 0]], None, '(n, 2)'),
     ('abc', None, 'points'),
 ])
@@ -104,10 +104,8 @@ def test_hull_ignores_inward_arcs_and_keeps_outward_ones():
     notched = GPPart.from_bulges([(-1, -1), (1, -1), (1, 1), (-1, 1)], [-0.8, 0.3, 0, 0])
     hull = gp_convex_hull(notched)
     assert sorted(hull.radii.tolist())[-1] > 0                      # the outward arc
-    outline = hull.outline()
-    assert outline.area() == pytest.approx(4 + (notched.area() - 4 + (
-        GPPart.from_bulges([(-1, -1), (1, -1), (1, 1), (-1, 1)], [-0.8, 0, 0, 0]).area() - 4)
-        * -1), rel=1e-12)
+    outward_only = GPPart.from_bulges([(-1, -1), (1, -1), (1, 1), (-1, 1)], [0, 0.3, 0, 0])
+    assert hull.outline().area() == pytest.approx(outward_only.area(), rel=1e-12)
 
 
 @settings(max_examples=20, deadline=None)

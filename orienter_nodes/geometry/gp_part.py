@@ -92,9 +92,9 @@ class GPPart:
         if np.any(np.abs(bulge) > MAX_BULGE):
             raise InputError(f'a bulge is {float(np.max(np.abs(bulge))):g}; at most {MAX_BULGE:g}'
                              ' in magnitude is accepted (bulge = tan(included angle / 4))')
-        if n < 2 or (n == 2 and not np.all(bulge != 0.0)):
+        if n < 2 or (n == 2 and not np.any(bulge != 0.0)):
             raise InputError(f'the outline has {n} vertices; a part needs at least 3, or 2 '
-                             'joined by two arcs')
+                             'joined by at least one arc')
         scale = float(np.max(np.ptp(pts, axis=0))) if n else 0.0
         chords = np.roll(pts, -1, axis=0) - pts
         if scale == 0.0 or np.any(np.hypot(chords[:, 0], chords[:, 1]) <= LENGTH_RTOL * scale):

@@ -124,44 +124,54 @@ class _Pieces:
         v = float(self.fn.values[k])
         return float(self.fn.starts[k]), float(self.fn.ends[k]), v, v
 
-    def value_before(self, x):
-        """F(x-) (lifted) for x inside the two turns."""
-        k = np.searchsorted(self.starts, x, side='left') - 1
-        return np.where(self.ramp[k], x, self.high[k])
-
-    def value_at(self, x):
-        """F(x) (lifted) for x inside the two turns."""
-        k = np.searchsorted(self.starts, x, side='right') - 1
-        return np.where(self.ramp[k], x, self.low[k])
-
     def box_step(self, reach: float) -> Stage | None:
         """The widest interval with image at most ``reach``, over all bottom-left and
-        top-right box placements (Rao 1993, Thm 11, the box-placement implementation)."""
+        top-right box placements (Rao 1993, Thm 11, the box-placement implementation).
+
+        Interval ends and image ends are taken from the piece arrays wherever they are piece
+        boundaries (no round-off moves them off a step), and from the box's edge where it
+        crosses a ramp.
+        """
         n, period = self.n, self.period
         s, e, ramp, low, high = self.starts, self.ends, self.ramp, self.low, self.high
         # Bottom-left corner at (s_i, F(s_i)): the last piece whose lowest value fits.
         level = low[:n] + reach
         j = np.searchsorted(low, level, side='right') - 1
-        end = np.where(ramp[j], np.minimum(level, e[j]), e[j])
-        end = np.minimum(end, s[:n] + period)
-        bl_start = s[:n]
+        crossing = ramp[j] & (level < e[j])
+        bl_end = np.where(crossing, level, e[j])
+        bl_image = np.where(crossing, level, high[j])
         # Top-right corner at (e_j, F(e_j-)), e_j one turn on: the first piece that reaches.
         level = high[n:] - reach
         i = np.searchsorted(high, level, side='left')
-        start = np.where(ramp[i], np.maximum(level, s[i]), s[i])
-        tr_end = e[n:]
-        start = np.maximum(start, tr_end - period)
-        starts = np.concatenate((bl_start, start))
-        ends = np.concatenate((end, tr_end))
-        widths = ends - starts
+        crossing = ramp[i] & (level > s[i])
+        tr_start = np.where(crossing, level, s[i])
+        tr_image = np.where(crossing, level, low[i])
+        starts = np.concatenate((s[:n], tr_start))
+        ends = np.concatenate((bl_end, e[n:]))
+        widths = np.minimum(ends - starts, period)
         best = widths.max()
-        if not np.isfinite(best):
-            return None
         tied = np.flatnonzero(widths >= best - ANGLE_TOL)
         order = np.lexsort((tied, wrap(starts[tied])))          # earliest start, BL first
         k = int(tied[order[0]])
-        lo, hi = float(starts[k]), float(ends[k])
-        return lo, hi, float(self.value_at(lo)), float(self.value_before(hi))
+        if k < n:
+            lo, image_lo = float(s[k]), float(low[k])
+            hi, image_hi = float(bl_end[k]), float(bl_image[k])
+        else:
+            jl, il = k - n, int(i[k - n])
+            lo, image_lo = float(tr_start[jl]), float(tr_image[jl])
+            hi, image_hi = float(e[n + jl]), float(high[n + jl])
+            if il >= n:                                 # the whole interval one turn back
+                hi, image_hi = float(e[jl]), float(high[jl])
+                lo, image_lo = ((float(s[il - n]), float(low[il - n])) if lo == s[il]
+                                else (lo - TWO_PI, image_lo - TWO_PI))
+        return self.capped(lo, hi, image_lo, image_hi)
+
+    def capped(self, lo: float, hi: float, image_lo: float, image_hi: float) -> Stage:
+        """The stage, at most one period wide (the right end pulled in if needed)."""
+        if hi - lo > self.period:
+            hi = lo + self.period
+            image_hi = float(self.fn.lifted_before(hi))
+        return lo, hi, image_lo, image_hi
 
 
 class _MeasureSpace:
@@ -199,12 +209,12 @@ class _MeasureSpace:
         seg_c = np.minimum(seg_c, period - seg_a0)
         self.seg_kind = np.concatenate((np.zeros(len(bl_k), int), np.ones(len(tr_k), int)))
         self.seg_anchor = np.concatenate((s[bl_i], e[tr_j]))       # the fixed end
+        self.seg_anchor_image = np.concatenate((low[bl_i], high[tr_j]))
         self.seg_base = np.concatenate((s[bl_k], e[tr_k]))         # where the sliding end starts
         # All points: fixed intervals and the far ends of the segments.
         a = np.concatenate((point_a, seg_a0 + seg_c))
         b = np.concatenate((point_b, seg_b0 + seg_c))
-        self._point_interval = (np.concatenate((point_lo, np.full(len(seg_c), np.nan))),
-                                np.concatenate((point_hi, np.full(len(seg_c), np.nan))))
+        self._fixed = (point_lo, point_hi, low[i], high[j])
         self._n_fixed = len(point_a)
         self.seg_a0, self.seg_b0, self.seg_c = seg_a0, seg_b0, seg_c
         ys = np.unique(np.concatenate((b, seg_b0, seg_b0 + seg_c)))
@@ -246,27 +256,27 @@ class _MeasureSpace:
         if g < 0:
             return None
         flat, diag = self.flat[g], reach + self.diag[g]
-        pieces = self.pieces
         if flat >= diag - ANGLE_TOL and np.isfinite(flat):
             k = int(self.flat_id[g])
             if k < self._n_fixed:
-                lo, hi = float(self._point_interval[0][k]), float(self._point_interval[1][k])
-            else:
-                lo, hi = self._segment_interval(k - self._n_fixed, float(self.seg_c[
-                    k - self._n_fixed]))
-        elif np.isfinite(diag):
+                return self.pieces.capped(*(float(x[k]) for x in self._fixed))
+            k -= self._n_fixed
+            return self._segment_stage(k, float(self.seg_c[k]))
+        if np.isfinite(diag):
             k = int(self.diag_id[g])
-            lo, hi = self._segment_interval(k, reach - float(self.seg_b0[k]))
-        else:
-            return None
-        lo_w = wrap_float(lo)
-        shift = lo - lo_w
-        lo, hi = lo - shift, hi - shift
-        return lo, hi, float(pieces.value_at(lo)), float(pieces.value_before(hi))
+            return self._segment_stage(k, reach - float(self.seg_b0[k]))
+        return None
 
-    def _segment_interval(self, k: int, t: float) -> tuple[float, float]:
-        """The interval at distance t along segment k."""
+    def _segment_stage(self, k: int, t: float) -> Stage:
+        """The interval at distance t along segment k, with its image."""
         t = min(max(t, 0.0), float(self.seg_c[k]))
+        anchor, base, anchor_image = (float(self.seg_anchor[k]), float(self.seg_base[k]),
+                                      float(self.seg_anchor_image[k]))
+        fn = self.pieces.fn
         if self.seg_kind[k] == 0:                   # left end fixed, right end in a ramp
-            return float(self.seg_anchor[k]), float(self.seg_base[k]) + t
-        return float(self.seg_base[k]) - t, float(self.seg_anchor[k])
+            hi = base + t                           # (at t = 0 the image ends before the ramp)
+            return self.pieces.capped(anchor, hi, anchor_image, float(fn.lifted_before(hi)))
+        lo = base - t
+        if lo >= TWO_PI:                            # a ramp wrapping past 2 pi: a turn back
+            lo, anchor, anchor_image = lo - TWO_PI, anchor - TWO_PI, anchor_image - TWO_PI
+        return self.pieces.capped(lo, anchor, float(fn.lifted(lo)), anchor_image)

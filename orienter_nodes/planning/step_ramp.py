@@ -33,6 +33,10 @@ from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.planning.symmetry import smallest_cyclic_shift
 
+BOUNDARY_EPS = 1e-12
+"""rad: a point this close to a piece's start is at it (x + 2 pi - 2 pi is not x in float64);
+far below ``ANGLE_TOL``, the narrowest piece kept."""
+
 
 class StepRampFunction:
     """A step-ramp function over [0, 2 pi) with its period.
@@ -101,7 +105,24 @@ class StepRampFunction:
         x = np.asarray(x, dtype=np.float64)
         turns = np.floor((x - self.starts[0]) / TWO_PI)
         base = x - turns * TWO_PI                       # in [starts[0], starts[0] + 2 pi)
-        k = np.searchsorted(self.starts, base, side='right') - 1
+        k = np.searchsorted(self.starts, base + BOUNDARY_EPS, side='right') - 1
+        before = k < 0                                  # round-off below starts[0]: the last
+        base = np.where(before, base + TWO_PI, base)    # piece of the turn before
+        turns = np.where(before, turns - 1, turns)
+        k = np.where(before, len(self.starts) - 1, k)
+        value = np.where(self.ramp[k], base, self.values[k])
+        return (value + turns * TWO_PI)[()]
+
+    def lifted_before(self, x):
+        """The lifted left limit F(x-) for any real x (scalar or array)."""
+        x = np.asarray(x, dtype=np.float64)
+        turns = np.floor((x - self.starts[0]) / TWO_PI)
+        base = x - turns * TWO_PI
+        k = np.searchsorted(self.starts, base - BOUNDARY_EPS, side='left') - 1
+        before = k < 0                                  # at or below starts[0]: the last piece
+        base = np.where(before, base + TWO_PI, base)    # of the turn before
+        turns = np.where(before, turns - 1, turns)
+        k = np.where(before, len(self.starts) - 1, k)
         value = np.where(self.ramp[k], base, self.values[k])
         return (value + turns * TWO_PI)[()]
 
@@ -181,10 +202,14 @@ def _rotated_to_zero(starts, ramp, values):
 
 
 def _merged(starts, ramp, values):
-    """Neighbouring ramps, and neighbouring steps with the same value (within ``ANGLE_TOL``),
-    become one piece; so do the last and first pieces across 2 pi."""
+    """Pieces narrower than ``ANGLE_TOL`` are dropped; neighbouring ramps, and neighbouring
+    steps with the same value (within ``ANGLE_TOL``), become one piece; so do the last and first
+    pieces across 2 pi."""
     if len(starts) == 0:
         raise InputError('a transfer function needs at least one piece')
+    wide = np.diff(np.append(starts, starts[0] + TWO_PI)) > ANGLE_TOL
+    if np.any(wide):                # slivers of round-off belong to the piece before them
+        starts, ramp, values = starts[wide], ramp[wide], values[wide]
     keep = np.ones(len(starts), dtype=bool)
     prev_ramp, prev_value = ramp[-1], values[-1] - TWO_PI
     for k in range(len(starts)):
