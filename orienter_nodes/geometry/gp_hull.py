@@ -118,7 +118,9 @@ def _single(j: int, domain) -> list[tuple[float, int]]:
         cells = [(0.0, -1), (lo_w, j)] + ([(hi_w, -1)] if hi_w < TWO_PI else [])
     else:
         cells = [(0.0, j), (hi_w - TWO_PI, -1), (lo_w, j)]
-    return [cell for k, cell in enumerate(cells) if k + 1 == len(cells) or cell[0] < cells[k + 1][0]]
+    # Of cells starting at the same angle the last one holds.
+    return [cell for k, cell in enumerate(cells)
+            if k + 1 == len(cells) or cell[0] < cells[k + 1][0]]
 
 
 def _merge(e1, e2, c, r) -> list[tuple[float, int]]:

@@ -162,7 +162,8 @@ class GPPart:
             theta = abs(arc.sweep)
             segment = 0.5 * arc.radius ** 2 * (theta - math.sin(theta))
             mid = arc.start_angle + 0.5 * arc.sweep
-            reach = 4.0 * arc.radius * math.sin(0.5 * theta) ** 3 / (3.0 * (theta - math.sin(theta)))
+            reach = (4.0 * arc.radius * math.sin(0.5 * theta) ** 3
+                     / (3.0 * (theta - math.sin(theta))))
             centroid = np.array(arc.centre) + reach * np.array([math.cos(mid), math.sin(mid)])
             sign = 1.0 if arc.sweep > 0.0 else -1.0
             area += sign * segment

@@ -115,7 +115,6 @@ class _Pieces:
         self.starts, self.ends = two(fn.starts), two(fn.ends)
         self.ramp = np.concatenate((fn.ramp, fn.ramp))
         self.low, self.high = two(fn.low), two(fn.high)
-        self.first = slice(0, n)
 
     def widest_step(self) -> Stage:
         """Phi_1: the widest step (ties within ``ANGLE_TOL``: the first)."""

@@ -12,10 +12,10 @@ part is rotationally symmetric, convex and homogeneous, so a push-grasp plan by 
 plan leaves two 180 deg apart.
 """
 
+from orienter_nodes.geometry.angles import TWO_PI
 from orienter_nodes.geometry.gp_diameter import radius_function
 from orienter_nodes.geometry.gp_hull import gp_convex_hull
 from orienter_nodes.geometry.gp_part import GPPart
-from orienter_nodes.geometry.angles import TWO_PI
 from orienter_nodes.planning.algorithm_a_prime import plan_step_ramp
 from orienter_nodes.planning.orient import OrientationPlan
 from orienter_nodes.planning.step_ramp import compose, squeeze_function, StepRampFunction

@@ -102,25 +102,20 @@ class StepRampFunction:
     def lifted(self, x):
         """The lifted F(x) for any real x (scalar or array): non-decreasing,
         F(x + 2 pi) = F(x) + 2 pi."""
-        x = np.asarray(x, dtype=np.float64)
-        turns = np.floor((x - self.starts[0]) / TWO_PI)
-        base = x - turns * TWO_PI                       # in [starts[0], starts[0] + 2 pi)
-        k = np.searchsorted(self.starts, base + BOUNDARY_EPS, side='right') - 1
-        before = k < 0                                  # round-off below starts[0]: the last
-        base = np.where(before, base + TWO_PI, base)    # piece of the turn before
-        turns = np.where(before, turns - 1, turns)
-        k = np.where(before, len(self.starts) - 1, k)
-        value = np.where(self.ramp[k], base, self.values[k])
-        return (value + turns * TWO_PI)[()]
+        return self._lift(x, 'right')
 
     def lifted_before(self, x):
         """The lifted left limit F(x-) for any real x (scalar or array)."""
+        return self._lift(x, 'left')
+
+    def _lift(self, x, side: str):
         x = np.asarray(x, dtype=np.float64)
         turns = np.floor((x - self.starts[0]) / TWO_PI)
-        base = x - turns * TWO_PI
-        k = np.searchsorted(self.starts, base - BOUNDARY_EPS, side='left') - 1
-        before = k < 0                                  # at or below starts[0]: the last piece
-        base = np.where(before, base + TWO_PI, base)    # of the turn before
+        base = x - turns * TWO_PI                       # in [starts[0], starts[0] + 2 pi)
+        nudge = BOUNDARY_EPS if side == 'right' else -BOUNDARY_EPS
+        k = np.searchsorted(self.starts, base + nudge, side=side) - 1
+        before = k < 0                                  # before starts[0]: the last piece of
+        base = np.where(before, base + TWO_PI, base)    # the turn before
         turns = np.where(before, turns - 1, turns)
         k = np.where(before, len(self.starts) - 1, k)
         value = np.where(self.ramp[k], base, self.values[k])
@@ -167,13 +162,10 @@ def compose(outer: StepRampFunction, inner: StepRampFunction) -> StepRampFunctio
             ramp.append(False)
             values.append(float(outer.lifted(v)))
             continue
-        cuts = _cuts_between(outer, b, c)
-        for lo in cuts:
+        for lo in _cuts_between(outer, b, c):
             starts.append(lo)
-            k_value = float(outer.lifted(lo))
-            inside = _is_ramp_at(outer, lo)
-            ramp.append(inside)
-            values.append(k_value)
+            ramp.append(_is_ramp_at(outer, lo))
+            values.append(float(outer.lifted(lo)))
     return StepRampFunction(*_rotated_to_zero(np.array(starts), np.array(ramp),
                                               np.array(values)))
 
