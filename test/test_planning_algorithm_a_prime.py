@@ -198,3 +198,7 @@ def test_refusals_name_the_problem():
         plan_step_ramp(fn, angle_tolerance=-1.0)
     with pytest.raises(InputError, match='no plan absorbs'):
         plan_step_ramp(fn, angle_tolerance=0.5)
+    long, _ = squeeze_function(flattened_disc(math.radians(1.0)))
+    with pytest.raises(InputError, match='more than 50 actions'):
+        algorithm_a_prime(long, max_stages=50)
+    assert len(algorithm_a_prime(long, max_stages=500)) == 180

@@ -39,6 +39,14 @@ from orienter_nodes.planning.step_ramp import StepRampFunction
 
 METHODS = ('auto', 'box', 'measure')
 
+MAX_STAGES = 100_000
+"""Default bound on the plan length N: N is unbounded in the number of pieces (Thm 12), so a
+part whose narrowest step is tiny against its ramps is refused rather than planned for ever."""
+
+MAX_MEASURE_OBJECTS = 4_000_000
+"""Largest number of measure-space objects (fixed and variable intervals) built; beyond it
+``auto`` keeps the box method and ``measure`` is refused (memory is linear in the objects)."""
+
 __all__ = ['METHODS', 'algorithm_a_prime', 'apply_plan', 'plan_step_ramp', 'Stage']
 
 Stage = tuple[float, float, float, float]
@@ -71,10 +79,12 @@ def plan_step_ramp(fn: StepRampFunction, *, diameter=None, method: str = 'auto',
 
 
 def algorithm_a_prime(fn: StepRampFunction, *, method: str = 'auto',
-                      angle_tolerance: float = 0.0, switch_after: int | None = None):
+                      angle_tolerance: float = 0.0, switch_after: int | None = None,
+                      max_stages: int = MAX_STAGES):
     """Stages Phi_1..Phi_N of Algorithm A' (list of ``Stage``), or None when the tolerance
     blocks every plan.  ``switch_after``: box iterations before ``auto`` switches to the
-    measure space (default about 2 n log2 n, n pieces per turn)."""
+    measure space (default about 2 n log2 n, n pieces per turn).  Raises ``InputError`` when
+    the plan would be longer than ``max_stages`` or the measure space too large."""
     if method not in METHODS:
         raise InputError(f'unknown method {method!r}; use one of {", ".join(METHODS)}')
     if not fn.has_steps:
@@ -84,6 +94,11 @@ def algorithm_a_prime(fn: StepRampFunction, *, method: str = 'auto',
     n = len(fn.starts)
     if switch_after is None:
         switch_after = math.ceil(2 * n * math.log2(n + 1))
+    objects = 3 * n * pieces.per_period
+    if method == 'measure' and objects > MAX_MEASURE_OBJECTS:
+        raise InputError(f'the measure space of {n} pieces would hold about {objects} '
+                         f'intervals; at most {MAX_MEASURE_OBJECTS} are built: use the box '
+                         "method ('box' or 'auto')")
     use_box = method != 'measure'
     space = None if use_box else _MeasureSpace(pieces)
     stages = [pieces.widest_step()]
@@ -92,7 +107,12 @@ def algorithm_a_prime(fn: StepRampFunction, *, method: str = 'auto',
     while width < period - ANGLE_TOL:
         if width < need:
             return None
-        if use_box and method == 'auto' and len(stages) > switch_after:
+        if len(stages) >= max_stages:
+            raise InputError(f'the plan needs more than {max_stages} actions (Rao 1993, '
+                             'Thm 12: a step far narrower than the ramps beside it); the part '
+                             'is too close to one of constant width to orient')
+        if (use_box and method == 'auto' and len(stages) > switch_after
+                and objects <= MAX_MEASURE_OBJECTS):
             use_box = False
             space = _MeasureSpace(pieces)
         stage = pieces.box_step(width - need) if use_box else space.step(width - need)
