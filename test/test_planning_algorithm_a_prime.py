@@ -15,6 +15,7 @@ from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.algorithm_a_prime import (algorithm_a_prime, apply_plan,
                                                        plan_step_ramp)
 from orienter_nodes.planning.orient import plan_orientation
+from orienter_nodes.planning.push_grasp import push_grasp_function
 from orienter_nodes.planning.step_ramp import squeeze_function
 
 PIE = pie(5.0, math.radians(20.0))
@@ -98,11 +99,13 @@ def test_e16_plan_length_grows_as_pi_minus_2z_over_z(z_deg):
 
 
 @settings(max_examples=30, deadline=None)
-@given(seed=st.integers(0, 2 ** 32 - 1))
-def test_theorem_14_plans_are_the_shortest(seed):
+@given(seed=st.integers(0, 2 ** 32 - 1), action=st.sampled_from(['squeeze', 'push_grasp']))
+def test_theorem_14_plans_are_the_shortest(seed, action):
     """Rao 1993, Thms 13-14: A' terminates, its plan orients the part, and no plan is
-    shorter (brute force over arc widths)."""
-    fn, _ = squeeze_function(_random_curved(seed))
+    shorter (brute force over arc widths), for squeezes and for push-grasps (Sec. 3.4: A'
+    needs no fixed points inside the steps)."""
+    part = _random_curved(seed)
+    fn = squeeze_function(part)[0] if action == 'squeeze' else push_grasp_function(part)
     plan = plan_step_ramp(fn)
     assert plan.length == _brute_force_length(fn)
     assert len(_final_orientations(fn, plan)) == 1
@@ -164,17 +167,24 @@ def test_plans_are_invariant_under_rigid_motion(seed, angle, dx, scale):
     assert len(_final_orientations(fm, moved_plan)) == 1
 
 
-def test_float32_rounded_pie_keeps_its_ramp_with_a_length_tolerance():
-    from orienter_nodes.geometry.gp_diameter import gp_diameter_function
-    from orienter_nodes.geometry.gp_hull import gp_convex_hull
-    from orienter_nodes.planning.step_ramp import StepRampFunction
-
-    rounded = PIE.transformed(0.7, (3.0, -2.0)).vertices.astype(np.float32).astype(float)
-    part = GPPart.from_bulges(rounded, np.float32(PIE.bulges).astype(float))
-    d = gp_diameter_function(gp_convex_hull(part), length_tol=1e-5)
-    fn = StepRampFunction.from_runs(d.monotone_runs(), math.pi)
-    assert fn.ramp.sum() == 2
-    assert plan_step_ramp(fn, diameter=d).length == 3
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1), angle=st.floats(0, 2 * math.pi),
+       far=st.floats(0.0, 1.0))
+def test_float32_rounding_keeps_the_plan_with_a_length_tolerance(seed, angle, far):
+    """A part in metres (5 cm), turned, moved up to 1 m off the origin and rounded to float32
+    (geometry_msgs/Point32): with a length tolerance covering the rounding (4 * 2^-24 * 1 m,
+    docs/conventions.md) arcs concentric in the drawing stay concentric (the ramps survive) and
+    the plan length and period are the drawing's."""
+    part = _random_curved(seed).transformed(0.0, (0.0, 0.0), 0.05)
+    moved = part.transformed(angle, (far, -far))
+    rounded = GPPart.from_bulges(moved.vertices.astype(np.float32).astype(float),
+                                 moved.bulges.astype(np.float32).astype(float))
+    length_tol = 1e-6
+    fn, _ = squeeze_function(part, length_tol)
+    fr, _ = squeeze_function(rounded, length_tol)
+    assert fr.ramp.sum() == fn.ramp.sum()
+    assert fr.period == pytest.approx(fn.period)
+    assert plan_step_ramp(fr).length == plan_step_ramp(fn).length
 
 
 @pytest.mark.parametrize('part', [disc(1.0), reuleaux_polygon(3), reuleaux_polygon(5, 0.02)])

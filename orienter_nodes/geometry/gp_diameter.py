@@ -122,6 +122,8 @@ class SinusoidPieces:
                 runs[-1][1] = b
             else:
                 runs.append([a, b, s])
+        if len(runs) > 1 and runs[0][1] - runs[0][0] < sliver:    # a sliver at the start
+            runs[-1][1] = runs.pop(0)[1] + self.period
         if len(runs) > 1 and runs[0][2] == runs[-1][2]:
             first = runs.pop(0)
             runs[-1][1] = first[1] + self.period

@@ -92,7 +92,7 @@ def gp_convex_hull(part: GPPart) -> SupportPieces:
             domains.append((arc.start_angle, arc.start_angle + arc.sweep))
     c = np.array(centres, dtype=np.float64)
     r = np.array(radii, dtype=np.float64)
-    scale = float(np.max(np.ptp(part.sample(16), axis=0)))
+    scale = max(float(np.max(np.ptp(part.vertices, axis=0))), 2.0 * float(np.max(r)))
     envelopes = [_single(j, domains[j]) for j in range(len(c))]
     while len(envelopes) > 1:
         merged = [_merge(envelopes[i], envelopes[i + 1], c, r)

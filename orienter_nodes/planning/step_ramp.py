@@ -135,17 +135,18 @@ class StepRampFunction:
         return TWO_PI * shift / n
 
 
-def squeeze_function(part: GPPart) -> tuple[StepRampFunction, object]:
+def squeeze_function(part: GPPart, length_tol: float = 0.0) -> tuple[StepRampFunction, object]:
     """(the squeeze transfer function Gamma of ``part``, its diameter function d).
 
     A polygon goes through the polygon planner's own pieces (``convex_hull``,
     ``SqueezeFunction``), so its steps, and Algorithm A' on them, are exactly Algorithm A's; a
-    part with arcs through its exact GP diameter function (Rao 1993, Sec. 3.3).
+    part with arcs through its exact GP diameter function (Rao 1993, Sec. 3.3).  ``length_tol``
+    (m): how far the outline may be from the drawing (docs/conventions.md, 'Tolerances').
     """
     if part.is_polygon:
-        squeeze = SqueezeFunction(convex_hull(part.vertices))
+        squeeze = SqueezeFunction(convex_hull(part.vertices), length_tol=length_tol)
         return StepRampFunction.from_squeeze(squeeze), squeeze.diameter
-    diameter = gp_diameter_function(gp_convex_hull(part))
+    diameter = gp_diameter_function(gp_convex_hull(part), length_tol)
     return StepRampFunction.from_runs(diameter.monotone_runs(), math.pi), diameter
 
 
