@@ -140,7 +140,7 @@ def main(argv=None) -> int:
               f'per call; load average at the start {os.getloadavg()[0]:.1f} on '
               f'{os.cpu_count()} cores (the machine is shared: compare within one run).', '']
     print('\n'.join(header))
-    text = '\n'.join(header) + '\n'.join([by_size(args), long_plans(args)])
+    text = '\n'.join(header) + '\n' + '\n'.join([by_size(args), long_plans(args)])
     if not args.no_write:
         RESULTS.write_text(text)
         print(f'wrote {RESULTS}')

@@ -123,6 +123,11 @@ def algorithm_a_prime(fn: StepRampFunction, *, method: str = 'auto',
     return stages
 
 
+def _two_turns(a: np.ndarray) -> np.ndarray:
+    """``a`` followed by ``a`` one turn later."""
+    return np.concatenate((a, a + TWO_PI))
+
+
 class _Pieces:
     """The pieces over two turns (index k + n is piece k one turn later), lifted."""
 
@@ -131,10 +136,9 @@ class _Pieces:
         self.n = n = len(fn.starts)
         self.period = fn.period
         self.per_period = fn.pieces_per_period()
-        two = lambda a: np.concatenate((a, a + TWO_PI))          # noqa: E731
-        self.starts, self.ends = two(fn.starts), two(fn.ends)
+        self.starts, self.ends = _two_turns(fn.starts), _two_turns(fn.ends)
         self.ramp = np.concatenate((fn.ramp, fn.ramp))
-        self.low, self.high = two(fn.low), two(fn.high)
+        self.low, self.high = _two_turns(fn.low), _two_turns(fn.high)
 
     def widest_step(self) -> Stage:
         """Phi_1: the widest step (ties within ``ANGLE_TOL``: the first)."""
@@ -225,7 +229,7 @@ class _MeasureSpace:
         seg_a0 = np.concatenate((s[bl_k] - s[bl_i], e[tr_j] - e[tr_k]))
         seg_b0 = np.concatenate((s[bl_k] - low[bl_i], high[tr_j] - e[tr_k]))
         seg_c = np.concatenate((e[bl_k] - s[bl_k], e[tr_k] - s[tr_k]))
-        seg_c = np.minimum(seg_c, period - seg_a0)
+        seg_c = np.maximum(np.minimum(seg_c, period - seg_a0), 0.0)     # widths up to T
         self.seg_kind = np.concatenate((np.zeros(len(bl_k), int), np.ones(len(tr_k), int)))
         self.seg_anchor = np.concatenate((s[bl_i], e[tr_j]))       # the fixed end
         self.seg_anchor_image = np.concatenate((low[bl_i], high[tr_j]))
@@ -245,7 +249,6 @@ class _MeasureSpace:
         self.flat = np.where(count > 0, runmax[np.maximum(count - 1, 0)], -np.inf)
         self.flat_id = order[arg[np.maximum(count - 1, 0)]]
         self.diag, self.diag_id = self._diagonals(ys, seg_a0 - seg_b0, seg_b0, seg_b0 + seg_c)
-        self._a, self._b = a, b
 
     @staticmethod
     def _diagonals(ys, offset, lo, hi):

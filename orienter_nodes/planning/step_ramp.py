@@ -71,11 +71,7 @@ class StepRampFunction:
                 starts.append(run.start + shift)
                 ramp.append(run.slope == 0)
                 values.append((run.end if run.slope < 0 else run.start) + shift)
-        starts = np.array(starts)
-        values = np.array(values)
-        base = float(wrap(starts[0]))
-        lift = base - starts[0]
-        return cls(*_rotated_to_zero(starts + lift, np.array(ramp), values + lift))
+        return cls(*_rotated_to_zero(np.array(starts), np.array(ramp), np.array(values)))
 
     @classmethod
     def from_squeeze(cls, squeeze: SqueezeFunction) -> 'StepRampFunction':
