@@ -75,8 +75,8 @@ def by_size(args) -> str:
             if method == 'measure' and features > args.max_measure:
                 times[method] = math.nan
                 continue
-            times[method] = median_ms(lambda m=method: algorithm_a_prime(fn, method=m),
-                                      repeats)
+            calls = repeats if method == 'measure' else max(repeats, 5)
+            times[method] = median_ms(lambda m=method: algorithm_a_prime(fn, method=m), calls)
             lengths.add(len(algorithm_a_prime(fn, method=method)))
         polygon = shapes.random_convex_polygon(features, rng)
         squeeze = SqueezeFunction(polygon)
