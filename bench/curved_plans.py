@@ -19,9 +19,7 @@ import argparse
 import math
 import os
 import platform
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +32,7 @@ from orienter_nodes.planning.algorithm_a_prime import algorithm_a_prime  # noqa:
 from orienter_nodes.planning.orient import plan_orientation  # noqa: E402
 from orienter_nodes.planning.squeeze import SqueezeFunction  # noqa: E402
 from orienter_nodes.planning.step_ramp import squeeze_function  # noqa: E402
+from plan_orientation import time_calls  # noqa: E402  (bench/ is the script's directory)
 
 RESULTS = Path(__file__).resolve().parent / 'results' / 'curved_plans.md'
 SIZES = (4, 8, 16, 32, 64, 128, 256, 512, 1024)
@@ -42,13 +41,7 @@ METHODS = ('box', 'measure', 'auto')
 
 def median_ms(fn, repeats: int) -> float:
     """Median wall time of ``fn()`` in ms over ``repeats`` calls after one warm-up."""
-    fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append((time.perf_counter() - t0) * 1e3)
-    return statistics.median(times)
+    return time_calls(fn, repeats)[0]
 
 
 def repeats_for(features: int, base: int) -> int:
