@@ -183,6 +183,44 @@ def test_e15_pie_radius_function():
     assert flats == []
 
 
+def test_lens_has_its_minimum_inside_a_piece():
+    """Two arcs of radius R whose centres are 2 a apart (Situation A): both contacts tangent,
+    r_h + r_l = 2 R > d = 2 (R - a) at the thinnest orientation, a local minimum (Lemma 18)
+    that is no breakpoint; the maxima are the two corners, vertex against vertex."""
+    big, a = 1.0, 0.6
+    half = math.sqrt(big ** 2 - a ** 2)
+    bulge = math.tan(math.asin(half / big) / 2)            # included angle 2 asin(half / R)
+    lens = GPPart.from_bulges([(-half, 0.0), (half, 0.0)], [bulge, bulge])
+    d = gp_diameter_function(gp_convex_hull(lens))
+    minima, maxima, flats = d.extrema()
+    assert flats == []
+    assert d(minima) == pytest.approx([2 * (big - a)])
+    assert d(maxima) == pytest.approx([2 * half])
+    assert d.radius_sum(minima[0]) == pytest.approx(2 * big)
+    assert d.radius_sum(maxima[0]) == 0.0
+    assert not np.any(np.isclose(d.breakpoints, minima[0]))
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1), kind=st.sampled_from(['rounded', 'cut']))
+def test_lemma_19_radius_sums_classify_the_extrema(seed, kind):
+    """At a maximum inside a piece r_h + r_l < d, at a minimum inside a piece r_h + r_l > d,
+    on a flat region r_h + r_l = d (Rao 1993, Lemma 19); a minimum at a breakpoint has a segment
+    flush (Situation C)."""
+    rng = np.random.default_rng(seed)
+    part = rounded_polygon(6, rng) if kind == 'rounded' else cut_disc(3, rng)
+    d = gp_diameter_function(gp_convex_hull(part))
+    minima, maxima, flats = d.extrema()
+    for phi in maxima:
+        assert d.radius_sum(phi) < d(phi)
+    for phi in minima:
+        at_breakpoint = np.min(np.abs(np.angle(np.exp(2j * (d.breakpoints - phi))))) < 1e-9
+        assert at_breakpoint or d.radius_sum(phi) > d(phi)
+    for start, end in flats:
+        mid = 0.5 * (start + end)
+        assert d.radius_sum(mid) == pytest.approx(d(mid))
+
+
 @pytest.mark.parametrize('part', [disc(0.3, (2.0, 1.0)), reuleaux_polygon(3, 2.0),
                                   reuleaux_polygon(7)])
 def test_constant_width_parts_have_one_flat_region(part):

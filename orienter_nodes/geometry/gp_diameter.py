@@ -80,6 +80,11 @@ class SinusoidPieces:
         w = self.chords[k]
         return (w[..., 0] * np.cos(phi) - w[..., 1] * np.sin(phi))[()]
 
+    def radius_sum(self, phi):
+        """R of the piece at phi: for d the sum r_h + r_l of the contacts' radii of curvature
+        (0 at a vertex), the quantity Lemma 18 compares with d(phi)."""
+        return self.constants[self._piece(phi)[1]][()]
+
     def _piece(self, phi):
         phi = wrap(np.asarray(phi, dtype=np.float64), self.period)
         k = np.searchsorted(self.breakpoints, phi, side='right') - 1
