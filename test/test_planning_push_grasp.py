@@ -93,6 +93,27 @@ def test_random_curved_parts_push_grasp_to_one_orientation(seed, kind):
             assert len(_outcomes(squeeze, plan_step_ramp(squeeze).gripper_angles)) == 2
 
 
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1), centred=st.booleans())
+def test_push_grasp_function_is_gamma_after_p(seed, centred):
+    """Gamma o p as pieces equals Gamma(p(phi)) point by point; with the centre of mass at the
+    disc's centre the push has ramps (r constant while the lower jaw touches an arc)."""
+    rng = np.random.default_rng(seed)
+    part = cut_disc(int(rng.integers(1, 5)), rng)
+    com = (0.0, 0.0) if centred else None
+    push = push_function(part, com)
+    if centred:
+        assert push.ramp.any()
+    squeeze, _ = squeeze_function(part)
+    composed = push_grasp_function(part, com)
+    phi = rng.uniform(0, 2 * math.pi, 2000)
+    cuts = np.concatenate((push.starts, composed.starts, squeeze.starts))
+    gap = np.abs(np.angle(np.exp(1j * (phi[:, None] - cuts[None, :]))))
+    away = phi[np.min(gap, axis=1) > 1e-6]
+    direct = np.angle(np.exp(1j * (composed(away) - squeeze(push(away)))))
+    assert np.abs(direct) == pytest.approx(np.zeros(len(away)), abs=1e-9)
+
+
 @pytest.mark.parametrize('outline, order', [(rectangle(2.0, 1.0), 2), (regular_polygon(5), 5)])
 def test_symmetric_convex_homogeneous_parts_keep_their_symmetry(outline, order):
     """The period stays below 2 pi only for a rotationally symmetric, convex, homogeneous

@@ -152,6 +152,10 @@ def compose(outer: StepRampFunction, inner: StepRampFunction) -> StepRampFunctio
     A step of ``inner`` gives the constant outer(value); a ramp of ``inner`` passes its
     stretch of orientations to ``outer``, whose pieces there are kept.
     """
+    turns = np.arange(-1, 3)                            # outer's pieces over four turns
+    lifted_starts = (outer.starts[None, :] + TWO_PI * turns[:, None]).ravel()
+    lifted_values = (outer.values[None, :] + TWO_PI * turns[:, None]).ravel()
+    outer_ramp = np.tile(outer.ramp, len(turns))
     starts, ramp, values = [], [], []
     for b, c, is_ramp, v in zip(inner.starts, inner.ends, inner.ramp, inner.values):
         if not is_ramp:
@@ -159,26 +163,13 @@ def compose(outer: StepRampFunction, inner: StepRampFunction) -> StepRampFunctio
             ramp.append(False)
             values.append(float(outer.lifted(v)))
             continue
-        for lo in _cuts_between(outer, b, c):
-            starts.append(lo)
-            ramp.append(_is_ramp_at(outer, lo))
-            values.append(float(outer.lifted(lo)))
+        first = int(np.searchsorted(lifted_starts, b + BOUNDARY_EPS, side='right')) - 1
+        stop = int(np.searchsorted(lifted_starts, c - BOUNDARY_EPS, side='left'))
+        starts += [b] + lifted_starts[first + 1:stop].tolist()
+        ramp += outer_ramp[first:stop].tolist()
+        values += lifted_values[first:stop].tolist()
     return StepRampFunction(*_rotated_to_zero(np.array(starts), np.array(ramp),
                                               np.array(values)))
-
-
-def _cuts_between(fn: StepRampFunction, b: float, c: float) -> list[float]:
-    """b and the lifted piece starts of ``fn`` strictly inside (b, c)."""
-    turns = np.arange(math.floor((b - fn.starts[0]) / TWO_PI) - 1,
-                      math.floor((c - fn.starts[0]) / TWO_PI) + 2)
-    lifted = (fn.starts[None, :] + TWO_PI * turns[:, None]).ravel()
-    inside = lifted[(lifted > b + ANGLE_TOL) & (lifted < c - ANGLE_TOL)]
-    return [b] + np.sort(inside).tolist()
-
-
-def _is_ramp_at(fn: StepRampFunction, x: float) -> bool:
-    k = int(np.searchsorted(fn.starts, float(wrap(x)), side='right')) - 1
-    return bool(fn.ramp[k])
 
 
 def _rotated_to_zero(starts, ramp, values):
