@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.gp_part import GPPart, pie
+from orienter_nodes.geometry.gp_part import disc, GPPart, pie
 from orienter_nodes.geometry.gp_shapes import cut_disc, rounded_polygon
 from orienter_nodes.geometry.shapes import l_shape, rectangle, regular_polygon, triangle_345
 from orienter_nodes.planning.algorithm_a_prime import apply_plan, plan_step_ramp
@@ -126,6 +126,19 @@ def test_an_off_centre_mass_breaks_the_symmetry():
     square = GPPart.from_bulges(regular_polygon(4))
     assert plan_push_grasp(square).period == pytest.approx(0.5 * math.pi)
     assert plan_push_grasp(square, (0.2, 0.1)).period == pytest.approx(2 * math.pi)
+
+
+def test_a_disc_is_oriented_by_pushing_only_when_its_mass_is_off_centre():
+    """A uniform disc needs no action (Gamma and p are the identity); with the centre of mass
+    off the centre one push-grasp turns it to one orientation (mass nearest the lower jaw)."""
+    part = disc(1.0)
+    assert not push_grasp_function(part).has_steps
+    assert plan_push_grasp(part).length == 0
+    fn = push_grasp_function(part, (0.3, 0.0))
+    plan = plan_push_grasp(part, (0.3, 0.0))
+    assert plan.length == 1
+    ends = _outcomes(fn, plan.gripper_angles)
+    assert len(ends) == 1
 
 
 def test_push_grasp_refuses_a_bad_centre_of_mass():
