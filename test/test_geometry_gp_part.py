@@ -153,7 +153,7 @@ def test_cauchy_formula_holds_for_curved_parts():
         assert integral == pytest.approx(perimeter, rel=1e-8)
 
 
-def test_e14_pie_diameter_function():
+def test_fig_3_6_pie_diameter_function():
     """Rao 1993, Figs. 3.6, 3.9: d at the fixed points R sin 40 deg = 3.2139, the maximum
     between the steps 2 R sin 20 deg = 3.4202, a flat region of 40 deg at d = R = 5."""
     d = gp_diameter_function(gp_convex_hull(PIE))
@@ -170,7 +170,7 @@ def test_e14_pie_diameter_function():
     assert gaps[:4] == pytest.approx([20.0, 20.0, 50.0, 50.0])
 
 
-def test_e15_pie_radius_function():
+def test_fig_3_20_pie_radius_function():
     """Rao 1993, Figs. 3.19-3.21, c.o.m. (0, 2.5): maxima of r at 0, 142.12, 217.88 deg;
     minima at 70, 290 deg (r = 2.5 sin 20 deg) and 180 deg (r = 2.5)."""
     r = radius_function(gp_convex_hull(PIE), (0.0, 2.5))

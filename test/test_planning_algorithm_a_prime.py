@@ -62,7 +62,7 @@ def _random_curved(seed):
     return pie(1.0, rng.uniform(0.1, 1.2))
 
 
-def test_e14_pie_plan_has_three_stages():
+def test_fig_3_9_pie_plan_has_three_stages():
     """Rao 1993, Figs. 3.6, 3.9: Phi_1 the 70 deg step, Phi_2 both steps (140 deg, image
     40 deg), Phi_3 = T = 180 deg (image 130 deg): N = 3; the 40 deg ramp stays a ramp."""
     fn, d = squeeze_function(PIE)
@@ -82,7 +82,7 @@ def test_e14_pie_plan_has_three_stages():
 
 
 @pytest.mark.parametrize('z_deg', [30.0, 15.0, 6.0, 3.0])
-def test_e16_plan_length_grows_as_pi_minus_2z_over_z(z_deg):
+def test_thm_12_plan_length_grows_as_pi_minus_2z_over_z(z_deg):
     """Rao 1993, Thm 12, Fig. 3.11: one step of width 2 z, the rest a ramp; every iteration
     grows the interval by exactly z, so N ~ (pi - 2 z) / z, unbounded as z -> 0."""
     z = math.radians(z_deg)

@@ -1,5 +1,6 @@
-"""Push-grasp plans (Rao 1993, Sec. 3.4): the push function, Gamma o p, E15, and one final
-orientation over 2 pi for asymmetric parts where a squeeze plan leaves two."""
+"""Push-grasp plans (Rao 1993, Sec. 3.4): the push function, Gamma o p, the pie of
+Figs. 3.19-3.21, and one final orientation over 2 pi for asymmetric parts where a squeeze plan
+leaves two."""
 
 import math
 
@@ -28,7 +29,7 @@ def _outcomes(fn, angles):
     return np.unique(np.round(out, 7))
 
 
-def test_e15_push_function_of_the_pie():
+def test_fig_3_20_push_function_of_the_pie():
     """Rao 1993, Figs. 3.19-3.21: p has its step boundaries at the maxima of r (0, 142.12,
     217.88 deg) and its values at the minima (70, 180, 290 deg); period 2 pi."""
     p = push_function(PIE, PIE_COM)
@@ -38,7 +39,7 @@ def test_e15_push_function_of_the_pie():
     assert p.period == pytest.approx(2 * math.pi)
 
 
-def test_e15_push_grasp_plan_of_the_pie():
+def test_fig_3_21_push_grasp_plan_of_the_pie():
     """A' on Gamma o p: Phi_1 = 142.1 deg, Phi_2 = 284.2 deg (image 140 deg), Phi_3 = 2 pi;
     the printed plan 0, -56, -128 deg and A''s own plan each leave one orientation over 2 pi,
     where the squeeze plan leaves two, 180 deg apart."""
