@@ -15,6 +15,7 @@ from orienter_nodes.geometry.gp_part import disc, GPPart, pie, reuleaux_polygon
 from orienter_nodes.geometry.gp_shapes import cut_disc, rounded_polygon
 from orienter_nodes.geometry.hull import convex_hull
 from orienter_nodes.geometry.shapes import random_convex_polygon
+from support import star_polygon
 
 PIE = pie(5.0, math.radians(20.0))
 
@@ -119,6 +120,21 @@ def test_diameter_function_is_the_sampled_extent(seed, kind):
     assert np.all(d(phi) >= sampled - 1e-12)
     assert np.all(d(phi) <= sampled + bound + 1e-12)
     assert np.allclose(d(phi + math.pi), d(phi), atol=1e-12)
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2 ** 32 - 1))
+def test_hull_of_a_non_convex_curved_part_is_its_sampled_extent(seed):
+    """Star-shaped outlines with arcs bowing out and in: only outward arcs and vertices can be
+    on the hull, and d is the extent of the whole outline."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(4, 12))
+    part = GPPart.from_bulges(star_polygon(rng, n), rng.uniform(-0.15, 0.15, n))
+    d = gp_diameter_function(gp_convex_hull(part))
+    phi = rng.uniform(0, 2 * math.pi, 300)
+    sampled, bound = _sampled_extent(part, phi)
+    assert np.all(d(phi) >= sampled - 1e-12)
+    assert np.all(d(phi) <= sampled + bound + 1e-12)
 
 
 @settings(max_examples=20, deadline=None)
