@@ -243,6 +243,9 @@ def test_constant_width_parts_have_one_flat_region(part):
     d = gp_diameter_function(gp_convex_hull(part))
     runs = d.monotone_runs()
     assert [run.slope for run in runs] == [0]
+    minima, maxima, flats = d.extrema()
+    assert len(minima) == len(maxima) == 0
+    assert [end - start for start, end in flats] == pytest.approx([math.pi])
     phi = np.linspace(0, math.pi, 37)
     assert np.ptp(d(phi)) < 1e-12
 

@@ -146,7 +146,7 @@ class SinusoidPieces:
                 minima.append(float(wrap(run.start, self.period)))
             elif prev.slope > 0 > run.slope:
                 maxima.append(float(wrap(run.start, self.period)))
-            if run.slope == 0 and len(runs) > 1:
+            if run.slope == 0:                      # the whole period for constant width
                 flats.append((run.start, run.end))
         return np.sort(minima), np.sort(maxima), sorted(flats)
 
