@@ -10,7 +10,8 @@ from hypothesis import given, settings, strategies as st
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.gp_part import disc, GPPart, pie, reuleaux_polygon
-from orienter_nodes.geometry.gp_shapes import cut_disc, flattened_disc, rounded_polygon
+from orienter_nodes.geometry.gp_shapes import (cut_disc, filleted_rectangle, flattened_disc,
+                                              rounded_polygon)
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.algorithm_a_prime import (algorithm_a_prime, apply_plan,
                                                        plan_step_ramp)
@@ -212,3 +213,22 @@ def test_refusals_name_the_problem():
     with pytest.raises(InputError, match='more than 50 actions'):
         algorithm_a_prime(long, max_stages=50)
     assert len(algorithm_a_prime(long, max_stages=500)) == 180
+
+
+@settings(max_examples=25, deadline=None)
+@given(angle=st.floats(0, 2 * math.pi), far=st.floats(0.0, 1.0),
+       fillet=st.floats(0.001, 0.009))
+def test_a_rounded_filleted_rectangle_keeps_its_symmetry(angle, far, fillet):
+    """A 40 x 20 mm plate with four fillets, turned, moved and rounded to float32: with the
+    planner's tolerances (1 um, 1e-5 rad) its Gamma keeps period pi (a quarter turn for a
+    square) and the plan of the drawing."""
+    for width, period in ((0.04, math.pi), (0.02, 0.5 * math.pi)):
+        part = filleted_rectangle(width, 0.02, fillet)
+        moved = part.transformed(angle, (far, far))
+        rounded = GPPart.from_bulges(moved.vertices.astype(np.float32).astype(float),
+                                     moved.bulges.astype(np.float32).astype(float))
+        drawing, _ = squeeze_function(part)
+        fn, _ = squeeze_function(rounded, 1e-6, 1e-5)
+        assert drawing.period == pytest.approx(period)
+        assert fn.period == pytest.approx(period)
+        assert plan_step_ramp(fn).length == plan_step_ramp(drawing).length

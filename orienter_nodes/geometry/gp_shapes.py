@@ -4,6 +4,8 @@
   arcs share a centre);
 * ``cut_disc``: a disc with disjoint caps cut off by chords; the remaining arcs share the disc's
   centre, so wherever two of them face each other d is constant (ramps of Gamma);
+* ``filleted_rectangle``: a rectangle with its four corners rounded (four arcs), as CAD draws
+  machined plates;
 * ``flattened_disc``: the part of Rao 1993, Fig. 3.11 (Thm 12): a disc with two short parallel
   flats, two arcs and two segments; Gamma has one step of width 2 z per half turn, the rest a ramp.
 """
@@ -61,3 +63,16 @@ def flattened_disc(z: float, radius: float = 1.0) -> GPPart:
     a, h = radius * math.sin(z), radius * math.cos(z)
     arc = math.tan((math.pi - 2.0 * z) / 4.0)
     return GPPart.from_bulges([(a, h), (-a, h), (-a, -h), (a, -h)], [0.0, arc, 0.0, arc])
+
+
+def filleted_rectangle(width: float, height: float, radius: float) -> GPPart:
+    """A ``width`` x ``height`` rectangle centred on the origin whose corners are quarter
+    circles of ``radius`` (0 < radius < half the shorter side)."""
+    if not 0.0 < radius < 0.5 * min(width, height):
+        raise InputError(f'a fillet radius must lie in (0, {0.5 * min(width, height):g}), '
+                         f'got {radius!r}')
+    x, y, r = 0.5 * width, 0.5 * height, radius
+    quarter = math.tan(math.pi / 8.0)
+    points = [(-x + r, -y), (x - r, -y), (x, -y + r), (x, y - r), (x - r, y), (-x + r, y),
+              (-x, y - r), (-x, -y + r)]
+    return GPPart.from_bulges(points, [0.0, quarter] * 4)

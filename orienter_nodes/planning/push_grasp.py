@@ -16,33 +16,40 @@ from orienter_nodes.geometry.angles import TWO_PI
 from orienter_nodes.geometry.gp_diameter import radius_function
 from orienter_nodes.geometry.gp_hull import gp_convex_hull
 from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.planning.algorithm_a_prime import plan_step_ramp
 from orienter_nodes.planning.orient import OrientationPlan
 from orienter_nodes.planning.step_ramp import compose, squeeze_function, StepRampFunction
 
 
-def push_function(part: GPPart, centre_of_mass=None, length_tol: float = 0.0) -> StepRampFunction:
+def push_function(part: GPPart, centre_of_mass=None, length_tol: float = 0.0,
+                  symmetry_tol: float = ANGLE_TOL) -> StepRampFunction:
     """p of ``part`` pushed by the lower jaw (Fact 2); the centre of mass defaults to that of
-    the uniform part (``GPPart.centre_of_mass``); ``length_tol`` (m) as for
-    ``squeeze_function``."""
+    the uniform part (``GPPart.centre_of_mass``); the tolerances as for ``squeeze_function``."""
     com = part.centre_of_mass() if centre_of_mass is None else centre_of_mass
     radius = radius_function(gp_convex_hull(part), com, length_tol)
-    return StepRampFunction.from_runs(radius.monotone_runs(), TWO_PI)
+    return StepRampFunction.from_runs(radius.monotone_runs(), TWO_PI, symmetry_tol)
 
 
-def push_grasp_function(part: GPPart, centre_of_mass=None,
-                        length_tol: float = 0.0) -> StepRampFunction:
+def push_grasp_function(part: GPPart, centre_of_mass=None, length_tol: float = 0.0,
+                        symmetry_tol: float = ANGLE_TOL) -> StepRampFunction:
     """Gamma o p (Fact 3): a push-grasp at beta maps psi to beta + (Gamma o p)(psi - beta)."""
-    squeeze, _ = squeeze_function(part, length_tol)
-    return compose(squeeze, push_function(part, centre_of_mass, length_tol))
+    return _push_grasp(part, centre_of_mass, length_tol, symmetry_tol)[0]
 
 
 def plan_push_grasp(part: GPPart, centre_of_mass=None, *, method: str = 'auto',
-                    angle_tolerance: float = 0.0, length_tol: float = 0.0) -> OrientationPlan:
+                    angle_tolerance: float = 0.0, length_tol: float = 0.0,
+                    symmetry_tol: float = ANGLE_TOL) -> OrientationPlan:
     """The shortest push-grasp plan (Algorithm A' on Gamma o p): push angles in execution order,
     final orientation(s) relative to the last one, period of Gamma o p (2 pi for an asymmetric
     part), final jaw width."""
-    squeeze, diameter = squeeze_function(part, length_tol)
-    fn = compose(squeeze, push_function(part, centre_of_mass, length_tol))
+    fn, diameter = _push_grasp(part, centre_of_mass, length_tol, symmetry_tol)
     return plan_step_ramp(fn, diameter=diameter, method=method,
                           angle_tolerance=angle_tolerance)
+
+
+def _push_grasp(part, centre_of_mass, length_tol, symmetry_tol):
+    """(Gamma o p, d) of ``part``."""
+    squeeze, diameter = squeeze_function(part, length_tol, symmetry_tol)
+    push = push_function(part, centre_of_mass, length_tol, symmetry_tol)
+    return compose(squeeze, push, symmetry_tol), diameter

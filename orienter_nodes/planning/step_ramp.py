@@ -46,7 +46,10 @@ class StepRampFunction:
     NaN on a ramp).  ``low`` / ``high`` are F at the piece's start and just before its end.
     """
 
-    def __init__(self, starts, ramp, values):
+    def __init__(self, starts, ramp, values, symmetry_tol: float = ANGLE_TOL):
+        """Pieces from their starts (any order within one turn after ``_rotated_to_zero``),
+        ramp flags and lifted step values.  ``symmetry_tol`` (rad): how far two pieces' widths
+        and value offsets may differ and still be copies of one another (the period)."""
         starts = np.asarray(starts, dtype=np.float64)
         ramp = np.asarray(ramp, dtype=bool)
         values = np.where(ramp, np.nan, np.asarray(values, dtype=np.float64))
@@ -55,11 +58,12 @@ class StepRampFunction:
         self.ends = np.append(starts[1:], starts[0] + TWO_PI)
         self.low = np.where(ramp, starts, values)
         self.high = np.where(ramp, self.ends, values)
-        self.period = self._period()
+        self.period = self._period(float(symmetry_tol))
         """Exact period T (rad) of the function; it divides 2 pi."""
 
     @classmethod
-    def from_runs(cls, runs: list[MonotoneRun], period: float) -> 'StepRampFunction':
+    def from_runs(cls, runs: list[MonotoneRun], period: float,
+                  symmetry_tol: float = ANGLE_TOL) -> 'StepRampFunction':
         """The transfer function that minimises the given function (Facts 1-2): a falling run
         maps to its end, a rising run to its start, a flat run is a ramp.  ``runs`` cover one
         ``period`` of the function (pi for d, 2 pi for the radius), repeated over 2 pi."""
@@ -71,7 +75,8 @@ class StepRampFunction:
                 starts.append(run.start + shift)
                 ramp.append(run.slope == 0)
                 values.append((run.end if run.slope < 0 else run.start) + shift)
-        return cls(*_rotated_to_zero(np.array(starts), np.array(ramp), np.array(values)))
+        return cls(*_rotated_to_zero(np.array(starts), np.array(ramp), np.array(values)),
+                   symmetry_tol=symmetry_tol)
 
     @classmethod
     def from_squeeze(cls, squeeze: SqueezeFunction) -> 'StepRampFunction':
@@ -121,32 +126,37 @@ class StepRampFunction:
         """Pieces in one period T."""
         return max(1, round(len(self.starts) * self.period / TWO_PI))
 
-    def _period(self) -> float:
+    def _period(self, symmetry_tol: float) -> float:
         if not self.has_steps:
             return 0.0
         n = len(self.starts)
         offsets = np.where(self.ramp, 0.0, self.values - self.starts)
         features = np.stack([self.ends - self.starts, self.ramp.astype(float), offsets], axis=1)
-        shift = smallest_cyclic_shift(features, max(ANGLE_TOL, n * ANGLE_TOL))
+        shift = smallest_cyclic_shift(features, max(symmetry_tol, n * ANGLE_TOL))
         return TWO_PI * shift / n
 
 
-def squeeze_function(part: GPPart, length_tol: float = 0.0) -> tuple[StepRampFunction, object]:
+def squeeze_function(part: GPPart, length_tol: float = 0.0,
+                     symmetry_tol: float = ANGLE_TOL) -> tuple[StepRampFunction, object]:
     """(the squeeze transfer function Gamma of ``part``, its diameter function d).
 
     A polygon goes through the polygon planner's own pieces (``convex_hull``,
     ``SqueezeFunction``), so its steps, and Algorithm A' on them, are exactly Algorithm A's; a
     part with arcs through its exact GP diameter function (Rao 1993, Sec. 3.3).  ``length_tol``
-    (m): how far the outline may be from the drawing (docs/conventions.md, 'Tolerances').
+    (m): how far the outline may be from the drawing; ``symmetry_tol`` (rad): the extra slack
+    for symmetric copies (docs/conventions.md, 'Tolerances'; the planner's parameters).
     """
     if part.is_polygon:
-        squeeze = SqueezeFunction(convex_hull(part.vertices), length_tol=length_tol)
+        squeeze = SqueezeFunction(convex_hull(part.vertices), length_tol=length_tol,
+                                  symmetry_tol=symmetry_tol)
         return StepRampFunction.from_squeeze(squeeze), squeeze.diameter
     diameter = gp_diameter_function(gp_convex_hull(part), length_tol)
-    return StepRampFunction.from_runs(diameter.monotone_runs(), math.pi), diameter
+    return (StepRampFunction.from_runs(diameter.monotone_runs(), math.pi, symmetry_tol),
+            diameter)
 
 
-def compose(outer: StepRampFunction, inner: StepRampFunction) -> StepRampFunction:
+def compose(outer: StepRampFunction, inner: StepRampFunction,
+            symmetry_tol: float = ANGLE_TOL) -> StepRampFunction:
     """outer o inner, e.g. the push-grasp function Gamma o p (Rao 1993, Sec. 3.4, Fact 3).
 
     A step of ``inner`` gives the constant outer(value); a ramp of ``inner`` passes its
@@ -169,7 +179,7 @@ def compose(outer: StepRampFunction, inner: StepRampFunction) -> StepRampFunctio
         ramp += outer_ramp[first:stop].tolist()
         values += lifted_values[first:stop].tolist()
     return StepRampFunction(*_rotated_to_zero(np.array(starts), np.array(ramp),
-                                              np.array(values)))
+                                              np.array(values)), symmetry_tol=symmetry_tol)
 
 
 def _rotated_to_zero(starts, ramp, values):
