@@ -11,8 +11,9 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.diameter import DiameterFunction
 from orienter_nodes.geometry.gp_diameter import gp_diameter_function, radius_function
 from orienter_nodes.geometry.gp_hull import gp_convex_hull
-from orienter_nodes.geometry.gp_part import disc, GPPart, pie, reuleaux_polygon
-from orienter_nodes.geometry.gp_shapes import cut_disc, rounded_polygon
+from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.gp_shapes import (cut_disc, disc, pie, reuleaux_polygon,
+                                              rounded_polygon)
 from orienter_nodes.geometry.hull import convex_hull
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from support import star_polygon

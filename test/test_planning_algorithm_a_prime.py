@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.gp_part import disc, GPPart, pie, reuleaux_polygon
-from orienter_nodes.geometry.gp_shapes import (cut_disc, filleted_rectangle, flattened_disc,
-                                              rounded_polygon)
+from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.gp_shapes import (cut_disc, disc, filleted_rectangle, flattened_disc,
+                                              pie, reuleaux_polygon, rounded_polygon)
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.algorithm_a_prime import (algorithm_a_prime, apply_plan,
                                                        plan_step_ramp)

@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.gp_part import disc, GPPart, pie
-from orienter_nodes.geometry.gp_shapes import cut_disc, rounded_polygon
+from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.gp_shapes import cut_disc, disc, pie, rounded_polygon
 from orienter_nodes.geometry.shapes import l_shape, rectangle, regular_polygon, triangle_345
 from orienter_nodes.planning.algorithm_a_prime import apply_plan, plan_step_ramp
 from orienter_nodes.planning.push_grasp import (plan_push_grasp, push_function,

@@ -193,27 +193,3 @@ class GPPart:
                                  arc.centre[1] + arc.radius * np.sin(t)], axis=1))
         return np.array(out)
 
-
-def pie(radius: float, half_angle: float) -> GPPart:
-    """The pie-shaped part of Rao 1993, Figs. 1.3, 3.6, 3.19: apex at the origin, an arc of
-    ``radius`` from direction pi / 2 - half_angle to pi / 2 + half_angle (rad)."""
-    a, b = math.pi / 2 - half_angle, math.pi / 2 + half_angle
-    pts = [(0.0, 0.0), (radius * math.cos(a), radius * math.sin(a)),
-           (radius * math.cos(b), radius * math.sin(b))]
-    return GPPart.from_bulges(pts, [0.0, math.tan(half_angle / 2.0), 0.0])
-
-
-def disc(radius: float, centre=(0.0, 0.0)) -> GPPart:
-    """A disc: two half circles (bulge 1)."""
-    x, y = centre
-    return GPPart.from_bulges([(x - radius, y), (x + radius, y)], [1.0, 1.0])
-
-
-def reuleaux_polygon(k: int, circumradius: float = 1.0) -> GPPart:
-    """A Reuleaux polygon of odd order k: each side an arc centred at the opposite vertex, so
-    the part has constant width (Rao 1993, Sec. 1.4.3)."""
-    if k < 3 or k % 2 == 0:
-        raise InputError(f'a Reuleaux polygon needs an odd order >= 3, got {k}')
-    t = 2 * math.pi * np.arange(k) / k
-    pts = circumradius * np.stack([np.cos(t), np.sin(t)], axis=1)
-    return GPPart.from_bulges(pts, np.full(k, math.tan(math.pi / (4 * k))))
