@@ -144,6 +144,17 @@ def test_a_prime_on_a_polygon_is_algorithm_a(seed, n):
     assert plan.period == reference.period
     assert plan.final_width == pytest.approx(reference.final_width, rel=1e-12)
     assert len(algorithm_a_prime(fn, method='measure')) == reference.length
+    try:                                    # with a gripper-angle tolerance too
+        tolerant = plan_orientation(v, angle_tolerance=0.01)
+    except InputError as refusal:
+        with pytest.raises(InputError, match='no plan absorbs'):
+            plan_step_ramp(fn, angle_tolerance=0.01)
+        assert 'no squeeze plan absorbs' in str(refusal)
+    else:
+        plan = plan_step_ramp(fn, diameter=d, angle_tolerance=0.01)
+        assert np.ravel(plan.intervals) == pytest.approx(np.ravel(tolerant.intervals),
+                                                         abs=1e-12)
+        assert plan.margins == pytest.approx(tolerant.margins, abs=1e-12)
 
 
 @settings(max_examples=20, deadline=None)
