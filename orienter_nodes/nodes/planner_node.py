@@ -27,7 +27,8 @@ from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from orienter_nodes.nodes import orientation_service, recognition_service, registration_service
-from orienter_nodes.nodes.common import declare_parameters, PART_LIMITS, spin_node
+from orienter_nodes.nodes.common import declare_parameters, PART_LIMITS
+from orienter_nodes.nodes.executable import spin_node
 from orienter_nodes.nodes.qos import SERVICE_QOS
 
 SERVICE_MODULES = (orientation_service, registration_service, recognition_service)
@@ -50,9 +51,9 @@ class PlannerNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__('planner', **kwargs)
         self.handlers = []          # destroy_node closes these, also after a bad parameter
-        values = declare_parameters(self, planner_params())
+        self.params = declare_parameters(self, planner_params())
         for module in SERVICE_MODULES:
-            self.handlers.append(module.register(self, values))
+            self.handlers.append(module.register(self, self.params))
         self.ping = self.create_service(Trigger, '~/ping', self._on_ping,
                                         qos_profile=SERVICE_QOS,
                                         callback_group=MutuallyExclusiveCallbackGroup())
