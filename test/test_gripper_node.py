@@ -9,6 +9,7 @@ import json
 import math
 import os
 import pathlib
+import re
 import subprocess
 import sys
 import time
@@ -393,7 +394,9 @@ def test_help_lists_every_parameter_the_node_declares(ros_node, fast):
         capture_output=True, text=True, timeout=30, env=dict(os.environ))
     assert helped.returncode == 0, helped.stderr
     assert {'publish_rate', 'real_time', 'time_step', 'max_squeeze_time'} <= declared
-    missing = sorted(name for name in declared if f'  {name} (default ' not in helped.stdout)
+    missing = sorted(name for name in declared
+                     if not re.search(rf'^  {name} \((bool|integer|double|string), default ',
+                                      helped.stdout, re.M))
     assert not missing, helped.stdout
 
 

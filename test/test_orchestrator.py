@@ -223,7 +223,7 @@ def test_every_node_executable_helps_with_every_parameter_its_node_declares(
     declared -= set(ros_node.list_parameters([], 0).names)       # rclpy's own: use_sim_time
     helped = subprocess.run([sys.executable, '-m', f'orienter_nodes.nodes.{module}', '--help'],
                             capture_output=True, text=True, timeout=30)
-    listed = set(re.findall(r'^  (\w+) \(default ', helped.stdout, re.M))
+    listed = set(re.findall(r'^  (\w+) \((?:bool|integer|double|string)\b', helped.stdout, re.M))
     assert declared and listed == declared, helped.stdout
 
 

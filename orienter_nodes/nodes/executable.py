@@ -4,13 +4,16 @@ from __future__ import annotations
 
 import argparse
 import pathlib
+import signal
 import sys
+import threading
 import textwrap
 from typing import Callable, Iterable
 
 import rclpy
 import rclpy.executors
 from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
@@ -43,6 +46,10 @@ def parse_node_args(argv, prog: str, doc: str | None, params: Iterable[Param] = 
     return parser.parse_args(remove_ros_args(list(argv))[1:])
 
 
+SPIN_PERIOD = 0.1
+"""s: longest the main thread waits in the executor before it looks for a stop request."""
+
+
 def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None, *,
               doc: str | None = None, params: Iterable[Param] = ()) -> int:
     """Create a node, spin it until Ctrl-C / SIGTERM, then shut down cleanly. Returns an exit code.
@@ -50,10 +57,20 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
     ``executor_factory`` (e.g. ``lambda: MultiThreadedExecutor(num_threads=4)``) is for nodes whose
     callbacks wait on other callbacks; the default is a single-threaded executor. ``doc`` and
     ``params`` make the executable's ``--help``.
+
+    SIGINT and SIGTERM are handled here, not by rclpy's signal handler: they only ask the main
+    thread to stop, and the main thread then shuts the context down (which ends the waits of
+    running callbacks), the executor and the node, in that order. rclpy's handler shuts the
+    context down from its own thread while the executor is still tearing down, and the planner
+    node (a multi-threaded executor and a worker process) then died of a segmentation fault in
+    about one stop in twenty.
     """
     argv = args if args is not None else sys.argv
     parse_node_args(argv, pathlib.Path(argv[0]).name if argv else 'node', doc, params)
-    rclpy.init(args=argv)
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stop.set())
     node = None
     executor = executor_factory() if executor_factory is not None else \
         rclpy.executors.SingleThreadedExecutor()
@@ -67,18 +84,13 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
                 'not starting')
             return 2
         executor.add_node(node)
-        executor.spin()
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=SPIN_PERIOD)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except RuntimeError:
-        # rclpy's RCLError (a RuntimeError): SIGINT shut the context down while the executor
-        # was building its wait set, the same clean shutdown reported late. Anything raised
-        # while the context is still valid is a real error.
-        if rclpy.ok():
-            raise
     finally:
+        rclpy.try_shutdown()
         executor.shutdown()
         if node is not None:
             node.destroy_node()
-        rclpy.try_shutdown()
     return 0

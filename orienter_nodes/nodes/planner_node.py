@@ -48,6 +48,7 @@ class PlannerNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('planner', **kwargs)
+        self.handlers = []
         self.params = declare_parameters(self, planner_params())
         self.handlers = [module.register(self, self.params) for module in SERVICE_MODULES]
         self.ping = self.create_service(Trigger, '~/ping', self._on_ping,
