@@ -4,10 +4,11 @@ planner:
     # part limits of every plan service (orienter_nodes.nodes.common.PART_LIMITS)
     min_part_width: 0.001          # m, thinnest part planned (as the gripper's min_part_width)
     max_coordinate: 100.0          # m, largest |x| or |y| of an outline point, pose or centre
+    length_tolerance: 0.000001     # m; outline precision: parallel/equal within it are one
+                                   # (plan_orientation and plan_recognition)
     max_outline_points: 100000     # points accepted in one request's outline
     max_hull_vertices: 1024        # convex-hull vertices the orienting planner accepts
     max_angular_tolerance: 0.5     # rad, largest angular_tolerance a request may ask for
-    length_tolerance: 0.000001     # m; outline precision: parallel/equal within it are one
     symmetry_tolerance: 0.00001    # rad; extra slack when symmetric steps are compared
     plan_cache_size: 256           # plans kept for parts asked for again; 0 disables
     plan_cache_bytes: 4000000      # bytes the kept plans may take (digest keys); 0 disables

@@ -7,8 +7,9 @@
   (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), so parallel runs never see each other's nodes.
   Both are set here, before anything imports rclpy, and inherited by every node process a test
   starts.
-* Fixtures ``ros_node`` (this process's client node) and ``start_nodes`` (node processes started
-  and supervised by the orchestrator's own ``Cell``) serve the integration tests.
+* Fixtures ``ros_node`` (this process's client node), ``start_nodes`` (node processes started
+  and supervised by the orchestrator's own ``Cell``) and ``recognize_part_action`` (a client of
+  ``/recognize_part``) serve the integration tests.
 """
 
 import os
@@ -72,3 +73,13 @@ def start_nodes(ros_node, tmp_path_factory):
     yield start
     for cell in cells:
         cell.shutdown()
+
+
+@pytest.fixture(scope='module')
+def recognize_part_action(ros_node):
+    """An action client of ``/recognize_part`` on ``ros_node`` (the cell's action QoS)."""
+    from orienter_interfaces.action import RecognizePart
+    from orienter_nodes.orchestrator.ros_client import action_client
+    client = action_client(ros_node, RecognizePart, '/recognize_part')
+    yield client
+    client.destroy()

@@ -52,3 +52,56 @@ def zoom_grid_search(envelope, poly, feasible, grid, zoom_rounds):
             return best_val, None
         centre, half = best_pt, half * 4.0 / grid
     return best_val, best_pt
+
+
+# --------------------------------------------------------------------------- recognition cells
+# Node specs and goals of the recognition tests over DDS.  Message types are imported when
+# called, so the core's tests import this module without rclpy.
+
+def namespaced(names, ns: str) -> tuple[str, ...]:
+    """``names`` moved into namespace ``ns`` ('' leaves them)."""
+    return tuple(ns + n for n in names)
+
+
+def recognizer_spec(*ros_args, ns: str = '', name: str = 'recognizer'):
+    """The ``recognizer`` node on config/recognizer.yaml, in namespace ``ns``."""
+    from orienter_nodes.orchestrator.supervisor import NodeSpec
+    return NodeSpec(name, 'orienter_nodes.nodes.recognizer_node', 'config/recognizer.yaml',
+                    ros_args=tuple(ros_args) + (('-r', f'__ns:={ns}') if ns else ()),
+                    ready_actions=namespaced(('/recognize_part',), ns))
+
+
+def gripper_spec(*ros_args, ns: str = '', name: str = 'gripper', real_time: bool = False):
+    """The simulated ``gripper`` node on config/gripper.yaml (as fast as possible unless
+    ``real_time``), in namespace ``ns``."""
+    from orienter_nodes.orchestrator.supervisor import NodeSpec
+    pace = ('-p', f'real_time:={str(real_time).lower()}')
+    return NodeSpec(name, 'orienter_nodes.nodes.gripper_node', 'config/gripper.yaml',
+                    ros_args=pace + tuple(ros_args) + (('-r', f'__ns:={ns}') if ns else ()),
+                    ready_services=namespaced(('/gripper/place_part',), ns),
+                    ready_actions=namespaced(('/gripper/execute_plan',), ns),
+                    ready_topics=namespaced(('/jaw_width',), ns))
+
+
+def recognize_goal(parts, **fields):
+    """A ``RecognizePart`` goal for (name, outline) pairs, outlines in metres."""
+    from orienter_interfaces.action import RecognizePart
+    from orienter_nodes.nodes.conversions import part_msg
+    return RecognizePart.Goal(parts=[part_msg(n, o) for n, o in parts], **fields)
+
+
+def place_part(ros_node, name, outline, pose, ns: str = '') -> None:
+    """Put the part ``outline`` at ``pose`` (x, y, theta) in the gripper through
+    ``/gripper/place_part``; fails the test when it is refused."""
+    from geometry_msgs.msg import Pose2D
+    from orienter_interfaces.srv import PlacePart
+    from orienter_nodes.nodes.conversions import part_msg
+    from orienter_nodes.orchestrator.ros_client import call_service, service_client
+    client = service_client(ros_node, PlacePart, f'{ns}/gripper/place_part')
+    x, y, theta = (float(v) for v in pose)
+    try:
+        response = call_service(ros_node, client, PlacePart.Request(
+            part=part_msg(name, outline), pose=Pose2D(x=x, y=y, theta=theta)), timeout=10.0)
+    finally:
+        ros_node.destroy_client(client)
+    assert response.success, response.message

@@ -9,6 +9,7 @@ import tracemalloc
 
 import numpy as np
 
+from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL
 from orienter_nodes.nodes import orientation_service
 from orienter_nodes.nodes.common import PART_LIMITS
 from orienter_nodes.nodes.plan_cache import deep_size, digest, PlanCache
@@ -50,7 +51,7 @@ def test_many_large_outlines_stay_within_the_byte_bound_and_a_hit_is_the_same_pl
     assert planner.plan_cache.cache_info().currsize < 32       # the bound dropped some
     again = planner._plan(xs, ys, coordinates, 0.0)
     assert again is plan and planner.plan_cache.cache_info().hits == 1
-    assert again == plan_outline(xs, ys, length_tol=orientation_service.DEFAULT_LENGTH_TOL,
+    assert again == plan_outline(xs, ys, length_tol=DEFAULT_LENGTH_TOL,
                                  symmetry_tol=1e-5, coordinate_rtol=2.0 ** -24)
 
 

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from orienter_nodes.geometry.shapes import random_convex_polygon
-from orienter_nodes.orchestrator.ros_client import call_service, run_action
-from orienter_nodes.orchestrator.supervisor import NodeSpec
-from test_recognizer_node import action, goal, recognizer_spec  # noqa: F401 - fixture
+from orienter_nodes.geometry.transforms import centred_pose
+from orienter_nodes.orchestrator.ros_client import run_action
+from support import gripper_spec, place_part, recognize_goal, recognizer_spec
 
 pytestmark = pytest.mark.ros
 
@@ -24,13 +24,6 @@ TOLERANCE = 5e-5           # m: the physics reads widths within ~2e-6 m of d
 ORIENTATION_TOL = 0.01     # rad: the physics settles within ~1e-3 rad of the stable orientation
 TRIALS = 100
 MIN_RATE = 0.98
-
-
-def gripper_spec():
-    return NodeSpec('gripper', 'orienter_nodes.nodes.gripper_node', 'config/gripper.yaml',
-                    ros_args=('-p', 'real_time:=false'),
-                    ready_services=('/gripper/place_part',),
-                    ready_actions=('/gripper/execute_plan',), ready_topics=('/jaw_width',))
 
 
 @pytest.fixture(scope='module')
@@ -45,22 +38,9 @@ def random_part_set(seed, n=5):
             for k in range(n)}
 
 
-def place(ros_node, name, outline, psi):
-    from geometry_msgs.msg import Pose2D
-    from orienter_interfaces.srv import PlacePart
-    from orienter_nodes.nodes.conversions import part_msg
-    from orienter_nodes.geometry.transforms import centred_pose
-    client = ros_node.create_client(PlacePart, '/gripper/place_part')
-    x, y, theta = centred_pose(outline, psi)
-    response = call_service(ros_node, client, PlacePart.Request(
-        part=part_msg(name, outline), pose=Pose2D(x=x, y=y, theta=theta)), timeout=10.0)
-    ros_node.destroy_client(client)
-    assert response.success, response.message
-
-
 @pytest.mark.slow
 def test_random_set_of_five_parts_is_identified_in_98_percent_of_100_trials(
-        ros_node, cell, action):
+        ros_node, cell, recognize_part_action):
     from orienter_nodes.orchestrator.scenarios.recognition import judge
     parts = random_part_set(2026)
     names = list(parts)
@@ -69,9 +49,11 @@ def test_random_set_of_five_parts_is_identified_in_98_percent_of_100_trials(
     good, failures = 0, []
     for trial in range(TRIALS):
         name = names[int(rng.integers(len(names)))]
-        place(ros_node, name, parts[name], float(rng.uniform(0, 2 * math.pi)))
+        place_part(ros_node, name, parts[name],
+                   centred_pose(parts[name], float(rng.uniform(0, 2 * math.pi))))
         accepted, result = run_action(
-            ros_node, action, goal(list(parts.items()), sensor_tolerance=TOLERANCE),
+            ros_node, recognize_part_action,
+            recognize_goal(list(parts.items()), sensor_tolerance=TOLERANCE),
             timeout=60.0, on_feedback=lambda f: feedback.append(f.feedback))
         assert accepted
         ok, why = judge(result, name, ORIENTATION_TOL)

@@ -11,31 +11,12 @@ import pytest
 
 from orienter_nodes.geometry.shapes import regular_polygon
 from orienter_nodes.orchestrator.ros_client import run_action
-from orienter_nodes.orchestrator.supervisor import NodeSpec
+from support import recognize_goal as goal, recognizer_spec
 
 pytestmark = pytest.mark.ros
 
 SQUARE = regular_polygon(4, 0.02)
 TRIANGLE = np.array([(0.0, 0.0), (0.03, 0.0), (0.005, 0.02)])
-
-
-def recognizer_spec(*ros_args):
-    return NodeSpec('recognizer', 'orienter_nodes.nodes.recognizer_node',
-                    'config/recognizer.yaml', ros_args=tuple(ros_args),
-                    ready_actions=('/recognize_part',))
-
-
-def goal(parts, **fields):
-    from orienter_interfaces.action import RecognizePart
-    from orienter_nodes.nodes.conversions import part_msg
-    return RecognizePart.Goal(parts=[part_msg(n, o) for n, o in parts], **fields)
-
-
-@pytest.fixture(scope='module')
-def action(ros_node):
-    from orienter_interfaces.action import RecognizePart
-    from rclpy.action import ActionClient
-    return ActionClient(ros_node, RecognizePart, '/recognize_part')
 
 
 # --------------------------------------------------------------------------- without a gripper
@@ -53,9 +34,10 @@ def lonely(ros_node, start_nodes):
     ([('sq', SQUARE)], {'sensor_tolerance': -1.0}, 'sensor_tolerance'),
     ([('sq', SQUARE), ('tri', TRIANGLE)], {}, 'not available'),
 ])
-def test_goals_that_cannot_run_fail_with_a_reason(ros_node, lonely, action, parts, fields,
-                                                  reason):
-    accepted, result = run_action(ros_node, action, goal(parts, **fields), timeout=20.0)
+def test_goals_that_cannot_run_fail_with_a_reason(ros_node, lonely, recognize_part_action,
+                                                  parts, fields, reason):
+    accepted, result = run_action(ros_node, recognize_part_action, goal(parts, **fields),
+                                  timeout=20.0)
     assert accepted
     assert not result.success
     assert reason.lower() in result.message.lower(), result.message
@@ -63,8 +45,9 @@ def test_goals_that_cannot_run_fail_with_a_reason(ros_node, lonely, action, part
     lonely.check()
 
 
-def test_a_second_goal_is_rejected_while_one_runs(ros_node, lonely, action):
+def test_a_second_goal_is_rejected_while_one_runs(ros_node, lonely, recognize_part_action):
     import rclpy
+    action = recognize_part_action
     first = action.send_goal_async(goal([('sq', SQUARE), ('tri', TRIANGLE)]))
     rclpy.spin_until_future_complete(ros_node, first, timeout_sec=10.0)
     assert first.result().accepted

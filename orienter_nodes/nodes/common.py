@@ -24,6 +24,7 @@ from rclpy.node import Node
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap_float
+from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL
 
 
 @dataclass(frozen=True)
@@ -138,9 +139,15 @@ PART_LIMITS = (
           'Largest |x| or |y| (m) of an outline point, pose or gripper centre in a plan '
           "request: the workspace, far beyond any cell's reach; there float32 outlines "
           '(geometry_msgs/Point32) still resolve 8 um.', 1e-3, 1e6),
+    Param('length_tolerance', DEFAULT_LENGTH_TOL,
+          'How far (m) the outline\'s points may be from the part\'s drawing (CAD precision); '
+          'edges parallel, extrema and symmetric features equal within it are planned as one, '
+          'so a part gets the same plan at any pose. Raised per request to cover the float32 '
+          'rounding of its coordinates (geometry_msgs/Point32).', 0.0, 1e-3),
 )
-"""Bounds every plan service applies to the parts and poses it is given (planner_node declares
-them once for all its services; the recognition parameters include them)."""
+"""Bounds every plan service applies to the parts and poses it is given, and the precision
+``length_tolerance`` it plans them with (docs/conventions.md, 'Tolerances'); planner_node
+declares them once for all its services, and the recognition parameters include them."""
 
 
 def check_coordinates(points: np.ndarray, what: str, bound: float) -> None:

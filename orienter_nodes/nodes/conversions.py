@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Callable, Iterable, Sequence
 
 from geometry_msgs.msg import Point32, Polygon, Pose2D
@@ -12,10 +13,12 @@ from orienter_interfaces.msg import (
 from orienter_interfaces.srv import PlanRecognition
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import wrap
+from orienter_nodes.geometry.tolerances import covering_length_tol, FLOAT32_RTOL
 from orienter_nodes.nodes.common import check_coordinates, check_finite
 from orienter_nodes.nodes.recognition_params import PREFIX
 from orienter_nodes.planning.recognition import (
-    plan_recognition, PlanningBudget, RecognitionPlan, RecognitionTree)
+    Identification, plan_recognition, PlanningBudget, RecognitionPlan, RecognitionTree)
 from orienter_nodes.swarm.controller import Move
 
 # --- outlines and parts ---
@@ -90,6 +93,13 @@ def parts_from_msgs(parts: Sequence, params) -> list[tuple[str, object]]:
                                       PREFIX + 'max_outline_points')) for p in parts]
 
 
+def largest_coordinate(outlines: Sequence[np.ndarray]) -> float:
+    """The largest |x| or |y| (m) of the finite outlines (0 for none): what float32 rounding
+    errs in proportion to."""
+    return max((float(np.max(np.abs(o))) for o in outlines if o.size and
+                np.all(np.isfinite(o))), default=0.0)
+
+
 def outline_width_resolution(outlines: Sequence[np.ndarray]) -> float:
     """Smallest width difference (m) float32 outlines can carry: widths closer are one width.
 
@@ -98,9 +108,7 @@ def outline_width_resolution(outlines: Sequence[np.ndarray]) -> float:
     rounded coordinates times cosines, so it errs by at most 4 rounding errors of the largest
     coordinate; the factor 2 leaves the same margin again.
     """
-    largest = max((float(np.max(np.abs(o))) for o in outlines if o.size and
-                   np.all(np.isfinite(o))), default=0.0)
-    return FLOAT32_WIDTH_RTOL * largest
+    return FLOAT32_WIDTH_RTOL * largest_coordinate(outlines)
 
 
 def recognition_arguments(parts: Sequence, sensor_tolerance: float, planner: str, params,
@@ -110,10 +118,15 @@ def recognition_arguments(parts: Sequence, sensor_tolerance: float, planner: str
     ``common.PART_LIMITS``), with a ``PlanningBudget`` of ``recognition_budget`` seconds from
     now that also stops when ``cancelled()`` turns true.
 
-    Two allowances for outlines that travelled as float32 (``geometry_msgs/Point32``): symmetry
-    periods and stable-orientation classes are read with ``recognition_symmetry_tolerance`` (an
-    equilateral triangle must stay one, with period pi / 3), and the width tolerance is at least
-    ``outline_width_resolution`` (an exact sensor, 0, cannot tell apart widths the float32
+    The outlines are planned within the ``length_tolerance`` (m), raised to cover the float32
+    rounding of the request's largest coordinate (``geometry_msgs/Point32``;
+    ``tolerances.covering_length_tol``), as ``plan_orientation`` plans them: stable orientations,
+    pseudo-twins and the true twins of Theorem 4 are read from squeeze functions that merge what
+    is equal within it, so a symmetric part sent at an angle gains no spurious stable
+    orientation or twin (docs/conventions.md, 'Tolerances').  Two more allowances for float32
+    outlines: stable-orientation classes are snapped with ``recognition_symmetry_tolerance``
+    (an equilateral triangle must stay one, with period pi / 3), and the width tolerance is at
+    least ``outline_width_resolution`` (an exact sensor, 0, cannot tell apart widths the float32
     outlines already blur, e.g. the equal widths d1 of the triangle and the house of Rao 1993,
     Fig. 2.7).
     """
@@ -123,14 +136,17 @@ def recognition_arguments(parts: Sequence, sensor_tolerance: float, planner: str
     for name, outline in named:
         check_coordinates(outline, f"outline of part '{name}'", params['max_coordinate'])
     symmetry_tol = params[PREFIX + 'symmetry_tolerance']
+    outlines = [o for _, o in named]
     return dict(
-        parts=named, tolerance=max(tolerance, outline_width_resolution([o for _, o in named])),
+        parts=named, tolerance=max(tolerance, outline_width_resolution(outlines)),
         planner=planner or PlanRecognition.Request.PLANNER_SUBOPTIMAL,
         max_parts=params[PREFIX + 'max_parts'], max_faces=params[PREFIX + 'max_faces'],
         max_total_faces=params[PREFIX + 'max_total_faces'],
         max_clique=params[PREFIX + 'optimal_max_clique'],
         max_states=params[PREFIX + 'optimal_max_states'],
         symmetry_tol=symmetry_tol, class_tol=symmetry_tol,
+        length_tol=covering_length_tol(params['length_tolerance'], largest_coordinate(outlines),
+                                       FLOAT32_RTOL),
         min_width=params['min_part_width'],
         budget=PlanningBudget(params[PREFIX + 'budget'], cancelled, PREFIX + 'budget'))
 
@@ -173,6 +189,38 @@ def recognition_plan_summary(plan: RecognitionPlan) -> str:
             '{' + ', '.join(g.parts) + '}' for g in plan.groups)
     return text + f'; planned in {plan.seconds * 1000:.1f} ms'
 
+
+def fill_recognition_result(result, ident: Identification, reason: str, gripper_angle: float,
+                            pose) -> None:
+    """Fill a successful ``RecognizePart.Result`` from the on-line run's ``Identification``
+    (the leaf's ``reason``, the gripper angle of the last grasp, the part's final ``Pose2D``),
+    with a one-line ``message`` for a person."""
+    result.success = True
+    result.identified = ident.identified
+    result.part = ident.part or ''
+    result.candidate_parts = [c.part for c in ident.candidates]
+    result.candidate_orientations = [float(c.orientation) for c in ident.candidates]
+    result.candidate_periods = [float(c.period) for c in ident.candidates]
+    result.reason = reason
+    result.grasps = ident.grasps
+    result.final_pose = pose
+    if ident.orientation is not None:
+        c = ident.candidates[0]
+        result.orientation_known = True
+        result.orientation = float(c.orientation)
+        result.period = float(c.period)
+        result.world_orientation = float(wrap(gripper_angle + c.orientation, c.period))
+    if ident.identified:
+        what = f"identified '{ident.part}'"
+        if result.orientation_known:
+            what += (f' at {math.degrees(result.orientation):.2f} deg to the gripper '
+                     f'(mod {math.degrees(result.period):.1f} deg)')
+        else:
+            what += f' (orientation one of {len(ident.candidates)})'
+    else:
+        what = 'indistinguishable: ' + ', '.join(ident.parts) + (f' ({reason})' if reason
+                                                                 else '')
+    result.message = what
 
 # --- hex swarm ---
 

@@ -5,10 +5,10 @@ compiled kernel for outlines of up to ``KERNEL_MAX_POINTS`` (1024) points (by th
 pipeline otherwise, and for every request it must refuse with a reason).
 
 The outline arrives as float32 (``geometry_msgs/Point32``) and is planned within the
-``length_tolerance`` (m), raised where needed to cover that rounding (docs/conventions.md,
-'Tolerances'), so a part gets the same plan at any pose.  Parts thinner than ``min_part_width``
-and points beyond ``max_coordinate`` (the planner's part limits, ``common.PART_LIMITS``) are
-refused.  Plans are kept for parts asked for again (``plan_cache``, bounded by
+``length_tolerance`` (m, one of the planner's part limits, ``common.PART_LIMITS``), raised
+where needed to cover that rounding (docs/conventions.md, 'Tolerances'), so a part gets the same
+plan at any pose.  Parts thinner than ``min_part_width`` and points beyond ``max_coordinate``
+(the other part limits) are refused.  Plans are kept for parts asked for again (``plan_cache``, bounded by
 ``plan_cache_size`` entries and ``plan_cache_bytes``).
 """
 
@@ -22,7 +22,7 @@ from orienter_interfaces.srv import PlanOrientation
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL, FLOAT32_RTOL
+from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
     check_coordinates, check_finite, fail, guarded, Param, ServiceHandler)
 from orienter_nodes.nodes.conversions import polygon_coordinates
@@ -35,11 +35,6 @@ PARAMS = (
           'Largest number of outline points accepted in one request.', 3, 10_000_000),
     Param('max_hull_vertices', 1024,
           'Largest convex hull (vertices) the planner accepts.', 3, 100_000),
-    Param('length_tolerance', DEFAULT_LENGTH_TOL,
-          'How far (m) the outline\'s points may be from the part\'s drawing (CAD precision); '
-          'edges parallel, extrema and symmetric features equal within it are planned as one, '
-          'so a part gets the same plan at any pose. Raised per request to cover the float32 '
-          'rounding of its coordinates (geometry_msgs/Point32).', 0.0, 1e-3),
     Param('symmetry_tolerance', 1e-5,
           'Extra slack (rad) when two squeeze steps are compared to detect the symmetry period, '
           'on top of what length_tolerance implies for them.', 1e-12, 1e-2),

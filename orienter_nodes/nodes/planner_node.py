@@ -9,8 +9,8 @@ Each service lives in its own module (``orientation_service`` ...) exposing
 ``service``); this node only declares the parameters and registers the services, so adding a
 service is one line in ``SERVICE_MODULES``.  It is the one node module that imports
 ``*_service`` modules (the import contracts in ``.importlinter``).  The part limits every
-service applies (``common.PART_LIMITS``: ``min_part_width``, ``max_coordinate``) are declared
-once and given to all of them.
+service applies (``common.PART_LIMITS``: ``min_part_width``, ``max_coordinate`` and the outline
+precision ``length_tolerance``) are declared once and given to all of them.
 
 Every service and the ping have their own ``MutuallyExclusiveCallbackGroup`` on a
 ``MultiThreadedExecutor``, so a long plan of one service never queues the requests of another

@@ -5,7 +5,8 @@ its orientation; ``online`` walks it with measured widths.  Modules: ``sensor``
 (sigma = d o Gamma), ``stable_graph`` (graph of stable diameters, R(e)), ``suboptimal`` /
 ``optimal`` (planners), ``twins`` (pseudo-twins, R2, Theorem 4), ``tree`` (the executable
 plan), ``validate`` (request checks), ``budget`` (the deadline and cancel hook a plan is
-bounded by).
+bounded by), ``residual`` (do the readings fit the identified part, or is it not in the
+catalogue?).
 """
 
 from orienter_nodes.planning.recognition.budget import (
@@ -14,13 +15,16 @@ from orienter_nodes.planning.recognition.online import (
     AnalyticGripper, Identification, OnlineRecognizer, UnexpectedWidth, identify, run_plan)
 from orienter_nodes.planning.recognition.plan import (
     RecognitionPlan, plan_from_sensors, plan_recognition)
+from orienter_nodes.planning.recognition.residual import (
+    CatalogueFit, NotInCatalogue, catalogue_fit, check_in_catalogue)
 from orienter_nodes.planning.recognition.sensor import (
     SensorFunction, from_rao_angle, to_rao_angle)
 from orienter_nodes.planning.recognition.tree import Candidate, RecognitionTree, TreeNode
 
 __all__ = [
-    'AnalyticGripper', 'BudgetExceeded', 'Candidate', 'Identification', 'OnlineRecognizer',
-    'PlanningBudget', 'PlanningCancelled', 'RecognitionPlan', 'RecognitionTree',
-    'SensorFunction', 'TreeNode', 'UnexpectedWidth', 'from_rao_angle', 'identify',
-    'plan_from_sensors', 'plan_recognition', 'run_plan', 'to_rao_angle',
+    'AnalyticGripper', 'BudgetExceeded', 'Candidate', 'CatalogueFit', 'Identification',
+    'NotInCatalogue', 'OnlineRecognizer', 'PlanningBudget', 'PlanningCancelled',
+    'RecognitionPlan', 'RecognitionTree', 'SensorFunction', 'TreeNode', 'UnexpectedWidth',
+    'catalogue_fit', 'check_in_catalogue', 'from_rao_angle', 'identify', 'plan_from_sensors',
+    'plan_recognition', 'run_plan', 'to_rao_angle',
 ]
