@@ -28,6 +28,16 @@ def e8_parts(d1, d2):
     }
 
 
+def triangle_and_hexagon(x):
+    """Rao 1993, Fig. 2.3: triangle ABC, hexagon BDECGF with |DE| = x|BC|, |FG| = (1 - x)|BC|
+    (true twins, Thm 4)."""
+    a, b, c = np.array([0.35, 1.1]), np.array([0.0, 0.0]), np.array([1.4, 0.0])
+    d, e = a + x * (b - a), a + x * (c - a)
+    h = b + c - a
+    f, g = h + (1 - x) * (b - h), h + (1 - x) * (c - h)
+    return np.array([a, b, c]), np.array([b, d, e, c, g, f])
+
+
 def zoom_grid_search(envelope, poly, feasible, grid, zoom_rounds):
     """Best value of ``envelope`` over a dense grid on ``poly``'s bounding box restricted to
     ``feasible(points)``, then ``zoom_rounds`` finer grids around the best point so far.

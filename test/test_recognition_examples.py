@@ -17,7 +17,7 @@ from orienter_nodes.planning.recognition.stable_graph import StableDiameterGraph
 from orienter_nodes.planning.recognition.twins import (
     migration_range, second_grasp_breaking_set)
 from orienter_nodes.planning.squeeze import SqueezeFunction
-from support import e8_parts
+from support import e8_parts, triangle_and_hexagon
 
 DEG = math.pi / 180
 D1, D2 = 1.0, 1.5
@@ -154,15 +154,6 @@ def test_fig_2_11_plan_separates_the_pseudo_twins_with_two_grasps(planner):
 
 
 # ------------------------------------------------ Sec. 2.1.3, Figs. 2.2-2.3; Sec. 2.1.4, Fig. 2.5
-def triangle_and_hexagon(x):
-    """Rao 1993, Fig. 2.3: triangle ABC, hexagon BDECGF with |DE| = x|BC|, |FG| = (1 - x)|BC|."""
-    a, b, c = np.array([0.35, 1.1]), np.array([0.0, 0.0]), np.array([1.4, 0.0])
-    d, e = a + x * (b - a), a + x * (c - a)
-    h = b + c - a
-    f, g = h + (1 - x) * (b - h), h + (1 - x) * (c - h)
-    return np.array([a, b, c]), np.array([b, d, e, c, g, f])
-
-
 def assert_indistinguishable(plan, names):
     assert any(set(names) <= set(g.parts) and g.exact and 'Theorem 4' in g.reason
                for g in plan.groups), plan.groups

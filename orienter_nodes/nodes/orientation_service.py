@@ -8,8 +8,8 @@ The outline arrives as float32 (``geometry_msgs/Point32``) and is planned within
 ``length_tolerance`` (m, one of the planner's part limits, ``common.PART_LIMITS``), raised
 where needed to cover that rounding (docs/conventions.md, 'Tolerances'), so a part gets the same
 plan at any pose.  Parts thinner than ``min_part_width`` and points beyond ``max_coordinate``
-(the other part limits) are refused.  Plans are kept for parts asked for again (``plan_cache``, bounded by
-``plan_cache_size`` entries and ``plan_cache_bytes``).
+(the other part limits) are refused.  Plans are kept for parts asked for again
+(``plan_cache``, bounded by ``plan_cache_size`` entries and ``plan_cache_bytes``).
 """
 
 from __future__ import annotations
