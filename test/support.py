@@ -115,3 +115,13 @@ def place_part(ros_node, name, outline, pose, ns: str = '') -> None:
     finally:
         ros_node.destroy_client(client)
     assert response.success, response.message
+
+
+def wait_for_exit(proc, seconds: float) -> tuple[int | None, float]:
+    """Wait at most ``seconds`` for the ``ManagedProcess`` ``proc`` to exit: (its exit code or
+    None, seconds waited)."""
+    import time
+    start = time.monotonic()
+    while proc.returncode() is None and time.monotonic() - start < seconds:
+        time.sleep(0.05)
+    return proc.returncode(), time.monotonic() - start

@@ -20,7 +20,7 @@ import pytest
 
 from orienter_nodes.orchestrator.ros_client import action_client, run_action
 from strategies import CATALOGUE, L_SHAPE, SQUARE
-from support import gripper_spec, place_part, recognize_goal, recognizer_spec
+from support import gripper_spec, place_part, recognize_goal, recognizer_spec, wait_for_exit
 
 pytestmark = pytest.mark.ros
 
@@ -186,11 +186,7 @@ def test_sigint_mid_grasp_stops_the_recognizer_cleanly(ros_node, start_nodes, sl
         wait_for_a_running_grasp(ros_node, '/rt/jaw_width')
         proc.expected_exit = True
         os.kill(proc.pid, signal.SIGINT)
-        asked = time.monotonic()
-        while proc.returncode() is None and time.monotonic() - asked < 4 * STOP_BOUND:
-            time.sleep(0.05)
-        seconds = time.monotonic() - asked
-        code = proc.returncode()
+        code, seconds = wait_for_exit(proc, 4 * STOP_BOUND)
     finally:
         recognize.destroy()
     log = proc.last_lines(200)

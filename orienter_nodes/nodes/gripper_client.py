@@ -75,19 +75,29 @@ class Grasp:
     confirmed: bool
 
 
-def wait_future(future, timeout: float, what: str, stop: Callable[[], str]):
-    """Block this worker thread until ``future`` is done and return its result; raise
-    ``Interrupted`` as soon as ``stop()`` returns a reason, ``GraspFailed`` after ``timeout``."""
-    done = threading.Event()
-    future.add_done_callback(lambda _: done.set())
-    deadline = time.monotonic() + timeout
-    while not done.wait(min(WAIT_SLICE, max(0.0, deadline - time.monotonic()))):
+def wait_until(ready: Callable[[], bool], pause: Callable[[float], object], seconds: float,
+               stop: Callable[[], str], timeout_reason: str) -> None:
+    """Return once ``ready()``; between looks ``pause(at most WAIT_SLICE)``.  Raise
+    ``Interrupted`` as soon as ``stop()`` returns a reason, ``GraspFailed(timeout_reason)``
+    after ``seconds``."""
+    deadline = time.monotonic() + seconds
+    while not ready():
         reason = stop()
         if reason:
             raise Interrupted(reason)
-        if time.monotonic() >= deadline:
-            raise GraspFailed(f'{what} did not complete within {timeout:g} s (parameter '
-                              'grasp_timeout)')
+        remaining = deadline - time.monotonic()
+        if remaining <= 0.0:
+            raise GraspFailed(timeout_reason)
+        pause(min(WAIT_SLICE, remaining))
+
+
+def wait_future(future, timeout: float, what: str, stop: Callable[[], str]):
+    """Block this worker thread until ``future`` is done and return its result (``wait_until``,
+    woken as soon as it is done)."""
+    done = threading.Event()
+    future.add_done_callback(lambda _: done.set())
+    wait_until(done.is_set, done.wait, timeout, stop,
+               f'{what} did not complete within {timeout:g} s (parameter grasp_timeout)')
     return future.result()
 
 
@@ -120,15 +130,9 @@ class GripperClient:
                 self._samples.append(float(msg.data))
 
     def _wait_for_server(self, stop: Callable[[], str]) -> None:
-        deadline = time.monotonic() + self.params['server_timeout']
-        while not self.action.server_is_ready():
-            reason = stop()
-            if reason:
-                raise Interrupted(reason)
-            if time.monotonic() >= deadline:
-                raise GraspFailed(f"the gripper action '{self.params['gripper_action']}' is not "
-                                  'available: is the gripper node running?')
-            time.sleep(WAIT_SLICE)
+        wait_until(self.action.server_is_ready, time.sleep, self.params['server_timeout'], stop,
+                   f"the gripper action '{self.params['gripper_action']}' is not available: is "
+                   'the gripper node running?')
 
     def grasp(self, beta: float, stop: Callable[[], str]) -> Grasp:
         """One ``ExecutePlan`` goal at gripper angle ``beta`` (rad); ``stop()`` returns a reason
