@@ -12,6 +12,13 @@ def star_polygon(rng, n, r_min=0.3):
     return np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
 
 
+def inscribed_polygons(rng, count, vertices, radius):
+    """``count`` convex polygons of ``vertices`` random points on a circle of ``radius``: parts
+    of one size whose widths crowd together (long recognition plans)."""
+    angles = np.sort(rng.uniform(0, 2 * math.pi, (count, vertices)), axis=1)
+    return [radius * np.stack([np.cos(t), np.sin(t)], axis=1) for t in angles]
+
+
 def random_poses(rng, k):
     """k random rigid poses (x, y, theta): positions ~ N(0, 1), angles uniform."""
     return np.column_stack([rng.normal(0, 1.0, (k, 2)), rng.uniform(0, 2 * math.pi, k)])

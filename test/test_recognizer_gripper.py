@@ -4,7 +4,7 @@
   that gave it away (before, the L-shape among [square, rect] was "identified 'rect'").
 * Catalogue parts at random poses are still identified: no false "unknown".
 * A recognition canceled while a real-time grasp runs ends within about a second, canceled,
-  and leaves the gripper idle.
+  and leaves the gripper idle; one canceled while it plans ends at once.
 * SIGINT to the recognizer mid-grasp makes it exit with code 0 within a few seconds, with no
   traceback in its log (before, it waited ``grasp_timeout`` and logged an RCLError).
 """
@@ -20,7 +20,8 @@ import pytest
 
 from orienter_nodes.orchestrator.ros_client import action_client, run_action
 from strategies import CATALOGUE, L_SHAPE, SQUARE
-from support import gripper_spec, place_part, recognize_goal, recognizer_spec, wait_for_exit
+from support import (
+    gripper_spec, inscribed_polygons, place_part, recognize_goal, recognizer_spec, wait_for_exit)
 
 pytestmark = pytest.mark.ros
 
@@ -170,6 +171,32 @@ def test_a_recognition_canceled_mid_grasp_ends_promptly_and_leaves_the_gripper_i
         recognize.destroy()
         gripper.destroy()
     slow_cell.check()
+
+
+def test_a_recognition_canceled_while_it_plans_ends_at_once(ros_node, fast_cell,
+                                                            recognize_part_action):
+    """Ten 64-gons of one size with a coarse tolerance: a plan that outlasts the recognizer's
+    budget (5 s), unless the cancel stops it."""
+    import rclpy
+    from action_msgs.msg import GoalStatus
+    gons = inscribed_polygons(np.random.default_rng(1), 10, 64, 0.02)
+    handle = send_goal(ros_node, recognize_part_action, recognize_goal(
+        [(f'gon{k}', o) for k, o in enumerate(gons)], sensor_tolerance=1e-3))
+    end = time.monotonic() + 1.0                     # planning now
+    while time.monotonic() < end:
+        rclpy.spin_once(ros_node, timeout_sec=0.05)
+    asked = time.monotonic()
+    handle.cancel_goal_async()
+    done = handle.get_result_async()
+    rclpy.spin_until_future_complete(ros_node, done, timeout_sec=3 * CANCEL_BOUND)
+    seconds = time.monotonic() - asked
+    assert done.done(), f'no result {3 * CANCEL_BOUND:g} s after the cancel'
+    outcome = done.result()
+    assert outcome.status == GoalStatus.STATUS_CANCELED, outcome.result.message
+    assert 'canceled' in outcome.result.message and 'budget' not in outcome.result.message, \
+        outcome.result.message
+    assert seconds < CANCEL_BOUND, f'the cancel was honoured after {seconds:.2f} s'
+    fast_cell.check()
 
 
 def test_sigint_mid_grasp_stops_the_recognizer_cleanly(ros_node, start_nodes, slow_cell):
