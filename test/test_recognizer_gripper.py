@@ -6,7 +6,7 @@
 * A recognition canceled while a real-time grasp runs ends within about a second, canceled,
   and leaves the gripper idle; one canceled while it plans ends at once.
 * SIGINT to the recognizer mid-grasp makes it exit with code 0 within a few seconds, with no
-  traceback in its log (before, it waited ``grasp_timeout`` and logged an RCLError).
+  traceback or error in its log (before, it waited ``grasp_timeout`` and logged an RCLError).
 """
 
 import math
@@ -220,4 +220,5 @@ def test_sigint_mid_grasp_stops_the_recognizer_cleanly(ros_node, start_nodes, sl
     assert code is not None, f'still running {4 * STOP_BOUND:g} s after SIGINT'
     assert seconds < STOP_BOUND, f'stopped {seconds:.1f} s after SIGINT'
     assert code == 0, (code, log)
-    assert not [line for line in log if 'Traceback' in line or 'RCLError' in line], log
+    noise = ('Traceback', 'RCLError', 'exception', '[ERROR]', 'Goal state not set')
+    assert not [line for line in log if any(word in line for word in noise)], log

@@ -96,17 +96,16 @@ class RecognizerNode(Node):
         result = RecognizePart.Result()
         with self._busy:
             self._recognize(goal_handle, result)     # guarded: a failure fills the result
-        if not self.context.ok():
-            return result           # shut down: nothing can be sent or logged any more
-        try:
+        try:                        # shut down, the state is set but cannot be published
             if goal_handle.is_cancel_requested and not result.success:
                 goal_handle.canceled()
             elif result.success:
                 goal_handle.succeed()
             else:
                 goal_handle.abort()
-        except Exception as exc:  # noqa: B902 - the context went down meanwhile
-            self.get_logger().debug(f'could not report the goal state: {exc}')
+        except Exception as exc:  # noqa: B902 - rclpy raises RCLError once the context is down
+            if self.context.ok():
+                self.get_logger().error(f'could not report the goal state: {exc}')
         return result
 
     def _stop_reason(self, goal_handle) -> str:
@@ -116,6 +115,15 @@ class RecognizerNode(Node):
         if goal_handle.is_cancel_requested:
             return 'canceled'
         return ''
+
+    def _feedback(self, goal_handle, feedback) -> None:
+        """Publish ``feedback``; the context shutting down meanwhile ends the walk."""
+        try:
+            goal_handle.publish_feedback(feedback)
+        except Exception:  # noqa: B902 - rclpy raises RCLError once the context is shut down
+            if self.context.ok():
+                raise
+            raise Interrupted('the recognizer is shutting down') from None
 
     # ------------------------------------------------------------------ the on-line walk
     @guarded(fail)
@@ -154,7 +162,7 @@ class RecognizerNode(Node):
             except InputError as exc:
                 raise InputError(f'grasp {len(result.widths) - 1} at '
                                  f'{math.degrees(beta):.2f} deg: {exc}') from None
-            goal_handle.publish_feedback(RecognizePart.Feedback(
+            self._feedback(goal_handle, RecognizePart.Feedback(
                 grasp_index=len(result.widths) - 1, jaw_width=grasp.width, gripper_angle=beta,
                 remaining_parts=list(dict.fromkeys(c.part for c in remaining)),
                 remaining_states=len(remaining)))
