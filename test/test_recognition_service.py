@@ -176,3 +176,29 @@ def test_float32_outlines_keep_their_classes_with_the_class_tolerance():
         sent = float32_sensor(convex_hull(outline.astype(np.float32).astype(float)), 1e-5)
         assert sent.n_classes == exact.n_classes
         assert np.allclose(np.sort(sent.class_width), np.sort(exact.class_width), rtol=1e-6)
+
+
+def test_symmetric_parts_sent_at_an_angle_get_the_plan_they_get_at_the_origin(plan):
+    """The service plans within the planner's length_tolerance: regular polygons turned and
+    moved (float32 on the wire) gain no stable orientations, twins or depth."""
+    sides = (4, 6, 8, 12)
+    parts = {f'gon{k}': regular_polygon(k, 0.015) for k in sides}
+    rng = np.random.default_rng(11)
+
+    def outline(response):
+        return (response.depth, response.n_stable, response.pseudo_twin_pairs,
+                sorted(tuple(sorted(g.parts)) for g in response.groups))
+
+    origin = plan(list(parts.items()), sensor_tolerance=1e-4)
+    assert origin.success, origin.message
+    assert origin.n_stable == sum(k // 2 for k in sides)    # a flush edge each, in [0, pi)
+    for _ in range(5):
+        moved = []
+        for name, o in parts.items():
+            a = float(rng.uniform(0, 2 * math.pi))
+            turn = np.array([[math.cos(a), math.sin(a)], [-math.sin(a), math.cos(a)]])
+            moved.append((name, o @ turn + rng.uniform(-0.5, 0.5, 2)))
+        response = plan(moved, sensor_tolerance=1e-4)
+        assert response.success, response.message
+        assert outline(response) == outline(origin)
+    plan.cell.check()
