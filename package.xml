@@ -30,6 +30,8 @@
        key follows rosdistro's convention for pip packages and needs a local rosdep source -->
   <exec_depend>python3-pymunk-pip</exec_depend>
 
+  <!-- the tests read action goal states (action_msgs/GoalStatus) -->
+  <test_depend>action_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-pytest-timeout</test_depend>
   <test_depend>python3-hypothesis</test_depend>
