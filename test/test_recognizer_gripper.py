@@ -2,7 +2,8 @@
 
 * A part outside the catalogue is reported as such, with its worst width residual and the grasp
   that gave it away (before, the L-shape among [square, rect] was "identified 'rect'").
-* Catalogue parts at random poses are still identified: no false "unknown".
+* Catalogue parts at random poses are still identified, with noisy readings: no false
+  "unknown".
 * A recognition canceled while a real-time grasp runs ends within about a second, canceled,
   and leaves the gripper idle; one canceled while it plans ends at once.
 * SIGINT to the recognizer mid-grasp makes it exit with code 0 within a few seconds, with no
@@ -26,6 +27,7 @@ from support import (
 pytestmark = pytest.mark.ros
 
 SENSOR_TOLERANCE = 1e-4            # m, as the cell's recognition scenario
+SENSOR_NOISE = 5e-6                # m: 4 sigma is the recognizer's width_reading_error
 ORIENTATION_TOL = 0.01             # rad
 L_POSE = (-0.01, -0.01, 0.0)       # the users' L-shape placement
 CANCEL_BOUND = 5.0                 # s; the recognizer answers within ~1 s, generous for load
@@ -36,8 +38,10 @@ FIT = re.compile(r"the widths fit '(\w+)' within (\d+\.\d+) mm \(tolerance (\d+\
 
 @pytest.fixture(scope='module')
 def fast_cell(start_nodes):
-    """A gripper as fast as possible and a recognizer, default names."""
-    return start_nodes(gripper_spec(), recognizer_spec(), timeout=60.0)
+    """A gripper as fast as possible, whose readings carry noise of standard deviation
+    ``SENSOR_NOISE``, and a recognizer, default names."""
+    return start_nodes(gripper_spec('-p', f'sensor_noise:={SENSOR_NOISE:.6f}'), recognizer_spec(),
+                       timeout=60.0)
 
 
 @pytest.fixture(scope='module')
