@@ -25,8 +25,10 @@ import threading
 import time
 from typing import Callable
 
+from geometry_msgs.msg import Pose2D
 from orienter_interfaces.action import ExecutePlan
 from rclpy.action import ActionClient
+from std_msgs.msg import Float64
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
@@ -71,7 +73,7 @@ class Grasp:
     """One grasp's outcome: the reading (m), the part's final pose, confirmed on the stream."""
 
     width: float
-    pose: object
+    pose: Pose2D
     confirmed: bool
 
 
@@ -113,7 +115,6 @@ class GripperClient:
     ``PARAMS``); ``grasp(beta, stop)`` makes one grasp."""
 
     def __init__(self, node, params, callback_group) -> None:
-        from std_msgs.msg import Float64
         self.node = node
         self.params = params
         self._lock = threading.Lock()
@@ -191,7 +192,3 @@ class GripperClient:
             raise GraspFailed(f'no {topic} sample matches the reading {width:.6g} m (closest '
                               f'{closest:.6g} m)')
         return Grasp(width, outcome.final_pose, matched)
-
-    def destroy(self) -> None:
-        """Destroy the action client (the subscription goes with the node)."""
-        self.action.destroy()
