@@ -3,10 +3,11 @@ interruptible.
 
 A grasp is one goal with one gripper angle; its width is the goal result's
 ``measured_widths[0]`` (the gripper's reading at rest), cross-checked against the ``jaw_width``
-stream: at least one sample must arrive while the grasp runs (else the sensor is not publishing),
-and the grasp counts as *confirmed* when a sample lies within ``width_match_tolerance`` of the
-reading (``ExecutePlan`` reopens the jaws at the end, so the closed width is on the stream only
-when its rate sampled the rest window; ``require_width_match`` makes that mandatory).
+stream (``planning.recognition.confirm_reading``): at least one sample must arrive while the
+grasp runs (else the sensor is not publishing), and the grasp counts as *confirmed* when a sample
+lies within ``width_match_tolerance`` of the reading (``ExecutePlan`` reopens the jaws at the
+end, so the closed width is on the stream only when its rate sampled the rest window;
+``require_width_match`` makes that mandatory).
 
 **Waits.**  The client runs in an executor's worker thread and never spins: it waits on futures
 that other threads complete, in slices of ``WAIT_SLICE`` s, and between slices asks the caller's
@@ -33,6 +34,7 @@ from std_msgs.msg import Float64
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import Param
+from orienter_nodes.planning.recognition import confirm_reading
 
 WAIT_SLICE = 0.05
 """s between two looks at ``stop()`` while a wait blocks: the latency of a cancel or shutdown."""
@@ -182,13 +184,7 @@ class GripperClient:
             raise GraspFailed(f'the gripper returned {len(outcome.measured_widths)} widths '
                               'for one grasp')
         width = float(outcome.measured_widths[0])
-        topic = self.params['jaw_width_topic']
-        if not samples:
-            raise GraspFailed(f'no {topic} sample arrived during the grasp: is the gripper '
-                              'publishing the jaw width?')
-        closest = min(samples, key=lambda s: abs(s - width))
-        matched = abs(closest - width) <= self.params['width_match_tolerance']
-        if not matched and self.params['require_width_match']:
-            raise GraspFailed(f'no {topic} sample matches the reading {width:.6g} m (closest '
-                              f'{closest:.6g} m)')
+        matched = confirm_reading(width, samples, self.params['width_match_tolerance'],
+                                  self.params['require_width_match'],
+                                  self.params['jaw_width_topic'])
         return Grasp(width, outcome.final_pose, matched)

@@ -39,9 +39,10 @@ from rclpy.node import Node
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
 from orienter_nodes.nodes import gripper_client, qos, recognition_params
-from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
+from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, settle_goal
 from orienter_nodes.nodes.conversions import (
     fill_recognition_result, recognition_plan_from_msgs, recognition_plan_summary)
+from orienter_nodes.nodes.executable import spin_node
 from orienter_nodes.nodes.gripper_client import GripperClient, Interrupted
 from orienter_nodes.planning.recognition import (
     check_in_catalogue, OnlineRecognizer, PlanningCancelled)
@@ -97,12 +98,7 @@ class RecognizerNode(Node):
         with self._busy:
             self._recognize(goal_handle, result)     # guarded: a failure fills the result
         try:                        # shut down, the state is set but cannot be published
-            if goal_handle.is_cancel_requested and not result.success:
-                goal_handle.canceled()
-            elif result.success:
-                goal_handle.succeed()
-            else:
-                goal_handle.abort()
+            settle_goal(goal_handle, result.success)
         except Exception as exc:  # noqa: B902 - rclpy raises RCLError once the context is down
             if self.context.ok():
                 self.get_logger().error(f'could not report the goal state: {exc}')
@@ -169,8 +165,8 @@ class RecognizerNode(Node):
         ident = run.result()
         fit = check_in_catalogue(plan, ident, self.params['width_reading_error'],
                                  self.params['angular_accuracy'], list(result.gripper_angles))
-        fill_recognition_result(result, ident, plan.tree.nodes[run.node].reason,
-                                self.gripper_angle, grasp.pose)
+        fill_recognition_result(result, ident, plan.tree.nodes[run.node].reason, grasp.pose,
+                                self.gripper_angle)
         result.message += (f'; {result.grasps} grasp(s), {confirmed} confirmed on '
                            f"{self.params['jaw_width_topic']}; the widths fit '{fit.part}' "
                            f'within {fit.worst.value * 1e3:.4f} mm (tolerance '

@@ -12,7 +12,8 @@ catalogue?).
 from orienter_nodes.planning.recognition.budget import (
     BudgetExceeded, PlanningBudget, PlanningCancelled)
 from orienter_nodes.planning.recognition.online import (
-    AnalyticGripper, Identification, OnlineRecognizer, UnexpectedWidth, identify, run_plan)
+    AnalyticGripper, confirm_reading, Identification, OnlineRecognizer, UnexpectedWidth, identify,
+    run_plan)
 from orienter_nodes.planning.recognition.plan import (
     RecognitionPlan, plan_from_sensors, plan_recognition)
 from orienter_nodes.planning.recognition.residual import (
@@ -25,6 +26,6 @@ __all__ = [
     'AnalyticGripper', 'BudgetExceeded', 'Candidate', 'CatalogueFit', 'Identification',
     'NotInCatalogue', 'OnlineRecognizer', 'PlanningBudget', 'PlanningCancelled',
     'RecognitionPlan', 'RecognitionTree', 'SensorFunction', 'TreeNode', 'UnexpectedWidth',
-    'catalogue_fit', 'check_in_catalogue', 'from_rao_angle', 'identify', 'plan_from_sensors',
-    'plan_recognition', 'run_plan', 'to_rao_angle',
+    'catalogue_fit', 'check_in_catalogue', 'confirm_reading', 'from_rao_angle', 'identify',
+    'plan_from_sensors', 'plan_recognition', 'run_plan', 'to_rao_angle',
 ]
