@@ -41,9 +41,9 @@ WAIT_SLICE = 0.05
 
 PARAMS = (
     Param('gripper_action', 'gripper/execute_plan',
-          'ExecutePlan action of the gripper (relative name).', read_only=True),
+          'ExecutePlan action of the gripper (relative name).'),
     Param('jaw_width_topic', 'jaw_width',
-          'Jaw-width topic of the gripper (std_msgs/Float64, m; relative name).', read_only=True),
+          'Jaw-width topic of the gripper (std_msgs/Float64, m; relative name).'),
     Param('grasp_timeout', 30.0,
           'Seconds to wait for the gripper to accept and finish one grasp.', 0.1, 600.0),
     Param('server_timeout', 10.0,
