@@ -40,6 +40,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help='where logs and plots go (default: the config\'s output_dir)')
     parser.add_argument('--seed', type=int, default=None, help='override the config\'s seed')
     parser.add_argument('--no-plots', action='store_true', help='do not write plots')
+    parser.add_argument('--record', nargs='?', const='', default=None, metavar='DIR',
+                        help='record every topic to a rosbag2 bag (MCAP) in DIR (default: '
+                        'OUTPUT_DIR/bag_<date>_<time>); orienter bag info/play read it')
     parser.add_argument('--keep-running', action='store_true',
                         help='keep the cell up after the scenarios until Ctrl-C')
     return parser
@@ -88,7 +91,12 @@ def main(argv=None) -> int:
     code = 0
     rclpy.init(args=[], domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('orienter_cell')
+    bag_dir = None
+    if args.record is not None:
+        bag_dir = pathlib.Path(args.record or out_dir / time.strftime('bag_%Y_%m_%d-%H_%M_%S'))
     try:
+        if bag_dir is not None:
+            print(f'  recording to {bag_dir} (pid {cell.start_recorder(bag_dir).pid})')
         for spec in cfg.nodes:
             proc = cell.start(spec)
             print(f'  started {spec.name:<14} pid {proc.pid}')
@@ -142,6 +150,8 @@ def main(argv=None) -> int:
     bad = {n: c for n, c in exit_codes.items() if c not in (0, None, -signal.SIGINT)}
     print(f'\nstopped {len(exit_codes)} node process(es)'
           + (f'; unclean exits: {bad}' if bad else ' cleanly'))
+    if bag_dir is not None:
+        print(f'recorded the run to {bag_dir} (orienter bag info {bag_dir})')
     if results:
         passed = sum(r.ok for r in results)
         print(f'report: {passed}/{len(results)} scenario(s) passed in '

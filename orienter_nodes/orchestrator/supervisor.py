@@ -68,12 +68,22 @@ class Cell:
         return env
 
     def start(self, spec: NodeSpec) -> ManagedProcess:
-        if spec.name in self.processes:
-            raise ValueError(f"a process named '{spec.name}' is already running")
-        proc = ManagedProcess(spec.name, spec.argv(self.root), self.env, self.log_dir,
-                              cwd=str(self.root))
-        self.processes[spec.name] = proc
+        return self.start_process(spec.name, spec.argv(self.root))
+
+    def start_process(self, name: str, argv: list[str]) -> ManagedProcess:
+        """Start and supervise any child of the cell (a node, the recorder)."""
+        if name in self.processes:
+            raise ValueError(f"a process named '{name}' is already running")
+        proc = ManagedProcess(name, argv, self.env, self.log_dir, cwd=str(self.root))
+        self.processes[name] = proc
         return proc
+
+    def start_recorder(self, bag_dir: pathlib.Path) -> ManagedProcess:
+        """Record every topic of the cell's domain to a rosbag2 bag (MCAP) in ``bag_dir``, in a
+        process of its own (``orienter bag record -a``).  Started before the nodes, it is
+        stopped after them, so the bag holds the whole run."""
+        return self.start_process('recorder', [sys.executable, '-m', 'orienter_nodes.cli.main',
+                                               'bag', 'record', '-a', '-o', str(bag_dir)])
 
     def _watch(self) -> None:
         while not self._stop_watch.wait(0.2):
