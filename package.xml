@@ -21,6 +21,7 @@
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>orienter_interfaces</exec_depend>
   <!-- Python libraries, by rosdep key (test/test_package_manifest.py maps imports to keys) -->
   <exec_depend>python3-numpy</exec_depend>
@@ -29,10 +30,15 @@
   <!-- pymunk (the gripper simulator) is on PyPI only and has no rosdep rule in rosdistro; the
        key follows rosdistro's convention for pip packages and needs a local rosdep source -->
   <exec_depend>python3-pymunk-pip</exec_depend>
+  <!-- rosbags (rosbag2 bags in MCAP storage, orienter_nodes/recording) likewise -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-pytest-timeout</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+  <!-- the tests read bags back with an independent reader: mcap and mcap-ros2-support -->
+  <test_depend>python3-mcap-pip</test_depend>
+  <test_depend>python3-mcap-ros2-support-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -1,8 +1,27 @@
 """Test data shared by several test modules (importable: pytest puts test/ on sys.path)."""
 
 import math
+import pathlib
 
 import numpy as np
+import yaml
+
+REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def planner_cell_file(tmp_path, ros_args=()):
+    """A cell configuration (written under ``tmp_path``) with the planner alone and scenario
+    orientation: the smallest real cell ``orienter_cell`` can run."""
+    cfg = yaml.safe_load((REPO_ROOT / 'config' / 'cell.yaml').read_text())
+    planner = next(n for n in cfg['nodes'] if n['name'] == 'planner')
+    planner['ready_services'] = ['/plan_orientation']
+    planner['ros_args'] = list(ros_args)
+    cfg['nodes'] = [planner]
+    cfg['scenarios'] = ['orientation']
+    cfg['cell']['ready_timeout'] = 20.0
+    path = tmp_path / 'cell.yaml'
+    path.write_text(yaml.safe_dump(cfg))
+    return path
 
 
 def star_polygon(rng, n, r_min=0.3):

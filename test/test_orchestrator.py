@@ -12,30 +12,17 @@ from orienter_interfaces.action import ExecutePlan
 import pytest
 from rclpy.action import ActionClient
 from std_srvs.srv import Trigger
-import yaml
 
 from orienter_nodes.orchestrator import config as cell_config
 from orienter_nodes.orchestrator.ros_client import (
     call_service, run_action, ServerGone, service_client)
 from orienter_nodes.orchestrator.server_watch import (
     fast_dds_pid_bits, process_alive, request_topic)
+from support import planner_cell_file
 
 pytestmark = pytest.mark.ros
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-
-
-def _cell_file(tmp_path, ros_args=()):
-    cfg = yaml.safe_load((ROOT / 'config' / 'cell.yaml').read_text())
-    planner = next(n for n in cfg['nodes'] if n['name'] == 'planner')
-    planner['ready_services'] = ['/plan_orientation']
-    planner['ros_args'] = list(ros_args)
-    cfg['nodes'] = [planner]
-    cfg['scenarios'] = ['orientation']
-    cfg['cell']['ready_timeout'] = 20.0
-    path = tmp_path / 'cell.yaml'
-    path.write_text(yaml.safe_dump(cfg))
-    return path
 
 
 def _run(*args, timeout=120):
@@ -60,7 +47,7 @@ def test_default_config_parses_and_names_every_default_part():
 
 
 def test_orientation_scenario_prints_a_checked_plan_per_part_and_stops_cleanly(tmp_path):
-    result = _run('--config', str(_cell_file(tmp_path)), '--output-dir', str(tmp_path / 'out'),
+    result = _run('--config', str(planner_cell_file(tmp_path)), '--output-dir', str(tmp_path / 'out'),
                   '--no-plots', '--domain-id', os.environ['ROS_DOMAIN_ID'])
     assert result.returncode == 0, result.stdout + result.stderr
     for part in cell_config.load(ROOT / 'config' / 'cell.yaml').parts:
@@ -73,7 +60,7 @@ def test_orientation_scenario_prints_a_checked_plan_per_part_and_stops_cleanly(t
 
 def test_a_child_that_dies_is_reported_with_name_exit_code_and_log(tmp_path):
     # max_hull_vertices below its declared range: the planner refuses to start.
-    cell = _cell_file(tmp_path, ros_args=['-p', 'max_hull_vertices:=1'])
+    cell = planner_cell_file(tmp_path, ros_args=['-p', 'max_hull_vertices:=1'])
     result = _run('--config', str(cell), '--output-dir', str(tmp_path / 'out'), '--no-plots',
                   '--domain-id', os.environ['ROS_DOMAIN_ID'])
     assert result.returncode == 1
@@ -91,7 +78,7 @@ def keep_running_cell(tmp_path):
     def start(**popen):
         proc = subprocess.Popen(
             [sys.executable, '-m', 'orienter_nodes.orchestrator.main', '--config',
-             str(_cell_file(tmp_path)), '--output-dir', str(tmp_path / 'out'), '--no-plots',
+             str(planner_cell_file(tmp_path)), '--output-dir', str(tmp_path / 'out'), '--no-plots',
              '--keep-running', '--domain-id', os.environ['ROS_DOMAIN_ID']],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ),
             **popen)

@@ -21,6 +21,9 @@ ROSDEP_KEYS = {
     'yaml': 'python3-yaml',
     'matplotlib': 'python3-matplotlib',
     'pymunk': 'python3-pymunk-pip',
+    'rosbags': 'python3-rosbags-pip',
+    'mcap': 'python3-mcap-pip',
+    'mcap_ros2': 'python3-mcap-ros2-support-pip',
     'pytest': 'python3-pytest',
     'hypothesis': 'python3-hypothesis',
 }

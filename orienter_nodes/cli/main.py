@@ -8,6 +8,7 @@ cell software scripts most, with the same YAML request syntax and the same print
           {x: 0.02, y: 0.02}, {x: 0.0, y: 0.02}]}}}"
     orienter topic echo /jaw_width --once
     orienter service list / orienter topic list
+    orienter bag record -a -o run1 / orienter bag info run1 / orienter bag play run1 --rate 2
 
 Unlike ``ros2 service call`` it never waits forever: ``--timeout`` bounds discovery and the call,
 and a timeout exits with status 2.
@@ -20,13 +21,22 @@ import sys
 
 from orienter_nodes.cli import EXIT_BAD_INPUT
 from orienter_nodes.cli.message_yaml import FieldError
-from orienter_nodes.cli.verb import service_call, service_list, topic_echo, topic_list
+from orienter_nodes.cli.verb import (bag_info, bag_play, bag_record, service_call,
+                                    service_list, topic_echo, topic_list)
 
 COMMANDS = {
     'service': ('call or list services', {'call': service_call, 'list': service_list}),
     'topic': ('echo or list topics', {'echo': topic_echo, 'list': topic_list}),
+    'bag': ('record, describe or replay rosbag2 bags (MCAP)',
+            {'record': bag_record, 'info': bag_info, 'play': bag_play}),
 }
-"""command -> (its help line, {verb: verb module}); a new verb is a module and one entry here."""
+"""command -> (its help line, {verb: verb module}, or one module for a command without verbs);
+a new verb is a module and one entry here."""
+
+
+def _add_verb(parser, module) -> None:
+    module.add_arguments(parser)
+    parser.set_defaults(func=module.main)
 
 
 def _choices(names) -> str:
@@ -40,14 +50,16 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split('\n\n', 1)[1])
     commands = parser.add_subparsers(dest='command', required=True, metavar=_choices(COMMANDS))
     for command, (command_help, verbs) in COMMANDS.items():
+        if not isinstance(verbs, dict):
+            _add_verb(commands.add_parser(command, help=command_help,
+                                          description=verbs.DESCRIPTION), verbs)
+            continue
         command_parser = commands.add_parser(command, help=command_help)
         verb_parsers = command_parser.add_subparsers(dest='verb', required=True,
                                                      metavar=_choices(verbs))
         for verb, module in verbs.items():
-            verb_parser = verb_parsers.add_parser(verb, help=module.HELP,
-                                                  description=module.DESCRIPTION)
-            module.add_arguments(verb_parser)
-            verb_parser.set_defaults(func=module.main)
+            _add_verb(verb_parsers.add_parser(verb, help=module.HELP,
+                                              description=module.DESCRIPTION), module)
     return parser
 
 
