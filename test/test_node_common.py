@@ -31,10 +31,14 @@ def test_parameter_descriptors_carry_ranges():
 
 
 class _SilentNode:
-    """Stands in for the rclpy node: the handler only asks it for a logger."""
+    """Stands in for the rclpy node: the handler asks it for a logger, ``guarded`` for the name
+    its ``/diagnostics`` counts go under."""
 
     def get_logger(self):
         return self
+
+    def get_fully_qualified_name(self):
+        return '/silent'
 
     def debug(self, message):
         pass

@@ -9,6 +9,7 @@ cell software scripts most, with the same YAML request syntax and the same print
     orienter topic echo /jaw_width --once
     orienter service list / orienter topic list
     orienter bag record -a -o run1 / orienter bag info run1 / orienter bag play run1 --rate 2
+    orienter diagnostics [--once]
 
 Unlike ``ros2 service call`` it never waits forever: ``--timeout`` bounds discovery and the call,
 and a timeout exits with status 2.
@@ -21,14 +22,15 @@ import sys
 
 from orienter_nodes.cli import EXIT_BAD_INPUT
 from orienter_nodes.cli.message_yaml import FieldError
-from orienter_nodes.cli.verb import (bag_info, bag_play, bag_record, service_call,
-                                    service_list, topic_echo, topic_list)
+from orienter_nodes.cli.verb import (bag_info, bag_play, bag_record, diagnostics_show,
+                                    service_call, service_list, topic_echo, topic_list)
 
 COMMANDS = {
     'service': ('call or list services', {'call': service_call, 'list': service_list}),
     'topic': ('echo or list topics', {'echo': topic_echo, 'list': topic_list}),
     'bag': ('record, describe or replay rosbag2 bags (MCAP)',
             {'record': bag_record, 'info': bag_info, 'play': bag_play}),
+    'diagnostics': ("show the nodes' /diagnostics live", diagnostics_show),
 }
 """command -> (its help line, {verb: verb module}, or one module for a command without verbs);
 a new verb is a module and one entry here."""

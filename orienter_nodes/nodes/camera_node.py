@@ -29,6 +29,7 @@ from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import (
     check_finite, declare_parameters, fail, guarded, Param, spin_node)
 from orienter_nodes.nodes.conversions import polygon_to_array, poses_from_msgs
+from orienter_nodes.nodes.diagnostics import health_of
 from orienter_nodes.vision.blob import find_mark
 from orienter_nodes.vision.pose_id import identify_pose
 from orienter_nodes.vision.render import CameraModel, render_part, RenderSettings
@@ -92,6 +93,7 @@ class CameraNode(Node):
         self.mark_pub = self.create_publisher(PointStamped, 'camera/mark', qos.CAMERA_OUTPUT)
         self.estimate_pub = self.create_publisher(PoseEstimate, 'camera/pose_estimate',
                                                   qos.CAMERA_OUTPUT)
+        self.image_pub = health_of(self).watch(None, self.image_pub)   # frames only with a part
         self.set_mark_srv = self.create_service(SetRegistrationMark, 'camera/set_mark',
                                                 self._on_set_mark, qos_profile=qos.SERVICE_QOS)
         self.capture_srv = self.create_service(CapturePose, 'camera/capture', self._on_capture,

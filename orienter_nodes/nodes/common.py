@@ -24,6 +24,7 @@ from rclpy.node import Node
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap_float
+from orienter_nodes.nodes.diagnostics import health_of, interface_name, publish_diagnostics
 
 
 @dataclass(frozen=True)
@@ -84,20 +85,29 @@ def guarded(fill_failure: Callable[[Any, str], Any]):
 
     ``InputError`` (a request the core cannot act on) becomes ``success: false`` with its
     message; any other exception is logged with its traceback and reported as an internal error,
-    and the node keeps serving.
+    and the node keeps serving.  Every outcome is counted in the node's ``/diagnostics``
+    (``diagnostics.Health``): served, refused with its reason, or an internal error.
     """
     def wrap(callback):
         @functools.wraps(callback)
         def inner(self, request, response):
+            node = getattr(self, 'node', self)          # a ServiceHandler or the node itself
+            health, name = health_of(node), interface_name(node, inner)
             try:
-                return callback(self, request, response)
+                answer = callback(self, request, response)
             except InputError as exc:
                 self.get_logger().warning(f'refused request: {exc}')
+                health.record(name, False, str(exc))
                 return fill_failure(response, str(exc))
             except Exception as exc:  # noqa: B902 - a node must never die on one request
                 self.get_logger().error(
                     f'internal error on request: {exc}\n{traceback.format_exc()}')
+                health.internal_error(name, f'{type(exc).__name__}: {exc}')
                 return fill_failure(response, f'internal error: {type(exc).__name__}: {exc}')
+            done = answer if answer is not None else response
+            ok = getattr(done, 'success', True)
+            health.record(name, ok, '' if ok else getattr(done, 'message', ''))
+            return answer
         return inner
     return wrap
 
@@ -185,7 +195,8 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
 
     ``executor_factory`` (e.g. ``lambda: MultiThreadedExecutor(num_threads=4)``) is for nodes whose
     callbacks wait on other callbacks; the default is a single-threaded executor. ``doc`` and
-    ``params`` make the executable's ``--help``.
+    ``params`` make the executable's ``--help``.  Every node spun here publishes its
+    ``/diagnostics`` (``diagnostics.publish_diagnostics``).
     """
     argv = args if args is not None else sys.argv
     parse_node_args(argv, pathlib.Path(argv[0]).name if argv else 'node', doc, params)
@@ -195,6 +206,7 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
         rclpy.executors.SingleThreadedExecutor()
     try:
         node = node_factory()
+        publish_diagnostics(node)
         executor.add_node(node)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):

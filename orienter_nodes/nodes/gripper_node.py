@@ -29,6 +29,7 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
 from orienter_nodes.nodes.conversions import polygon_to_array
+from orienter_nodes.nodes.diagnostics import health_of, record_goal
 from orienter_nodes.sim import GripperConfig, GripperSim, LiveGripper, Stopped
 
 JOINT_NAMES = ('left_jaw_joint', 'right_jaw_joint')
@@ -71,6 +72,8 @@ class GripperNode(Node):
         self.joint_pub = self.create_publisher(JointState, 'gripper/joint_states', qos.JAW_WIDTH)
         self.pose_pub = self.create_publisher(Pose2D, 'gripper/part_pose', qos.PART_POSE)
         self.shape_pub = self.create_publisher(PartShape, 'gripper/part_shape', qos.PART_SHAPE)
+        self.width_pub, self.joint_pub = health_of(self).watch(       # part_pose: once placed
+            p['publish_rate'], self.width_pub, self.joint_pub)
         self.create_service(PlacePart, 'gripper/place_part', self._on_place, callback_group=group,
                             qos_profile=qos.SERVICE_QOS)
         self.create_service(GraspTwoAxis, 'gripper/grasp_two_axis', self._on_two_axis,
@@ -165,6 +168,7 @@ class GripperNode(Node):
             finally:
                 self.live.busy.release()
         result.success, result.message = ok, message
+        record_goal(self, 'gripper/execute_plan', ok, message)
         log = self.get_logger()
         if self.live.stopping.is_set():
             pass                # the context has shut down: rosout takes no more logging

@@ -34,6 +34,7 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, Param
 from orienter_nodes.nodes.conversions import cells_from_msg, intent_to_msg
+from orienter_nodes.nodes.diagnostics import health_of, publish_diagnostics
 from orienter_nodes.swarm.controller import DONE, goal_ordering, ModuleController
 
 #: Most module nodes one process may host (argument --count).
@@ -131,6 +132,7 @@ def main(args=None) -> int:
             node = HexModuleNode(module_id)
             nodes.append(node)
             executor.add_node(node)
+        publish_diagnostics(nodes[0], [health_of(n) for n in nodes])   # one array per host
         nodes[0].get_logger().info(f'hosting modules {opts.first_id}..'
                                    f'{opts.first_id + opts.count - 1}')
         executor.spin()

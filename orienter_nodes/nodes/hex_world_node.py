@@ -25,6 +25,7 @@ from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
 from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg, check_response, \
     move_from_intent, reconfigure_result, sensing_msg
+from orienter_nodes.nodes.diagnostics import record_goal
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
 from orienter_nodes.swarm.placed_goal import GoalRefused, INVALID_REQUEST, prepare_goal
 from orienter_nodes.swarm.run import COMPLETE, ReconfigurationRun, RoundIntents
@@ -153,6 +154,7 @@ class HexWorldNode(Node):
                  f'{len(prepared.admissibility.path)} cells; waiting for the modules')
         s.round = RoundIntents(0, run.n, self.params['assignment_timeout'])
         success, message, unresponsive = await s.end
+        record_goal(self, 'hex/reconfigure', success, message)
         if success:
             log.info(f'run {s.id}: {message}')
             goal_handle.succeed()

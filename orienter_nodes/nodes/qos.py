@@ -27,6 +27,9 @@ PART_SHAPE = reliable(1, latched=True)
 CAMERA_OUTPUT = reliable(5)
 """``camera/image``, ``camera/mark``, ``camera/pose_estimate``."""
 
+DIAGNOSTICS = reliable(10)
+"""``/diagnostics``: every node's status once a second (all nodes publish on the one topic)."""
+
 SWARM_ASSIGNMENT = reliable(1, latched=True)
 """``hex/assignment``: n, goal and heuristic of the current run."""
 

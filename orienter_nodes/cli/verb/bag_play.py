@@ -30,6 +30,7 @@ def add_arguments(parser) -> None:
 
 def main(args) -> int:
     import rclpy
+    from rclpy.executors import ExternalShutdownException
     try:
         check_rate(args.rate)
         with hidden_node('bag_play') as node:
@@ -38,7 +39,7 @@ def main(args) -> int:
     except InputError as exc:
         print(f'error: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):     # Ctrl-C, SIGTERM
         return 0
     print(f'Played {count} message(s) from {args.bag_path}', flush=True)
     return 0
