@@ -47,7 +47,8 @@ def test_default_config_parses_and_names_every_default_part():
 
 
 def test_orientation_scenario_prints_a_checked_plan_per_part_and_stops_cleanly(tmp_path):
-    result = _run('--config', str(planner_cell_file(tmp_path)), '--output-dir', str(tmp_path / 'out'),
+    result = _run('--config', str(planner_cell_file(tmp_path)),
+                  '--output-dir', str(tmp_path / 'out'),
                   '--no-plots', '--domain-id', os.environ['ROS_DOMAIN_ID'])
     assert result.returncode == 0, result.stdout + result.stderr
     for part in cell_config.load(ROOT / 'config' / 'cell.yaml').parts:

@@ -152,7 +152,8 @@ class Health:
             if m.target_hz is not None:
                 values.append((f'{m.topic} target (Hz)', f'{m.target_hz:g}'))
         return DiagnosticStatus(level=level, name=self.name, message=message,
-                                hardware_id=hardware_id, values=[KeyValue(key=k, value=v) for k, v in values])
+                                hardware_id=hardware_id,
+                                values=[KeyValue(key=k, value=v) for k, v in values])
 
 
 def health_of(node) -> Health:

@@ -27,7 +27,8 @@ def add_arguments(parser) -> None:
                         help='only this status name, e.g. /gripper (repeatable; with --once: '
                         'wait until each has reported)')
     parser.add_argument('--wait', type=float, default=2.0,
-                        help='with --once: seconds to collect statuses after the first (default 2)')
+                        help='with --once: seconds to collect statuses after the first '
+                        '(default 2)')
     parser.add_argument('--timeout', type=float, default=10.0,
                         help='with --once: seconds to wait for the statuses (default 10)')
     parser.add_argument('--period', type=float, default=1.0,
