@@ -57,6 +57,10 @@ def test_orientation_scenario_prints_a_checked_plan_per_part_and_stops_cleanly(t
     assert 'regular_pentagon' in result.stdout and '-> PASS' in result.stdout
     assert 'stopped 1 node process(es) cleanly' in result.stdout
     assert (tmp_path / 'out' / 'logs' / 'planner.log').exists()
+    parts = len(cell_config.load(ROOT / 'config' / 'cell.yaml').parts)
+    health = result.stdout.split('health (/diagnostics):\n', 1)[1].splitlines()
+    assert health[0].split() == ['/planner', 'OK', str(parts), 'served,', '0', 'refused,', '0',
+                                 'internal', 'error(s)']
 
 
 def test_a_child_that_dies_is_reported_with_name_exit_code_and_log(tmp_path):

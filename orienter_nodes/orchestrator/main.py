@@ -21,6 +21,7 @@ import numpy as np
 from orienter_nodes.errors import InputError
 from orienter_nodes.orchestrator import config as cell_config
 from orienter_nodes.orchestrator import scenarios as scenario_registry
+from orienter_nodes.orchestrator.health import CellHealth
 from orienter_nodes.orchestrator.supervisor import Cell, ChildDied, wait_until_ready
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -91,6 +92,8 @@ def main(argv=None) -> int:
     code = 0
     rclpy.init(args=[], domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('orienter_cell')
+    health = CellHealth(node)
+    health_lines = []
     bag_dir = None
     if args.record is not None:
         bag_dir = pathlib.Path(args.record or out_dir / time.strftime('bag_%Y_%m_%d-%H_%M_%S'))
@@ -125,6 +128,8 @@ def main(argv=None) -> int:
                 print(f'  {line}')
             print(f"  -> {'PASS' if result.ok else 'FAIL'} in {time.monotonic() - started:.1f} s:"
                   f' {result.summary}', flush=True)
+        health.settle()
+        health_lines = health.lines()
         if args.keep_running:
             print('\ncell running; call its services from another shell with '
                   f'ROS_DOMAIN_ID={domain_id} ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; '
@@ -150,6 +155,8 @@ def main(argv=None) -> int:
     bad = {n: c for n, c in exit_codes.items() if c not in (0, None, -signal.SIGINT)}
     print(f'\nstopped {len(exit_codes)} node process(es)'
           + (f'; unclean exits: {bad}' if bad else ' cleanly'))
+    if health_lines:
+        print('health (/diagnostics):\n' + '\n'.join(f'  {line}' for line in health_lines))
     if bag_dir is not None:
         print(f'recorded the run to {bag_dir} (orienter bag info {bag_dir})')
     if results:
