@@ -128,7 +128,9 @@ class HexWorldNode(Node):
 
     async def _execute(self, goal_handle):
         try:
-            return await self._run(goal_handle)
+            result = await self._run(goal_handle)       # refused goals too: /diagnostics
+            record_goal(self, 'hex/reconfigure', result.success, result.message)
+            return result
         finally:
             self.session = None
             self.busy = False
@@ -154,7 +156,6 @@ class HexWorldNode(Node):
                  f'{len(prepared.admissibility.path)} cells; waiting for the modules')
         s.round = RoundIntents(0, run.n, self.params['assignment_timeout'])
         success, message, unresponsive = await s.end
-        record_goal(self, 'hex/reconfigure', success, message)
         if success:
             log.info(f'run {s.id}: {message}')
             goal_handle.succeed()
