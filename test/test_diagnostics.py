@@ -21,6 +21,7 @@ from orienter_nodes.nodes.conversions import part_msg
 from orienter_nodes.nodes.diagnostics import Health, health_of
 from orienter_nodes.orchestrator.ros_client import (action_client, call_service, run_action,
                                                     service_client)
+from orienter_nodes.orchestrator.scenarios.swarm import module_host_specs
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 
 
@@ -126,11 +127,13 @@ def test_guarded_callbacks_count_served_refused_and_internal_errors():
 
 
 # ------------------------------------------------------------------ real nodes over DDS
-NODES = (NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
+MODULES = 3
+NODES = module_host_specs(MODULES, 1) + [
+    NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
                   ready_services=('/plan_orientation',)),
          NodeSpec('gripper', 'orienter_nodes.nodes.gripper_node', 'config/gripper.yaml',
                   ros_args=('-p', 'real_time:=false'), ready_services=('/gripper/place_part',),
-                  ready_actions=('/gripper/execute_plan',)))
+                  ready_actions=('/gripper/execute_plan',))]
 RECTANGLE = rectangle(0.04, 0.02)
 
 
@@ -223,3 +226,17 @@ def test_orienter_diagnostics_shows_the_live_statuses(served):
          '--node', '/no_such_node', '--timeout', '2'],
         capture_output=True, text=True, timeout=60, env=dict(os.environ))
     assert missing.returncode == 2 and '/no_such_node' in missing.stderr
+
+
+@pytest.mark.ros
+def test_a_module_host_reports_each_of_its_module_nodes_in_one_array(served):
+    arrays = []
+    sub = served.create_subscription(DiagnosticArray, '/diagnostics', arrays.append, 50)
+    names = {f'/hex_module_{i}' for i in range(MODULES)}
+    deadline = time.monotonic() + 30.0
+    try:
+        while not any({s.name for s in a.status} == names for a in arrays):
+            assert time.monotonic() < deadline, [[s.name for s in a.status] for a in arrays]
+            rclpy.spin_once(served, timeout_sec=0.05)
+    finally:
+        served.destroy_subscription(sub)
