@@ -1,23 +1,17 @@
 """``/diagnostics`` of every node: its status, publish rates against their targets, requests
 served and refused, and its last error, as ``diagnostic_msgs/DiagnosticArray`` once a second.
 
-One ``Health`` per node (``health_of(node)``) keeps the counts; it needs nothing from the node
-modules beyond a line or two:
-
-* ``common.guarded`` counts every guarded callback: served when it answers ``success: true``,
-  refused when it answers ``success: false`` (the reason becomes the last error), and an
-  internal error when it raises;
-* an action's execute callback reports each goal's outcome with ``record_goal``;
-* ``health_of(node).watch(target_hz, *publishers)`` counts what those publishers send and
-  compares the rate with the target;
-* ``common.spin_node`` starts the publisher (``publish_diagnostics``) for every node it spins.
+One ``Health`` per node (``health_of(node)``) keeps the counts, at a line or two per node module:
+``common.guarded`` counts every guarded callback (served when it answers ``success: true``,
+refused when it answers ``success: false``, its reason the last error, an internal error when it
+raises), ``common.settle_goal`` every action goal, and ``health_of(node).watch(target_hz,
+*publishers)`` what those publishers send; ``executable.spin_node`` starts the publisher.
 
 Levels, as ``diagnostic_updater`` uses them: ERROR for ``ERROR_HOLD_S`` after an internal
 error, WARN while a watched rate is below ``RATE_WARN_FRACTION`` of its target over the last
 ``RATE_WINDOW_S``, OK otherwise.  A refused request is the client's mistake, not the node's: it
 is counted and kept as the last error, but leaves the level alone.
 """
-
 from __future__ import annotations
 
 import collections
@@ -46,11 +40,9 @@ class RateMeter:
         self.topic, self.target_hz, self.clock = topic, target_hz, clock
         self.started = clock()
         self.times: collections.deque[float] = collections.deque()
-        self.total = 0
 
     def tick(self) -> None:
         self.times.append(self.clock())
-        self.total += 1
 
     def rate(self) -> float:
         """Messages per second over the last window (or since the start, if shorter)."""
@@ -105,20 +97,16 @@ class Health:
             wrapped.append(CountedPublisher(publisher, meter))
         return wrapped[0] if len(wrapped) == 1 else tuple(wrapped)
 
-    def record(self, interface: str, ok: bool, message: str = '') -> None:
-        """One request of ``interface`` answered: served (``ok``) or refused with ``message``."""
+    def record(self, interface: str, ok: bool, message: str = '', internal=False) -> None:
+        """One request of ``interface`` answered: served (``ok``) or refused with ``message``;
+        ``internal``: it raised (the level turns ERROR)."""
         with self._lock:
-            counts = self.requests.setdefault(interface, [0, 0])
-            counts[0 if ok else 1] += 1
+            self.requests.setdefault(interface, [0, 0])[0 if ok else 1] += 1
             if not ok:
                 self.last_error, self.last_error_at = f'{interface}: {message}', self.clock()
-
-    def internal_error(self, interface: str, message: str) -> None:
-        """A request of ``interface`` raised: counted as refused, and the level turns ERROR."""
-        self.record(interface, False, f'internal error: {message}')
-        with self._lock:
-            self.internal_errors += 1
-            self.last_internal_error_at = self.clock()
+            if internal:
+                self.internal_errors += 1
+                self.last_internal_error_at = self.last_error_at
 
     def level_and_message(self) -> tuple[bytes, str]:
         now = self.clock()
@@ -158,11 +146,9 @@ class Health:
 
 def health_of(node) -> Health:
     """The node's ``Health``, created on first use."""
-    health = node.__dict__.get('_orienter_health')
-    if health is None:
-        health = node.__dict__.setdefault('_orienter_health',
-                                          Health(node.get_fully_qualified_name()))
-    return health
+    if '_orienter_health' not in node.__dict__:
+        node.__dict__.setdefault('_orienter_health', Health(node.get_fully_qualified_name()))
+    return node.__dict__['_orienter_health']
 
 
 def record_goal(node, action: str, ok: bool, message: str) -> None:
@@ -204,8 +190,6 @@ class DiagnosticsPublisher:
 def publish_diagnostics(node, healths=None) -> DiagnosticsPublisher:
     """Start publishing ``/diagnostics`` for ``node`` (or for ``healths``, e.g. every module
     node one process hosts) once; a second call returns the running publisher."""
-    running = node.__dict__.get('_orienter_diagnostics')
-    if running is None:
-        running = node.__dict__.setdefault('_orienter_diagnostics',
-                                           DiagnosticsPublisher(node, healths))
-    return running
+    if '_orienter_diagnostics' not in node.__dict__:
+        node.__dict__.setdefault('_orienter_diagnostics', DiagnosticsPublisher(node, healths))
+    return node.__dict__['_orienter_diagnostics']

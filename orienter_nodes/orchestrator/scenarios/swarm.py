@@ -170,8 +170,9 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         lines.append(f'round {r}:')
         lines.extend('  ' + row for row in ascii_frame(frames[r], goal, moved).splitlines())
     if ctx.plots:
-        sheet = contact_sheet(frames, goal, ctx.out_dir / 'swarm_rounds.png')
-        lines.append(f'contact sheet of {len(frames)} rounds: {sheet}')
+        sheet = contact_sheet(frames, goal, ctx.out_dir / 'swarm_rounds.png',
+                              title=f'hex swarm reconfiguration, heuristic {heuristic}')
+        lines.append(f'contact sheet of the start and rounds 1-{result.rounds}: {sheet}')
     ok = (result.success and result.violations == 0 and set(final) == set(goal)
           and len(set(final)) == n and consistent)
     lines.append(f'totals: rounds {result.rounds}, moves {result.moves}, violations '
