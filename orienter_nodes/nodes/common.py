@@ -7,52 +7,20 @@ once; the executables' ``main()`` is in ``executable``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import functools
 import math
 import traceback
-from typing import Any, Callable, Iterable
+from typing import Any, Callable
 
 import numpy as np
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.node import Node
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap_float
+from orienter_nodes.geometry.hull import exceeds_size
 from orienter_nodes.nodes.diagnostics import health_of, interface_name, record_goal
-
-
-@dataclass(frozen=True)
-class Param:
-    """One declared parameter: name, default (its type fixes the parameter type), description."""
-
-    name: str
-    default: Any
-    description: str
-    low: float | None = None
-    high: float | None = None
-    read_only: bool = False
-
-    def descriptor(self) -> ParameterDescriptor:
-        desc = ParameterDescriptor(description=self.description, read_only=self.read_only)
-        if self.low is not None and self.high is not None:
-            if isinstance(self.default, bool):
-                pass
-            elif isinstance(self.default, int):
-                desc.integer_range = [IntegerRange(
-                    from_value=int(self.low), to_value=int(self.high), step=1)]
-            elif isinstance(self.default, float):
-                desc.floating_point_range = [FloatingPointRange(
-                    from_value=float(self.low), to_value=float(self.high), step=0.0)]
-        return desc
-
-
-def declare_parameters(node: Node, params: Iterable[Param]) -> dict[str, Any]:
-    """Declare every parameter with its descriptor and return {name: current value}."""
-    values = {}
-    for p in params:
-        values[p.name] = node.declare_parameter(p.name, p.default, p.descriptor()).value
-    return values
+from orienter_nodes.nodes.parameters import (  # noqa: F401 - the glue every node imports here
+    declare_parameters, LiveParameters, Param, unknown_parameters)
 
 
 class ServiceHandler:
@@ -65,7 +33,7 @@ class ServiceHandler:
 
     def __init__(self, node: Node, params: dict[str, Any]) -> None:
         self.node = node
-        self.params = params
+        self.params = params if isinstance(params, LiveParameters) else LiveParameters(params)
         self.service = None
 
     def get_logger(self):
@@ -155,14 +123,42 @@ PART_LIMITS = (
     Param('min_part_width', 1e-3,
           'Thinnest part (m) a plan is made for: the minimum width of its convex hull (the '
           'minimum of its diameter function), what parallel jaws can still hold. The same '
-          "default as the gripper's min_part_width (config/gripper.yaml).", 0.0, 0.1),
+          "default as the gripper's min_part_width (config/gripper.yaml).", 0.0, 0.1,
+          dynamic=True),
+    Param('max_part_size', 0.5,
+          'Largest part (m) a plan is made for: the largest distance between two points of its '
+          'outline, what a parallel-jaw gripper can hold. A part beyond it is refused with a '
+          'hint when its size suggests coordinates in millimetres (the interface takes metres).',
+          1e-3, 100.0, dynamic=True),
     Param('max_coordinate', 100.0,
           'Largest |x| or |y| (m) of an outline point, pose or gripper centre in a plan '
           "request: the workspace, far beyond any cell's reach; there float32 outlines "
-          '(geometry_msgs/Point32) still resolve 8 um.', 1e-3, 1e6),
+          '(geometry_msgs/Point32) still resolve 8 um.', 1e-3, 1e6, dynamic=True),
 )
 """Bounds every plan service applies to the parts and poses it is given (planner_node declares
 them once for all its services; the recognition parameters include them)."""
+
+
+def check_part_outline(points: np.ndarray, what: str, params) -> None:
+    """The part limits (``PART_LIMITS``) every plan service applies to an outline before
+    planning: coordinates within ``max_coordinate``, size within ``max_part_size``."""
+    check_coordinates(points, what, params['max_coordinate'])
+    check_part_size(points, what, params['max_part_size'])
+
+
+def check_part_size(points: np.ndarray, what: str, max_size: float) -> None:
+    """InputError when the part ``points`` ((n, 2), m) is larger than ``max_size`` (the
+    ``max_part_size`` parameter), saying how large it is and, when the size in metres reads like
+    a size in millimetres (1000 times too large), that the interface takes metres."""
+    size = exceeds_size(points, max_size)
+    if size is None:
+        return
+    hint = ''
+    if 1e-3 <= size / 1000.0 <= max_size:
+        hint = (f'; were its coordinates given in millimetres? The interface takes metres: '
+                f'{size / 1000.0:.4g} m would be {size:.4g} mm')
+    raise InputError(f'the {what} is {size:.4g} m across, larger than the largest part '
+                     f'{max_size:g} m (parameter max_part_size) a parallel-jaw gripper holds{hint}')
 
 
 def check_coordinates(points: np.ndarray, what: str, bound: float) -> None:
