@@ -18,6 +18,7 @@ from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
 from orienter_nodes.nodes.parameters import Param, unknown_parameters
+from orienter_nodes.nodes.diagnostics import publish_diagnostics
 
 
 def parameters_help(params: Iterable[Param]) -> str | None:
@@ -64,6 +65,8 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
     context down from its own thread while the executor is still tearing down, and the planner
     node (a multi-threaded executor and a worker process) then died of a segmentation fault in
     about one stop in twenty.
+
+    Every node spun here publishes its ``/diagnostics`` (``diagnostics.publish_diagnostics``).
     """
     argv = args if args is not None else sys.argv
     parse_node_args(argv, pathlib.Path(argv[0]).name if argv else 'node', doc, params)
@@ -83,6 +86,7 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
                 f'such parameter (misspelt? `{pathlib.Path(argv[0]).name} --help` lists them); '
                 'not starting')
             return 2
+        publish_diagnostics(node)
         executor.add_node(node)
         while not stop.is_set() and rclpy.ok():
             executor.spin_once(timeout_sec=SPIN_PERIOD)
