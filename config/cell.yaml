@@ -8,7 +8,8 @@
 cell:
   seed: 2026
   ready_timeout: 30.0    # s to wait for every node's interfaces
-  output_dir: out        # logs/ and plots
+  output_dir: out        # plots; logs/<date>_<time>/ per run, out/latest points at the newest
+  domain_id: 42          # ROS_DOMAIN_ID unless $ROS_DOMAIN_ID or --domain-id says otherwise
 
 nodes:
   - name: planner

@@ -12,6 +12,7 @@ planner:
     symmetry_tolerance: 0.00001    # rad; extra slack when symmetric steps are compared
     plan_cache_size: 256           # plans kept for parts asked for again; 0 disables
     plan_cache_bytes: 4000000      # bytes the kept plans may take (digest keys); 0 disables
+    log_summary_every: 100         # one info line per this many plans (each plan: debug)
     # plan_registration_mark (orienter_nodes.nodes.registration_service)
     registration_max_poses: 16               # poses k a mark is placed for (O(k^6) candidates)
     registration_max_vertices: 200           # outline vertices accepted

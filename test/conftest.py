@@ -2,8 +2,9 @@
 
 * Hypothesis runs derandomized so that CI is repeatable; a failing example is still shrunk and
   printed.
-* Every test run gets its own ROS domain (``ROS_DOMAIN_ID``, chosen from the process id unless
-  ``ORIENTER_TEST_DOMAIN_ID`` is set) and discovery stays on this host
+* Every test run gets its own ROS domain: ``ORIENTER_TEST_DOMAIN_ID`` if set, else an exported
+  ``ROS_DOMAIN_ID``, else one chosen from the process id (10..99, so that parallel runs differ),
+  and discovery stays on this host
   (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), so parallel runs never see each other's nodes.
   Both are set here, before anything imports rclpy, and inherited by every node process a test
   starts.
@@ -24,7 +25,8 @@ settings.register_profile(
 settings.register_profile('dev', deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get('HYPOTHESIS_PROFILE', 'ci'))
 
-TEST_DOMAIN_ID = int(os.environ.get('ORIENTER_TEST_DOMAIN_ID', 10 + os.getpid() % 90))
+TEST_DOMAIN_ID = int(os.environ.get('ORIENTER_TEST_DOMAIN_ID')
+                     or os.environ.get('ROS_DOMAIN_ID') or 10 + os.getpid() % 90)
 os.environ['ROS_DOMAIN_ID'] = str(TEST_DOMAIN_ID)
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_LOCALHOST_ONLY', None)

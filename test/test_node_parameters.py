@@ -175,6 +175,22 @@ def test_a_kept_plan_is_dropped_when_a_parameter_it_depends_on_changes(ros_node,
 
 
 @pytest.mark.ros
+def test_the_planner_sums_up_its_plans_every_n_requests(ros_node, cell, plan):
+    import time
+    assert set_parameter(ros_node, 'planner', 'log_summary_every', 3).successful
+    try:
+        for k in (3, 4, 5):
+            assert plan(regular_polygon(k, 0.02)).success
+        deadline = time.monotonic() + 10
+        while not any('plans served so far' in line for line in
+                      cell.processes['planner'].last_lines(50)):
+            assert time.monotonic() < deadline, cell.processes['planner'].last_lines(20)
+            time.sleep(0.1)
+    finally:
+        assert set_parameter(ros_node, 'planner', 'log_summary_every', 100).successful
+
+
+@pytest.mark.ros
 def test_a_read_only_parameter_is_refused_with_its_name(ros_node, cell):
     result = set_parameter(ros_node, 'gripper', 'publish_rate', 10.0)
     assert not result.successful

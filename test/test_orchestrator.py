@@ -15,9 +15,10 @@ import pytest
 from rclpy.action import ActionClient
 from std_srvs.srv import Trigger
 
+from orienter_nodes.errors import InputError
 from orienter_nodes.orchestrator import config as cell_config
 from orienter_nodes.orchestrator.ros_client import (
-    call_service, run_action, ServerGone, service_client)
+    call_service, CallTimeout, run_action, ServerGone, service_client)
 from orienter_nodes.orchestrator.server_watch import (
     fast_dds_pid_bits, process_alive, request_topic)
 from support import planner_cell_file
@@ -58,11 +59,55 @@ def test_orientation_scenario_prints_a_checked_plan_per_part_and_stops_cleanly(t
                    for line in result.stdout.splitlines()), part
     assert 'regular_pentagon' in result.stdout and '-> PASS' in result.stdout
     assert 'stopped 1 node process(es) cleanly' in result.stdout
-    assert (tmp_path / 'out' / 'logs' / 'planner.log').exists()
+    latest = tmp_path / 'out' / 'latest'
+    assert latest.is_symlink() and (latest / 'planner.log').exists()
+    first_run = latest.resolve()
+    # readable timestamps: local date and time to the millisecond, not epoch seconds
+    ready = [line for line in (latest / 'planner.log').read_text().splitlines()
+             if 'planner ready' in line]
+    assert ready and re.match(r'\[INFO\] \[\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d{3}\] \[planner\]',
+                              ready[0]), ready
     parts = len(cell_config.load(ROOT / 'config' / 'cell.yaml').parts)
     health = result.stdout.split('health (/diagnostics):\n', 1)[1].splitlines()
     assert health[0].split() == ['/planner', 'OK', str(parts), 'served,', '0', 'refused,', '0',
                                  'internal', 'error(s)']
+
+
+def test_each_run_keeps_its_own_logs_and_latest_points_at_the_newest(tmp_path):
+    args = ('--config', str(planner_cell_file(tmp_path)), '--output-dir', str(tmp_path / 'out'),
+            '--no-plots', '--domain-id', os.environ['ROS_DOMAIN_ID'], '--scenario', 'none')
+    first, second = _run(*args), _run(*args)
+    assert first.returncode == 0 == second.returncode, first.stdout + second.stdout
+    runs = sorted((tmp_path / 'out' / 'logs').iterdir())
+    assert len(runs) == 2 and all((run / 'planner.log').exists() for run in runs)
+    assert (tmp_path / 'out' / 'latest').resolve() == runs[-1].resolve()
+    assert '== scenario' not in second.stdout       # --scenario none: the cell only comes up
+
+
+def test_the_domain_comes_from_the_option_then_the_environment_then_the_config(monkeypatch):
+    from orienter_nodes.orchestrator.main import cell_domain
+    monkeypatch.delenv('ROS_DOMAIN_ID', raising=False)
+    assert cell_domain(None, 42) == 42
+    monkeypatch.setenv('ROS_DOMAIN_ID', '17')
+    assert cell_domain(None, 42) == 17
+    assert cell_domain(5, 42) == 5
+    with pytest.raises(InputError, match='outside'):
+        cell_domain(300, 42)
+    monkeypatch.setenv('ROS_DOMAIN_ID', 'seven')
+    with pytest.raises(InputError, match='not a number'):
+        cell_domain(None, 42)
+
+
+def test_nodes_selects_a_subset_and_names_an_unknown_one(tmp_path):
+    from orienter_nodes.orchestrator.main import selected_nodes
+    specs = cell_config.load(ROOT / 'config' / 'cell.yaml').nodes
+    assert [s.name for s in selected_nodes(specs, 'gripper,planner')] == ['planner', 'gripper']
+    assert selected_nodes(specs, 'none') == []
+    assert len(selected_nodes(specs, None)) == len(specs)
+    with pytest.raises(InputError, match="no node gripperr"):
+        selected_nodes(specs, 'gripperr')
+    result = _run('--nodes', 'gripperr', '--scenario', 'none')
+    assert result.returncode == 2 and 'gripperr' in result.stderr
 
 
 def test_a_child_that_dies_is_reported_with_name_exit_code_and_log(tmp_path):
@@ -319,3 +364,11 @@ def test_the_server_watch_reads_the_pid_of_a_local_fast_dds_endpoint():
     finished = subprocess.Popen(['true'])
     finished.wait()
     assert not process_alive(finished.pid)
+
+
+def test_a_client_that_finds_no_server_says_where_it_looked(ros_node):
+    client = ros_node.create_client(Trigger, '/no_such_service')
+    with pytest.raises(CallTimeout, match=rf"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']} "
+                                          r'\(discovery range LOCALHOST\).*Set ROS_DOMAIN_ID'):
+        call_service(ros_node, client, Trigger.Request(), timeout=0.5)
+    ros_node.destroy_client(client)

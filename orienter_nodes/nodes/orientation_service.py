@@ -50,11 +50,14 @@ PARAMS = (
           'Bytes the kept plans may take in all (keys are 16-byte digests of the outline, so an '
           'entry is a plan: about 1-3 kB); the least recently used go first. 0 disables the '
           'cache.', 0, 1_000_000_000, dynamic=True),
+    Param('log_summary_every', 100,
+          'Every this many plans served, one info line sums them up (each plan is logged at '
+          'debug level); 0 = never.', 0, 1_000_000_000, dynamic=True),
 )
 """All dynamic: a new value applies to the next request, and the kept plans, made with the old
 values, are dropped (``_OrientationHandler.reset_cache``)."""
 
-PLAN_INPUTS = {p.name for p in PARAMS} | {'min_part_width', 'max_part_size', 'length_tolerance'}
+PLAN_INPUTS = {p.name for p in PARAMS if p.name != 'log_summary_every'} | {'min_part_width', 'max_part_size', 'length_tolerance'}
 """The parameters a kept plan depends on (the cache's own size among them)."""
 
 SUPPORTED_ACTIONS = (PlanOrientation.Request.ACTION_SQUEEZE,)
@@ -74,6 +77,7 @@ def register(node, params):
 class _OrientationHandler(ServiceHandler):
     def __init__(self, node, params) -> None:
         super().__init__(node, params)
+        self.served = 0
         self.reset_cache()
         self.params.on_change(lambda names: self.reset_cache() if names & PLAN_INPUTS else None)
 
@@ -130,4 +134,12 @@ class _OrientationHandler(ServiceHandler):
             f"part '{request.part.name}': {response.plan_length} squeeze(s), period "
             f'{math.degrees(plan.period):.2f} deg, final width {plan.final_width:.6g} m')
         self.get_logger().debug(response.message)   # per request: debug; refusals: warning
+        self.served += 1
+        every = self.params['log_summary_every']
+        if every and self.served % every == 0:
+            info = self.plan_cache.cache_info()
+            self.get_logger().info(
+                f'plan_orientation: {self.served} plans served so far ({info.hits} of the '
+                f'current cache\'s {info.hits + info.misses} lookups answered from it); '
+                f'last: {response.message}')
         return response

@@ -25,6 +25,7 @@ class CellConfig:
     seed: int = 2026
     ready_timeout: float = 30.0
     output_dir: str = 'out'
+    domain_id: int = 42
     sections: dict[str, Any] = field(default_factory=dict)   # per-scenario settings
 
 
@@ -73,4 +74,5 @@ def load(path: str | pathlib.Path) -> CellConfig:
         path=path, nodes=nodes, scenarios=list(data.get('scenarios', [])), parts=parts,
         seed=int(cell.get('seed', 2026)), ready_timeout=float(cell.get('ready_timeout', 30.0)),
         output_dir=str(cell.get('output_dir', 'out')),
+        domain_id=int(cell.get('domain_id', 42)),
         sections={k: v for k, v in data.items() if k not in known})

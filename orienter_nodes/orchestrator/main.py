@@ -33,10 +33,19 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--config', default=str(REPO_ROOT / 'config' / 'cell.yaml'),
                         help='cell configuration (default: config/cell.yaml)')
     parser.add_argument('--scenario', action='append', metavar='NAME',
-                        help='run only this scenario (repeatable; default: those in the config)')
+                        help="run only this scenario (repeatable; default: those in the config; "
+                        "'none' runs none, with --keep-running the cell is up in seconds)")
     parser.add_argument('--list-scenarios', action='store_true', help='list scenarios and exit')
     parser.add_argument('--domain-id', type=int, default=None,
-                        help='ROS_DOMAIN_ID for the cell (default: $ROS_DOMAIN_ID or 0)')
+                        help="ROS_DOMAIN_ID for the cell (default: $ROS_DOMAIN_ID, else the "
+                        "config's domain_id, 42)")
+    parser.add_argument('--discovery-range', choices=('localhost', 'subnet'), default='localhost',
+                        help='ROS_AUTOMATIC_DISCOVERY_RANGE of the cell: localhost (default) keeps '
+                        'it on this machine; subnet lets nodes on other machines of the subnet '
+                        'join (start them there with the same domain and range)')
+    parser.add_argument('--nodes', default=None, metavar='NAME,...',
+                        help="start only these node processes of the config ('none': none), "
+                        'e.g. when the others run on another machine')
     parser.add_argument('--output-dir', default=None,
                         help='where logs and plots go (default: the config\'s output_dir)')
     parser.add_argument('--seed', type=int, default=None, help='override the config\'s seed')
@@ -47,6 +56,52 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--keep-running', action='store_true',
                         help='keep the cell up after the scenarios until Ctrl-C')
     return parser
+
+
+def selected_nodes(specs, wanted: str | None):
+    """The node specs ``--nodes`` asks for (all when None, none for 'none'), in config order."""
+    if wanted is None:
+        return list(specs)
+    names = [] if wanted.strip() == 'none' else [n.strip() for n in wanted.split(',') if n.strip()]
+    unknown = sorted(set(names) - {s.name for s in specs})
+    if unknown:
+        raise InputError(f"--nodes: no node {', '.join(unknown)} in the config (it has "
+                         f"{', '.join(s.name for s in specs)})")
+    return [s for s in specs if s.name in names]
+
+
+def cell_domain(option: int | None, configured: int) -> int:
+    """The cell's ROS_DOMAIN_ID: ``--domain-id``, else $ROS_DOMAIN_ID, else the config's."""
+    if option is not None:
+        domain_id = option
+    elif os.environ.get('ROS_DOMAIN_ID', '').strip():
+        try:
+            domain_id = int(os.environ['ROS_DOMAIN_ID'])
+        except ValueError:
+            raise InputError(f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']!r} is not a "
+                             'number') from None
+    else:
+        domain_id = configured
+    if not 0 <= domain_id <= 232:
+        raise InputError(f'domain id {domain_id} is outside 0..232')
+    return domain_id
+
+
+def run_log_dir(out_dir: pathlib.Path) -> pathlib.Path:
+    """This run's own log directory, ``OUT/logs/<date>_<time>``, with ``OUT/latest`` pointing
+    at it, so a run never overwrites the logs of an earlier one."""
+    stamp = time.strftime('%Y-%m-%d_%H-%M-%S')
+    log_dir = out_dir / 'logs' / stamp
+    for n in range(2, 100):
+        if not log_dir.exists():
+            break
+        log_dir = out_dir / 'logs' / f'{stamp}_{n}'
+    log_dir.mkdir(parents=True)
+    latest = out_dir / 'latest'
+    if latest.is_symlink() or latest.exists():
+        latest.unlink()
+    latest.symlink_to(log_dir.relative_to(out_dir))
+    return log_dir
 
 
 def _raise_keyboard_interrupt(signum, frame):
@@ -61,18 +116,16 @@ def main(argv=None) -> int:
         return 0
     try:
         cfg = cell_config.load(args.config)
-        names = args.scenario or cfg.scenarios
+        names = [] if args.scenario == ['none'] else args.scenario or cfg.scenarios
         modules = [scenario_registry.load(n) for n in names]
+        nodes = selected_nodes(cfg.nodes, args.nodes)
+        domain_id = cell_domain(args.domain_id, cfg.domain_id)
     except (InputError, KeyError) as exc:
         print(f'orienter_cell: {exc}', file=sys.stderr)
         return 2
-    domain_id = args.domain_id if args.domain_id is not None else \
-        int(os.environ.get('ROS_DOMAIN_ID', '0'))
-    if not 0 <= domain_id <= 232:
-        print(f'orienter_cell: domain id {domain_id} is outside 0..232', file=sys.stderr)
-        return 2
+    discovery = args.discovery_range.upper()
     out_dir = pathlib.Path(args.output_dir or (REPO_ROOT / cfg.output_dir))
-    out_dir.mkdir(parents=True, exist_ok=True)
+    log_dir = run_log_dir(out_dir)
     seed = cfg.seed if args.seed is None else args.seed
     # Ctrl-C and SIGTERM stop the cell cleanly, also when the cell was started in the background
     # of a non-interactive shell, which starts it with SIGINT ignored.
@@ -80,14 +133,14 @@ def main(argv=None) -> int:
     signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
 
     os.environ['ROS_DOMAIN_ID'] = str(domain_id)
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = discovery
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
-    print(f'orienter cell: {len(cfg.nodes)} node process(es) on ROS_DOMAIN_ID={domain_id}; '
-          f'logs in {out_dir / "logs"}')
+    print(f'orienter cell: {len(nodes)} node process(es) on ROS_DOMAIN_ID={domain_id} '
+          f'({args.discovery_range}); logs in {log_dir} ({out_dir / "latest"})')
     t0 = time.monotonic()
-    cell = Cell(REPO_ROOT, domain_id, out_dir / 'logs')
+    cell = Cell(REPO_ROOT, domain_id, log_dir, discovery_range=discovery)
     results = []
     code = 0
     rclpy.init(args=[], domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
@@ -100,10 +153,10 @@ def main(argv=None) -> int:
     try:
         if bag_dir is not None:
             print(f'  recording to {bag_dir} (pid {cell.start_recorder(bag_dir).pid})')
-        for spec in cfg.nodes:
+        for spec in nodes:
             proc = cell.start(spec)
             print(f'  started {spec.name:<14} pid {proc.pid}')
-        wait_until_ready(node, cell, cfg.nodes, cfg.ready_timeout,
+        wait_until_ready(node, cell, nodes, cfg.ready_timeout,
                          progress=lambda m: print(f'  {m} after {time.monotonic() - t0:.1f} s'))
         ctx = scenario_registry.ScenarioContext(
             node=node, cell=cell, config=cfg, rng=np.random.default_rng(seed), out_dir=out_dir,
@@ -132,7 +185,7 @@ def main(argv=None) -> int:
         health_lines = health.lines()
         if args.keep_running:
             print('\ncell running; call its services from another shell with '
-                  f'ROS_DOMAIN_ID={domain_id} ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; '
+                  f'ROS_DOMAIN_ID={domain_id} ROS_AUTOMATIC_DISCOVERY_RANGE={discovery}; '
                   'Ctrl-C stops it')
             while True:
                 cell.check()

@@ -44,6 +44,11 @@ class ChildDied(RuntimeError):
                          f'{tail}')
 
 
+LOG_FORMAT = '[{severity}] [{date_time_with_ms}] [{name}]: {message}'
+"""rcutils' console format of the nodes' log lines: local date and time to the millisecond
+instead of epoch seconds (a user's own ``RCUTILS_CONSOLE_OUTPUT_FORMAT`` wins)."""
+
+
 @dataclass
 class Cell:
     """The running cell: its processes, their shared environment, and a watchdog."""
@@ -51,6 +56,7 @@ class Cell:
     root: pathlib.Path
     domain_id: int
     log_dir: pathlib.Path
+    discovery_range: str = 'LOCALHOST'   # ROS_AUTOMATIC_DISCOVERY_RANGE: LOCALHOST or SUBNET
     processes: dict[str, ManagedProcess] = field(default_factory=dict)
     died: list[ChildDied] = field(default_factory=list)
 
@@ -62,8 +68,10 @@ class Cell:
     @property
     def env(self) -> dict[str, str]:
         env = dict(os.environ)
-        env.update(ROS_DOMAIN_ID=str(self.domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+        env.update(ROS_DOMAIN_ID=str(self.domain_id),
+                   ROS_AUTOMATIC_DISCOVERY_RANGE=self.discovery_range,
                    PYTHONUNBUFFERED='1', RCUTILS_COLORIZED_OUTPUT='0')
+        env.setdefault('RCUTILS_CONSOLE_OUTPUT_FORMAT', LOG_FORMAT)
         env.pop('ROS_LOCALHOST_ONLY', None)
         return env
 
