@@ -151,3 +151,15 @@ def wait_for_exit(proc, seconds: float) -> tuple[int | None, float]:
     while proc.returncode() is None and time.monotonic() - start < seconds:
         time.sleep(0.05)
     return proc.returncode(), time.monotonic() - start
+
+
+def ready_for_goals(ros_node, client, timeout: float = 20.0) -> None:
+    """Wait until the action server of ``client`` is visible and has answered a round trip
+    (``ros_client.confirm_round_trip``): a goal sent to a server that has only just appeared may
+    otherwise have its answer dropped by Fast DDS."""
+    from orienter_nodes.orchestrator.ros_client import confirm_servers
+    from orienter_nodes.orchestrator.server_watch import ServerWatch
+    assert client.wait_for_server(timeout_sec=timeout), \
+        f"action server '{client._action_name}' is not available"
+    confirm_servers(ros_node, ServerWatch.for_action(ros_node, client, client._action_name),
+                    timeout)

@@ -20,6 +20,7 @@ import pytest
 from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, run_action
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 import strategies as fuzz
+from support import ready_for_goals
 from test_fuzz_nodes import CAMERA, GRIPPER, PLANNER, RECOGNIZER, spin_for, Supervised
 from test_fuzz_nodes import gripper, planner  # noqa: F401 - fixtures
 
@@ -77,12 +78,11 @@ def recognize_goal(parts, **fields):
 def send_goal(node, client, goal, timeout: float = 20.0):
     """Send an action goal and wait until it is accepted; returns the goal handle.
 
-    The client is new: a moment of spinning lets DDS match the server's response topics
-    too, which a server that is only just visible may not have yet.
+    The client is new and the server may have only just appeared: ``ready_for_goals`` waits
+    for a round trip first, so the goal's answer is not dropped.
     """
     import rclpy
-    assert client.wait_for_server(timeout_sec=timeout), 'the action server is not available'
-    spin_for(node, 1.0)
+    ready_for_goals(node, client, timeout)
     send = client.send_goal_async(goal)
     rclpy.spin_until_future_complete(node, send, timeout_sec=timeout)
     assert send.done(), f'no answer to the goal request within {timeout:g} s'

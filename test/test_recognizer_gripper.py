@@ -21,8 +21,8 @@ import pytest
 
 from orienter_nodes.orchestrator.ros_client import action_client, run_action
 from strategies import CATALOGUE, L_SHAPE, SQUARE
-from support import (
-    gripper_spec, inscribed_polygons, place_part, recognize_goal, recognizer_spec, wait_for_exit)
+from support import (gripper_spec, inscribed_polygons, place_part, ready_for_goals,
+                     recognize_goal, recognizer_spec, wait_for_exit)
 
 pytestmark = pytest.mark.ros
 
@@ -134,8 +134,10 @@ def wait_for_a_running_grasp(ros_node, topic: str, timeout: float = 20.0) -> Non
 
 
 def send_goal(ros_node, client, goal):
+    """Send ``goal`` and return its handle once accepted, without waiting for the result; the
+    server (often just started) first answers a round trip, so its answer is not dropped."""
     import rclpy
-    assert client.wait_for_server(timeout_sec=20.0)
+    ready_for_goals(ros_node, client)
     sent = client.send_goal_async(goal)
     rclpy.spin_until_future_complete(ros_node, sent, timeout_sec=20.0)
     assert sent.done() and sent.result().accepted

@@ -24,6 +24,7 @@ from orienter_nodes.swarm.goals import default_goal
 from orienter_nodes.swarm.placement import _rotate
 from orienter_nodes.swarm.run import replay_frames
 from orienter_nodes.swarm.simulate import simulate
+from support import ready_for_goals
 
 pytestmark = pytest.mark.ros
 
@@ -142,7 +143,7 @@ def test_killed_module_process_is_detected_and_reported(ros_node, swarm):
     import rclpy
     victim = HOSTS[1]
     client = ActionClient(ros_node, Reconfigure, '/hex/reconfigure')
-    assert client.wait_for_server(timeout_sec=10.0)
+    ready_for_goals(ros_node, client)
     rounds = []
     send = client.send_goal_async(Reconfigure.Goal(goal=cells_to_msg(default_goal())),
                                   feedback_callback=lambda m: rounds.append(m.feedback.round))

@@ -48,7 +48,27 @@ def parse_node_args(argv, prog: str, doc: str | None, params: Iterable[Param] = 
 
 
 SPIN_PERIOD = 0.1
-"""s: longest the main thread waits in the executor before it looks for a stop request."""
+"""s between two looks of the main thread at the executor's thread while it waits for a stop."""
+STOP_TIMEOUT = 10.0
+"""s the executor's thread gets to end its callbacks after the context is shut down."""
+
+
+def _spin(executor) -> None:
+    """The executor's thread: spin until the context is shut down; an error ends the node."""
+    thread = threading.current_thread()
+    thread.error = None
+    try:
+        executor.spin()
+    except ExternalShutdownException:
+        pass
+    except RuntimeError as exc:
+        # rclpy's RCLError (a RuntimeError): the context was shut down while the executor was
+        # building its wait set, the same clean stop reported late. Raised while the context
+        # is still valid, it is a real error.
+        if rclpy.ok():
+            thread.error = exc
+    except BaseException as exc:  # noqa: B902 - handed to the main thread, which raises it
+        thread.error = exc
 
 
 def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None, *,
@@ -59,12 +79,13 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
     callbacks wait on other callbacks; the default is a single-threaded executor. ``doc`` and
     ``params`` make the executable's ``--help``.
 
-    SIGINT and SIGTERM are handled here, not by rclpy's signal handler: they only ask the main
-    thread to stop, and the main thread then shuts the context down (which ends the waits of
-    running callbacks), the executor and the node, in that order. rclpy's handler shuts the
-    context down from its own thread while the executor is still tearing down, and the planner
-    node (a multi-threaded executor and a worker process) then died of a segmentation fault in
-    about one stop in twenty.
+    The executor spins in a thread of its own. SIGINT and SIGTERM are handled here, not by
+    rclpy's signal handler: they wake the main thread, which shuts the context down (the
+    executor's spin ends and running callbacks see it), waits for the executor's thread, then
+    shuts down the executor and destroys the node, in that order. With rclpy's handler, its own
+    thread shut the context down while the executor was tearing down, and the planner (a
+    multi-threaded executor and a worker process) died of a segmentation fault in about one
+    stop in twenty.
 
     Every node spun here publishes its ``/diagnostics`` (``diagnostics.publish_diagnostics``).
     """
@@ -74,7 +95,7 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
     stop = threading.Event()
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda *_: stop.set())
-    node = None
+    node = spinner = None
     executor = executor_factory() if executor_factory is not None else \
         rclpy.executors.SingleThreadedExecutor()
     try:
@@ -88,13 +109,18 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
             return 2
         publish_diagnostics(node)
         executor.add_node(node)
-        while not stop.is_set() and rclpy.ok():
-            executor.spin_once(timeout_sec=SPIN_PERIOD)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spinner = threading.Thread(target=_spin, args=(executor,), name='executor', daemon=True)
+        spinner.start()
+        while not stop.wait(SPIN_PERIOD) and spinner.is_alive():
+            pass
     finally:
-        rclpy.try_shutdown()
+        rclpy.try_shutdown()            # the executor's spin ends, running callbacks see it
+        if spinner is not None:
+            spinner.join(STOP_TIMEOUT)
         executor.shutdown()
         if node is not None:
             node.destroy_node()
+    error = getattr(spinner, 'error', None)
+    if error is not None:
+        raise error
     return 0
