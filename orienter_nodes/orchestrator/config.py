@@ -10,7 +10,7 @@ import numpy as np
 import yaml
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry import shapes
+from orienter_nodes.cell.catalogue import parts_map
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 
 
@@ -26,24 +26,6 @@ class CellConfig:
     ready_timeout: float = 30.0
     output_dir: str = 'out'
     sections: dict[str, Any] = field(default_factory=dict)   # per-scenario settings
-
-
-def part_outline(name: str, spec: dict) -> np.ndarray:
-    """One part of the ``parts:`` map: an explicit polygon or a named generator (metres)."""
-    if not isinstance(spec, dict) or len(spec) != 1:
-        raise InputError(f"part '{name}': give exactly one of polygon, regular_polygon, "
-                         'random_convex')
-    (kind, value), = spec.items()
-    if kind == 'polygon':
-        return np.asarray(value, dtype=float)
-    if kind == 'regular_polygon':
-        return shapes.regular_polygon(int(value['sides']), float(value['circumradius']),
-                                      float(value.get('phase', 0.0)))
-    if kind == 'random_convex':
-        rng = np.random.default_rng(int(value['seed']))
-        return shapes.random_convex_polygon(int(value['vertices']), rng, float(value['radius']))
-    raise InputError(f"part '{name}': unknown kind '{kind}' "
-                     '(polygon, regular_polygon, random_convex)')
 
 
 def load(path: str | pathlib.Path) -> CellConfig:
@@ -67,7 +49,7 @@ def load(path: str | pathlib.Path) -> CellConfig:
                 ready_actions=tuple(entry.get('ready_actions', ()))))
         except (KeyError, TypeError) as exc:
             raise InputError(f'{path}: node entry {entry!r} is missing {exc}') from None
-    parts = {name: part_outline(name, spec) for name, spec in (data.get('parts') or {}).items()}
+    parts = parts_map(data.get('parts') or {})
     known = {'cell', 'nodes', 'scenarios', 'parts'}
     return CellConfig(
         path=path, nodes=nodes, scenarios=list(data.get('scenarios', [])), parts=parts,

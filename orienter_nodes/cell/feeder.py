@@ -1,0 +1,353 @@
+"""The feeder F of Rao 1993, Fig. 3.2: every part from the belt through its stages, pipelined.
+
+``Feeder.run`` draws parts from the belt and drives each through ``flow.PartFlow``:
+
+* POSE mode (unknown parts): the hull sensor measures the outline; the plan is made on-line for
+  it (Rao 1993, Sec. 3.2) and cached per shape (``shape_key``: the hull's cyclic edge lengths and
+  turning angles, quantised), then the stations execute it.
+* SHAPE+POSE mode (a known catalogue): the part goes to station 0, whose instrumented gripper
+  recognizes it from jaw widths (Rao 1993, Ch. 2); the plan is the catalogue part's, cached by
+  name, and runs on the remaining stations.
+
+A plan of N squeezes is split into consecutive chunks over the stations (``split_plan``); each
+station holds one part at a time, and a part takes the next station before it leaves the
+current one, so while one part is squeezed at station k the next is at station k - 1: one part
+per station cycle, whatever the plan length.  Verification compares the final outline with the
+plan's prediction (``verification.check_final_pose``, on the belt's ground-truth pose, which
+the report says) and the last measured jaw width with the plan's final width.
+
+The ROS-free ``CellPorts`` does the work of each stage; the node implements it with ROS calls,
+the tests with fakes that fail on purpose.  Whatever a port raises, the part ends in exactly one
+``PartReport``: ``StageFailure`` carries its reason, anything else is a station failure.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+import math
+import threading
+import time
+from typing import Callable, Protocol
+
+import numpy as np
+
+from orienter_nodes.cell.belt import Arrival, SENSING_SPOT
+from orienter_nodes.cell.flow import PartFlow, Reason, Stage, TIMED_STAGES
+from orienter_nodes.cell.verification import check_final_pose
+from orienter_nodes.errors import InputError
+
+POSE = 'pose'
+SHAPE_POSE = 'shape_pose'
+MODES = (POSE, SHAPE_POSE)
+OUTPUT = 'output'
+
+
+class StageFailure(Exception):
+    """A stage could not be done for one part: the reason and a sentence for the report."""
+
+    def __init__(self, reason: Reason, message: str) -> None:
+        super().__init__(message)
+        self.reason = Reason(reason)
+
+
+@dataclass(frozen=True)
+class Plan:
+    """An orienting plan for one outline (the outline's frame is the one it was planned in)."""
+
+    outline: np.ndarray
+    gripper_angles: tuple[float, ...]
+    final_orientations: tuple[float, ...]
+    period: float
+    final_width: float
+
+
+@dataclass(frozen=True)
+class Execution:
+    """What a station reports: the width read after each squeeze and the part's final pose."""
+
+    widths: tuple[float, ...]
+    final_pose: tuple[float, float, float]
+
+
+class CellPorts(Protocol):
+    """The work of each stage (the node: ROS calls; the tests: fakes)."""
+
+    def draw(self) -> Arrival: ...
+    def sense(self, arrival: Arrival) -> np.ndarray: ...
+    def recognize(self, arrival: Arrival, station: int) -> tuple[str, tuple]: ...
+    def plan(self, outline: np.ndarray) -> Plan: ...
+    def transfer(self, part_id: int, from_station: int, to_station: int, pose) -> tuple: ...
+    def execute(self, station: int, gripper_angles: list[float]) -> Execution: ...
+
+
+@dataclass(frozen=True)
+class FeedSettings:
+    """How the feeder runs: mode, stations, catalogue, tolerances and timeouts (SI units)."""
+
+    mode: str = POSE
+    stations: int = 2
+    catalogue: dict = field(default_factory=dict)
+    pose_tolerance: float = 0.001          # m, outline distance of a verified part
+    width_tolerance: float = 0.001         # m, last width vs the plan's final width
+    part_timeout: float = 120.0            # s from arrival to the end of verification
+    station_timeout: float = 60.0          # s a part may wait for a free station
+    shape_quantum: float = 0.0005          # m, edge lengths of one cached shape
+    max_in_flight: int = 0                 # parts in the cell at once; 0 = stations + 1
+
+    def __post_init__(self):
+        if self.mode not in MODES:
+            raise InputError(f"unknown mode '{self.mode}'; use one of {', '.join(MODES)}")
+        if not (isinstance(self.stations, int) and 1 <= self.stations <= 64):
+            raise InputError(f'the cell needs 1..64 stations; got {self.stations!r}')
+        if self.mode == SHAPE_POSE and not self.catalogue:
+            raise InputError('SHAPE+POSE mode needs a catalogue of known parts')
+        for name in ('pose_tolerance', 'width_tolerance', 'part_timeout', 'station_timeout',
+                     'shape_quantum'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise InputError(f'{name} must be positive; got {value!r}')
+
+    @property
+    def in_flight(self) -> int:
+        """Parts the feeder keeps in the cell at once."""
+        return self.max_in_flight or self.stations + 1
+
+
+@dataclass
+class PartReport:
+    """Everything the cell says about one part, once."""
+
+    part_id: int
+    arrival_time: float
+    true_name: str
+    identity: str                    # recognized name, or '' for a sensed (unknown) part
+    identity_source: str             # 'hull_sensor' or 'recognizer'
+    outline: np.ndarray | None       # the outline planned for (measured or catalogue)
+    gripper_angles: list[float]
+    plan_stations: list[int]         # the station of each gripper angle
+    final_pose: tuple | None
+    verified: bool
+    verification: str
+    stage_times: dict[str, float]
+    station_times: list[tuple[int, float, float]]   # (station, start, end), s since run start
+    outcome: str                     # 'delivered' or 'rejected'
+    reason: str
+    message: str
+
+
+def split_plan(gripper_angles, stations: list[int]) -> list[tuple[int, list[float]]]:
+    """Consecutive chunks of the plan over the stations, as even as possible, none empty."""
+    angles = [float(a) for a in gripper_angles]
+    if not angles:
+        return []
+    k = min(len(stations), len(angles))
+    base, extra = divmod(len(angles), k)
+    chunks, start = [], 0
+    for i in range(k):
+        size = base + (i < extra)
+        chunks.append((stations[i], angles[start:start + size]))
+        start += size
+    return chunks
+
+
+def shape_key(outline: np.ndarray, quantum: float) -> tuple:
+    """A key equal for two hulls whose edge lengths agree to ``quantum`` (m) and turning angles
+    to ``quantum`` / the mean edge length, whatever their position and orientation."""
+    pts = np.asarray(outline, dtype=float)
+    edges = np.roll(pts, -1, axis=0) - pts
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
+    heading = np.arctan2(edges[:, 1], edges[:, 0])
+    turns = np.mod(np.roll(heading, -1) - heading, 2 * math.pi)
+    scale = quantum / max(float(lengths.mean()), quantum)
+    seq = [(int(round(length / quantum)), int(round(turn / scale)))
+           for length, turn in zip(lengths, turns)]
+    return min(tuple(seq[i:] + seq[:i]) for i in range(len(seq)))
+
+
+class PlanCache:
+    """Plans per part type (name or shape key), thread-safe."""
+
+    def __init__(self) -> None:
+        self._plans: dict = {}
+        self._lock = threading.Lock()
+        self.hits = self.misses = 0
+
+    def get(self, key, make: Callable[[], Plan]) -> Plan:
+        with self._lock:
+            plan = self._plans.get(key)
+            self.hits += plan is not None
+            self.misses += plan is None
+        if plan is None:
+            plan = make()
+            with self._lock:
+                self._plans.setdefault(key, plan)
+        return plan
+
+
+class Feeder:
+    """Drives parts through the cell; one ``PartReport`` per arrival, by ``on_report``."""
+
+    def __init__(self, ports: CellPorts, settings: FeedSettings,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        self.ports = ports
+        self.settings = settings
+        self.clock = clock
+        self.cache = PlanCache()
+        self.stations = [threading.Lock() for _ in range(settings.stations)]
+        self.t0 = clock()
+
+    # ------------------------------------------------------------------ the run
+    def run(self, parts: int = 0, duration: float = 0.0,
+            on_report: Callable[[PartReport], None] = lambda r: None,
+            cancel: Callable[[], bool] = lambda: False) -> list[PartReport]:
+        """Feed ``parts`` parts, or as many as arrive within ``duration`` s (wall clock)."""
+        if parts <= 0 and duration <= 0:
+            raise InputError('give a number of parts or a duration (s) to feed')
+        self.t0 = self.clock()
+        reports: list[PartReport] = []
+        lock = threading.Lock()
+        slots = threading.Semaphore(self.settings.in_flight)
+
+        def finish(report: PartReport) -> None:
+            with lock:
+                reports.append(report)
+            slots.release()
+            on_report(report)
+
+        with ThreadPoolExecutor(self.settings.in_flight, thread_name_prefix='part') as pool:
+            fed = 0
+            while not cancel() and (parts <= 0 or fed < parts) and (
+                    duration <= 0 or self.clock() - self.t0 < duration):
+                slots.acquire()
+                try:
+                    arrival = self.ports.draw()
+                except (StageFailure, InputError) as exc:
+                    slots.release()
+                    raise InputError(f'the belt delivered no part: {exc}') from None
+                fed += 1
+                pool.submit(self._guarded_part, arrival, cancel, finish)
+        return sorted(reports, key=lambda r: r.part_id)
+
+    def _guarded_part(self, arrival: Arrival, cancel, finish) -> None:
+        flow = PartFlow(arrival.part_id, clock=self.clock)
+        record = _Record()
+        try:
+            self._part(arrival, flow, record, cancel)
+        except StageFailure as exc:
+            flow.reject(exc.reason, str(exc))
+        except InputError as exc:
+            flow.reject(Reason.STATION_FAILURE, str(exc))
+        except Exception as exc:  # noqa: B902 - every part gets its report, whatever happened
+            flow.reject(Reason.STATION_FAILURE, f'internal error: {type(exc).__name__}: {exc}')
+        finally:
+            for station in record.held:
+                self.stations[station].release()
+            record.held.clear()
+        finish(self._report(arrival, flow, record))
+
+    # ------------------------------------------------------------------ one part
+    def _part(self, arrival: Arrival, flow: PartFlow, rec: '_Record', cancel) -> None:
+        s = self.settings
+        rec.pose, rec.at = arrival.pose, SENSING_SPOT
+        if s.mode == POSE:
+            self._enter(flow, Stage.SENSE, cancel)
+            rec.outline = self.ports.sense(arrival)
+            rec.source = 'hull_sensor'
+            key = ('shape', shape_key(rec.outline, s.shape_quantum))
+            stations = list(range(s.stations))
+        else:
+            self._enter(flow, Stage.RECOGNIZE, cancel)
+            self._move(arrival, 0, rec)
+            rec.identity, rec.pose = self.ports.recognize(arrival, 0)
+            rec.source = 'recognizer'
+            rec.outline = s.catalogue[rec.identity]
+            key = ('part', rec.identity)
+            stations = list(range(1, s.stations)) or [0]
+        self._enter(flow, Stage.PLAN, cancel)
+        rec.plan = plan = self.cache.get(key, lambda: self.ports.plan(rec.outline))
+        self._enter(flow, Stage.EXECUTE, cancel)
+        widths: list[float] = []
+        for station, chunk in split_plan(plan.gripper_angles, stations):
+            self._move(arrival, station, rec)
+            rec.plan_stations += [station] * len(chunk)
+            start = self.clock()
+            done = self.ports.execute(station, chunk)
+            rec.station_times.append((station, start - self.t0, self.clock() - self.t0))
+            widths += list(done.widths)
+            rec.pose = done.final_pose
+            if flow.elapsed > s.part_timeout:
+                raise StageFailure(Reason.TIMEOUT, f'still executing after {flow.elapsed:.1f} s '
+                                   f'(part_timeout {s.part_timeout:g} s)')
+        self._enter(flow, Stage.VERIFY, cancel)
+        self._verify(arrival, plan, widths, rec)
+        self._move(arrival, OUTPUT, rec)
+        flow.deliver(rec.verification)
+
+    def _enter(self, flow: PartFlow, stage: Stage, cancel) -> None:
+        if cancel():
+            raise StageFailure(Reason.CANCELED, f'the run was canceled before {stage.value}')
+        if flow.elapsed > self.settings.part_timeout:
+            raise StageFailure(Reason.TIMEOUT, f'{flow.elapsed:.1f} s after arrival, before '
+                               f'{stage.value} (part_timeout {self.settings.part_timeout:g} s)')
+        flow.enter(stage)
+
+    def _move(self, arrival: Arrival, station, rec: '_Record') -> None:
+        """The belt carries the part to ``station`` (or the output), taking the station first."""
+        if station == rec.at:
+            return
+        if station != OUTPUT:
+            if not self.stations[station].acquire(timeout=self.settings.station_timeout):
+                raise StageFailure(Reason.TIMEOUT, f'station {station} stayed busy for '
+                                   f'{self.settings.station_timeout:g} s (station_timeout)')
+            rec.held.append(station)
+        to = SENSING_SPOT if station == OUTPUT else station
+        if station != OUTPUT:
+            rec.pose = self.ports.transfer(arrival.part_id, rec.at, to, rec.pose)
+        for held in [h for h in rec.held if h != station]:
+            self.stations[held].release()
+            rec.held.remove(held)
+        rec.at = station
+
+    def _verify(self, arrival: Arrival, plan: Plan, widths: list[float], rec: '_Record') -> None:
+        s = self.settings
+        check = check_final_pose(arrival.outline, rec.pose[2], plan.outline,
+                                 plan.gripper_angles[-1], plan.final_orientations, plan.period,
+                                 s.pose_tolerance)
+        width_error = abs(widths[-1] - plan.final_width) if widths else math.inf
+        rec.verification = (f'ground-truth outline {check.distance * 1000:.3f} mm from the '
+                            f'planned pose (<= {s.pose_tolerance * 1000:g} mm), last width '
+                            f'{width_error * 1000:.3f} mm from the plan\'s '
+                            f'(<= {s.width_tolerance * 1000:g} mm)')
+        rec.verified = check.verified and width_error <= s.width_tolerance
+        if not rec.verified:
+            raise StageFailure(Reason.VERIFICATION_MISMATCH, rec.verification)
+
+    def _report(self, arrival: Arrival, flow: PartFlow, rec: '_Record') -> PartReport:
+        return PartReport(
+            part_id=arrival.part_id, arrival_time=arrival.time, true_name=arrival.name,
+            identity=rec.identity, identity_source=rec.source, outline=rec.outline,
+            gripper_angles=list(rec.plan.gripper_angles) if rec.plan else [],
+            plan_stations=rec.plan_stations, final_pose=rec.pose, verified=rec.verified,
+            verification=rec.verification,
+            stage_times={st.value: flow.stage_times[st] for st in TIMED_STAGES
+                         if st in flow.stage_times},
+            station_times=rec.station_times, outcome=flow.stage.value,
+            reason=flow.reason.value if flow.reason else '', message=flow.message)
+
+
+@dataclass
+class _Record:
+    """What the feeder learns about one part as it goes (filled stage by stage)."""
+
+    pose: tuple | None = None
+    at: object = SENSING_SPOT
+    held: list[int] = field(default_factory=list)
+    identity: str = ''
+    source: str = ''
+    outline: np.ndarray | None = None
+    plan: Plan | None = None
+    plan_stations: list[int] = field(default_factory=list)
+    station_times: list[tuple[int, float, float]] = field(default_factory=list)
+    verified: bool = False
+    verification: str = ''

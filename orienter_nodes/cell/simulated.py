@@ -1,0 +1,89 @@
+"""The whole cell in one process, without ROS: ``CellPorts`` on the core's own models.
+
+The belt (``belt.Belt``), the hull sensor (``hull_sensing.HullSensor``), the orienting planner
+(``planning.fast_plan.plan_outline``, Rao 1993, Sec. 3.1.1) and one simulated gripper per
+station (``sim.GripperSim``) stand in for the nodes, so the feeder's flow, its accounting and
+its delivered rate can be tested and benchmarked without a ROS graph.  Recognition uses the
+exact identity of the part (the ROS cell runs the instrumented gripper's plan instead).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from orienter_nodes.cell.belt import Arrival, Belt, BeltLayout, handover
+from orienter_nodes.cell.feeder import Execution, Plan, StageFailure
+from orienter_nodes.cell.flow import Reason
+from orienter_nodes.cell.hull_sensing import HullSensor
+from orienter_nodes.errors import InputError
+from orienter_nodes.planning.fast_plan import plan_outline
+from orienter_nodes.sim import GripperConfig, GripperSim
+
+
+class SimulatedPorts:
+    """In-process stand-ins for the belt, sensor, planner and gripper stations."""
+
+    def __init__(self, belt: Belt, sensor: HullSensor, stations: int, *,
+                 gripper: GripperConfig = GripperConfig(), angular_tolerance: float = 0.03,
+                 length_tolerance: float = 2e-4, symmetry_tolerance: float = 0.01,
+                 seed: int = 0) -> None:
+        self.belt = belt
+        self.sensor = sensor
+        self.layout: BeltLayout = belt.layout
+        self.grippers = [GripperSim(gripper, centre=self.layout.centre(k))
+                         for k in range(stations)]
+        self.parts: dict[int, Arrival] = {}
+        self.angular_tolerance = angular_tolerance
+        self.length_tolerance = length_tolerance
+        self.symmetry_tolerance = symmetry_tolerance
+        self.rng = np.random.default_rng(seed)
+
+    def draw(self) -> Arrival:
+        arrival = self.belt.draw()
+        self.parts[arrival.part_id] = arrival
+        return arrival
+
+    def sense(self, arrival: Arrival) -> np.ndarray:
+        try:
+            return self.sensor.measure(arrival.outline, arrival.pose, self.rng)
+        except InputError as exc:
+            raise StageFailure(Reason.SENSING_FAILED, str(exc)) from None
+
+    def recognize(self, arrival: Arrival, station: int):
+        return arrival.name, self.grippers[station].part_pose()
+
+    def plan(self, outline: np.ndarray) -> Plan:
+        pts = np.asarray(outline, dtype=float)
+        try:
+            plan, _ = plan_outline(pts[:, 0], pts[:, 1], angle_tolerance=self.angular_tolerance,
+                                   symmetry_tol=self.symmetry_tolerance,
+                                   length_tol=self.length_tolerance)
+        except InputError as exc:
+            raise StageFailure(Reason.UNPLANNABLE, str(exc)) from None
+        return Plan(pts, tuple(plan.gripper_angles), tuple(plan.final_orientations),
+                    float(plan.period), float(plan.final_width))
+
+    def transfer(self, part_id: int, from_station: int, to_station: int, pose):
+        pose = handover(pose, from_station, to_station, self.layout)
+        placed = self.grippers[to_station].place_part(self.parts[part_id].outline, pose)
+        return (placed.x, placed.y, placed.psi)
+
+    def execute(self, station: int, gripper_angles) -> Execution:
+        gripper = self.grippers[station]
+        noise = self.angle_noise(len(gripper_angles))
+        done = gripper.execute_plan([a + e for a, e in zip(gripper_angles, noise)])
+        if not done.settled:
+            raise StageFailure(Reason.STATION_FAILURE, done.summary(
+                gripper.config.max_squeeze_time))
+        pose = done.final_pose
+        return Execution(tuple(done.widths), (pose.x, pose.y, pose.psi))
+
+    def angle_noise(self, count: int) -> np.ndarray:
+        """The gripper's angle error: uniform within its stated ``angular_accuracy``."""
+        accuracy = self.grippers[0].config.angular_accuracy
+        return self.rng.uniform(-accuracy, accuracy, count) if accuracy > 0 else np.zeros(count)
+
+
+def default_layout(stations: int, pitch: float = 0.2) -> BeltLayout:
+    """The sensing spot at the origin and ``stations`` stations every ``pitch`` m along x."""
+    return BeltLayout((0.0, 0.0), tuple((pitch * (k + 1), 0.0) for k in range(stations)))
