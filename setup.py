@@ -39,6 +39,9 @@ setup(
             'camera = orienter_nodes.nodes.camera_node:main',
             'recognizer = orienter_nodes.nodes.recognizer_node:main',
             'gripper = orienter_nodes.nodes.gripper_node:main',
+            'belt = orienter_nodes.nodes.belt_node:main',
+            'hull_sensor = orienter_nodes.nodes.hull_sensor_node:main',
+            'cell_controller = orienter_nodes.nodes.cell_controller_node:main',
         ],
     },
 )

@@ -52,6 +52,11 @@ class BeltLayout:
         return self.stations[station]
 
 
+def in_line(stations: int, pitch: float = 0.2) -> BeltLayout:
+    """The sensing spot at the origin and ``stations`` stations every ``pitch`` m along x."""
+    return BeltLayout((0.0, 0.0), tuple((pitch * (k + 1), 0.0) for k in range(stations)))
+
+
 def handover(pose, from_station: int, to_station: int, layout: BeltLayout):
     """The pose a part has at ``to_station`` when it left ``from_station`` in ``pose``.
 

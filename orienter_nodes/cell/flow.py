@@ -114,8 +114,9 @@ class PartFlow:
         """Terminal state ``rejected`` with its reason; TransitionError if already terminal."""
         if self.finished:
             raise TransitionError(f'part {self.part_id} is already {self.stage.value}')
+        reason = Reason(reason)
         self._close_stage()
-        self.stage, self.reason, self.message = Stage.REJECTED, Reason(reason), message
+        self.stage, self.reason, self.message = Stage.REJECTED, reason, message
         self.history.append(Stage.REJECTED)
 
     def _close_stage(self) -> None:

@@ -82,8 +82,3 @@ class SimulatedPorts:
         """The gripper's angle error: uniform within its stated ``angular_accuracy``."""
         accuracy = self.grippers[0].config.angular_accuracy
         return self.rng.uniform(-accuracy, accuracy, count) if accuracy > 0 else np.zeros(count)
-
-
-def default_layout(stations: int, pitch: float = 0.2) -> BeltLayout:
-    """The sensing spot at the origin and ``stations`` stations every ``pitch`` m along x."""
-    return BeltLayout((0.0, 0.0), tuple((pitch * (k + 1), 0.0) for k in range(stations)))

@@ -12,6 +12,7 @@ import functools
 import math
 import pathlib
 import sys
+import threading
 import traceback
 from typing import Any, Callable, Iterable
 
@@ -107,6 +108,19 @@ def fail(response, message: str):
     response.success = False
     response.message = message
     return response
+
+
+def wait_future(future, timeout: float, what: str, error: type = InputError, hint: str = ''):
+    """Block this (worker) thread until ``future`` is done and return its result; never spins.
+
+    Raises ``error`` ('<what> did not complete within <timeout> s<hint>') when it is not done in
+    time; the executor's other threads complete the future.
+    """
+    done = threading.Event()
+    future.add_done_callback(lambda _: done.set())
+    if not done.wait(timeout):
+        raise error(f'{what} did not complete within {timeout:g} s{hint}')
+    return future.result()
 
 
 def check_finite(value: float, name: str, low: float = -math.inf, high: float = math.inf) -> float:

@@ -85,3 +85,13 @@ ACTION_QOS = {'goal_service_qos_profile': SERVICE_QOS,
 """Keyword arguments of every ``ActionServer`` and ``ActionClient`` of the cell: an action's three
 services (send goal, get result, cancel) lose calls under load exactly as plain services do, so
 they get ``SERVICE_QOS`` too; its feedback and status topics keep rclpy's defaults."""
+
+BELT_EVENTS = reliable(100)
+"""``belt/arrivals`` and ``belt/handovers``: every event must reach the hull sensor and loggers
+(deep enough for a burst of arrivals while a subscriber is busy rendering)."""
+
+SENSED_HULLS = reliable(100)
+"""``hull_sensor/hulls``: one reading per arrival, each awaited by the controller."""
+
+PART_REPORTS = reliable(100)
+"""``cell/part_reports``: one report per part; no report may be dropped."""

@@ -43,7 +43,7 @@ from std_msgs.msg import Float64
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
-from orienter_nodes.nodes import qos, recognition_params
+from orienter_nodes.nodes import common, qos, recognition_params
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, spin_node
 from orienter_nodes.nodes.conversions import recognition_plan_from_msgs, recognition_plan_summary
 from orienter_nodes.planning.recognition import OnlineRecognizer
@@ -81,13 +81,8 @@ class GraspFailed(InputError):
 
 
 def wait_future(future, timeout: float, what: str):
-    """Block this (worker) thread until ``future`` is done; never spins the executor."""
-    done = threading.Event()
-    future.add_done_callback(lambda _: done.set())
-    if not done.wait(timeout):
-        raise GraspFailed(f'{what} did not complete within {timeout:g} s (parameter '
-                          'grasp_timeout)')
-    return future.result()
+    """``common.wait_future`` that fails the grasp when the gripper does not answer in time."""
+    return common.wait_future(future, timeout, what, GraspFailed, ' (parameter grasp_timeout)')
 
 
 class RecognizerNode(Node):
