@@ -29,13 +29,62 @@ nodes:
     module: orienter_nodes.nodes.recognizer_node
     params_file: config/recognizer.yaml
     ready_actions: [/recognize_part]
+  # The feeding cell (scenario cell; Rao 1993, Fig. 3.2): its own planner for sensed hulls,
+  # two gripper stations (the gripper node under /station_<k>), station 0's recognizer, the
+  # belt, the hull sensor and one controller per mode (POSE: /cell/feed, SHAPE+POSE:
+  # /shape_pose/cell/feed).
+  - name: cell_planner
+    module: orienter_nodes.nodes.planner_node
+    params_file: config/cell_planner.yaml
+    ros_args: ['-r', '__ns:=/cell']
+    ready_services: [/cell/plan_orientation]
+  - name: station_0
+    module: orienter_nodes.nodes.gripper_node
+    params_file: config/station.yaml
+    ros_args: ['-r', '__ns:=/station_0', '-p', 'centre_x:=0.2']   # belt.yaml's station_pitch
+    ready_services: [/station_0/gripper/place_part]
+    ready_actions: [/station_0/gripper/execute_plan]
+  - name: station_1
+    module: orienter_nodes.nodes.gripper_node
+    params_file: config/station.yaml
+    ros_args: ['-r', '__ns:=/station_1', '-p', 'centre_x:=0.4']
+    ready_services: [/station_1/gripper/place_part]
+    ready_actions: [/station_1/gripper/execute_plan]
+  - name: station_0_recognizer
+    module: orienter_nodes.nodes.recognizer_node
+    ros_args: ['-r', '__ns:=/station_0']
+    ready_actions: [/station_0/recognize_part]
+  - name: belt
+    module: orienter_nodes.nodes.belt_node
+    params_file: config/belt.yaml
+    ready_services: [/belt/next_part, /belt/transfer]
+  - name: hull_sensor
+    module: orienter_nodes.nodes.hull_sensor_node
+    params_file: config/hull_sensor.yaml
+    ready_topics: [/hull_sensor/hulls]
+  - name: cell_controller
+    module: orienter_nodes.nodes.cell_controller_node
+    params_file: config/cell_controller.yaml
+    ready_actions: [/cell/feed]
+  - name: cell_controller_shape_pose
+    module: orienter_nodes.nodes.cell_controller_node
+    params_file: config/cell_controller.yaml
+    ros_args: ['-r', '__ns:=/shape_pose']
+    ready_actions: [/shape_pose/cell/feed]
   - name: hex_world        # the swarm's world; module hosts are started by scenario swarm
     module: orienter_nodes.nodes.hex_world_node
     params_file: config/hex_world.yaml
     ready_services: [/hex/check_admissible]
     ready_actions: [/hex/reconfigure]
 
-scenarios: [orientation, gripper, registration, recognition, swarm]
+scenarios: [cell, orientation, gripper, registration, recognition, swarm]
+
+# Scenario cell: one FeedParts goal per mode; it passes when every part got one report and the
+# delivered rate reaches min_delivered_rate (bench/cell.py measures it over more parts).
+cell_feed:
+  modes:
+    - {name: pose, action: /cell/feed, parts: 20, min_delivered_rate: 0.95}
+    - {name: shape_pose, action: /shape_pose/cell/feed, parts: 10, min_delivered_rate: 0.9}
 
 # Scenario gripper: each default part is placed (centroid at the gripper centre) at a random
 # orientation and the gripper executes its /plan_orientation plan through /gripper/execute_plan.

@@ -47,7 +47,7 @@ PARAMS = (
     Param('planner_service', 'plan_orientation', 'PlanOrientation service.', read_only=True),
     Param('angular_tolerance', 0.03, 'Gripper-angle error (rad) each plan step must absorb.',
           0.0, 0.5),
-    Param('sensor_tolerance', 0.0005, 'Jaw-width tolerance (m) of recognition plans.',
+    Param('sensor_tolerance', 0.0001, 'Jaw-width tolerance (m) of recognition plans.',
           1e-7, 0.01),
     Param('recognition_planner', 'suboptimal', 'Recognition planner: suboptimal or optimal.'),
     Param('pose_tolerance', 0.001, 'Outline distance (m) of a verified final pose.', 1e-6, 0.1),

@@ -4,7 +4,7 @@ Subscribes ``belt/arrivals`` (``BeltEvent``), renders the part from above with p
 blur, extracts the extreme points of its convex hull from the image alone and publishes them on
 ``hull_sensor/hulls`` (``SensedHull``: a ``PartShape`` in the world frame, m), or
 ``success: false`` with the reason.  It never reports the part's orientation (Rao 1993,
-Sec. 3.2, sensor S).  The rendering and the extraction are the ROS-free
+Sec. 3.1, Fig. 3.2, sensor S).  The rendering and the extraction are the ROS-free
 ``orienter_nodes.cell.hull_sensing`` over ``orienter_nodes.vision.render``.
 """
 

@@ -14,6 +14,7 @@ from typing import Callable
 import numpy as np
 
 SCENARIOS = {
+    'cell': 'orienter_nodes.orchestrator.scenarios.cell',
     'orientation': 'orienter_nodes.orchestrator.scenarios.orientation',
     'gripper': 'orienter_nodes.orchestrator.scenarios.gripper',
     'registration': 'orienter_nodes.orchestrator.scenarios.registration',

@@ -1,0 +1,13 @@
+# Parameters of each gripper station of the cell (orienter_nodes.nodes.gripper_node started once
+# per station under its namespace, /station_<k>/gripper). The station's centre (centre_x) is
+# given on its command line in cell.yaml; everything else is the same for every station.
+/**/gripper:
+  ros__parameters:
+    real_time: false                # as fast as possible (true: watch at physical speed)
+    publish_rate: 20.0              # Hz (wall clock): jaw_width, joint_states, part_pose
+    time_step: 0.002
+    contact_friction: 0.0
+    modified_grasp_delta: 0.0017453292519943296   # rad, Rao 1993, App. A.1 (config/gripper.yaml)
+    sensor_noise: 0.0               # m, jaw-width reading noise
+    angular_accuracy: 0.017453292519943295
+    max_part_size: 0.08
