@@ -46,7 +46,7 @@ def _run(*args, timeout=120):
 def test_help_and_scenario_list():
     assert 'usage: orienter_cell' in _run('--help').stdout
     listed = _run('--list-scenarios').stdout
-    for name in ('orientation', 'gripper', 'registration', 'recognition', 'swarm'):
+    for name in ('cell', 'orientation', 'gripper', 'registration', 'recognition', 'swarm'):
         assert name in listed
 
 
@@ -56,7 +56,9 @@ def test_default_config_parses_and_names_every_default_part():
         'rectangle_2to1', 'triangle_345', 'l_shape', 'isosceles_trapezoid', 'regular_triangle',
         'square', 'regular_pentagon', 'regular_hexagon', 'random_12gon'}
     assert len(cfg.parts['random_12gon']) == 12
-    assert {n.name for n in cfg.nodes} >= {'planner', 'gripper', 'camera', 'hex_world'}
+    assert {n.name for n in cfg.nodes} >= {'planner', 'gripper', 'camera', 'hex_world', 'belt',
+                                           'hull_sensor', 'cell_controller', 'station_0'}
+    assert cfg.scenarios[0] == 'cell'
 
 
 def test_orientation_scenario_prints_a_checked_plan_per_part_and_stops_cleanly(tmp_path):
@@ -193,6 +195,9 @@ time.sleep(60)
     ('orienter_nodes.nodes.recognizer_node', ('max_grasps', 'recognition_max_outline_points')),
     ('orienter_nodes.nodes.hex_world_node', ('round_timeout',)),
     ('orienter_nodes.nodes.hex_module_node', ('first-id',)),
+    ('orienter_nodes.nodes.belt_node', ('arrival_rate', 'mix_weights')),
+    ('orienter_nodes.nodes.hull_sensor_node', ('pixel_noise',)),
+    ('orienter_nodes.nodes.cell_controller_node', ('mode', 'part_timeout')),
 ])
 def test_every_node_executable_has_help_and_refuses_unknown_arguments(module, listed):
     helped = subprocess.run([sys.executable, '-m', module, '--help'], capture_output=True,
