@@ -49,7 +49,8 @@ class FakePorts:
 
     def plan(self, outline):
         self.plans += 1
-        return Plan(np.asarray(outline), (0.0, 1.0, 2.0), (FINAL,), math.pi / 2, 0.02 * math.sqrt(2))
+        return Plan(np.asarray(outline), (0.0, 1.0, 2.0), (FINAL,), math.pi / 2,
+                    0.02 * math.sqrt(2))
 
     def transfer(self, part_id, from_station, to_station, pose):
         self.fault('transfer', part_id, to_station)

@@ -2,7 +2,8 @@
 
 Random parts arrive on a belt; a sensor reads the extreme points of each part's convex hull from
 an overhead image; a feeder of pipelined grippers squeezes the part by a plan made on-line for
-the measured hull; the orientation the sensor saw is deliberately not used (Rao 1993, Sec. 3.1, Fig. 3.2).
+the measured hull; the orientation the sensor saw is deliberately not used (Rao 1993,
+Sec. 3.1, Fig. 3.2).
 With a known catalogue the instrumented gripper tells which part it holds instead (Rao 1993,
 Ch. 2).  This package holds the models and the per-part state machine; the ROS nodes
 ``belt``, ``hull_sensor`` and ``cell_controller`` are thin glue over it.

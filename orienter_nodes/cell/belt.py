@@ -5,8 +5,8 @@ simulated time), each drawn from the mix with its weight, at a uniformly random 
 with its centroid at a uniformly random offset (up to ``position_spread`` metres in x and y)
 from the sensing spot.  The belt then carries the part to each station in turn: a hand-over
 moves the part by the station's offset and keeps its orientation and its offset from the station
-centre, so what the previous station left is what the next one gets (Rao 1993, Sec. 3.1, Fig. 3.2: the
-grippers of the pipeline see the part as the belt delivers it).
+centre, so what the previous station left is what the next one gets (Rao 1993, Sec. 3.1,
+Fig. 3.2: the grippers of the pipeline see the part as the belt delivers it).
 """
 
 from __future__ import annotations

@@ -3,8 +3,8 @@
 ``Feeder.run`` draws parts from the belt and drives each through ``flow.PartFlow``:
 
 * POSE mode (unknown parts): the hull sensor measures the outline; the plan is made on-line for
-  it (Rao 1993, Sec. 3.1, Fig. 3.2) and cached per shape (``shape_key``: the hull's cyclic edge lengths and
-  turning angles, quantised), then the stations execute it.
+  it (Rao 1993, Sec. 3.1, Fig. 3.2) and cached per shape (``shape_key``: the hull's cyclic edge
+  lengths and turning angles, quantised), then the stations execute it.
 * SHAPE+POSE mode (a known catalogue): the part goes to station 0, whose instrumented gripper
   recognizes it from jaw widths (Rao 1993, Ch. 2); the plan is the catalogue part's, cached by
   name, and runs on the remaining stations.

@@ -1,9 +1,9 @@
 """The cell's hull sensor: an overhead image of a part, and its convex hull's extreme points.
 
 Rao 1993, Sec. 3.1, Fig. 3.2: the sensor S reads the extreme points of the convex hull of each
-part on the belt; the feeder then plans for that hull.  Here the image comes from the synthetic
-camera of ``orienter_nodes.vision.render`` (exact area coverage, blur, Gaussian pixel noise) and the
-hull is read back from the pixels alone:
+part on the belt; the feeder then plans for that hull.  Here the image comes from the
+synthetic camera of ``orienter_nodes.vision.render`` (exact area coverage, blur, Gaussian pixel
+noise) and the hull is read back from the pixels alone:
 
 1. the part mask: pixels above the grey level halfway between background and part, kept only
    where at least 5 of the 3 x 3 neighbourhood agree (an isolated noise pixel is not the part);

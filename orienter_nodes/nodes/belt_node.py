@@ -11,7 +11,6 @@ ROS-free ``orienter_nodes.cell.belt`` (Rao 1993, Fig. 3.2, belt B); station k's 
 
 from __future__ import annotations
 
-import sys
 import threading
 
 from orienter_interfaces.msg import BeltEvent
@@ -24,7 +23,7 @@ from orienter_nodes.cell.belt import Belt, handover, in_line, SENSING_SPOT
 from orienter_nodes.cell.catalogue import load_parts, select
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import (declare_parameters, fail, guarded, Param, spin_node,
+from orienter_nodes.nodes.common import (declare_parameters, fail, guarded, main_of, Param,
                                          wait_future)
 from orienter_nodes.nodes.conversions import belt_event_msg, part_msg, pose2d, pose_tuple
 
@@ -118,12 +117,8 @@ class BeltNode(Node):
 
 def main(args=None) -> int:
     """Entry point of the ``belt`` executable."""
-    try:
-        return spin_node(BeltNode, args, lambda: MultiThreadedExecutor(num_threads=4),
-                         doc=__doc__, params=PARAMS)
-    except InputError as exc:
-        print(f'belt: cannot start: {exc}', file=sys.stderr)
-        return 2
+    return main_of('belt', BeltNode, args, lambda: MultiThreadedExecutor(num_threads=4),
+                   doc=__doc__, params=PARAMS)
 
 
 if __name__ == '__main__':

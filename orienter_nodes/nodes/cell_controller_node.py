@@ -11,7 +11,6 @@ time; a goal is cancelable (the parts in the cell finish or are rejected as canc
 
 from __future__ import annotations
 
-import sys
 import threading
 
 from orienter_interfaces.action import FeedParts
@@ -27,7 +26,7 @@ from orienter_nodes.cell.totals import feed_totals, progress_line
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.cell_ports import RosPorts
-from orienter_nodes.nodes.common import declare_parameters, Param, spin_node
+from orienter_nodes.nodes.common import declare_parameters, main_of, Param
 from orienter_nodes.nodes.conversions import feed_result, part_report_msg
 
 PARAMS = (
@@ -145,12 +144,8 @@ class CellControllerNode(Node):
 
 def main(args=None) -> int:
     """Entry point of the ``cell_controller`` executable."""
-    try:
-        return spin_node(CellControllerNode, args, lambda: MultiThreadedExecutor(num_threads=6),
-                         doc=__doc__, params=PARAMS)
-    except InputError as exc:
-        print(f'cell_controller: cannot start: {exc}', file=sys.stderr)
-        return 2
+    return main_of('cell_controller', CellControllerNode, args,
+                   lambda: MultiThreadedExecutor(num_threads=6), doc=__doc__, params=PARAMS)
 
 
 if __name__ == '__main__':

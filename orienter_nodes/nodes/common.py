@@ -225,3 +225,14 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+def main_of(name: str, node_factory: Callable[[], Node], args=None, executor_factory=None, *,
+            doc: str | None = None, params: Iterable[Param] = ()) -> int:
+    """``spin_node`` for an executable whose node refuses bad parameters with ``InputError``:
+    the reason goes to stderr as '<name>: cannot start: ...' and the exit code is 2."""
+    try:
+        return spin_node(node_factory, args, executor_factory, doc=doc, params=params)
+    except InputError as exc:
+        print(f'{name}: cannot start: {exc}', file=sys.stderr)
+        return 2

@@ -10,7 +10,6 @@ Sec. 3.1, Fig. 3.2, sensor S).  The rendering and the extraction are the ROS-fre
 
 from __future__ import annotations
 
-import sys
 
 import numpy as np
 from orienter_interfaces.msg import BeltEvent, SensedHull
@@ -19,7 +18,7 @@ from rclpy.node import Node
 from orienter_nodes.cell.hull_sensing import HullSensor
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import declare_parameters, Param, spin_node
+from orienter_nodes.nodes.common import declare_parameters, main_of, Param
 from orienter_nodes.nodes.conversions import arrival_from_msg, part_msg
 from orienter_nodes.vision.render import CameraModel, RenderSettings
 
@@ -83,11 +82,7 @@ class HullSensorNode(Node):
 
 def main(args=None) -> int:
     """Entry point of the ``hull_sensor`` executable."""
-    try:
-        return spin_node(HullSensorNode, args, doc=__doc__, params=PARAMS)
-    except InputError as exc:
-        print(f'hull_sensor: cannot start: {exc}', file=sys.stderr)
-        return 2
+    return main_of('hull_sensor', HullSensorNode, args, None, doc=__doc__, params=PARAMS)
 
 
 if __name__ == '__main__':
