@@ -1,7 +1,10 @@
 # The cell that `orienter_cell` (make demo) runs.
 #
 # nodes:     the node processes to start, each with its ROS parameter file
-#            (node_name: ros__parameters: ...) and what must be visible before the cell is ready.
+#            (node_name: ros__parameters: ...) and what must be visible before the cell is ready;
+#            optionally restart: {limit, delay, backoff, max_delay}: a node that dies is started
+#            again up to limit times (-1: always), after delay s growing by backoff up to
+#            max_delay s (launch's respawn); without it a node that dies stops the cell.
 # scenarios: what to run, in order (orienter_cell --list-scenarios).
 # parts:     the default part set, outlines in metres in the part frame: an explicit polygon,
 #            a regular polygon, or a seeded random convex polygon.
@@ -38,39 +41,47 @@ nodes:
     params_file: config/cell_planner.yaml
     ros_args: ['-r', '__ns:=/cell']
     ready_services: [/cell/plan_orientation]
+    restart: &cell_restart {limit: 3, delay: 0.5, backoff: 2.0, max_delay: 5.0}
   - name: station_0
     module: orienter_nodes.nodes.gripper_node
     params_file: config/station.yaml
     ros_args: ['-r', '__ns:=/station_0', '-p', 'centre_x:=0.2']   # belt.yaml's station_pitch
     ready_services: [/station_0/gripper/place_part]
     ready_actions: [/station_0/gripper/execute_plan]
+    restart: *cell_restart
   - name: station_1
     module: orienter_nodes.nodes.gripper_node
     params_file: config/station.yaml
     ros_args: ['-r', '__ns:=/station_1', '-p', 'centre_x:=0.4']
     ready_services: [/station_1/gripper/place_part]
     ready_actions: [/station_1/gripper/execute_plan]
+    restart: *cell_restart
   - name: station_0_recognizer
     module: orienter_nodes.nodes.recognizer_node
     ros_args: ['-r', '__ns:=/station_0']
     ready_actions: [/station_0/recognize_part]
+    restart: *cell_restart
   - name: belt
     module: orienter_nodes.nodes.belt_node
     params_file: config/belt.yaml
     ready_services: [/belt/next_part, /belt/transfer]
+    restart: *cell_restart
   - name: hull_sensor
     module: orienter_nodes.nodes.hull_sensor_node
     params_file: config/hull_sensor.yaml
     ready_topics: [/hull_sensor/hulls]
+    restart: *cell_restart
   - name: cell_controller
     module: orienter_nodes.nodes.cell_controller_node
     params_file: config/cell_controller.yaml
     ready_actions: [/cell/feed]
+    restart: *cell_restart
   - name: cell_controller_shape_pose
     module: orienter_nodes.nodes.cell_controller_node
     params_file: config/cell_controller.yaml
     ros_args: ['-r', '__ns:=/shape_pose']
     ready_actions: [/shape_pose/cell/feed]
+    restart: *cell_restart
   - name: hex_world        # the swarm's world; module hosts are started by scenario swarm
     module: orienter_nodes.nodes.hex_world_node
     params_file: config/hex_world.yaml

@@ -11,7 +11,7 @@ import yaml
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.cell.catalogue import parts_map
-from orienter_nodes.orchestrator.supervisor import NodeSpec
+from orienter_nodes.orchestrator.supervisor import NodeSpec, RestartPolicy
 
 
 @dataclass
@@ -46,9 +46,12 @@ def load(path: str | pathlib.Path) -> CellConfig:
                 ros_args=tuple(str(a) for a in entry.get('ros_args', ())),
                 ready_services=tuple(entry.get('ready_services', ())),
                 ready_topics=tuple(entry.get('ready_topics', ())),
-                ready_actions=tuple(entry.get('ready_actions', ()))))
+                ready_actions=tuple(entry.get('ready_actions', ())),
+                restart=RestartPolicy(**(entry.get('restart') or {}))))
         except (KeyError, TypeError) as exc:
             raise InputError(f'{path}: node entry {entry!r} is missing {exc}') from None
+        except ValueError as exc:
+            raise InputError(f"{path}: node {entry.get('name')!r}: {exc}") from None
     parts = parts_map(data.get('parts') or {})
     known = {'cell', 'nodes', 'scenarios', 'parts'}
     return CellConfig(

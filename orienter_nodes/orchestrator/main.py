@@ -139,6 +139,8 @@ def main(argv=None) -> int:
         node.destroy_node()
         rclpy.try_shutdown()
         exit_codes = cell.shutdown()
+    for line in cell.restart_report():
+        print(f'restarted: {line}')
     bad = {n: c for n, c in exit_codes.items() if c not in (0, None, -signal.SIGINT)}
     print(f'\nstopped {len(exit_codes)} node process(es)'
           + (f'; unclean exits: {bad}' if bad else ' cleanly'))

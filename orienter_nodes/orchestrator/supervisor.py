@@ -1,4 +1,14 @@
-"""Start the cell's nodes as processes on one domain, wait for them, notice any that dies."""
+"""Start the cell's nodes as processes on one domain, wait for them, notice any that dies.
+
+A node that dies is an error of the cell (``ChildDied``) unless its ``RestartPolicy`` allows a
+restart, as ``respawn`` does in ROS 2 launch: a process that exits while the cell is not
+shutting down is started again with the same command line, after a delay, at most ``limit``
+times over the cell's life (-1: no limit).  Unlike launch's fixed ``respawn_delay`` the delay
+backs off: ``delay`` before the first restart, times ``backoff`` before each further one, capped
+at ``max_delay``, so a node that dies at once on every start does not spin.  Every restart is
+recorded (``Cell.restarts``) for the orchestrator's report; the dead process's log is kept as
+``<name>.died<k>.log``.
+"""
 
 from __future__ import annotations
 
@@ -13,6 +23,47 @@ from orienter_nodes.orchestrator.process import ManagedProcess
 
 
 @dataclass(frozen=True)
+class RestartPolicy:
+    """How often and how soon a node that died is started again (``respawn`` of launch)."""
+
+    limit: int = 0              # restarts allowed; 0 = none (a death is an error), -1 = any
+    delay: float = 0.5          # s before the first restart
+    backoff: float = 2.0        # factor of the delay before each further restart
+    max_delay: float = 10.0     # s, longest delay
+
+    def __post_init__(self):
+        if not (isinstance(self.limit, int) and self.limit >= -1):
+            raise ValueError(f'restart limit must be a whole number >= -1; got {self.limit!r}')
+        if not (0.0 <= self.delay <= self.max_delay and self.backoff >= 1.0):
+            raise ValueError('restart delays need 0 <= delay <= max_delay and backoff >= 1; got '
+                             f'{self.delay!r}, {self.max_delay!r}, {self.backoff!r}')
+
+    def allows(self, attempt: int) -> bool:
+        """May the node be restarted an ``attempt``-th time (1-based)?"""
+        return self.limit < 0 or attempt <= self.limit
+
+    def delay_before(self, attempt: int) -> float:
+        """Seconds to wait before the ``attempt``-th restart."""
+        return min(self.max_delay, self.delay * self.backoff ** (attempt - 1))
+
+
+@dataclass(frozen=True)
+class Restart:
+    """One restart: which node, how its process ended, which attempt, after how long."""
+
+    name: str
+    exit_code: int | None
+    attempt: int
+    delay: float
+    pid: int = 0                # the new process
+
+    def describe(self, policy: RestartPolicy) -> str:
+        limit = 'no limit' if policy.limit < 0 else f'{self.attempt}/{policy.limit}'
+        return (f'{self.name} exited with code {self.exit_code}; restarted after '
+                f'{self.delay:.1f} s as pid {self.pid} ({limit})')
+
+
+@dataclass(frozen=True)
 class NodeSpec:
     """How to start one process of the cell (from the ``nodes:`` list of cell.yaml)."""
 
@@ -24,6 +75,7 @@ class NodeSpec:
     ready_services: tuple[str, ...] = ()
     ready_topics: tuple[str, ...] = ()
     ready_actions: tuple[str, ...] = ()
+    restart: RestartPolicy = RestartPolicy()
 
     def argv(self, root: pathlib.Path) -> list[str]:
         argv = [sys.executable, '-m', self.module, *self.args, '--ros-args']
@@ -53,8 +105,12 @@ class Cell:
     log_dir: pathlib.Path
     processes: dict[str, ManagedProcess] = field(default_factory=dict)
     died: list[ChildDied] = field(default_factory=list)
+    specs: dict[str, NodeSpec] = field(default_factory=dict)
+    restarts: list[Restart] = field(default_factory=list)
 
     def __post_init__(self) -> None:
+        self._lock = threading.Lock()
+        self._due: dict[str, tuple[float, int, int | None]] = {}   # restarts waiting their delay
         self._stop_watch = threading.Event()
         self._watchdog = threading.Thread(target=self._watch, name='watchdog', daemon=True)
         self._watchdog.start()
@@ -72,16 +128,53 @@ class Cell:
             raise ValueError(f"a process named '{spec.name}' is already running")
         proc = ManagedProcess(spec.name, spec.argv(self.root), self.env, self.log_dir,
                               cwd=str(self.root))
-        self.processes[spec.name] = proc
+        with self._lock:
+            self.processes[spec.name] = proc
+            self.specs[spec.name] = spec
         return proc
 
     def _watch(self) -> None:
         while not self._stop_watch.wait(0.2):
-            for name, proc in list(self.processes.items()):
-                code = proc.returncode()
-                if code is not None and not proc.expected_exit and \
-                        not any(d.name == name for d in self.died):
-                    self.died.append(ChildDied(name, code, proc.last_lines()))
+            with self._lock:
+                self._notice_exits()
+                self._run_due_restarts()
+
+    def _notice_exits(self) -> None:
+        """A child that exited unexpectedly: schedule its restart, or record it as died."""
+        for name, proc in self.processes.items():
+            code = proc.returncode()
+            if code is None or proc.expected_exit or name in self._due or \
+                    any(d.name == name for d in self.died):
+                continue
+            spec = self.specs[name]
+            attempt = 1 + sum(r.name == name for r in self.restarts)
+            if spec.restart.allows(attempt):
+                self._due[name] = (time.monotonic() + spec.restart.delay_before(attempt),
+                                   attempt, code)
+            else:
+                self.died.append(ChildDied(name, code, proc.last_lines()))
+
+    def _run_due_restarts(self) -> None:
+        now = time.monotonic()
+        for name, (due, attempt, code) in list(self._due.items()):
+            if now < due or self._stop_watch.is_set():
+                continue
+            del self._due[name]
+            old, spec = self.processes[name], self.specs[name]
+            old.last_lines()                                  # its log is complete
+            kept = self.log_dir / f'{name}.died{attempt}.log'
+            if old.log_path.exists():
+                os.replace(old.log_path, kept)
+            proc = ManagedProcess(name, spec.argv(self.root), self.env, self.log_dir,
+                                  cwd=str(self.root))
+            self.processes[name] = proc
+            self.restarts.append(Restart(name, code, attempt,
+                                         spec.restart.delay_before(attempt), proc.pid))
+
+    def restart_report(self) -> list[str]:
+        """One line per restart so far, in order."""
+        with self._lock:
+            return [r.describe(self.specs[r.name].restart) for r in self.restarts]
 
     def check(self) -> None:
         """Raise ``ChildDied`` for the first child that died unexpectedly."""
@@ -89,16 +182,20 @@ class Cell:
             raise self.died[0]
 
     def stop(self, name: str) -> int | None:
-        return self.processes.pop(name).stop()
+        with self._lock:
+            proc = self.processes.pop(name)
+        return proc.stop()
 
     def shutdown(self) -> dict[str, int | None]:
         """Stop every child (SIGINT first); return their exit codes."""
         self._stop_watch.set()
-        for proc in self.processes.values():
-            proc.expected_exit = True
-        codes = {name: proc.stop() for name, proc in reversed(list(self.processes.items()))}
-        self.processes.clear()
-        return codes
+        with self._lock:
+            self._due.clear()
+            procs = list(self.processes.items())
+            self.processes.clear()
+            for _, proc in procs:
+                proc.expected_exit = True
+        return {name: proc.stop() for name, proc in reversed(procs)}
 
     def __enter__(self) -> 'Cell':
         return self
