@@ -10,7 +10,7 @@
 #            a regular polygon, or a seeded random convex polygon.
 cell:
   seed: 2026
-  ready_timeout: 30.0    # s to wait for every node's interfaces
+  ready_timeout: 60.0    # s to wait for every node's interfaces (13 processes on 2 cores)
   output_dir: out        # logs/ and plots
 
 nodes:

@@ -83,7 +83,8 @@ def test_a_perfect_cell_delivers_every_part_and_plans_each_type_once(mode):
     assert r.identity_source == ('hull_sensor' if mode == POSE else 'recognizer')
     stations = [0, 1, 2] if mode == POSE else [1, 2]
     assert sorted(set(r.plan_stations)) == stations and len(r.plan_stations) == 3
-    assert [s for s, _, _ in r.station_times] == stations
+    assert [s for s, _, _ in r.station_times] == ([] if mode == POSE else [0]) + stations
+    assert all(0 <= t0 <= t1 for _, t0, t1 in r.station_times)
     assert set(r.stage_times) == {'sense' if mode == POSE else 'recognize', 'plan', 'execute',
                                   'verify'}
 

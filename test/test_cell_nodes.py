@@ -93,3 +93,21 @@ def test_every_arrival_gets_exactly_one_report_and_nearly_all_are_delivered(
 def test_goals_the_controller_cannot_run_are_rejected(ros_node, cell, goal):
     accepted, result, _ = feed(ros_node, '/cell/feed', **goal)
     assert not accepted and result is None
+
+
+@pytest.mark.parametrize('request_fields,reason', [
+    ({'part_id': 99_999, 'to_station': 0}, 'no part 99999'),
+    ({'part_id': 0, 'to_station': 7}, 'no station 7'),
+    ({'part_id': 0, 'to_station': -1}, 'no station -1'),
+    ({'part_id': 0, 'to_station': 0, 'from_station': 5}, 'no station 5'),
+])
+def test_the_belt_refuses_transfers_it_cannot_make_with_the_reason(ros_node, cell,
+                                                                  request_fields, reason):
+    from orienter_interfaces.srv import NextPart, TransferPart
+    from orienter_nodes.orchestrator.ros_client import call_service, service_client
+    drawn = call_service(ros_node, service_client(ros_node, NextPart, '/belt/next_part'),
+                         NextPart.Request())
+    assert drawn.success and len(drawn.arrival.part.outline.points) >= 3
+    answer = call_service(ros_node, service_client(ros_node, TransferPart, '/belt/transfer'),
+                          TransferPart.Request(**request_fields))
+    assert not answer.success and reason in answer.message

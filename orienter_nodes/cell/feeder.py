@@ -259,7 +259,9 @@ class Feeder:
         else:
             self._enter(flow, Stage.RECOGNIZE, cancel)
             self._move(arrival, 0, rec)
+            start = self.clock()
             rec.identity, rec.pose = self.ports.recognize(arrival, 0)
+            rec.station_times.append((0, start - self.t0, self.clock() - self.t0))
             rec.source = 'recognizer'
             rec.outline = s.catalogue[rec.identity]
             key = ('part', rec.identity)

@@ -6,7 +6,7 @@ mode's controller (``/cell/feed``: POSE, unknown parts whose hull is sensed;
 live progress line from the feedback, and prints the parts fed, delivered and rejected (with
 the reasons), the throughput and the stage latencies (p50, p99).  It passes when every part fed
 got exactly one report and the delivered rate reaches the mode's ``min_delivered_rate``.  The
-stations' visits go to ``out/cell_timeline_<mode>.png``.
+stations' visits go to ``out/cell_timeline.png``, a Gantt chart with one panel per mode.
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ def summary_lines(name: str, result, reports: dict) -> list[str]:
 
 def run(ctx: ScenarioContext) -> ScenarioResult:
     modes = (ctx.config.sections.get('cell_feed') or {}).get('modes') or DEFAULT_MODES
-    lines, ok, summary = [], True, []
+    lines, ok, summary, runs = [], True, [], {}
     for mode in modes:
         result, reports = feed(ctx, mode)
         if result is None:
@@ -74,14 +74,12 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         rate = result.delivered / result.fed if result.fed else 0.0
         ok &= result.success and once and rate >= float(mode['min_delivered_rate'])
         summary.append(f"{mode['name']} {result.delivered}/{result.fed} delivered")
-        if ctx.plots and reports:
-            from orienter_nodes.viz.cell_plots import plot_timeline
-            visits = [(r.part_id, s, t0, t1, r.outcome) for got in reports.values()
-                      for r in got[:1] for s, t0, t1 in zip(r.station_ids, r.station_starts,
-                                                           r.station_ends)]
-            path = plot_timeline(visits, ctx.out_dir / f"cell_timeline_{mode['name']}.png",
-                                 f"{mode['name']} mode")
-            lines.append(f'    timeline: {path}')
+        runs[f"{mode['name']} mode"] = [
+            (r.part_id, s, t0, t1, r.outcome) for got in reports.values() for r in got[:1]
+            for s, t0, t1 in zip(r.station_ids, r.station_starts, r.station_ends)]
+    if ctx.plots and runs:
+        from orienter_nodes.viz.cell_plots import plot_timeline
+        lines.append(f"  timeline: {plot_timeline(runs, ctx.out_dir / 'cell_timeline.png')}")
     return ScenarioResult('cell', ok, lines, ', '.join(summary) + ('' if ok else
                                                                    ' (below the required rate '
                                                                    'or not one report each)'))

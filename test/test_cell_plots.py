@@ -1,0 +1,12 @@
+"""The cell's Gantt chart is written for any runs, empty ones included."""
+
+from orienter_nodes.viz.cell_plots import plot_timeline
+
+
+def test_the_timeline_is_a_png_with_one_panel_per_run(tmp_path):
+    runs = {'pose mode': [(0, 0, 0.0, 0.5, 'delivered'), (0, 1, 0.5, 0.9, 'delivered'),
+                          (1, 0, 0.5, 1.1, 'rejected')],
+            'shape_pose mode': []}
+    path = plot_timeline(runs, tmp_path / 'sub' / 'timeline.png')
+    assert path.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    assert plot_timeline({}, tmp_path / 'empty.png').stat().st_size > 0
