@@ -25,7 +25,8 @@ GRIPPER = GripperConfig(modified_grasp_delta=0.0017453292519943296,
 def test_the_simulated_cell_delivers_nearly_every_part(mode, stations, parts):
     belt = Belt(PARTS, arrival_rate=2.0, position_spread=0.003, layout=in_line(stations),
                 seed=21)
-    ports = SimulatedPorts(belt, HullSensor(), stations, gripper=GRIPPER, seed=4)
+    ports = SimulatedPorts(belt, HullSensor(), stations, gripper=GRIPPER, catalogue=PARTS,
+                           seed=4)
     feeder = Feeder(ports, FeedSettings(mode=mode, stations=stations, catalogue=PARTS))
     reports = feeder.run(parts)
     assert [r.part_id for r in reports] == list(range(parts))

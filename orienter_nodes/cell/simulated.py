@@ -3,8 +3,10 @@
 The belt (``belt.Belt``), the hull sensor (``hull_sensing.HullSensor``), the orienting planner
 (``planning.fast_plan.plan_outline``, Rao 1993, Sec. 3.1.1) and one simulated gripper per
 station (``sim.GripperSim``) stand in for the nodes, so the feeder's flow, its accounting and
-its delivered rate can be tested and benchmarked without a ROS graph.  Recognition uses the
-exact identity of the part (the ROS cell runs the instrumented gripper's plan instead).
+its delivered rate can be tested and benchmarked without a ROS graph.  Recognition walks a
+recognition tree of the catalogue on station 0's simulated gripper, one squeeze per grasp, as
+the recognizer node does (Rao 1993, Sec. 2.2.4).  ``sim_time`` adds up each station's simulated
+seconds, for throughput in simulated time.
 """
 
 from __future__ import annotations
@@ -16,7 +18,9 @@ from orienter_nodes.cell.feeder import Execution, Plan, StageFailure
 from orienter_nodes.cell.flow import Reason
 from orienter_nodes.cell.hull_sensing import HullSensor
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import wrap_float
 from orienter_nodes.planning.fast_plan import plan_outline
+from orienter_nodes.planning.recognition import OnlineRecognizer, plan_recognition
 from orienter_nodes.sim import GripperConfig, GripperSim
 
 
@@ -26,6 +30,7 @@ class SimulatedPorts:
     def __init__(self, belt: Belt, sensor: HullSensor, stations: int, *,
                  gripper: GripperConfig = GripperConfig(), angular_tolerance: float = 0.03,
                  length_tolerance: float = 2e-4, symmetry_tolerance: float = 0.01,
+                 catalogue: dict | None = None, sensor_tolerance: float = 1e-4,
                  seed: int = 0) -> None:
         self.belt = belt
         self.sensor = sensor
@@ -37,6 +42,10 @@ class SimulatedPorts:
         self.length_tolerance = length_tolerance
         self.symmetry_tolerance = symmetry_tolerance
         self.rng = np.random.default_rng(seed)
+        self.sim_time = [0.0] * stations
+        self.recognition = plan_recognition(catalogue, tolerance=sensor_tolerance) \
+            if catalogue else None
+        self.gripper_angle = 0.0
 
     def draw(self) -> Arrival:
         arrival = self.belt.draw()
@@ -50,7 +59,21 @@ class SimulatedPorts:
             raise StageFailure(Reason.SENSING_FAILED, str(exc)) from None
 
     def recognize(self, arrival: Arrival, station: int):
-        return arrival.name, self.grippers[station].part_pose()
+        if self.recognition is None:
+            raise StageFailure(Reason.UNRECOGNIZED, 'no catalogue to recognize parts from')
+        run = OnlineRecognizer(self.recognition.tree)
+        while not run.finished:
+            self.gripper_angle = wrap_float(self.gripper_angle + run.next_rotation)
+            done = self.execute(station, [self.gripper_angle], noisy=False)
+            try:
+                run.observe(done.widths[0])
+            except InputError as exc:
+                raise StageFailure(Reason.UNRECOGNIZED, str(exc)) from None
+        ident = run.result()
+        if not ident.identified:
+            raise StageFailure(Reason.INDISTINGUISHABLE,
+                               'indistinguishable: ' + ', '.join(ident.parts))
+        return ident.part, done.final_pose
 
     def plan(self, outline: np.ndarray) -> Plan:
         pts = np.asarray(outline, dtype=float)
@@ -68,10 +91,11 @@ class SimulatedPorts:
         placed = self.grippers[to_station].place_part(self.parts[part_id].outline, pose)
         return (placed.x, placed.y, placed.psi)
 
-    def execute(self, station: int, gripper_angles) -> Execution:
+    def execute(self, station: int, gripper_angles, noisy: bool = True) -> Execution:
         gripper = self.grippers[station]
-        noise = self.angle_noise(len(gripper_angles))
+        noise = self.angle_noise(len(gripper_angles)) if noisy else np.zeros(len(gripper_angles))
         done = gripper.execute_plan([a + e for a, e in zip(gripper_angles, noise)])
+        self.sim_time[station] += done.sim_time
         if not done.settled:
             raise StageFailure(Reason.STATION_FAILURE, done.summary(
                 gripper.config.max_squeeze_time))
