@@ -42,12 +42,12 @@ DELTA = math.radians(0.1)           # the cell's modified grasp (config/station.
 def run_cell(parts, n_parts: int, mode: str, stations: int, *, pixel_noise=3.0,
              angle_error=math.radians(1.0), width_noise=0.0, seed=0):
     """(totals, simulated seconds of the busiest station) of one run."""
-    gripper = GripperConfig(modified_grasp_delta=DELTA, angular_accuracy=angle_error,
-                            sensor_noise=width_noise, seed=seed)
+    gripper = GripperConfig(modified_grasp_delta=DELTA, sensor_noise=width_noise, seed=seed)
     sensor = HullSensor(settings=RenderSettings(noise_sigma=pixel_noise, blur_sigma=0.7))
     belt = Belt(parts, arrival_rate=1.0, position_spread=0.003, layout=in_line(stations),
                 seed=seed)
     ports = SimulatedPorts(belt, sensor, stations, gripper=gripper, seed=seed,
+                           angle_error=angle_error,
                            catalogue=parts if mode == SHAPE_POSE else None)
     feeder = Feeder(ports, FeedSettings(mode=mode, stations=stations, catalogue=parts))
     start = time.perf_counter()

@@ -161,6 +161,21 @@ def test_recognition_failures_are_rejected_with_their_reason(stage, reason):
     assert totals.reasons == {reason.value: 3} and totals.parts_per_minute == 3.0
 
 
+def test_a_name_outside_the_catalogue_or_an_empty_plan_is_rejected_with_the_reason():
+    class Confused(FakePorts):
+        def recognize(self, arrival, station):
+            return ('gear' if arrival.part_id == 1 else 'square'), (0.0, 0.0, 0.0)
+    reports = run(Confused(), parts=3, mode=SHAPE_POSE)
+    assert reports[1].reason == 'unrecognized' and 'gear' in reports[1].message
+    assert reports[0].outcome == reports[2].outcome == 'delivered'
+
+    class Lazy(FakePorts):
+        def plan(self, outline):
+            return Plan(np.asarray(outline), (), (), math.pi, 0.0)
+    reports = run(Lazy(), parts=2)
+    assert {r.reason for r in reports.values()} == {'unplannable'}
+
+
 def test_parts_are_pipelined_over_the_stations():
     """While one part is at station 1, the next is squeezed at station 0 (waits, no timing)."""
     second_at_station_0 = threading.Event()

@@ -263,11 +263,16 @@ class Feeder:
             rec.identity, rec.pose = self.ports.recognize(arrival, 0)
             rec.station_times.append((0, start - self.t0, self.clock() - self.t0))
             rec.source = 'recognizer'
+            if rec.identity not in s.catalogue:
+                raise StageFailure(Reason.UNRECOGNIZED, f"recognized '{rec.identity}', which is "
+                                   'not in the catalogue')
             rec.outline = s.catalogue[rec.identity]
             key = ('part', rec.identity)
             stations = list(range(1, s.stations)) or [0]
         self._enter(flow, Stage.PLAN, cancel)
         rec.plan = plan = self.cache.get(key, lambda: self.ports.plan(rec.outline))
+        if not plan.gripper_angles:
+            raise StageFailure(Reason.UNPLANNABLE, 'the planner answered an empty plan')
         self._enter(flow, Stage.EXECUTE, cancel)
         widths: list[float] = []
         for station, chunk in split_plan(plan.gripper_angles, stations):

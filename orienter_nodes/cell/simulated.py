@@ -31,7 +31,7 @@ class SimulatedPorts:
                  gripper: GripperConfig = GripperConfig(), angular_tolerance: float = 0.03,
                  length_tolerance: float = 2e-4, symmetry_tolerance: float = 0.01,
                  catalogue: dict | None = None, sensor_tolerance: float = 1e-4,
-                 seed: int = 0) -> None:
+                 angle_error: float | None = None, seed: int = 0) -> None:
         self.belt = belt
         self.sensor = sensor
         self.layout: BeltLayout = belt.layout
@@ -43,6 +43,7 @@ class SimulatedPorts:
         self.symmetry_tolerance = symmetry_tolerance
         self.rng = np.random.default_rng(seed)
         self.sim_time = [0.0] * stations
+        self.angle_error = gripper.angular_accuracy if angle_error is None else angle_error
         self.recognition = plan_recognition(catalogue, tolerance=sensor_tolerance) \
             if catalogue else None
         self.gripper_angle = 0.0
@@ -103,6 +104,6 @@ class SimulatedPorts:
         return Execution(tuple(done.widths), (pose.x, pose.y, pose.psi))
 
     def angle_noise(self, count: int) -> np.ndarray:
-        """The gripper's angle error: uniform within its stated ``angular_accuracy``."""
-        accuracy = self.grippers[0].config.angular_accuracy
-        return self.rng.uniform(-accuracy, accuracy, count) if accuracy > 0 else np.zeros(count)
+        """The gripper's angle error: uniform within +-``angle_error`` (default: its stated
+        ``angular_accuracy``)."""
+        return self.rng.uniform(-self.angle_error, self.angle_error, count)
