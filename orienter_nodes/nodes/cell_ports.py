@@ -34,15 +34,19 @@ class RosPorts:
 
     def __init__(self, node, params: dict, catalogue: dict, group) -> None:
         self.node, self.p, self.catalogue = node, params, catalogue
-        srv = functools.partial(node.create_client, qos_profile=qos.SERVICE_QOS,
-                                callback_group=group)
-        act = functools.partial(ActionClient, node, callback_group=group, **qos.ACTION_QOS)
-        self.next_part = srv(NextPart, params['next_part_service'])
-        self.transfer_client = srv(TransferPart, params['transfer_service'])
-        self.planner = srv(PlanOrientation, params['planner_service'])
-        self.grippers = [act(ExecutePlan, f'{ns}/gripper/execute_plan')
+        def client(srv_type, name: str):
+            return node.create_client(srv_type, name, qos_profile=qos.SERVICE_QOS,
+                                      callback_group=group)
+
+        def action(action_type, name: str):
+            return ActionClient(node, action_type, name, callback_group=group, **qos.ACTION_QOS)
+
+        self.next_part = client(NextPart, params['next_part_service'])
+        self.transfer_client = client(TransferPart, params['transfer_service'])
+        self.planner = client(PlanOrientation, params['planner_service'])
+        self.grippers = [action(ExecutePlan, f'{ns}/gripper/execute_plan')
                          for ns in params['stations']]
-        self.recognizer = act(RecognizePart, f"{params['stations'][0]}/recognize_part")
+        self.recognizer = action(RecognizePart, f"{params['stations'][0]}/recognize_part")
         self.hulls: OrderedDict[int, SensedHull] = OrderedDict()
         self.hulls_changed = threading.Condition()
         node.create_subscription(SensedHull, params['hulls_topic'], self._on_hull,
