@@ -12,7 +12,8 @@ the cell's own, not DDS's; the ROS cell adds the message round trips that ``make
   (the busiest station's simulated seconds bound the pipeline's cycle) and of wall time, with
   the stage latencies (p50, p99, wall clock) and the stage that limits the throughput.
 
-Writes the tables to bench/results/cell.md.
+Writes the tables to bench/results/cell.md and the simulated-time throughput against stations
+to out/cell_throughput.png (``--plot``).
 """
 
 from __future__ import annotations
@@ -74,6 +75,8 @@ def main(argv=None) -> int:
                     help='jaw-width sensor noise, m')
     ap.add_argument('--stations', type=int, nargs='+', default=[1, 2, 3, 4, 5, 6])
     ap.add_argument('--out', type=pathlib.Path, default=ROOT / 'bench' / 'results')
+    ap.add_argument('--plot', type=pathlib.Path, default=ROOT / 'out' / 'cell_throughput.png',
+                    help="the throughput plot ('' for none)")
     args = ap.parse_args(argv)
     parts = load_parts(ROOT / 'config' / 'cell.yaml')
     sections = []
@@ -93,7 +96,7 @@ def main(argv=None) -> int:
                     'at their defaults: 3 grey levels, 1 deg, 0 m)\n\n'
                     + table(['noise', 'value', 'parts', 'delivered', 'rejected'], rows))
 
-    rows = []
+    rows, curves = [], {}
     for mode in (POSE, SHAPE_POSE):
         for k in args.stations:
             totals, busiest = run_cell(parts, args.parts, mode, k)
@@ -103,6 +106,7 @@ def main(argv=None) -> int:
                             for s in totals.stage_p50)
             rows.append([mode, k, f'{100 * totals.delivered_rate:.1f} %', f'{sim_rate:.1f}',
                          f'{totals.parts_per_minute:.1f}', lat, slowest])
+            curves.setdefault(f'{mode} (simulated time)', []).append((k, sim_rate))
             print(rows[-1], flush=True)
     sections.append('## Throughput against stations (parts per minute of simulated and of wall '
                     'time; stage latency p50/p99 in ms of wall time)\n\n'
@@ -114,6 +118,9 @@ def main(argv=None) -> int:
     print(text)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / 'cell.md').write_text(text)
+    if str(args.plot):
+        from orienter_nodes.viz.cell_plots import plot_throughput
+        print(f'plot: {plot_throughput(curves, args.plot)}')
     return 0
 
 

@@ -1,6 +1,6 @@
 """The cell's Gantt chart is written for any runs, empty ones included."""
 
-from orienter_nodes.viz.cell_plots import plot_timeline
+from orienter_nodes.viz.cell_plots import plot_throughput, plot_timeline
 
 
 def test_the_timeline_is_a_png_with_one_panel_per_run(tmp_path):
@@ -10,3 +10,8 @@ def test_the_timeline_is_a_png_with_one_panel_per_run(tmp_path):
     path = plot_timeline(runs, tmp_path / 'sub' / 'timeline.png')
     assert path.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
     assert plot_timeline({}, tmp_path / 'empty.png').stat().st_size > 0
+
+
+def test_the_throughput_plot_takes_any_series(tmp_path):
+    path = plot_throughput({'pose': [(1, 4.2), (2, 5.9)], 'empty': []}, tmp_path / 't.png')
+    assert path.read_bytes()[:4] == b'\x89PNG'

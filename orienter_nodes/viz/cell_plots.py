@@ -1,4 +1,4 @@
-"""Gantt chart of feeding runs: each part's visits to the stations over time.
+"""Plots of feeding runs: the Gantt chart of the stations, and throughput against stations.
 
 One panel per run (mode), one row per station; each visit is a bar from its start to its end
 (s since the run started), labelled with the part id and coloured by the part's outcome, so the
@@ -35,6 +35,27 @@ def plot_timeline(runs: dict, path) -> Path:
         ax.invert_yaxis()
         ax.set_title(f'{title} (green: delivered, red: rejected)', fontsize=9)
     axes[-1].set_xlabel('time since the run started (s, wall clock)')
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def plot_throughput(series: dict, path) -> Path:
+    """Write a PNG of parts per minute against stations: {label: [(stations, rate), ...]}."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig = Figure(figsize=(6, 4))
+    ax = fig.subplots()
+    for label, points in series.items():
+        if points:
+            xs, ys = zip(*points)
+            ax.plot(xs, ys, 'o-', label=label)
+    ax.set_xlabel('stations')
+    ax.set_ylabel('delivered parts per minute')
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    if any(series.values()):
+        ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     return path
