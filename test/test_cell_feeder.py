@@ -233,3 +233,33 @@ def test_settings_refuse_what_cannot_run():
             FeedSettings(**bad)
     with pytest.raises(InputError, match='number of parts or a duration'):
         Feeder(FakePorts(), FeedSettings()).run()
+
+
+def test_a_duration_feeds_the_parts_that_arrive_within_it():
+    """On a clock that moves one second per part drawn, 5 s feed exactly 5 parts."""
+    now = [0.0]
+
+    class Ticking(FakePorts):
+        def draw(self):
+            now[0] += 1.0
+            return super().draw()
+    ports = Ticking()
+    reports = Feeder(ports, FeedSettings(stations=2, part_timeout=1e9),
+                     clock=lambda: now[0]).run(duration=4.5)
+    assert [r.part_id for r in reports] == [0, 1, 2, 3, 4]
+    assert all(r.outcome == 'delivered' for r in reports)
+
+
+def test_a_cancel_stops_the_feed_and_every_part_fed_still_gets_one_report():
+    canceled = threading.Event()
+    seen = []
+
+    def on_report(report):
+        seen.append(report)
+        if len(seen) == 2:
+            canceled.set()
+    reports = Feeder(FakePorts(), FeedSettings(stations=2)).run(
+        100, on_report=on_report, cancel=canceled.is_set)
+    assert 2 <= len(reports) < 100 and len(seen) == len(reports)
+    assert [r.part_id for r in reports] == list(range(len(reports)))
+    assert {r.reason for r in reports} <= {'', 'canceled'}
