@@ -20,6 +20,7 @@ cell_controller:
     shape_quantum: 0.0005       # m, sensed edge lengths of one cached shape
     part_timeout: 120.0
     station_timeout: 60.0
+    refeeds: 1                  # a part its station failed is fed into it again, whole plan
     call_timeout: 15.0           # s; a station killed mid-plan costs its part this long
     server_timeout: 5.0
     sense_timeout: 10.0
@@ -41,5 +42,6 @@ cell_controller:
     width_tolerance: 0.001
     part_timeout: 120.0
     station_timeout: 60.0
+    refeeds: 1
     call_timeout: 15.0
     server_timeout: 5.0

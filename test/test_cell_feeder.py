@@ -100,6 +100,23 @@ def test_a_station_that_dies_rejects_its_parts_and_the_run_goes_on():
     assert all(reports[i].outcome == 'delivered' for i in range(6, 12))
 
 
+def test_a_part_its_station_fails_once_is_fed_again_and_gets_the_whole_plan_there():
+    failed = []
+
+    def fault(stage, part_id, station):
+        if stage == 'execute' and station == 1 and part_id == 2 and not failed:
+            failed.append(part_id)
+            raise StageFailure(Reason.TIMEOUT, 'the plan at station 1 did not complete')
+    reports = run(FakePorts(fault), parts=5)
+    assert all(r.outcome == 'delivered' for r in reports.values())
+    again = reports[2]
+    assert 're-fed at station 1' in again.message
+    assert again.plan_stations == [0, 1, 1, 1]   # station 0's chunk, then the whole plan
+    assert again.gripper_angles == [0.0, 0.0, 1.0, 2.0]
+    reports = run(FakePorts(fault), parts=3, refeeds=0)   # fault no longer fires: failed is set
+    assert all(r.outcome == 'delivered' for r in reports.values())
+
+
 def test_a_port_that_raises_anything_costs_only_that_part():
     def fault(stage, part_id, station):
         if part_id == 2 and stage == 'transfer':

@@ -14,7 +14,9 @@ string identity
 string identity_source
 # The outline the plan was made for: measured (world frame at sensing) or the catalogue's.
 PartShape outline
-# The plan: gripper angles (rad, world frame) in execution order, and the station of each.
+# The squeezes executed: gripper angles (rad, world frame) in execution order, and the station
+# of each. Normally the plan split over the stations; after a re-feed, the failed station's
+# chunk is followed by the whole plan at that station.
 float64[] gripper_angles
 int32[] plan_stations
 # Ground-truth pose when the part left the last station (m, rad, world frame).

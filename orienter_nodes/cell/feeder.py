@@ -12,9 +12,12 @@
 A plan of N squeezes is split into consecutive chunks over the stations (``split_plan``); each
 station holds one part at a time, and a part takes the next station before it leaves the
 current one, so while one part is squeezed at station k the next is at station k - 1: one part
-per station cycle, whatever the plan length.  Verification compares the final outline with the
-plan's prediction (``verification.check_final_pose``, on the belt's ground-truth pose, which
-the report says) and the last measured jaw width with the plan's final width.
+per station cycle, whatever the plan length.  A part whose station fails (dies, or does not
+answer in time) is fed into that station again once it is back and gets the whole plan there
+(``refeeds`` times at most); then it is rejected with the reason.  Verification compares the
+final outline with the plan's prediction (``verification.check_final_pose``, on the belt's
+ground-truth pose, which the report says) and the last measured jaw width with the plan's
+final width.
 
 The ROS-free ``CellPorts`` does the work of each stage; the node implements it with ROS calls,
 the tests with fakes that fail on purpose.  Whatever a port raises, the part ends in exactly one
@@ -41,6 +44,8 @@ POSE = 'pose'
 SHAPE_POSE = 'shape_pose'
 MODES = (POSE, SHAPE_POSE)
 OUTPUT = 'output'
+REFEED_REASONS = frozenset({Reason.STATION_FAILURE, Reason.TIMEOUT})
+"""Failures of a station that a re-feed into the restarted station may cure."""
 
 
 class StageFailure(Exception):
@@ -94,12 +99,15 @@ class FeedSettings:
     station_timeout: float = 60.0          # s a part may wait for a free station
     shape_quantum: float = 0.0005          # m, edge lengths of one cached shape
     max_in_flight: int = 0                 # parts in the cell at once; 0 = stations + 1
+    refeeds: int = 1                       # times a part a station failed is fed again
 
     def __post_init__(self):
         if self.mode not in MODES:
             raise InputError(f"unknown mode '{self.mode}'; use one of {', '.join(MODES)}")
         if not (isinstance(self.stations, int) and 1 <= self.stations <= 64):
             raise InputError(f'the cell needs 1..64 stations; got {self.stations!r}')
+        if not (isinstance(self.refeeds, int) and 0 <= self.refeeds <= 10):
+            raise InputError(f'refeeds must be a whole number 0..10; got {self.refeeds!r}')
         if self.mode == SHAPE_POSE and not self.catalogue:
             raise InputError('SHAPE+POSE mode needs a catalogue of known parts')
         for name in ('pose_tolerance', 'width_tolerance', 'part_timeout', 'station_timeout',
@@ -124,8 +132,8 @@ class PartReport:
     identity: str                    # recognized name, or '' for a sensed (unknown) part
     identity_source: str             # 'hull_sensor' or 'recognizer'
     outline: np.ndarray | None       # the outline planned for (measured or catalogue)
-    gripper_angles: list[float]
-    plan_stations: list[int]         # the station of each gripper angle
+    gripper_angles: list[float]      # the squeezes executed (rad, world), in order
+    plan_stations: list[int]         # the station of each
     final_pose: tuple | None
     verified: bool
     verification: str
@@ -277,19 +285,40 @@ class Feeder:
         widths: list[float] = []
         for station, chunk in split_plan(plan.gripper_angles, stations):
             self._move(arrival, station, rec)
-            rec.plan_stations += [station] * len(chunk)
-            start = self.clock()
-            done = self.ports.execute(station, chunk)
-            rec.station_times.append((station, start - self.t0, self.clock() - self.t0))
-            widths += list(done.widths)
-            rec.pose = done.final_pose
+            try:
+                widths += self._squeeze(station, chunk, rec)
+            except StageFailure as exc:
+                if exc.reason not in REFEED_REASONS or rec.refeeds >= s.refeeds:
+                    raise
+                widths = self._refeed(arrival, station, plan, rec, exc)
+                break
             if flow.elapsed > s.part_timeout:
                 raise StageFailure(Reason.TIMEOUT, f'still executing after {flow.elapsed:.1f} s '
                                    f'(part_timeout {s.part_timeout:g} s)')
         self._enter(flow, Stage.VERIFY, cancel)
         self._verify(arrival, plan, widths, rec)
         self._move(arrival, OUTPUT, rec)
-        flow.deliver(rec.verification)
+        flow.deliver('; '.join([rec.verification] + rec.notes))
+
+    def _squeeze(self, station: int, angles, rec: '_Record') -> list[float]:
+        """One station executes ``angles`` on the part it holds; the widths it read."""
+        start = self.clock()
+        done = self.ports.execute(station, list(angles))
+        rec.station_times.append((station, start - self.t0, self.clock() - self.t0))
+        rec.executed += [float(a) for a in angles]
+        rec.plan_stations += [station] * len(angles)
+        rec.pose = done.final_pose
+        return list(done.widths)
+
+    def _refeed(self, arrival: Arrival, station: int, plan: Plan, rec: '_Record',
+                failure: StageFailure) -> list[float]:
+        """The station failed the part: the belt puts it into the (restarted) station again
+        and the whole plan runs there.  A squeeze plan orients the part from any orientation
+        (Goldberg 1993), so where the failed station left it does not matter."""
+        rec.refeeds += 1
+        rec.notes.append(f're-fed at station {station} after: {failure}')
+        rec.pose = self.ports.transfer(arrival.part_id, station, station, rec.pose)
+        return self._squeeze(station, plan.gripper_angles, rec)
 
     def _enter(self, flow: PartFlow, stage: Stage, cancel) -> None:
         if cancel():
@@ -334,7 +363,7 @@ class Feeder:
         return PartReport(
             part_id=arrival.part_id, arrival_time=arrival.time, true_name=arrival.name,
             identity=rec.identity, identity_source=rec.source, outline=rec.outline,
-            gripper_angles=list(rec.plan.gripper_angles) if rec.plan else [],
+            gripper_angles=rec.executed,
             plan_stations=rec.plan_stations, final_pose=rec.pose, verified=rec.verified,
             verification=rec.verification,
             stage_times={st.value: flow.stage_times[st] for st in TIMED_STAGES
@@ -354,7 +383,10 @@ class _Record:
     source: str = ''
     outline: np.ndarray | None = None
     plan: Plan | None = None
+    executed: list[float] = field(default_factory=list)
     plan_stations: list[int] = field(default_factory=list)
     station_times: list[tuple[int, float, float]] = field(default_factory=list)
     verified: bool = False
     verification: str = ''
+    refeeds: int = 0
+    notes: list[str] = field(default_factory=list)

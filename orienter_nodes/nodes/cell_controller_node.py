@@ -54,6 +54,8 @@ PARAMS = (
     Param('shape_quantum', 0.0005, 'Edge lengths (m) of one cached POSE-mode shape.', 1e-6, 0.1),
     Param('part_timeout', 120.0, 'Seconds from arrival to verification.', 0.1, 3600.0),
     Param('station_timeout', 60.0, 'Seconds a part may wait for a free station.', 0.1, 3600.0),
+    Param('refeeds', 1, 'Times a part its station failed is fed into it again (whole plan).',
+          0, 10),
     Param('call_timeout', 30.0, 'Seconds one service call or action goal may take.', 0.1, 600.0),
     Param('server_timeout', 5.0, 'Seconds to wait for a server to appear.', 0.1, 600.0),
     Param('sense_timeout', 10.0, 'Seconds to wait for a part\'s hull reading.', 0.1, 600.0),
@@ -75,7 +77,7 @@ class CellControllerNode(Node):
             mode=p['mode'], stations=len(p['stations']), catalogue=catalogue,
             pose_tolerance=p['pose_tolerance'], width_tolerance=p['width_tolerance'],
             part_timeout=p['part_timeout'], station_timeout=p['station_timeout'],
-            shape_quantum=p['shape_quantum'])
+            shape_quantum=p['shape_quantum'], refeeds=p['refeeds'])
         group = ReentrantCallbackGroup()
         self.feeder = Feeder(RosPorts(self, p, catalogue, group), self.settings)
         self.busy = threading.Lock()
