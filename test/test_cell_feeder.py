@@ -13,7 +13,8 @@ import pytest
 
 from orienter_nodes.cell.belt import Arrival
 from orienter_nodes.cell.feeder import (Execution, Feeder, FeedSettings, Plan, POSE, SHAPE_POSE,
-                                        shape_key, split_plan, StageFailure)
+                                        StageFailure)
+from orienter_nodes.cell.plans import shape_key, split_plan
 from orienter_nodes.cell.flow import Reason
 from orienter_nodes.cell.totals import feed_totals
 from orienter_nodes.errors import InputError

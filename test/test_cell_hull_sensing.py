@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from orienter_nodes.cell.catalogue import load_parts
-from orienter_nodes.cell.feeder import shape_key
+from orienter_nodes.cell.plans import shape_key
 from orienter_nodes.cell.hull_sensing import HullSensor
 from orienter_nodes.cell.verification import boundary_distance
 from orienter_nodes.errors import InputError

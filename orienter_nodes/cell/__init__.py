@@ -13,5 +13,8 @@ Ch. 2).  This package holds the models and the per-part state machine; the ROS n
 * ``hull_sensing``: render from above with pixel noise, extract the hull's extreme points;
 * ``flow``: one part's stages as an explicit state machine, with stage times and one outcome;
 * ``verification``: is the final outline where the plan says it is;
-* ``feeder``: the controller's driver: parts through sense/recognize, plan, stations, verify.
+* ``plans``: plans cached per part type, and split over the stations;
+* ``feeder``: the controller's driver: parts through sense/recognize, plan, stations, verify;
+* ``totals``: what a run adds up to (counts, reasons, rate, stage latencies);
+* ``simulated``: the whole cell in one process on the simulator, for tests and benchmarks.
 """

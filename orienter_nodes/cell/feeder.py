@@ -37,6 +37,7 @@ import numpy as np
 
 from orienter_nodes.cell.belt import Arrival, SENSING_SPOT
 from orienter_nodes.cell.flow import PartFlow, Reason, Stage, TIMED_STAGES
+from orienter_nodes.cell.plans import PlanCache, shape_key, split_plan
 from orienter_nodes.cell.verification import check_final_pose
 from orienter_nodes.errors import InputError
 
@@ -142,55 +143,6 @@ class PartReport:
     outcome: str                     # 'delivered' or 'rejected'
     reason: str
     message: str
-
-
-def split_plan(gripper_angles, stations: list[int]) -> list[tuple[int, list[float]]]:
-    """Consecutive chunks of the plan over the stations, as even as possible, none empty."""
-    angles = [float(a) for a in gripper_angles]
-    if not angles:
-        return []
-    k = min(len(stations), len(angles))
-    base, extra = divmod(len(angles), k)
-    chunks, start = [], 0
-    for i in range(k):
-        size = base + (i < extra)
-        chunks.append((stations[i], angles[start:start + size]))
-        start += size
-    return chunks
-
-
-def shape_key(outline: np.ndarray, quantum: float) -> tuple:
-    """A key equal for two hulls whose edge lengths agree to ``quantum`` (m) and turning angles
-    to ``quantum`` / the mean edge length, whatever their position and orientation."""
-    pts = np.asarray(outline, dtype=float)
-    edges = np.roll(pts, -1, axis=0) - pts
-    lengths = np.hypot(edges[:, 0], edges[:, 1])
-    heading = np.arctan2(edges[:, 1], edges[:, 0])
-    turns = np.mod(np.roll(heading, -1) - heading, 2 * math.pi)
-    scale = quantum / max(float(lengths.mean()), quantum)
-    seq = [(int(round(length / quantum)), int(round(turn / scale)))
-           for length, turn in zip(lengths, turns)]
-    return min(tuple(seq[i:] + seq[:i]) for i in range(len(seq)))
-
-
-class PlanCache:
-    """Plans per part type (name or shape key), thread-safe."""
-
-    def __init__(self) -> None:
-        self._plans: dict = {}
-        self._lock = threading.Lock()
-        self.hits = self.misses = 0
-
-    def get(self, key, make: Callable[[], Plan]) -> Plan:
-        with self._lock:
-            plan = self._plans.get(key)
-            self.hits += plan is not None
-            self.misses += plan is None
-        if plan is None:
-            plan = make()
-            with self._lock:
-                self._plans.setdefault(key, plan)
-        return plan
 
 
 class Feeder:
