@@ -23,30 +23,29 @@ from orienter_nodes.cell.belt import Belt, handover, in_line, SENSING_SPOT
 from orienter_nodes.cell.catalogue import load_parts, select
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import (declare_parameters, fail, guarded, main_of, Param,
+from orienter_nodes.nodes.common import (declare_parameters, fail, guarded, Param,
                                          wait_future)
-from orienter_nodes.nodes.conversions import belt_event_msg, part_msg, pose2d, pose_tuple
+from orienter_nodes.nodes.conversions import belt_event_msg, part_msg, pose2d_msg, pose_tuple
+from orienter_nodes.nodes.executable import main_of
 
 MAX_PARTS_TRACKED = 10_000
 """Parts whose outline the belt keeps for hand-overs (the oldest are forgotten first)."""
 
 PARAMS = (
-    Param('parts_file', 'config/cell.yaml', 'YAML file whose parts: map holds the outlines.',
-          read_only=True),
+    Param('parts_file', 'config/cell.yaml', 'YAML file whose parts: map holds the outlines.'),
     Param('mix', ['rectangle_2to1', 'triangle_345', 'l_shape', 'isosceles_trapezoid'],
-          'Names of the parts the belt brings.', read_only=True),
+          'Names of the parts the belt brings.'),
     Param('mix_weights', [1.0], 'Relative frequency of each part of the mix (one value: all '
-          'equal).', read_only=True),
+          'equal).'),
     Param('arrival_rate', 1.0, 'Mean arrivals per second of simulated time (Poisson).',
-          1e-6, 1e6, read_only=True),
+          1e-6, 1e6),
     Param('position_spread', 0.003, 'Largest offset (m) of a part from the sensing spot, in x '
-          'and in y.', 0.0, 0.05, read_only=True),
+          'and in y.', 0.0, 0.05),
     Param('stations', ['/station_0', '/station_1'], 'Namespace of each station (its gripper '
-          'serves <namespace>/gripper/place_part).', read_only=True),
-    Param('station_pitch', 0.2, 'Distance (m) between the stations along x.', 0.0, 10.0,
-          read_only=True),
+          'serves <namespace>/gripper/place_part).'),
+    Param('station_pitch', 0.2, 'Distance (m) between the stations along x.', 0.0, 10.0),
     Param('place_timeout', 10.0, 'Seconds to wait for a station to take a part.', 0.1, 600.0),
-    Param('seed', 0, 'Seed of the arrivals (part, pose, time).', 0, 2**31 - 1, read_only=True),
+    Param('seed', 0, 'Seed of the arrivals (part, pose, time).', 0, 2**31 - 1),
 )
 
 
@@ -104,13 +103,13 @@ class BeltNode(Node):
         if not client.wait_for_service(timeout_sec=timeout):
             raise InputError(f"station {to}'s {client.srv_name} is not available")
         placed = wait_future(client.call_async(PlacePart.Request(
-            part=part_msg(arrival.name, arrival.outline), pose=pose2d(pose))), timeout,
+            part=part_msg(arrival.name, arrival.outline), pose=pose2d_msg(pose))), timeout,
             f'station {to} taking part {arrival.part_id}')
         if not placed.success:
             raise InputError(f'station {to} refused part {arrival.part_id}: {placed.message}')
         self.handovers.publish(belt_event_msg(BeltEvent.HANDOVER, arrival, to, pose,
                                               self.get_clock().now().to_msg()))
-        response.success, response.pose = True, pose2d(pose)
+        response.success, response.pose = True, pose2d_msg(pose)
         response.message = f'part {arrival.part_id} at station {to}'
         return response
 

@@ -26,24 +26,22 @@ from orienter_nodes.cell.totals import feed_totals, progress_line
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.cell_ports import RosPorts
-from orienter_nodes.nodes.common import declare_parameters, main_of, Param
+from orienter_nodes.nodes.common import declare_parameters, Param
 from orienter_nodes.nodes.conversions import feed_result, part_report_msg
+from orienter_nodes.nodes.executable import main_of
 
 PARAMS = (
     Param('mode', POSE, f"Which cell: {' or '.join(MODES)} (unknown parts: sense the hull; a "
-          'known catalogue: recognize with the instrumented gripper).', read_only=True),
+          'known catalogue: recognize with the instrumented gripper).'),
     Param('stations', ['/station_0', '/station_1'], 'Namespace of each gripper station, in '
-          'belt order.', read_only=True),
-    Param('parts_file', 'config/cell.yaml', 'YAML file whose parts: map holds the catalogue.',
-          read_only=True),
+          'belt order.'),
+    Param('parts_file', 'config/cell.yaml', 'YAML file whose parts: map holds the catalogue.'),
     Param('catalogue', ['rectangle_2to1', 'triangle_345', 'l_shape', 'isosceles_trapezoid'],
-          'Known parts (SHAPE+POSE mode), names in parts_file.', read_only=True),
-    Param('next_part_service', 'belt/next_part', 'NextPart service of the belt.', read_only=True),
-    Param('transfer_service', 'belt/transfer', 'TransferPart service of the belt.',
-          read_only=True),
-    Param('hulls_topic', 'hull_sensor/hulls', 'SensedHull topic of the hull sensor.',
-          read_only=True),
-    Param('planner_service', 'plan_orientation', 'PlanOrientation service.', read_only=True),
+          'Known parts (SHAPE+POSE mode), names in parts_file.'),
+    Param('next_part_service', 'belt/next_part', 'NextPart service of the belt.'),
+    Param('transfer_service', 'belt/transfer', 'TransferPart service of the belt.'),
+    Param('hulls_topic', 'hull_sensor/hulls', 'SensedHull topic of the hull sensor.'),
+    Param('planner_service', 'plan_orientation', 'PlanOrientation service.'),
     Param('angular_tolerance', 0.03, 'Gripper-angle error (rad) each plan step must absorb.',
           0.0, 0.5),
     Param('sensor_tolerance', 0.0001, 'Jaw-width tolerance (m) of recognition plans.',
@@ -60,7 +58,7 @@ PARAMS = (
     Param('server_timeout', 5.0, 'Seconds to wait for a server to appear.', 0.1, 600.0),
     Param('sense_timeout', 10.0, 'Seconds to wait for a part\'s hull reading.', 0.1, 600.0),
     Param('max_outline_points', 1000, 'Most points of an outline from the belt or sensor.',
-          3, 100_000, read_only=True),
+          3, 100_000),
     Param('max_parts', 10_000, 'Most parts one goal may ask for.', 1, 10_000_000),
     Param('max_duration', 3600.0, 'Longest duration (s) one goal may ask for.', 1.0, 86400.0),
 )

@@ -23,7 +23,7 @@ from orienter_nodes.cell.flow import Reason
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import wait_future
 from orienter_nodes.nodes.conversions import (arrival_from_msg, part_msg, polygon_to_array,
-                                              pose2d, pose_tuple)
+                                              pose2d_msg, pose_tuple)
 
 MAX_PENDING_HULLS = 1000
 """Hull readings kept for parts the controller has not asked about yet (oldest dropped)."""
@@ -120,7 +120,7 @@ class RosPorts:
     def transfer(self, part_id: int, from_station: int, to_station: int, pose):
         answer = self._call(self.transfer_client, TransferPart.Request(
             part_id=part_id, from_station=from_station, to_station=to_station,
-            pose=pose2d(pose)), f'carrying part {part_id} to station {to_station}',
+            pose=pose2d_msg(pose)), f'carrying part {part_id} to station {to_station}',
             Reason.BELT_FAILURE)
         if not answer.success:
             raise StageFailure(Reason.STATION_FAILURE, answer.message)

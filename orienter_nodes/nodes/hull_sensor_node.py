@@ -18,28 +18,27 @@ from rclpy.node import Node
 from orienter_nodes.cell.hull_sensing import HullSensor
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import declare_parameters, main_of, Param
+from orienter_nodes.nodes.common import declare_parameters, Param
 from orienter_nodes.nodes.conversions import arrival_from_msg, part_msg
+from orienter_nodes.nodes.executable import main_of
 from orienter_nodes.vision.render import CameraModel, RenderSettings
 
 PARAMS = (
-    Param('width', 640, 'Image width, pixels.', 8, 4096, read_only=True),
-    Param('height', 480, 'Image height, pixels.', 8, 4096, read_only=True),
-    Param('field_of_view', 0.1, 'Width of the imaged strip, m.', 1e-4, 100.0, read_only=True),
-    Param('centre_x', 0.0, 'World x of the image centre (the sensing spot), m.', read_only=True),
-    Param('centre_y', 0.0, 'World y of the image centre, m.', read_only=True),
-    Param('pixel_noise', 3.0, 'Gaussian pixel noise, grey levels (sigma).', 0.0, 100.0,
-          read_only=True),
-    Param('blur', 0.7, 'Gaussian blur, pixels (sigma).', 0.0, 20.0, read_only=True),
-    Param('supersampling', 4, 'Sample lines per pixel row.', 1, 16, read_only=True),
+    Param('width', 640, 'Image width, pixels.', 8, 4096),
+    Param('height', 480, 'Image height, pixels.', 8, 4096),
+    Param('field_of_view', 0.1, 'Width of the imaged strip, m.', 1e-4, 100.0),
+    Param('centre_x', 0.0, 'World x of the image centre (the sensing spot), m.'),
+    Param('centre_y', 0.0, 'World y of the image centre, m.'),
+    Param('pixel_noise', 3.0, 'Gaussian pixel noise, grey levels (sigma).', 0.0, 100.0),
+    Param('blur', 0.7, 'Gaussian blur, pixels (sigma).', 0.0, 20.0),
+    Param('supersampling', 4, 'Sample lines per pixel row.', 1, 16),
     Param('simplify_tolerance', 0.6, 'Hull vertices this close (pixels) to their neighbours\' '
-          'chord are dropped.', 0.0, 20.0, read_only=True),
+          'chord are dropped.', 0.0, 20.0),
     Param('corner_length', 6.0, 'Hull edges shorter than this (pixels) are a rounded corner.',
-          0.0, 100.0, read_only=True),
-    Param('max_vertices', 64, 'Most vertices of a measured hull.', 3, 1024, read_only=True),
-    Param('max_outline_points', 1000, 'Most outline points of an arriving part.', 3, 100_000,
-          read_only=True),
-    Param('seed', 0, 'Seed of the pixel noise.', 0, 2**31 - 1, read_only=True),
+          0.0, 100.0),
+    Param('max_vertices', 64, 'Most vertices of a measured hull.', 3, 1024),
+    Param('max_outline_points', 1000, 'Most outline points of an arriving part.', 3, 100_000),
+    Param('seed', 0, 'Seed of the pixel noise.', 0, 2**31 - 1),
 )
 
 
