@@ -19,6 +19,8 @@ from rclpy.node import Node
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap_float
 from orienter_nodes.geometry.hull import exceeds_size
+from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL
+from orienter_nodes.nodes.diagnostics import health_of, interface_name, record_goal
 from orienter_nodes.nodes.parameters import (  # noqa: F401 - the glue every node imports here
     declare_parameters, LiveParameters, Param, unknown_parameters)
 
@@ -48,26 +50,42 @@ def guarded(fill_failure: Callable[[Any, str], Any]):
 
     ``InputError`` (a request the core cannot act on) becomes ``success: false`` with its
     message; any other exception is logged with its traceback and reported as an internal error,
-    and the node keeps serving.
+    and the node keeps serving.  Every outcome is counted in the node's ``/diagnostics``
+    (``diagnostics.Health``): served, refused with its reason, or an internal error.
     """
     def wrap(callback):
         @functools.wraps(callback)
         def inner(self, request, response):
+            node = getattr(self, 'node', self)          # a ServiceHandler or the node itself
+            health, name = health_of(node), interface_name(node, inner)
             try:
-                return callback(self, request, response)
+                answer = callback(self, request, response)
             except InputError as exc:
                 self.get_logger().warning(f'refused request: {exc}')
+                health.record(name, False, str(exc))
                 return fill_failure(response, str(exc))
             except Exception as exc:  # noqa: B902 - a node must never die on one request
                 self.get_logger().error(
                     f'internal error on request: {exc}\n{traceback.format_exc()}')
+                health.record(name, False, f'internal error: {type(exc).__name__}: {exc}', True)
                 return fill_failure(response, f'internal error: {type(exc).__name__}: {exc}')
+            done = answer if answer is not None else response
+            ok = getattr(done, 'success', True)
+            health.record(name, ok, '' if ok else getattr(done, 'message', ''))
+            return answer
         return inner
     return wrap
 
 
-def settle_goal(goal_handle, succeeded: bool) -> None:
-    """Report an action goal's end: succeeded; else canceled if one was asked; else aborted."""
+def settle_goal(goal_handle, succeeded: bool, node=None, action: str = '',
+                message: str = '') -> None:
+    """Report an action goal's end: succeeded; else canceled if one was asked; else aborted.
+
+    With ``node`` the goal is also counted in its ``/diagnostics`` under ``action`` (served, or
+    refused with ``message``).
+    """
+    if node is not None:
+        record_goal(node, action, succeeded, message)
     if succeeded:
         goal_handle.succeed()
     elif goal_handle.is_cancel_requested:
@@ -83,7 +101,8 @@ def fail(response, message: str):
     return response
 
 
-def wait_future(future, timeout: float, what: str, error: type = InputError, hint: str = ''):
+def wait_future(future, timeout: float, what: str, error: type = InputError,
+                hint: str = ''):
     """Block this (worker) thread until ``future`` is done and return its result; never spins.
 
     Raises ``error`` ('<what> did not complete within <timeout> s<hint>') when it is not done in
@@ -131,9 +150,15 @@ PART_LIMITS = (
           'Largest |x| or |y| (m) of an outline point, pose or gripper centre in a plan '
           "request: the workspace, far beyond any cell's reach; there float32 outlines "
           '(geometry_msgs/Point32) still resolve 8 um.', 1e-3, 1e6, dynamic=True),
+    Param('length_tolerance', DEFAULT_LENGTH_TOL,
+          'How far (m) the outline\'s points may be from the part\'s drawing (CAD precision); '
+          'edges parallel, extrema and symmetric features equal within it are planned as one, '
+          'so a part gets the same plan at any pose. Raised per request to cover the float32 '
+          'rounding of its coordinates (geometry_msgs/Point32).', 0.0, 1e-3, dynamic=True),
 )
-"""Bounds every plan service applies to the parts and poses it is given (planner_node declares
-them once for all its services; the recognition parameters include them)."""
+"""Bounds every plan service applies to the parts and poses it is given, and the precision
+``length_tolerance`` it plans them with (docs/conventions.md, 'Tolerances'); planner_node
+declares them once for all its services, and the recognition parameters include them."""
 
 
 def check_part_outline(points: np.ndarray, what: str, params) -> None:

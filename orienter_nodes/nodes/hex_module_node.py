@@ -35,6 +35,7 @@ from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, Param, unknown_parameters
 from orienter_nodes.nodes.executable import parameters_help
 from orienter_nodes.nodes.conversions import cells_from_msg, intent_to_msg
+from orienter_nodes.nodes.diagnostics import health_of, publish_diagnostics
 from orienter_nodes.swarm.controller import DONE, goal_ordering, ModuleController
 
 #: Most module nodes one process may host (argument --count).
@@ -138,6 +139,7 @@ def main(args=None) -> int:
             nodes[0].get_logger().fatal(f"unknown parameter(s) {', '.join(unknown)}: a hex module "
                                         'has no such parameter (hex_module --help); not starting')
             return 2
+        publish_diagnostics(nodes[0], [health_of(n) for n in nodes])   # one array per host
         nodes[0].get_logger().info(f'hosting modules {opts.first_id}..'
                                    f'{opts.first_id + opts.count - 1}')
         executor.spin()

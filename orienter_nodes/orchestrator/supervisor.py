@@ -126,12 +126,26 @@ class Cell:
     def start(self, spec: NodeSpec) -> ManagedProcess:
         if spec.name in self.processes:
             raise ValueError(f"a process named '{spec.name}' is already running")
-        proc = ManagedProcess(spec.name, spec.argv(self.root), self.env, self.log_dir,
-                              cwd=str(self.root))
         with self._lock:
-            self.processes[spec.name] = proc
             self.specs[spec.name] = spec
+        return self.start_process(spec.name, spec.argv(self.root))
+
+    def start_process(self, name: str, argv: list[str]) -> ManagedProcess:
+        """Start and supervise any child of the cell (a node, the recorder); a child without a
+        ``NodeSpec`` (``start``) has no restart policy."""
+        if name in self.processes:
+            raise ValueError(f"a process named '{name}' is already running")
+        proc = ManagedProcess(name, argv, self.env, self.log_dir, cwd=str(self.root))
+        with self._lock:
+            self.processes[name] = proc
         return proc
+
+    def start_recorder(self, bag_dir: pathlib.Path) -> ManagedProcess:
+        """Record every topic of the cell's domain to a rosbag2 bag (MCAP) in ``bag_dir``, in a
+        process of its own (``orienter bag record -a``).  Started before the nodes, it is
+        stopped after them, so the bag holds the whole run."""
+        return self.start_process('recorder', [sys.executable, '-m', 'orienter_nodes.cli.main',
+                                               'bag', 'record', '-a', '-o', str(bag_dir)])
 
     def _watch(self) -> None:
         while not self._stop_watch.wait(0.2):
@@ -146,9 +160,9 @@ class Cell:
             if code is None or proc.expected_exit or name in self._due or \
                     any(d.name == name for d in self.died):
                 continue
-            spec = self.specs[name]
+            spec = self.specs.get(name)
             attempt = 1 + sum(r.name == name for r in self.restarts)
-            if spec.restart.allows(attempt):
+            if spec is not None and spec.restart.allows(attempt):
                 self._due[name] = (time.monotonic() + spec.restart.delay_before(attempt),
                                    attempt, code)
             else:
