@@ -26,7 +26,7 @@ from orienter_nodes.cell.totals import feed_totals, progress_line
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.cell_ports import RosPorts
-from orienter_nodes.nodes.common import declare_parameters, Param
+from orienter_nodes.nodes.common import declare_parameters, Param, settle_goal
 from orienter_nodes.nodes.conversions import feed_result, part_report_msg
 from orienter_nodes.nodes.executable import main_of
 
@@ -133,12 +133,8 @@ class CellControllerNode(Node):
         totals = feed_totals(reports, wall)
         message = message or totals.summary()
         (self.get_logger().info if ok else self.get_logger().error)(f'feed: {message}')
-        if goal_handle.is_cancel_requested:
-            goal_handle.canceled()
-        elif ok:
-            goal_handle.succeed()
-        else:
-            goal_handle.abort()
+        settle_goal(goal_handle, ok and not goal_handle.is_cancel_requested, self, 'cell/feed',
+                    message)
         return feed_result(totals, ok, message)
 
 
