@@ -17,6 +17,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
+from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.parameters import Param, unknown_parameters
 from orienter_nodes.nodes.diagnostics import publish_diagnostics
 
@@ -124,3 +125,14 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
     if error is not None:
         raise error
     return 0
+
+
+def main_of(name: str, node_factory: Callable[[], Node], args=None, executor_factory=None, *,
+            doc: str | None = None, params: Iterable[Param] = ()) -> int:
+    """``spin_node`` for an executable whose node refuses bad parameters with ``InputError``:
+    the reason goes to stderr as '<name>: cannot start: ...' and the exit code is 2."""
+    try:
+        return spin_node(node_factory, args, executor_factory, doc=doc, params=params)
+    except InputError as exc:
+        print(f'{name}: cannot start: {exc}', file=sys.stderr)
+        return 2
