@@ -161,5 +161,6 @@ def ready_for_goals(ros_node, client, timeout: float = 20.0) -> None:
     from orienter_nodes.orchestrator.server_watch import ServerWatch
     assert client.wait_for_server(timeout_sec=timeout), \
         f"action server '{client._action_name}' is not available"
-    confirm_servers(ros_node, ServerWatch.for_action(ros_node, client, client._action_name),
-                    timeout)
+    assert confirm_servers(ros_node, ServerWatch.for_action(ros_node, client,
+                                                            client._action_name), timeout), \
+        f"action server '{client._action_name}' did not answer a round trip"

@@ -90,10 +90,23 @@ def confirm_round_trip(node, server_node: str, timeout: float) -> bool:
     return False
 
 
-def confirm_servers(node, watch: ServerWatch, timeout: float = HANDSHAKE_TIMEOUT) -> None:
-    """``confirm_round_trip`` with each server node of ``watch`` whose name the graph knows."""
-    for server in sorted({s.node for s in watch.servers if UNKNOWN_NODE not in s.node}):
-        confirm_round_trip(node, server, timeout)
+def confirm_servers(node, watch: ServerWatch, timeout: float = HANDSHAKE_TIMEOUT) -> bool:
+    """``confirm_round_trip`` with each server node of ``watch``; True when all answered.
+
+    Just after a server appears the graph may know its endpoints before its node's name
+    (``UNKNOWN_NODE``); the watch is read again, while ``node`` spins, until every server has a
+    name or ``timeout`` s have passed.
+    """
+    deadline = time.monotonic() + timeout
+    while not watch.servers or any(UNKNOWN_NODE in s.node for s in watch.servers):
+        if time.monotonic() >= deadline:
+            break
+        rclpy.spin_once(node, timeout_sec=0.05)
+        watch.refresh()
+    names = sorted({s.node for s in watch.servers if UNKNOWN_NODE not in s.node})
+    answered = [confirm_round_trip(node, server, max(1.0, deadline - time.monotonic()))
+                for server in names]
+    return bool(names) and all(answered)
 
 
 def client_watch(node, client, build) -> ServerWatch:
