@@ -8,7 +8,9 @@
   Both are set here, before anything imports rclpy, and inherited by every node process a test
   starts.
 * Fixtures ``ros_node`` (this process's client node) and ``start_nodes`` (node processes started
-  and supervised by the orchestrator's own ``Cell``) serve the integration tests.
+  and supervised by the orchestrator's own ``Cell``) serve the integration tests; ``planner`` and
+  ``gripper`` are those two nodes behind supervised clients (``node_clients``), for the modules
+  that fuzz and probe them (a module may define its own fixture of the same name instead).
 """
 
 import os
@@ -72,3 +74,19 @@ def start_nodes(ros_node, tmp_path_factory):
     yield start
     for cell in cells:
         cell.shutdown()
+
+
+@pytest.fixture(scope='module')
+def planner(ros_node, start_nodes):
+    """``planner(service, request)``: a supervised planner process (``node_clients.PLANNER``)
+    and one of its three services; a crash or hang fails the call and restarts the planner."""
+    from node_clients import planner_services
+    return planner_services(ros_node, start_nodes)
+
+
+@pytest.fixture(scope='module')
+def gripper(ros_node, start_nodes):
+    """A supervised gripper process, as fast as possible, and its client
+    (``node_clients.Gripper``)."""
+    from node_clients import Gripper
+    return Gripper(ros_node, start_nodes)

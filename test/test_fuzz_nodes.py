@@ -27,7 +27,8 @@ from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest
 
-from orienter_nodes.orchestrator.server_watch import ServerWatch
+from node_clients import CAMERA, RECOGNIZER, Supervised
+from orienter_nodes.orchestrator.ros_client import action_client, service_client
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 import strategies as fuzz
 
@@ -40,9 +41,6 @@ SHARES = {
     'camera': 0.10, 'place_part': 0.12, 'execute_plan': 0.10, 'grasp_two_axis': 0.08,
     'recognize_part': 0.08, 'check_admissible': 0.12, 'reconfigure': 0.10,
 }
-SERVICE_TIMEOUT = 30.0    # s: a node that has not answered by then counts as hung
-ACTION_TIMEOUT = 120.0    # s: a whole plan, recognition or reconfiguration
-READY_TIMEOUT = 60.0      # s: a (re)started node's interfaces are visible
 SWARM_MODULES = 12        # module nodes hosted for Reconfigure (goals of n <= 12 can run)
 
 
@@ -53,107 +51,8 @@ def budget(test: str):
                                            HealthCheck.large_base_example])
 
 
-def spin_for(node, seconds: float) -> None:
-    """Let ``node`` receive messages for ``seconds`` s."""
-    import rclpy
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        rclpy.spin_once(node, timeout_sec=0.02)
-
-
 def same_angle(a: float, b: float, tol: float = 1e-9) -> bool:
     return abs((a - b + math.pi) % (2 * math.pi) - math.pi) <= tol
-
-
-class Supervised:
-    """Node processes behind a test's clients, and the bounded requests sent to them.
-
-    A request waits for its answer only while every process lives: a crash, or no answer
-    within the timeout (a hang), fails the request with the processes' last log lines, and
-    the processes are started afresh (same specs) before the failure is raised.
-    """
-
-    def __init__(self, ros_node, start, *specs: NodeSpec) -> None:
-        self.node, self.specs = ros_node, specs
-        self.cell = start(*specs, timeout=READY_TIMEOUT)
-        self.confirmed: set[int] = set()    # clients whose servers answered a round trip
-
-    def confirm(self, client, watch) -> None:
-        """Before a client's first request to the processes of this start: a round trip to its
-        server nodes (``ros_client.confirm_round_trip``), so the answer is not dropped."""
-        from orienter_nodes.orchestrator.ros_client import confirm_servers
-        if id(client) not in self.confirmed:
-            confirm_servers(self.node, watch(), READY_TIMEOUT)
-            self.confirmed.add(id(client))
-
-    def dead(self) -> str:
-        """'' while every process runs, else which died, how, and its last log lines."""
-        for name, proc in self.cell.processes.items():
-            code = proc.returncode()
-            if code is not None:
-                return (f"node process '{name}' died with exit code {code}:\n"
-                        + '\n'.join(proc.last_lines(30)))
-        return ''
-
-    def assert_alive(self) -> None:
-        dead = self.dead()
-        if dead:
-            self.restart()
-            raise AssertionError(dead)
-
-    def restart(self) -> None:
-        """Stop every process of the cell (SIGINT, then harder) and start it again."""
-        from orienter_nodes.orchestrator.supervisor import wait_until_ready
-        for spec in self.specs:
-            if spec.name in self.cell.processes:
-                self.cell.stop(spec.name)
-        self.cell.died.clear()
-        self.confirmed.clear()
-        for spec in self.specs:
-            self.cell.start(spec)
-        wait_until_ready(self.node, self.cell, self.specs, READY_TIMEOUT, progress=lambda m: None)
-
-    def wait(self, future, timeout: float, what: str):
-        """The result of ``future``, spinning this test's node until it is done."""
-        import rclpy
-        deadline = time.monotonic() + timeout
-        while not future.done():
-            self.assert_alive()
-            if time.monotonic() > deadline:
-                lines = '\n'.join(line for proc in self.cell.processes.values()
-                                  for line in proc.last_lines(15))
-                self.restart()
-                raise AssertionError(f'{what}: no answer within {timeout:g} s; the node hung '
-                                     f'(restarted). Last log lines:\n{lines}')
-            rclpy.spin_once(self.node, timeout_sec=0.05)
-        self.assert_alive()
-        return future.result()
-
-    def call(self, client, request, timeout: float = SERVICE_TIMEOUT):
-        """A service call answered by a node that stays alive."""
-        if not client.wait_for_service(timeout_sec=10.0):
-            self.assert_alive()
-            raise AssertionError(f"service '{client.srv_name}' is not available")
-        self.confirm(client, lambda: ServerWatch.for_service(self.node, client))
-        return self.wait(client.call_async(request), timeout, f"service '{client.srv_name}'")
-
-    def run(self, client, goal, timeout: float = ACTION_TIMEOUT):
-        """An action goal: (accepted, result or None), answered by a node that stays alive."""
-        name = client._action_name
-        if not client.wait_for_server(timeout_sec=10.0):
-            self.assert_alive()
-            raise AssertionError(f"action '{name}' is not available")
-        self.confirm(client, lambda: ServerWatch.for_action(self.node, client, name))
-        handle = self.wait(client.send_goal_async(goal), 10.0, f"goal request of '{name}'")
-        if not handle.accepted:
-            return False, None
-        return True, self.wait(handle.get_result_async(), timeout, f"result of '{name}'").result
-
-    def goal(self, client, goal, timeout: float = ACTION_TIMEOUT):
-        """The result of a goal the idle server must accept."""
-        accepted, result = self.run(client, goal, timeout)
-        assert accepted, f"'{client._action_name}' rejected a goal while idle"
-        return result
 
 
 def place_centred(gripper, name: str, psi: float):
@@ -168,22 +67,6 @@ def place_centred(gripper, name: str, psi: float):
 
 
 # ================================================================================== planner
-PLANNER = NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
-                   ready_services=('/plan_orientation', '/plan_registration_mark',
-                                   '/plan_recognition'))
-
-
-@pytest.fixture(scope='module')
-def planner(ros_node, start_nodes):
-    """``planner(service, request)``: one of the planner node's three services."""
-    from orienter_interfaces.srv import PlanOrientation, PlanRecognition, PlanRegistrationMark
-    nodes = Supervised(ros_node, start_nodes, PLANNER)
-    clients = {name: ros_node.create_client(kind, f'/{name}') for name, kind in (
-        ('plan_orientation', PlanOrientation), ('plan_recognition', PlanRecognition),
-        ('plan_registration_mark', PlanRegistrationMark))}
-    return lambda service, request: nodes.call(clients[service], request)
-
-
 def assert_planner_serves(planner) -> None:
     """A good plan_orientation request: the 20 mm square needs one squeeze (period pi / 2)."""
     from orienter_interfaces.srv import PlanOrientation
@@ -241,83 +124,6 @@ def test_plan_registration_mark_answers_or_refuses_every_request(planner, reques
 
 
 # ================================================================================== gripper
-GRIPPER = NodeSpec('gripper', 'orienter_nodes.nodes.gripper_node', 'config/gripper.yaml',
-                   ros_args=('-p', 'real_time:=false'),
-                   ready_services=('/gripper/place_part', '/gripper/grasp_two_axis'),
-                   ready_actions=('/gripper/execute_plan',), ready_topics=('/jaw_width',))
-
-
-class Gripper:
-    """Client of the gripper node: its services, its action, its ground-truth pose topic and
-    the bounds of its workspace."""
-
-    def __init__(self, ros_node, start) -> None:
-        from geometry_msgs.msg import Pose2D
-        from orienter_interfaces.action import ExecutePlan
-        from orienter_interfaces.srv import GraspTwoAxis, PlacePart
-        from rclpy.action import ActionClient
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
-        self.nodes = Supervised(ros_node, start, GRIPPER)
-        self.node = ros_node
-        self.poses_seen = []
-        self.pose_sub = ros_node.create_subscription(
-            Pose2D, '/gripper/part_pose', self.poses_seen.append,
-            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
-        self.place_client = ros_node.create_client(PlacePart, '/gripper/place_part')
-        self.grasp_client = ros_node.create_client(GraspTwoAxis, '/gripper/grasp_two_axis')
-        self.action = ActionClient(ros_node, ExecutePlan, '/gripper/execute_plan')
-        p = fuzz.node_parameters(ros_node, '/gripper', ('jaw_length', 'open_margin',
-                                                        'max_part_size'))
-        self.opening = p['jaw_length'] - 2 * p['open_margin']      # widest the jaws open, m
-        self.reach = p['jaw_length'] / 2 + p['max_part_size']      # farthest a part pose, m
-
-    def part_pose(self, timeout: float = 5.0):
-        """The current /gripper/part_pose (the gripper publishes it at once after every change
-        and at publish_rate): the newest of those arriving within 0.1 s of the first one after
-        this call, or None if none arrives within ``timeout`` s."""
-        import rclpy
-        self.poses_seen.clear()
-        deadline = time.monotonic() + timeout
-        while not self.poses_seen and time.monotonic() < deadline:
-            rclpy.spin_once(self.node, timeout_sec=0.02)
-        spin_for(self.node, 0.1)
-        return self.poses_seen[-1] if self.poses_seen else None
-
-    def place(self, part, pose):
-        from orienter_interfaces.srv import PlacePart
-        return self.place_request(PlacePart.Request(part=part, pose=pose))
-
-    def place_request(self, request):
-        return self.nodes.call(self.place_client, request)
-
-    def grasp(self, request):
-        return self.nodes.call(self.grasp_client, request)
-
-    def execute(self, goal):
-        return self.nodes.goal(self.action, goal)
-
-    def check_plan_result(self, goal, result, outline) -> None:
-        """A successful ExecutePlan result for the part ``outline`` in the gripper."""
-        assert len(result.measured_widths) == len(goal.gripper_angles)
-        fuzz.check_widths(result.measured_widths,
-                          min(self.opening, fuzz.diameter_bound(outline) + 1e-3))
-        fuzz.check_in_workspace(result.final_pose, self.reach)
-
-    def assert_serves(self) -> None:
-        """A good place and squeeze: the 20 mm square ends flat between the jaws."""
-        from orienter_interfaces.action import ExecutePlan
-        assert self.place(fuzz.part_shape('square', fuzz.SQUARE),
-                          fuzz.pose2d(-0.01, -0.01, 0.3)).success
-        result = self.execute(ExecutePlan.Goal(gripper_angles=[0.0]))
-        assert result.success, result.message
-        assert result.measured_widths[0] == pytest.approx(0.02, rel=5e-3)
-
-
-@pytest.fixture(scope='module')
-def gripper(ros_node, start_nodes):
-    return Gripper(ros_node, start_nodes)
-
-
 @budget('place_part')
 @given(request=fuzz.place_part_requests())
 def test_place_part_accepts_only_parts_the_gripper_can_squeeze(gripper, request):
@@ -366,8 +172,6 @@ def test_grasp_two_axis_answers_or_refuses_every_request(gripper, request, name,
 
 
 # ================================================================================== camera
-CAMERA = NodeSpec('camera', 'orienter_nodes.nodes.camera_node', 'config/camera.yaml',
-                  ready_services=('/camera/set_mark', '/camera/capture'))
 #: The camera renders 5 frames a second of its own (config: 30), so that its timer sees the
 #: fuzzed marks too without taking a core of the shared machine.
 FUZZED_CAMERA = NodeSpec(CAMERA.name, CAMERA.module, CAMERA.params_file,
@@ -383,8 +187,8 @@ class Camera:
         from orienter_interfaces.srv import CapturePose, SetRegistrationMark
         self.nodes = Supervised(ros_node, start, FUZZED_CAMERA)
         self.gripper = gripper
-        self.mark_client = ros_node.create_client(SetRegistrationMark, '/camera/set_mark')
-        self.capture_client = ros_node.create_client(CapturePose, '/camera/capture')
+        self.mark_client = service_client(ros_node, SetRegistrationMark, '/camera/set_mark')
+        self.capture_client = service_client(ros_node, CapturePose, '/camera/capture')
         self.max_residual = fuzz.node_parameters(ros_node, '/camera', ('max_residual',))[
             'max_residual']
         self.poses = None
@@ -457,17 +261,12 @@ def test_camera_answers_or_refuses_every_mark_and_capture(camera, place, mark, c
 
 
 # ================================================================================== recognizer
-RECOGNIZER = NodeSpec('recognizer', 'orienter_nodes.nodes.recognizer_node',
-                      'config/recognizer.yaml', ready_actions=('/recognize_part',))
-
-
 @pytest.fixture(scope='module')
 def recognizer(ros_node, start_nodes, gripper):
     """``recognizer(goal)``: the result of a /recognize_part goal."""
     from orienter_interfaces.action import RecognizePart
-    from rclpy.action import ActionClient
     nodes = Supervised(ros_node, start_nodes, RECOGNIZER)
-    client = ActionClient(ros_node, RecognizePart, '/recognize_part')
+    client = action_client(ros_node, RecognizePart, '/recognize_part')
     return lambda goal: nodes.goal(client, goal)
 
 
@@ -525,10 +324,9 @@ class Swarm:
     def __init__(self, ros_node, start) -> None:
         from orienter_interfaces.action import Reconfigure
         from orienter_interfaces.srv import CheckAdmissible
-        from rclpy.action import ActionClient
         self.nodes = Supervised(ros_node, start, HEX_WORLD, HEX_MODULES)
-        self.check_client = ros_node.create_client(CheckAdmissible, '/hex/check_admissible')
-        self.action = ActionClient(ros_node, Reconfigure, '/hex/reconfigure')
+        self.check_client = service_client(ros_node, CheckAdmissible, '/hex/check_admissible')
+        self.action = action_client(ros_node, Reconfigure, '/hex/reconfigure')
 
     def check(self, request):
         return self.nodes.call(self.check_client, request)

@@ -2,8 +2,9 @@
 
 Each test states the behaviour the user expects: a refusal with a reason a person can act on,
 or a correct answer; the node survives, stays responsive and can be stopped.  The nodes are
-started as in ``test_fuzz_nodes`` (the cell's parameter files); tests that leave a node busy or
-dead get their own processes in their own namespace, stopped at the end of the test.
+started as in ``test_fuzz_nodes`` (``node_clients``: the cell's parameter files, and the
+conftest's ``planner`` and ``gripper`` fixtures); tests that leave a node busy or dead get their
+own processes in their own namespace, stopped at the end of the test.
 """
 
 from __future__ import annotations
@@ -17,11 +18,10 @@ import time
 import numpy as np
 import pytest
 
+from node_clients import CAMERA, GRIPPER, PLANNER, RECOGNIZER, spin_for, Supervised
 from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, run_action
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 import strategies as fuzz
-from test_fuzz_nodes import CAMERA, GRIPPER, PLANNER, RECOGNIZER, spin_for, Supervised
-from test_fuzz_nodes import gripper, planner  # noqa: F401 - fixtures
 
 pytestmark = pytest.mark.ros
 
