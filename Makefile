@@ -6,7 +6,7 @@ PY     := $(VENV)/bin/python
 # Each run gets its own DDS domain and stays on this host (see test/conftest.py).
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 
-.PHONY: help setup demo test check bench clean
+.PHONY: help setup demo test check fuzz bench clean
 
 help:  ## list the targets
 	@grep -E '^[a-z]+:.*##' $(MAKEFILE_LIST) | sed 's/:.*## /\t/'
@@ -22,6 +22,12 @@ test: setup  ## run every test (unit, property, integration over DDS); what CI r
 
 check: setup  ## the quick tests: all but those marked ros or slow (see pytest.ini)
 	$(PY) -m pytest -m "not ros and not slow"
+
+# `make test` fuzzes every node with 300 requests in all; this is the long run (docs/fuzzing.md).
+FUZZ_EXAMPLES ?= 5000
+
+fuzz: setup  ## hostile-input fuzzing of every node over DDS, FUZZ_EXAMPLES (5000) requests
+	ORIENTER_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest -m ros test/test_fuzz_nodes.py
 
 # The benchmark scripts; bench/dds_latency.py (run by plan_orientation.py) and
 # bench/message_floor_server.py (a node it starts) are parts of them, not benchmarks of their own.

@@ -15,10 +15,11 @@ from typing import Callable
 import numpy as np
 
 from orienter_nodes.geometry.angles import wrap_signed
+from orienter_nodes.geometry.hull import minimum_width
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim.config import GripperConfig
-from orienter_nodes.sim.part import _diameter, _minimum_width
+from orienter_nodes.sim.part import _diameter
 
 MIN_THICKNESS = 0.002
 """m: random parts thinner than this are drawn again (slivers)."""
@@ -31,7 +32,7 @@ def random_part(rng: np.random.Generator, config: GripperConfig) -> np.ndarray:
     while True:
         outline = random_convex_polygon(int(rng.integers(3, 13)), rng,
                                         float(rng.uniform(0.01, 0.025)))
-        if _minimum_width(outline) >= max(MIN_THICKNESS, config.min_part_width):
+        if minimum_width(outline) >= max(MIN_THICKNESS, config.min_part_width):
             return outline
 
 

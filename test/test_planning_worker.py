@@ -38,9 +38,11 @@ def test_a_refusal_is_raised_here_with_its_class_and_reason(worker):
     gons = {f'g{k}': [(0.02 * math.cos(t), 0.02 * math.sin(t))
                       for t in [2 * math.pi * (i + 0.37 * (k % 3)) / 61 for i in range(61)]]
             for k in range(10)}
-    with pytest.raises(BudgetExceeded, match='budget of 0.05 s'):
+    # A budget of 1 ns has run out before the child even receives the call (a pipe round
+    # trip takes microseconds), so the planner's first check refuses: no race with its speed.
+    with pytest.raises(BudgetExceeded, match='budget of 1e-09 s'):
         worker.call(plan_recognition, gons, timeout=60.0, tolerance=1e-4,
-                    budget=PlanningBudget(0.05))
+                    budget=PlanningBudget(1e-9))
 
 
 def test_another_error_is_reported_with_its_traceback(worker):

@@ -16,7 +16,7 @@ import pymunk
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import check_angle
-from orienter_nodes.geometry.hull import convex_hull, polygon_area
+from orienter_nodes.geometry.hull import convex_hull, minimum_width, polygon_area
 from orienter_nodes.geometry.tolerances import AREA_RTOL
 from orienter_nodes.sim.config import GripperConfig
 
@@ -66,7 +66,7 @@ def part_outline(outline, config: GripperConfig) -> tuple[np.ndarray, np.ndarray
         raise InputError(f'the part is {size:.4g} m across; the gripper takes parts from '
                          f'{config.min_part_size} to {config.max_part_size} m '
                          f'(parameters min_part_size, max_part_size)')
-    thinnest = _minimum_width(hull)
+    thinnest = minimum_width(hull)
     if thinnest < config.min_part_width:
         raise InputError(f'the part is only {thinnest:.4g} m thick at its thinnest; the jaws '
                          f'need at least {config.min_part_width} m (parameter min_part_width)')
@@ -170,16 +170,6 @@ def _self_intersects(points: np.ndarray) -> bool:
     r, s = a[None, :, :], b[None, :, :]
     cross = (orient(r, s, p) * orient(r, s, q) < 0) & (orient(p, q, r) * orient(p, q, s) < 0)
     return bool(cross.any())
-
-
-def _minimum_width(hull: np.ndarray) -> float:
-    """Smallest jaw separation over all orientations (attained with an edge flush,
-    Rao 1993, Sec. 1.4.1)."""
-    edges = np.roll(hull, -1, axis=0) - hull
-    normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1)
-    normals /= np.hypot(normals[:, 0], normals[:, 1])[:, None]
-    heights = np.einsum('evk,ek->ev', hull[None, :, :] - hull[:, None, :], normals)
-    return float(np.abs(heights).max(axis=1).min())
 
 
 def _diameter(hull: np.ndarray) -> float:
