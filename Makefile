@@ -29,8 +29,9 @@ FUZZ_EXAMPLES ?= 5000
 fuzz: setup  ## hostile-input fuzzing of every node over DDS, FUZZ_EXAMPLES (5000) requests
 	ORIENTER_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest -m ros test/test_fuzz_nodes.py
 
-# The benchmark scripts; bench/dds_latency.py (run by plan_orientation.py) and
-# bench/message_floor_server.py (a node it starts) are parts of them, not benchmarks of their own.
+# The benchmark scripts; bench/dds_latency.py (run by plan_orientation.py),
+# bench/message_floor_server.py (a node it starts) and bench/load_clients.py (the client
+# processes of service_load.py) are parts of them, not benchmarks of their own.
 BENCHES := plan_orientation service_load gripper_sim recognition registration swarm swarm_heuristics
 
 bench: setup  ## run the benchmarks; tables go to bench/results/

@@ -2,7 +2,7 @@
 """Service load benchmark: 1, 4, 8 and 16 client processes calling ``/plan_orientation``.
 
 The planner node runs in its own process as the cell starts it; each client is its own process
-(``orienter_nodes.orchestrator.service_load``) calling the service in a loop with a fresh small
+(``bench/load_clients.py``) calling the service in a loop with a fresh small
 random convex part (5 to 12 vertices), one call at a time, for a fixed duration (60 s with 8
 clients, 20 s otherwise, or ``--duration``). A call not answered within ``--timeout`` is lost.
 Prints a table (clients, calls, calls/s, p50 ms, p99 ms, lost) and writes it to
@@ -23,7 +23,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from dds_latency import _with_server  # noqa: E402  (bench/ is the script's directory)
-from orienter_nodes.orchestrator.service_load import run_load  # noqa: E402
+from load_clients import run_load  # noqa: E402
 
 RESULTS = ROOT / 'bench' / 'results' / 'service_load.md'
 CLIENTS = (1, 4, 8, 16)

@@ -1,8 +1,23 @@
 """Test data shared by several test modules (importable: pytest puts test/ on sys.path)."""
 
+import importlib.util
 import math
+import pathlib
+import sys
 
 import numpy as np
+
+BENCH_DIR = pathlib.Path(__file__).resolve().parents[1] / 'bench'
+
+
+def bench_module(name: str):
+    """The module ``bench/<name>.py``, loaded by its path: the benchmarks' helpers are scripts
+    beside them, not part of the package, and a test that drives the same load uses them."""
+    spec = importlib.util.spec_from_file_location(f'bench_{name}', BENCH_DIR / f'{name}.py')
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module          # dataclasses look their module up by name
+    spec.loader.exec_module(module)
+    return module
 
 
 def star_polygon(rng, n, r_min=0.3):

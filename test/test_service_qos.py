@@ -12,7 +12,7 @@ REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 CALLS = ('create_service', 'create_client')
 DEFAULT_QOS_ON_PURPOSE = {
     # the service-load benchmark's baseline: rmw's default QoS, to show the calls it loses
-    ('orienter_nodes/orchestrator/service_load.py', 'create_client'),
+    ('bench/load_clients.py', 'create_client'),
 }
 
 

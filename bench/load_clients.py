@@ -1,18 +1,21 @@
 """Load on ``/plan_orientation``: several client processes calling it in a loop, calls counted.
 
-Each client is its own process (own DDS participant, as separate cell programs are), started with
-``python -m orienter_nodes.orchestrator.service_load --worker``. It waits until the service is
-visible, reports ready, and on ``go <duration>`` calls the service with a fresh small random part
-for that many seconds, one call at a time; a call not answered within the per-call timeout is
-*lost* (a late answer to it is never counted). At the end it prints one JSON line: its latencies
-and the send time of every lost call. ``run_load`` starts the clients, releases them together and
-collects the lines; the benchmark and the load test are built on it.
+Part of the service-load benchmark (``bench/service_load.py``), not a benchmark of its own; the
+load test (``test/test_service_load.py``) loads it by its path. Each client is its own process
+(own DDS participant, as separate cell programs are), started as
+``python bench/load_clients.py --worker``. It waits until the service is visible, reports
+ready, and on ``go <duration>`` calls the service with a fresh small random part for that many
+seconds, one call at a time; a call not answered within the per-call timeout is *lost* (a late
+answer to it is never counted). At the end it prints one JSON line: its latencies and the send
+time of every lost call. ``run_load`` starts the clients, releases them together and collects
+the lines; the benchmark and the load test are built on it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 import json
+import pathlib
 import subprocess
 import sys
 import threading
@@ -114,7 +117,8 @@ def run_load(clients: int, duration: float, timeout: float = 10.0, seed: int = 0
     The clients use ``SERVICE_QOS``; ``default_qos`` gives them rmw's default service QoS
     instead (KEEP_LAST 10), which loses calls under load (see ``nodes.qos``).
     """
-    argv = [sys.executable, '-m', __name__, '--worker', '--timeout', str(timeout),
+    argv = [sys.executable, str(pathlib.Path(__file__).resolve()), '--worker',
+            '--timeout', str(timeout),
             '--seed', str(seed)] + (['--default-qos'] if default_qos else [])
     procs = [subprocess.Popen(argv + ['--index', str(i)], stdin=subprocess.PIPE,
                               stdout=subprocess.PIPE, text=True)
@@ -167,12 +171,18 @@ def _report_line(proc: subprocess.Popen, timeout: float) -> str:
 
 def main(argv=None) -> int:
     import argparse
-    parser = argparse.ArgumentParser(description='one load client (started by run_load)')
-    parser.add_argument('--worker', action='store_true', required=True)
-    parser.add_argument('--index', type=int, required=True)
-    parser.add_argument('--timeout', type=float, required=True)
-    parser.add_argument('--seed', type=int, default=0)
-    parser.add_argument('--default-qos', action='store_true')
+    parser = argparse.ArgumentParser(
+        description='One load client of /plan_orientation, started by run_load (the service '
+        'load benchmark, bench/service_load.py): prints ready, waits for "go <seconds>" on '
+        'stdin, calls in a loop and prints its latencies and lost calls as one JSON line.')
+    parser.add_argument('--worker', action='store_true', required=True,
+                        help='run as a client process (the only mode)')
+    parser.add_argument('--index', type=int, required=True, help='client number (node name)')
+    parser.add_argument('--timeout', type=float, required=True,
+                        help='s before an unanswered call counts as lost')
+    parser.add_argument('--seed', type=int, default=0, help='seed of the random parts')
+    parser.add_argument('--default-qos', action='store_true',
+                        help="rmw's default service QoS instead of SERVICE_QOS")
     args = parser.parse_args(argv)
     return _worker(args.index, args.timeout, args.seed, args.default_qos)
 
