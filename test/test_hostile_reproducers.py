@@ -205,6 +205,37 @@ def test_run_action_reports_a_gripper_killed_mid_plan(ros_node, own_cell):
     assert seconds < KILL_BOUND, f'run_action returned {seconds:.1f} s after the kill: {reason}'
 
 
+def test_run_action_cancels_the_goal_it_stops_waiting_for(ros_node, own_cell):
+    from orienter_interfaces.action import ExecutePlan
+    from orienter_interfaces.srv import PlacePart
+    from orienter_nodes.orchestrator.ros_client import action_client, service_client
+    own_cell(in_namespace(GRIPPER, '/patient', '-p', 'real_time:=true'))
+    place = service_client(ros_node, PlacePart, '/patient/gripper/place_part')
+    action = action_client(ros_node, ExecutePlan, '/patient/gripper/execute_plan')
+    try:
+        placed = call_service(ros_node, place, PlacePart.Request(
+            part=fuzz.part_shape('square', fuzz.SQUARE), pose=fuzz.pose2d(-0.01, -0.01, 0.3)))
+        assert placed.success, placed.message
+        # 20 modified grasps in real time take minutes: only a cancel frees the gripper soon.
+        with pytest.raises(CallTimeout, match='cancelled'):
+            run_action(ros_node, action, ExecutePlan.Goal(
+                gripper_angles=[0.3 * k for k in range(20)]), timeout=3.0)
+        deadline = time.monotonic() + 30.0
+        while True:
+            accepted, result = run_action(ros_node, action,
+                                          ExecutePlan.Goal(gripper_angles=[0.0]), timeout=60.0)
+            assert accepted, 'the gripper rejected a goal'
+            if result.success or time.monotonic() > deadline:
+                break
+            assert 'another plan' in result.message, result.message
+            time.sleep(0.5)
+        assert result.success, f'the gripper was still busy 30 s later: {result.message}'
+        assert result.measured_widths[0] == pytest.approx(SQUARE_WIDTH, rel=5e-3)
+    finally:
+        ros_node.destroy_client(place)
+        action.destroy()
+
+
 # ------------------------------------------------------------------------------ planner
 def degenerate_request(service: str, outline):
     """A request of ``service`` for the one part ``outline`` (two given poses for the mark)."""

@@ -146,7 +146,9 @@ def run_action(node, client, goal, timeout: float = 60.0, on_feedback=None):
     """Send an action goal, wait for its result; returns (accepted, result or None).
 
     ``timeout`` bounds the goal request and, separately, the wait for the result;
-    ``ServerGone`` is raised as soon as the action server dies in either.
+    ``ServerGone`` is raised as soon as the action server dies in either. A goal whose result
+    does not come in time is cancelled before ``CallTimeout`` is raised, so that the server
+    does not go on working for a caller that has stopped waiting (and refusing the next goal).
     """
     name = client._action_name
     if not client.wait_for_server(timeout_sec=timeout):
@@ -160,5 +162,7 @@ def run_action(node, client, goal, timeout: float = 60.0, on_feedback=None):
         return False, None
     result_future = handle.get_result_async()
     if not wait_for_future(node, result_future, timeout, watch):
-        raise CallTimeout(f"action '{name}' did not finish within {timeout:g} s")
+        handle.cancel_goal_async()          # the request goes out now; its answer is not awaited
+        raise CallTimeout(f"action '{name}' did not finish within {timeout:g} s; the goal was "
+                          'cancelled')
     return True, result_future.result().result
