@@ -14,7 +14,6 @@ within ``max_residual``.
 
 from __future__ import annotations
 
-import array
 import math
 
 from geometry_msgs.msg import Point, PointStamped, Pose2D
@@ -23,46 +22,43 @@ from orienter_interfaces.srv import CapturePose, SetRegistrationMark
 import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import Image
+from std_msgs.msg import Header
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import (
-    check_finite, declare_parameters, fail, guarded, Param, spin_node)
-from orienter_nodes.nodes.conversions import polygon_to_array, poses_from_msgs
+    check_finite, declare_parameters, fail, guarded, health_of, Param)
+from orienter_nodes.nodes.executable import spin_node
+from orienter_nodes.nodes.conversions import (
+    image_msg, polygon_to_array, pose2d_msg, pose_estimate_msg, poses_from_msgs)
 from orienter_nodes.vision.blob import find_mark
 from orienter_nodes.vision.pose_id import identify_pose
 from orienter_nodes.vision.render import CameraModel, render_part, RenderSettings
 
 PARAMS = (
-    Param('width', 640, 'Image width, pixels.', 8, 4096, read_only=True),
-    Param('height', 480, 'Image height, pixels.', 8, 4096, read_only=True),
+    Param('width', 640, 'Image width, pixels.', 8, 4096),
+    Param('height', 480, 'Image height, pixels.', 8, 4096),
     Param('field_of_view', 0.32, 'Width of the imaged world strip, m (square pixels).',
-          1e-4, 100.0, read_only=True),
-    Param('centre_x', 0.0, 'World x of the image centre, m.', read_only=True),
-    Param('centre_y', 0.0, 'World y of the image centre, m.', read_only=True),
+          1e-4, 100.0),
+    Param('centre_x', 0.0, 'World x of the image centre, m.'),
+    Param('centre_y', 0.0, 'World y of the image centre, m.'),
     Param('pixel_noise', 3.0, 'Additive Gaussian pixel noise, grey levels (sigma).',
-          0.0, 100.0, read_only=True),
-    Param('blur', 1.0, 'Gaussian blur sigma, pixels (0 = none).', 0.0, 20.0, read_only=True),
-    Param('supersampling', 4, 'Sample lines per pixel row when rendering.', 1, 16,
-          read_only=True),
-    Param('mark_radius', 0.002, 'Radius of the painted registration mark, m.', 1e-6, 1.0,
-          read_only=True),
-    Param('background_level', 40.0, 'Grey level of the table.', 0.0, 255.0, read_only=True),
-    Param('part_level', 140.0, 'Grey level of the part.', 0.0, 255.0, read_only=True),
-    Param('mark_level', 250.0, 'Grey level of the mark.', 0.0, 255.0, read_only=True),
+          0.0, 100.0),
+    Param('blur', 1.0, 'Gaussian blur sigma, pixels (0 = none).', 0.0, 20.0),
+    Param('supersampling', 4, 'Sample lines per pixel row when rendering.', 1, 16),
+    Param('mark_radius', 0.002, 'Radius of the painted registration mark, m.', 1e-6, 1.0),
+    Param('background_level', 40.0, 'Grey level of the table.', 0.0, 255.0),
+    Param('part_level', 140.0, 'Grey level of the part.', 0.0, 255.0),
+    Param('mark_level', 250.0, 'Grey level of the mark.', 0.0, 255.0),
     Param('rate', 30.0, 'Frames per second published while a part is present (0 = only on '
-          'capture).', 0.0, 1000.0, read_only=True),
-    Param('seed', 0, 'Seed of the pixel-noise generator (deterministic frames).', 0, 2**31 - 1,
-          read_only=True),
+          'capture).', 0.0, 1000.0),
+    Param('seed', 0, 'Seed of the pixel-noise generator (deterministic frames).', 0, 2**31 - 1),
     Param('max_residual', 0.0005, 'Largest distance (m) between the observed mark and the '
-          'nearest expected mark image for an estimate.', 0.0, 10.0, read_only=True),
-    Param('max_poses', 64, 'Largest number of known poses camera/set_mark accepts.', 1, 4096,
-          read_only=True),
-    Param('max_outline_points', 1000, 'Largest part outline (points) accepted.', 3, 100_000,
-          read_only=True),
-    Param('publish_image', True, 'Publish every frame on camera/image.', read_only=True),
-    Param('frame_id', 'world', 'frame_id of the published headers (the world frame).',
-          read_only=True),
+          'nearest expected mark image for an estimate.', 0.0, 10.0),
+    Param('max_poses', 64, 'Largest number of known poses camera/set_mark accepts.', 1, 4096),
+    Param('max_outline_points', 1000, 'Largest part outline (points) accepted.', 3, 100_000),
+    Param('publish_image', True, 'Publish every frame on camera/image.'),
+    Param('frame_id', 'world', 'frame_id of the published headers (the world frame).'),
 )
 
 
@@ -92,6 +88,7 @@ class CameraNode(Node):
         self.mark_pub = self.create_publisher(PointStamped, 'camera/mark', qos.CAMERA_OUTPUT)
         self.estimate_pub = self.create_publisher(PoseEstimate, 'camera/pose_estimate',
                                                   qos.CAMERA_OUTPUT)
+        self.image_pub = health_of(self).watch(None, self.image_pub)   # frames only with a part
         self.set_mark_srv = self.create_service(SetRegistrationMark, 'camera/set_mark',
                                                 self._on_set_mark, qos_profile=qos.SERVICE_QOS)
         self.capture_srv = self.create_service(CapturePose, 'camera/capture', self._on_capture,
@@ -152,31 +149,20 @@ class CameraNode(Node):
         pose = self.pose
         image = render_part(self.outline, pose, self.mark, camera=self.camera,
                             settings=self.settings, rng=self.rng)
-        stamp = self.get_clock().now().to_msg()
-        frame_id = self.params['frame_id']
+        stamp, frame_id = self.get_clock().now().to_msg(), self.params['frame_id']
         if self.params['publish_image']:
-            self.image_pub.publish(self._image_msg(image, stamp, frame_id))
+            self.image_pub.publish(image_msg(image, stamp, frame_id))
         blob = find_mark(image, self.settings.mark_threshold,
                          blur_sigma=self.settings.blur_sigma)
         world = self.camera.image_to_world([[blob.u, blob.v]])[0]
         mark = Point(x=float(world[0]), y=float(world[1]), z=0.0)
-        self.mark_pub.publish(PointStamped(header=_header(stamp, frame_id), point=mark))
+        self.mark_pub.publish(PointStamped(header=Header(stamp=stamp, frame_id=frame_id),
+                                           point=mark))
         ident = identify_pose(world, self.poses, self.mark,
                               max_residual=self.params['max_residual'])
-        estimate = PoseEstimate(
-            header=_header(stamp, frame_id),
-            pose=Pose2D(x=ident.pose[0], y=ident.pose[1], theta=ident.pose[2]),
-            pose_index=ident.index, margin=float(ident.margin), residual=float(ident.distance),
-            mark=mark, pose_count=len(self.poses), mark_pixels=blob.pixels,
-            mark_contrast=float(blob.contrast))
+        estimate = pose_estimate_msg(ident, blob, mark, len(self.poses), stamp, frame_id)
         self.estimate_pub.publish(estimate)
         return estimate
-
-    def _image_msg(self, image: np.ndarray, stamp, frame_id: str) -> Image:
-        msg = Image(header=_header(stamp, frame_id), height=image.shape[0],
-                    width=image.shape[1], encoding='mono8', is_bigendian=0, step=image.shape[1])
-        msg.data = array.array('B', image.tobytes())
-        return msg
 
     def _on_timer(self) -> None:
         if self.outline is None or self.pose is None or self.mark is None:
@@ -190,18 +176,13 @@ class CameraNode(Node):
     @guarded(fail)
     def _on_capture(self, request, response):
         if self.pose is not None:        # also on a refusal: which pose the frame showed
-            response.rendered_pose = Pose2D(x=self.pose[0], y=self.pose[1], theta=self.pose[2])
+            response.rendered_pose = pose2d_msg(self.pose)
         estimate = self.frame()
         response.success = True
         response.estimate = estimate
         response.message = (f'pose {estimate.pose_index} of {estimate.pose_count}: residual '
                             f'{estimate.residual:.3g} m, margin {estimate.margin:.3g} m')
         return response
-
-
-def _header(stamp, frame_id: str):
-    from std_msgs.msg import Header
-    return Header(stamp=stamp, frame_id=frame_id)
 
 
 def main(args=None) -> int:

@@ -1,62 +1,27 @@
-"""Glue shared by every node: parameter declaration, guarded service callbacks, main().
+"""Glue shared by every node: parameter declaration, guarded callbacks, request checks, goal ends.
 
 Nodes stay thin: they declare parameters (with descriptors), convert messages to core types
 (``conversions``), call the ROS-free core and convert back. The pieces every node needs live here
-once.
+once; the executables' ``main()`` is in ``executable``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import functools
 import math
-import pathlib
-import sys
 import traceback
-from typing import Any, Callable, Iterable
+from typing import Any, Callable
 
 import numpy as np
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-import rclpy
-import rclpy.executors
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap_float
-
-
-@dataclass(frozen=True)
-class Param:
-    """One declared parameter: name, default (its type fixes the parameter type), description."""
-
-    name: str
-    default: Any
-    description: str
-    low: float | None = None
-    high: float | None = None
-    read_only: bool = False
-
-    def descriptor(self) -> ParameterDescriptor:
-        desc = ParameterDescriptor(description=self.description, read_only=self.read_only)
-        if self.low is not None and self.high is not None:
-            if isinstance(self.default, bool):
-                pass
-            elif isinstance(self.default, int):
-                desc.integer_range = [IntegerRange(
-                    from_value=int(self.low), to_value=int(self.high), step=1)]
-            elif isinstance(self.default, float):
-                desc.floating_point_range = [FloatingPointRange(
-                    from_value=float(self.low), to_value=float(self.high), step=0.0)]
-        return desc
-
-
-def declare_parameters(node: Node, params: Iterable[Param]) -> dict[str, Any]:
-    """Declare every parameter with its descriptor and return {name: current value}."""
-    values = {}
-    for p in params:
-        values[p.name] = node.declare_parameter(p.name, p.default, p.descriptor()).value
-    return values
+from orienter_nodes.geometry.hull import exceeds_size
+from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL
+from orienter_nodes.nodes.diagnostics import health_of, interface_name, record_goal
+from orienter_nodes.nodes.parameters import (  # noqa: F401 - the glue every node imports here
+    declare_parameters, LiveParameters, Param, unknown_parameters)
 
 
 class ServiceHandler:
@@ -69,7 +34,7 @@ class ServiceHandler:
 
     def __init__(self, node: Node, params: dict[str, Any]) -> None:
         self.node = node
-        self.params = params
+        self.params = params if isinstance(params, LiveParameters) else LiveParameters(params)
         self.service = None
 
     def get_logger(self):
@@ -84,22 +49,48 @@ def guarded(fill_failure: Callable[[Any, str], Any]):
 
     ``InputError`` (a request the core cannot act on) becomes ``success: false`` with its
     message; any other exception is logged with its traceback and reported as an internal error,
-    and the node keeps serving.
+    and the node keeps serving.  Every outcome is counted in the node's ``/diagnostics``
+    (``diagnostics.Health``): served, refused with its reason, or an internal error.
     """
     def wrap(callback):
         @functools.wraps(callback)
         def inner(self, request, response):
+            node = getattr(self, 'node', self)          # a ServiceHandler or the node itself
+            health, name = health_of(node), interface_name(node, inner)
             try:
-                return callback(self, request, response)
+                answer = callback(self, request, response)
             except InputError as exc:
                 self.get_logger().warning(f'refused request: {exc}')
+                health.record(name, False, str(exc))
                 return fill_failure(response, str(exc))
             except Exception as exc:  # noqa: B902 - a node must never die on one request
                 self.get_logger().error(
                     f'internal error on request: {exc}\n{traceback.format_exc()}')
+                health.record(name, False, f'internal error: {type(exc).__name__}: {exc}', True)
                 return fill_failure(response, f'internal error: {type(exc).__name__}: {exc}')
+            done = answer if answer is not None else response
+            ok = getattr(done, 'success', True)
+            health.record(name, ok, '' if ok else getattr(done, 'message', ''))
+            return answer
         return inner
     return wrap
+
+
+def settle_goal(goal_handle, succeeded: bool, node=None, action: str = '',
+                message: str = '') -> None:
+    """Report an action goal's end: succeeded; else canceled if one was asked; else aborted.
+
+    With ``node`` the goal is also counted in its ``/diagnostics`` under ``action`` (served, or
+    refused with ``message``).
+    """
+    if node is not None:
+        record_goal(node, action, succeeded, message)
+    if succeeded:
+        goal_handle.succeed()
+    elif goal_handle.is_cancel_requested:
+        goal_handle.canceled()
+    else:
+        goal_handle.abort()
 
 
 def fail(response, message: str):
@@ -133,14 +124,48 @@ PART_LIMITS = (
     Param('min_part_width', 1e-3,
           'Thinnest part (m) a plan is made for: the minimum width of its convex hull (the '
           'minimum of its diameter function), what parallel jaws can still hold. The same '
-          "default as the gripper's min_part_width (config/gripper.yaml).", 0.0, 0.1),
+          "default as the gripper's min_part_width (config/gripper.yaml).", 0.0, 0.1,
+          dynamic=True),
+    Param('max_part_size', 0.5,
+          'Largest part (m) a plan is made for: the largest distance between two points of its '
+          'outline, what a parallel-jaw gripper can hold. A part beyond it is refused with a '
+          'hint when its size suggests coordinates in millimetres (the interface takes metres).',
+          1e-3, 100.0, dynamic=True),
     Param('max_coordinate', 100.0,
           'Largest |x| or |y| (m) of an outline point, pose or gripper centre in a plan '
           "request: the workspace, far beyond any cell's reach; there float32 outlines "
-          '(geometry_msgs/Point32) still resolve 8 um.', 1e-3, 1e6),
+          '(geometry_msgs/Point32) still resolve 8 um.', 1e-3, 1e6, dynamic=True),
+    Param('length_tolerance', DEFAULT_LENGTH_TOL,
+          'How far (m) the outline\'s points may be from the part\'s drawing (CAD precision); '
+          'edges parallel, extrema and symmetric features equal within it are planned as one, '
+          'so a part gets the same plan at any pose. Raised per request to cover the float32 '
+          'rounding of its coordinates (geometry_msgs/Point32).', 0.0, 1e-3, dynamic=True),
 )
-"""Bounds every plan service applies to the parts and poses it is given (planner_node declares
-them once for all its services; the recognition parameters include them)."""
+"""Bounds every plan service applies to the parts and poses it is given, and the precision
+``length_tolerance`` it plans them with (docs/conventions.md, 'Tolerances'); planner_node
+declares them once for all its services, and the recognition parameters include them."""
+
+
+def check_part_outline(points: np.ndarray, what: str, params) -> None:
+    """The part limits (``PART_LIMITS``) every plan service applies to an outline before
+    planning: coordinates within ``max_coordinate``, size within ``max_part_size``."""
+    check_coordinates(points, what, params['max_coordinate'])
+    check_part_size(points, what, params['max_part_size'])
+
+
+def check_part_size(points: np.ndarray, what: str, max_size: float) -> None:
+    """InputError when the part ``points`` ((n, 2), m) is larger than ``max_size`` (the
+    ``max_part_size`` parameter), saying how large it is and, when the size in metres reads like
+    a size in millimetres (1000 times too large), that the interface takes metres."""
+    size = exceeds_size(points, max_size)
+    if size is None:
+        return
+    hint = ''
+    if 1e-3 <= size / 1000.0 <= max_size:
+        hint = (f'; were its coordinates given in millimetres? The interface takes metres: '
+                f'{size / 1000.0:.4g} m would be {size:.4g} mm')
+    raise InputError(f'the {what} is {size:.4g} m across, larger than the largest part '
+                     f'{max_size:g} m (parameter max_part_size) a parallel-jaw gripper holds{hint}')
 
 
 def check_coordinates(points: np.ndarray, what: str, bound: float) -> None:
@@ -154,60 +179,3 @@ def check_coordinates(points: np.ndarray, what: str, bound: float) -> None:
         raise InputError(f'point {i} of the {what}, ({points[i, 0]:.6g}, {points[i, 1]:.6g}) m, '
                          f'lies outside the workspace: every coordinate must be within '
                          f'{bound:g} m of the origin (parameter max_coordinate)')
-
-
-def parse_node_args(argv, prog: str, doc: str | None, params: Iterable[Param] = ()):
-    """``--help`` for a node executable: its docstring and parameters; ROS arguments pass through.
-
-    Anything after ``--ros-args`` goes to rclpy; any other argument than ``-h/--help`` is an
-    error with a usage line, so a typo does not start a node that ignores it.
-    """
-    import argparse
-    import textwrap
-    from rclpy.utilities import remove_ros_args
-
-    lines = [f'  {p.name} (default {p.default!r}): {p.description}' for p in params]
-    epilog = ('parameters (config/*.yaml as "node_name: ros__parameters:", or '
-              '--ros-args -p name:=value):\n'
-              + '\n'.join(textwrap.fill(line, 99, subsequent_indent='      ') for line in lines)
-              if lines else None)
-    summary = (doc or '').strip().split('\n\n')[0]
-    parser = argparse.ArgumentParser(
-        prog=prog, description=summary, epilog=epilog,
-        usage=f'{prog} [-h] [--ros-args ROS_ARGS ...]',
-        formatter_class=argparse.RawDescriptionHelpFormatter)
-    return parser.parse_args(remove_ros_args(list(argv))[1:])
-
-
-def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None, *,
-              doc: str | None = None, params: Iterable[Param] = ()) -> int:
-    """Create a node, spin it until Ctrl-C / SIGTERM, then shut down cleanly. Returns an exit code.
-
-    ``executor_factory`` (e.g. ``lambda: MultiThreadedExecutor(num_threads=4)``) is for nodes whose
-    callbacks wait on other callbacks; the default is a single-threaded executor. ``doc`` and
-    ``params`` make the executable's ``--help``.
-    """
-    argv = args if args is not None else sys.argv
-    parse_node_args(argv, pathlib.Path(argv[0]).name if argv else 'node', doc, params)
-    rclpy.init(args=argv)
-    node = None
-    executor = executor_factory() if executor_factory is not None else \
-        rclpy.executors.SingleThreadedExecutor()
-    try:
-        node = node_factory()
-        executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        # rclpy's RCLError (a RuntimeError): SIGINT shut the context down while the executor
-        # was building its wait set, the same clean shutdown reported late. Anything raised
-        # while the context is still valid is a real error.
-        if rclpy.ok():
-            raise
-    finally:
-        executor.shutdown()
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0

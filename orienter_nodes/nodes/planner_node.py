@@ -9,8 +9,8 @@ Each service lives in its own module (``orientation_service`` ...) exposing
 ``service``); this node only declares the parameters and registers the services, so adding a
 service is one line in ``SERVICE_MODULES``.  It is the one node module that imports
 ``*_service`` modules (the import contracts in ``.importlinter``).  The part limits every
-service applies (``common.PART_LIMITS``: ``min_part_width``, ``max_coordinate``) are declared
-once and given to all of them.
+service applies (``common.PART_LIMITS``: ``min_part_width``, ``max_coordinate`` and the outline
+precision ``length_tolerance``) are declared once and given to all of them.
 
 Every service and the ping have their own ``MutuallyExclusiveCallbackGroup`` on a
 ``MultiThreadedExecutor``, so a long plan of one service never queues the requests of another
@@ -25,7 +25,8 @@ from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from orienter_nodes.nodes import orientation_service, recognition_service, registration_service
-from orienter_nodes.nodes.common import declare_parameters, PART_LIMITS, spin_node
+from orienter_nodes.nodes.common import declare_parameters, PART_LIMITS
+from orienter_nodes.nodes.executable import spin_node
 from orienter_nodes.nodes.qos import SERVICE_QOS
 
 SERVICE_MODULES = (orientation_service, registration_service, recognition_service)
@@ -47,12 +48,9 @@ class PlannerNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('planner', **kwargs)
-        limits = declare_parameters(self, PART_LIMITS)
-        shared = set(limits)
         self.handlers = []
-        for module in SERVICE_MODULES:
-            own = declare_parameters(self, [p for p in module.PARAMS if p.name not in shared])
-            self.handlers.append(module.register(self, {**limits, **own}))
+        self.params = declare_parameters(self, planner_params())
+        self.handlers = [module.register(self, self.params) for module in SERVICE_MODULES]
         self.ping = self.create_service(Trigger, '~/ping', self._on_ping,
                                         qos_profile=SERVICE_QOS,
                                         callback_group=MutuallyExclusiveCallbackGroup())
