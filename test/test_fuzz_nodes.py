@@ -13,7 +13,7 @@ A node that crashes or hangs fails the example that did it and is restarted (``S
 so the next example meets a fresh node and a shrunk failure is one that fails on its own.
 
 Budget: ``ORIENTER_FUZZ_EXAMPLES`` examples in all (default 300, about 90 s), shared between the
-tests by the weights in ``SHARES``; ``make fuzz`` runs 5000 (about 13 minutes).  Examples are
+tests by the weights in ``SHARES``; ``make fuzz`` runs 5000 (13 to 15 minutes).  Examples are
 derandomized (the conftest's ``ci`` profile): a run is repeatable, and a failure is shrunk and
 printed.
 """
