@@ -10,7 +10,9 @@
   starts.
 * Fixtures ``ros_node`` (this process's client node), ``start_nodes`` (node processes started
   and supervised by the orchestrator's own ``Cell``) and ``recognize_part_action`` (a client of
-  ``/recognize_part``) serve the integration tests.
+  ``/recognize_part``) serve the integration tests; ``planner`` and ``gripper`` are those two
+  nodes behind supervised clients (``node_clients``), for the modules that fuzz and probe them
+  (a module may define its own fixture of the same name instead).
 """
 
 import os
@@ -85,3 +87,19 @@ def recognize_part_action(ros_node):
     client = action_client(ros_node, RecognizePart, '/recognize_part')
     yield client
     client.destroy()
+
+
+@pytest.fixture(scope='module')
+def planner(ros_node, start_nodes):
+    """``planner(service, request)``: a supervised planner process (``node_clients.PLANNER``)
+    and one of its three services; a crash or hang fails the call and restarts the planner."""
+    from node_clients import planner_services
+    return planner_services(ros_node, start_nodes)
+
+
+@pytest.fixture(scope='module')
+def gripper(ros_node, start_nodes):
+    """A supervised gripper process, as fast as possible, and its client
+    (``node_clients.Gripper``)."""
+    from node_clients import Gripper
+    return Gripper(ros_node, start_nodes)
