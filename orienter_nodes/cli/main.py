@@ -1,17 +1,20 @@
-"""``orienter``: call the cell's services, watch its topics and plot a part's plan from a shell.
+"""``orienter``: drive the cell from a shell with ros2cli's verbs, and plot a part's plan.
 
-The ROS 2 command line (ros2cli) is not installable here, so this client reproduces the two verbs
-cell software scripts most, with the same YAML request syntax and the same printout:
+The ROS 2 command line (ros2cli) is not installable here, so this client reproduces the verbs
+integrators use, with ros2cli's argument order, YAML syntax and printout:
 
     orienter service call /plan_orientation orienter_interfaces/srv/PlanOrientation \\
         "{part: {name: square, outline: {points: [{x: 0.0, y: 0.0}, {x: 0.02, y: 0.0}, \\
           {x: 0.02, y: 0.02}, {x: 0.0, y: 0.02}]}}}"
-    orienter topic echo /jaw_width --once
-    orienter service list / orienter topic list
+    orienter action send_goal /gripper/execute_plan orienter_interfaces/action/ExecutePlan \\
+        "{gripper_angles: [0.0]}" --feedback
+    orienter topic echo /jaw_width --once          orienter topic hz /jaw_width
+    orienter param get /planner max_part_size      orienter node info /gripper
+    orienter interface show orienter_interfaces/srv/PlacePart
     orienter plot my_part.yaml          (the orienting plan of a part file, as a PNG)
 
-Unlike ``ros2 service call`` it never waits forever: ``--timeout`` bounds discovery and the call,
-and a timeout exits with status 2.
+Unlike ros2cli it never waits forever for the graph: ``--timeout`` bounds discovery and each
+answer (exit status 2, with the ROS_DOMAIN_ID searched), a wrong type or YAML is exit status 3.
 """
 
 from __future__ import annotations
@@ -21,11 +24,27 @@ import sys
 
 from orienter_nodes.cli import EXIT_BAD_INPUT
 from orienter_nodes.cli.message_yaml import FieldError
-from orienter_nodes.cli.verb import plot, service_call, service_list, topic_echo, topic_list
+from orienter_nodes.cli.verb import (
+    action_info, action_list, action_send_goal, interface_list, interface_show, node_info,
+    node_list, param_describe, param_dump, param_get, param_list, param_load, param_set, plot,
+    service_call, service_find, service_list, service_type, topic_echo, topic_hz, topic_info,
+    topic_list, topic_pub, topic_type)
 
 COMMANDS = {
-    'service': ('call or list services', {'call': service_call, 'list': service_list}),
-    'topic': ('echo or list topics', {'echo': topic_echo, 'list': topic_list}),
+    'action': ('list actions, show one, send a goal', {
+        'info': action_info, 'list': action_list, 'send_goal': action_send_goal}),
+    'interface': ('list or show message, service and action definitions', {
+        'list': interface_list, 'show': interface_show}),
+    'node': ('list nodes or show one', {'info': node_info, 'list': node_list}),
+    'param': ("read and change nodes' parameters", {
+        'describe': param_describe, 'dump': param_dump, 'get': param_get, 'list': param_list,
+        'load': param_load, 'set': param_set}),
+    'service': ('call, find or list services', {
+        'call': service_call, 'find': service_find, 'list': service_list,
+        'type': service_type}),
+    'topic': ('echo, publish, measure or list topics', {
+        'echo': topic_echo, 'hz': topic_hz, 'info': topic_info, 'list': topic_list,
+        'pub': topic_pub, 'type': topic_type}),
     'plot': ('plot the orienting plan of a part file', plot),
 }
 """command -> (its help line, {verb: verb module}, or the module of a command without verbs);

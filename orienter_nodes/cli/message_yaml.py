@@ -128,26 +128,79 @@ def set_message_fields(msg, values: dict | None, path: str = '') -> None:
                 raise FieldError(f"field '{where}': {exc}") from None
 
 
-def message_to_ordered_dict(msg, truncate: int | None = 128) -> OrderedDict:
-    """Plain nested data of a message, arrays cut to ``truncate`` items (None = full)."""
+def message_to_ordered_dict(msg, truncate: int | None = 128, no_arr: bool = False) -> OrderedDict:
+    """Plain nested data of a message, arrays cut to ``truncate`` items (None = full); with
+    ``no_arr`` each array or sequence field is replaced by its type and length, as
+    ``ros2 topic echo --no-arr`` prints it."""
     out = OrderedDict()
-    for field in msg.get_fields_and_field_types():
-        out[field] = _to_plain(getattr(msg, field), truncate)
+    for field, ros_type in msg.get_fields_and_field_types().items():
+        value = getattr(msg, field)
+        out[field] = (_array_summary(ros_type, value) if no_arr and _base_type(ros_type)[1]
+                      else _to_plain(value, truncate, no_arr))
     return out
 
 
-def _to_plain(value, truncate):
+def _array_summary(ros_type: str, value) -> str:
+    """``'<array type: double[36]>'`` or ``'<sequence type: double, length: 2>'``."""
+    if ros_type.startswith('sequence<'):
+        inner = ros_type[len('sequence<'):-1].split(',')
+        bound = f'[{inner[1].strip()}]' if len(inner) > 1 else ''
+        return f'<sequence type: {inner[0].strip()}{bound}, length: {len(value)}>'
+    return f'<array type: {ros_type}>'
+
+
+def _to_plain(value, truncate, no_arr=False):
     if hasattr(value, 'get_fields_and_field_types'):
-        return message_to_ordered_dict(value, truncate)
+        return message_to_ordered_dict(value, truncate, no_arr)
     if isinstance(value, (list, tuple, array.array, np.ndarray)):
         cut = truncate is not None and len(value) > truncate
-        items = [_to_plain(v, truncate) for v in (value[:truncate] if cut else value)]
+        items = [_to_plain(v, truncate, no_arr) for v in (value[:truncate] if cut else value)]
         return items + ['...'] if cut else items
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, bytes):
         return list(value)
     return value
+
+
+def _csv_items(value):
+    if isinstance(value, dict):
+        for item in value.values():
+            yield from _csv_items(item)
+    elif isinstance(value, list):
+        for item in value:
+            yield from _csv_items(item)
+    else:
+        yield str(value)
+
+
+def message_to_csv(msg, truncate: int | None = 128, no_arr: bool = False) -> str:
+    """One line of comma-separated values, every field flattened in order
+    (``ros2 topic echo --csv``)."""
+    return ','.join(_csv_items(message_to_ordered_dict(msg, truncate, no_arr)))
+
+
+def field_value(msg, field: str | None):
+    """The value at the dotted ``field`` path of ``msg`` (the message itself for None)."""
+    value = msg
+    for name in field.split('.') if field else []:
+        if not hasattr(value, 'get_fields_and_field_types') or \
+                name not in value.get_fields_and_field_types():
+            raise FieldError(f"invalid field '{field}': '{type(value).__name__}' has no field "
+                             f"'{name}'")
+        value = getattr(value, name)
+    return value
+
+
+def value_to_yaml(value, truncate: int | None = 128, no_arr: bool = False) -> str:
+    """A message, or a field's value, as ``ros2 topic echo`` prints it: block YAML for a message
+    or an array (a YAML list, never ``array('d', ...)``), the plain value otherwise."""
+    if hasattr(value, 'get_fields_and_field_types'):
+        return message_to_yaml(value, truncate, no_arr)
+    plain = _to_plain(value, truncate)
+    if isinstance(plain, list):
+        return yaml.dump(plain, Dumper=_Dumper, default_flow_style=False, sort_keys=False)
+    return f'{plain}\n'
 
 
 class _Dumper(yaml.SafeDumper):
@@ -159,7 +212,7 @@ _Dumper.add_representer(
         'tag:yaml.org,2002:map', data.items()))
 
 
-def message_to_yaml(msg, truncate: int | None = 128) -> str:
+def message_to_yaml(msg, truncate: int | None = 128, no_arr: bool = False) -> str:
     """Block YAML of a message, as ``ros2 topic echo`` prints it."""
-    return yaml.dump(message_to_ordered_dict(msg, truncate), Dumper=_Dumper,
+    return yaml.dump(message_to_ordered_dict(msg, truncate, no_arr), Dumper=_Dumper,
                      default_flow_style=False, allow_unicode=True, sort_keys=False)
