@@ -18,9 +18,12 @@ STABLE_GRAPH_S = 0.5   # list verbs: the graph must stop growing for this long
 @contextlib.contextmanager
 def hidden_node(name: str):
     """An rclpy context and a node whose name starts with ``_`` (hidden from the graph's lists,
-    and so are its own services); both are shut down on leaving."""
+    and so are its own services); both are shut down on leaving. Ctrl-C raises
+    ``KeyboardInterrupt`` in the verb (rclpy's handler would only end the context), so a verb
+    can cancel its goal or stop its loop cleanly."""
     import rclpy
-    rclpy.init(args=None)
+    from rclpy.signals import SignalHandlerOptions
+    rclpy.init(args=None, signal_handler_options=SignalHandlerOptions.NO)   # Ctrl-C: ours
     node = rclpy.create_node(f'_orienter_cli_{name}_{os.getpid()}',
                              start_parameter_services=False)
     try:
@@ -146,12 +149,25 @@ def wait_for_node(node, name: str, timeout: float) -> str | None:
     return spin_until(node, lambda: full if full in node_names(node) else None, timeout)
 
 
+def server_types(node, kind: str, name: str) -> list[str]:
+    """The types the servers of service or action ``name`` offer (clients, this CLI's own
+    among them, are not asked: their type is what the caller chose)."""
+    from rclpy.action import get_action_server_names_and_types_by_node
+    found = set()
+    for node_name, namespace in node.get_node_names_and_namespaces():
+        servers = (node.get_service_names_and_types_by_node(node_name, namespace)
+                   if kind == 'service' else
+                   get_action_server_names_and_types_by_node(node, node_name, namespace))
+        found.update(t for n, types in servers if n == name for t in types)
+    return sorted(found)
+
+
 def offered_type(node, kind: str, name: str, wanted: str, timeout: float) -> int | None:
     """None when the service or action ``name`` is offered with type ``wanted`` (``pkg/Name``
     or ``pkg/kind/Name``); else print why not (not found, with the domain hint, or a type
     mismatch naming both types) and return the exit status."""
     from orienter_nodes.cli import EXIT_BAD_INPUT
-    types = spin_until(node, lambda: names_and_types(node, kind).get(name), timeout)
+    types = spin_until(node, lambda: server_types(node, kind, name), timeout)
     if types is None:
         return not_found(f"{kind} '{name}' not available after {timeout:g} s")
     parts = wanted.strip('/').split('/')

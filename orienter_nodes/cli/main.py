@@ -87,6 +87,9 @@ def main(argv=None) -> int:
     except FieldError as exc:
         print(f'error: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:                         # output piped into head & co.
+        sys.stdout = None
+        return 0
 
 
 if __name__ == '__main__':
