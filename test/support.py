@@ -52,3 +52,13 @@ def zoom_grid_search(envelope, poly, feasible, grid, zoom_rounds):
             return best_val, None
         centre, half = best_pt, half * 4.0 / grid
     return best_val, best_pt
+
+
+def run_cli(*args, timeout=90, stdin=None, env=None):
+    """``orienter ARGS`` in its own process on this test run's domain; the CompletedProcess."""
+    import os
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, '-m', 'orienter_nodes.cli.main', *args],
+                          capture_output=True, text=True, timeout=timeout,
+                          env={**os.environ, **(env or {})}, input=stdin)

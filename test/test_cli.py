@@ -9,9 +9,11 @@ import time
 
 import pytest
 
+from orienter_nodes.cli.main import COMMANDS
 from orienter_nodes.cli.message_yaml import (
     FieldError, import_type, message_to_ordered_dict, message_to_yaml, set_message_fields)
 from orienter_nodes.orchestrator.supervisor import NodeSpec
+from support import run_cli
 
 
 def test_yaml_request_fills_nested_messages_like_ros2_service_call():
@@ -47,16 +49,11 @@ def test_message_to_yaml_prints_block_yaml():
     assert message_to_ordered_dict(msg)['gripper_angles'] == [0.5, 1.0]
 
 
-def _cli(*args, timeout=60, stdin=None):
-    return subprocess.run([sys.executable, '-m', 'orienter_nodes.cli.main', *args],
-                          capture_output=True, text=True, timeout=timeout, env=dict(os.environ),
-                          input=stdin)
-
-
-@pytest.mark.parametrize('verb', [[], ['service'], ['service', 'call'], ['topic', 'echo'],
-                                  ['service', 'list'], ['topic', 'list'], ['plot']])
+@pytest.mark.parametrize('verb', [[]] + [
+    [command] + ([verb] if verb else []) for command, (_, verbs) in COMMANDS.items()
+    for verb in ([None] + sorted(verbs) if isinstance(verbs, dict) else [None])])
 def test_every_verb_has_help(verb):
-    result = _cli(*verb, '--help')
+    result = run_cli(*verb, '--help')
     assert result.returncode == 0 and 'usage: orienter' in result.stdout
 
 
@@ -72,7 +69,7 @@ def test_plot_draws_the_plan_of_a_users_part_file(tmp_path):
     from orienter_nodes.planning.orient import plan_orientation
     from orienter_nodes.planning.squeeze import SqueezeFunction
     (tmp_path / 'bracket.yaml').write_text(PART_FILE)
-    result = _cli('plot', str(tmp_path / 'bracket.yaml'), '-o', str(tmp_path / 'b.png'))
+    result = run_cli('plot', str(tmp_path / 'bracket.yaml'), '-o', str(tmp_path / 'b.png'))
     assert result.returncode == 0, result.stderr
     assert (tmp_path / 'b.png').read_bytes()[:4] == b'\x89PNG'
     outline = [(0.0, 0.0), (0.05, 0.0), (0.05, 0.012), (0.014, 0.012), (0.014, 0.03),
@@ -84,7 +81,7 @@ def test_plot_draws_the_plan_of_a_users_part_file(tmp_path):
     assert f'final width {plan.final_width * 1000:.3f} mm' in result.stdout
     points = ', '.join(f'{{x: {x}, y: {y}}}' for x, y in outline)
     request = f'{{part: {{name: bracket, outline: {{points: [{points}]}}}}}}'
-    whole = _cli('plot', '-', '-o', str(tmp_path / 'r.png'), stdin=request)
+    whole = run_cli('plot', '-', '-o', str(tmp_path / 'r.png'), stdin=request)
     assert whole.returncode == 0 and f'{plan.length} squeeze(s) at {angles}' in whole.stdout
 
 
@@ -95,7 +92,7 @@ def test_plot_draws_the_plan_of_a_users_part_file(tmp_path):
     ('name: [unclosed', 'not valid YAML')])
 def test_plot_refuses_a_bad_part_file_with_the_reason(tmp_path, text, reason):
     (tmp_path / 'bad.yaml').write_text(text)
-    result = _cli('plot', str(tmp_path / 'bad.yaml'), '-o', str(tmp_path / 'bad.png'))
+    result = run_cli('plot', str(tmp_path / 'bad.yaml'), '-o', str(tmp_path / 'bad.png'))
     assert result.returncode == 3 and reason in result.stderr, result.stderr
     assert not (tmp_path / 'bad.png').exists()
 
@@ -104,7 +101,7 @@ def test_plot_refuses_a_bad_part_file_with_the_reason(tmp_path, text, reason):
 def test_service_call_against_the_planner_node(start_nodes):
     start_nodes(NodeSpec('planner', 'orienter_nodes.nodes.planner_node', 'config/planner.yaml',
                          ready_services=('/plan_orientation',)))
-    result = _cli('service', 'call', '/plan_orientation',
+    result = run_cli('service', 'call', '/plan_orientation',
                   'orienter_interfaces/srv/PlanOrientation',
                   '{part: {name: square, outline: {points: [{x: 0.0, y: 0.0}, {x: 0.02, y: 0.0},'
                   ' {x: 0.02, y: 0.02}, {x: 0.0, y: 0.02}]}}}')
@@ -114,17 +111,17 @@ def test_service_call_against_the_planner_node(start_nodes):
     assert 'response:\norienter_interfaces.srv.PlanOrientation_Response(success=True' \
         in result.stdout
     assert 'plan_length=1' in result.stdout
-    bad = _cli('service', 'call', '/plan_orientation', 'orienter_interfaces/srv/PlanOrientation',
+    bad = run_cli('service', 'call', '/plan_orientation', 'orienter_interfaces/srv/PlanOrientation',
                '{part: {name: x}}', '--yaml')
     assert bad.returncode == 0 and 'success: false' in bad.stdout
     # A fresh participant's discovery can take several announcement periods on a loaded machine
     # (like ros2 service list --no-daemon, the verb shows what it has discovered so far).
     for _ in range(3):
-        listed = _cli('service', 'list', '-t', '--wait', '3')
+        listed = run_cli('service', 'list', '-t', '--wait', '3')
         if '/plan_orientation [' in listed.stdout:
             break
     assert '/plan_orientation [orienter_interfaces/srv/PlanOrientation]' in listed.stdout
-    missing = _cli('service', 'call', '/no_such_service', 'std_srvs/srv/Trigger', '--timeout', '1')
+    missing = run_cli('service', 'call', '/no_such_service', 'std_srvs/srv/Trigger', '--timeout', '1')
     assert missing.returncode == 2 and 'not available' in missing.stderr
 
 
@@ -143,9 +140,9 @@ def test_topic_echo_prints_yaml_messages(ros_node):
     thread = threading.Thread(target=publish, daemon=True)
     thread.start()
     try:
-        result = _cli('topic', 'echo', '/cli_echo_probe', 'std_msgs/msg/Float64', '--count', '2',
+        result = run_cli('topic', 'echo', '/cli_echo_probe', 'std_msgs/msg/Float64', '--count', '2',
                       '--timeout-total', '20')
-        typed = _cli('topic', 'echo', '/cli_echo_probe', '--once', '--field', 'data')
+        typed = run_cli('topic', 'echo', '/cli_echo_probe', '--once', '--field', 'data')
     finally:
         stop.set()
         thread.join()
