@@ -162,21 +162,41 @@ def server_types(node, kind: str, name: str) -> list[str]:
     return sorted(found)
 
 
-def offered_type(node, kind: str, name: str, wanted: str, timeout: float) -> int | None:
+def check_server(node, kind: str, name: str, wanted: str, timeout: float,
+                 ready) -> int | None:
     """None when the service or action ``name`` is offered with type ``wanted`` (``pkg/Name``
-    or ``pkg/kind/Name``); else print why not (not found, with the domain hint, or a type
-    mismatch naming both types) and return the exit status."""
+    or ``pkg/kind/Name``) and ``ready(timeout_sec=...)``, the client's wait for its server, says
+    it is ready; else print why not (not found, with the domain hint, or a type mismatch naming
+    both types) and return the exit status."""
     from orienter_nodes.cli import EXIT_BAD_INPUT
     types = spin_until(node, lambda: server_types(node, kind, name), timeout)
     if types is None:
         return not_found(f"{kind} '{name}' not available after {timeout:g} s")
     parts = wanted.strip('/').split('/')
     full = f'{parts[0]}/{"srv" if kind == "service" else kind}/{parts[-1]}'
-    if full in types:
-        return None
-    print(f"error: type mismatch: {kind} '{name}' has type {', '.join(types)}, not {full}",
-          file=sys.stderr)
-    return EXIT_BAD_INPUT
+    if full not in types:
+        print(f"error: type mismatch: {kind} '{name}' has type {', '.join(types)}, not {full}",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if not ready(timeout_sec=timeout):
+        return not_found(f"{kind} '{name}' not ready after {timeout:g} s")
+    return None
+
+
+def list_verb(kind: str):
+    """(add_arguments, main) of ``orienter <kind> list``."""
+    return (lambda parser: add_list_arguments(parser, kind)), (lambda args: list_graph(kind, args))
+
+
+def type_verb(kind: str):
+    """(add_arguments, main) of ``orienter <kind> type``."""
+    return (lambda parser: add_name_arguments(parser, kind)), (lambda args: print_type(kind, args))
+
+
+def find_verb(kind: str):
+    """(add_arguments, main) of ``orienter <kind> find``."""
+    return ((lambda parser: add_find_arguments(parser, kind)),
+            (lambda args: find_by_type(kind, args)))
 
 
 def add_name_arguments(parser, kind: str) -> None:

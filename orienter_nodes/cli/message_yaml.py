@@ -51,6 +51,23 @@ def values_from_yaml(text: str | None) -> Any:
     return values or {}
 
 
+def add_values_arguments(parser, dest: str, what: str, example: str) -> None:
+    """The positional YAML ``dest`` (default ``{}``) and ``--stdin``, as ros2cli's call, pub and
+    send_goal take them."""
+    parser.add_argument(dest, nargs='?', default='{}',
+                        help=f'{what} fields as YAML, e.g. "{example}" (default \'{{}}\')')
+    parser.add_argument('--stdin', action='store_true',
+                        help=f'read the {what} fields from standard input')
+
+
+def filled(msg, args, dest: str):
+    """``msg`` filled from ``args.<dest>`` (or standard input with ``--stdin``)."""
+    import sys
+    set_message_fields(msg, values_from_yaml(sys.stdin.read() if args.stdin
+                                             else getattr(args, dest)))
+    return msg
+
+
 def _base_type(ros_type: str) -> tuple[str, bool]:
     """Strip array / bound decorations: 'sequence<float64, 8>' -> ('float64', True)."""
     t = ros_type

@@ -1,14 +1,7 @@
 """``orienter action list``: the actions of the ROS graph, as ``ros2 action list``."""
 
-from orienter_nodes.cli.graph import add_list_arguments, list_graph
+from orienter_nodes.cli.graph import list_verb
 
 HELP = 'list the actions in the ROS graph'
 DESCRIPTION = None
-
-
-def add_arguments(parser) -> None:
-    add_list_arguments(parser, 'action')
-
-
-def main(args) -> int:
-    return list_graph('action', args)
+add_arguments, main = list_verb('action')

@@ -11,9 +11,9 @@ from __future__ import annotations
 import sys
 
 from orienter_nodes.cli import EXIT_TIMEOUT
-from orienter_nodes.cli.graph import hidden_node, offered_type
+from orienter_nodes.cli.graph import hidden_node, check_server
 from orienter_nodes.cli.message_yaml import (
-    import_type, message_to_yaml, set_message_fields, values_from_yaml)
+    add_values_arguments, filled, import_type, message_to_yaml)
 
 HELP = 'send an action goal (as ros2 action send_goal)'
 DESCRIPTION = __doc__.split('\n\n')[0].split(': ', 1)[1]
@@ -26,10 +26,7 @@ STATUS = {0: 'UNKNOWN', 1: 'ACCEPTED', 2: 'EXECUTING', 3: 'CANCELING', 4: 'SUCCE
 def add_arguments(parser) -> None:
     parser.add_argument('action_name', help='e.g. /gripper/execute_plan')
     parser.add_argument('action_type', help='e.g. orienter_interfaces/action/ExecutePlan')
-    parser.add_argument('goal', nargs='?', default='{}',
-                        help="goal fields as YAML, e.g. \"{gripper_angles: [0.0]}\" "
-                        "(default '{}')")
-    parser.add_argument('--stdin', action='store_true', help='read the goal from standard input')
+    add_values_arguments(parser, 'goal', 'goal', '{gripper_angles: [0.0]}')
     parser.add_argument('-f', '--feedback', action='store_true', help='echo the feedback')
     parser.add_argument('--timeout', type=float, default=10.0,
                         help='s to wait for the server and for the goal to be accepted '
@@ -40,21 +37,16 @@ def add_arguments(parser) -> None:
 
 def main(args) -> int:
     action_type = import_type(args.action_type, 'action')
-    goal = action_type.Goal()
-    set_message_fields(goal, values_from_yaml(sys.stdin.read() if args.stdin else args.goal))
+    goal = filled(action_type.Goal(), args, 'goal')
     from orienter_nodes.nodes.qos import ACTION_QOS
     from rclpy.action import ActionClient
     with hidden_node('send_goal') as node:
         client = ActionClient(node, action_type, args.action_name, **ACTION_QOS)
         print('Waiting for an action server to become available...')
-        refused = offered_type(node, 'action', args.action_name, args.action_type,
-                               args.timeout)
+        refused = check_server(node, 'action', args.action_name, args.action_type,
+                               args.timeout, client.wait_for_server)
         if refused is not None:
             return refused
-        if not client.wait_for_server(timeout_sec=args.timeout):
-            print(f"error: action server '{args.action_name}' not ready after "
-                  f'{args.timeout:g} s', file=sys.stderr)
-            return EXIT_TIMEOUT
         print(f'Sending goal:\n     {message_to_yaml(goal)}')
         on_feedback = ((lambda m: print(f'Feedback:\n    {message_to_yaml(m.feedback)}',
                                         flush=True)) if args.feedback else None)

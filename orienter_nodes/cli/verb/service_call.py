@@ -12,9 +12,9 @@ import sys
 import time
 
 from orienter_nodes.cli import EXIT_BAD_INPUT, EXIT_TIMEOUT
-from orienter_nodes.cli.graph import hidden_node, offered_type
+from orienter_nodes.cli.graph import hidden_node, check_server
 from orienter_nodes.cli.message_yaml import (
-    import_type, message_to_yaml, set_message_fields, values_from_yaml)
+    add_values_arguments, filled, import_type, message_to_yaml)
 
 HELP = 'call a service with a YAML request (as ros2 service call)'
 DESCRIPTION = __doc__.split('\n\n')[1]
@@ -23,10 +23,7 @@ DESCRIPTION = __doc__.split('\n\n')[1]
 def add_arguments(parser) -> None:
     parser.add_argument('service_name', help='e.g. /plan_orientation')
     parser.add_argument('service_type', help='e.g. orienter_interfaces/srv/PlanOrientation')
-    parser.add_argument('values', nargs='?', default='{}',
-                        help="request fields as YAML, e.g. \"{part: {name: a}}\" (default '{}')")
-    parser.add_argument('--stdin', action='store_true',
-                        help='read the values from standard input')
+    add_values_arguments(parser, 'values', 'request', '{part: {name: a}}')
     parser.add_argument('-r', '--rate', type=float, default=None,
                         help='repeat the call at this rate in Hz (until Ctrl-C, or --repeat '
                         'times)')
@@ -43,23 +40,17 @@ def main(args) -> int:
         print('error: --rate must be greater than zero', file=sys.stderr)
         return EXIT_BAD_INPUT
     srv_type = import_type(args.service_type, 'srv')
-    request = srv_type.Request()
-    set_message_fields(request, values_from_yaml(sys.stdin.read() if args.stdin
-                                                 else args.values))
+    request = filled(srv_type.Request(), args, 'values')
     repeat = args.repeat if args.repeat is not None else (None if args.rate else 1)
     from orienter_nodes.nodes.qos import SERVICE_QOS     # the cell's: no response lost
     with hidden_node('requester') as node:
         client = node.create_client(srv_type, args.service_name, qos_profile=SERVICE_QOS)
         if not client.service_is_ready():
             print('waiting for service to become available...')
-        refused = offered_type(node, 'service', args.service_name, args.service_type,
-                               args.timeout)
+        refused = check_server(node, 'service', args.service_name, args.service_type,
+                               args.timeout, client.wait_for_service)
         if refused is not None:
             return refused
-        if not client.wait_for_service(timeout_sec=args.timeout):
-            print(f"error: service '{args.service_name}' not ready after {args.timeout:g} s",
-                  file=sys.stderr)
-            return EXIT_TIMEOUT
         try:
             return _calls(node, client, request, repeat, args)
         except KeyboardInterrupt:

@@ -11,7 +11,7 @@ import time
 
 from orienter_nodes.cli import EXIT_BAD_INPUT
 from orienter_nodes.cli.graph import hidden_node
-from orienter_nodes.cli.message_yaml import import_type, set_message_fields, values_from_yaml
+from orienter_nodes.cli.message_yaml import add_values_arguments, filled, import_type
 from orienter_nodes.cli.topic_qos import add_qos_arguments, publisher_qos
 
 HELP = 'publish a message on a topic (as ros2 topic pub)'
@@ -21,9 +21,7 @@ DESCRIPTION = __doc__.split('\n\n')[1]
 def add_arguments(parser) -> None:
     parser.add_argument('topic_name', help='e.g. /cmd')
     parser.add_argument('message_type', help='e.g. std_msgs/msg/Float64')
-    parser.add_argument('values', nargs='?', default='{}',
-                        help="message fields as YAML, e.g. \"{data: 0.02}\" (default '{}')")
-    parser.add_argument('--stdin', action='store_true', help='read the values from stdin')
+    add_values_arguments(parser, 'values', 'message', '{data: 0.02}')
     parser.add_argument('-r', '--rate', type=float, default=1.0,
                         help='publishing rate in Hz (default 1)')
     parser.add_argument('-p', '--print', type=int, default=1,
@@ -47,8 +45,7 @@ def main(args) -> int:
         return EXIT_BAD_INPUT
     import rclpy
     msg_type = import_type(args.message_type, 'msg')
-    msg = msg_type()
-    set_message_fields(msg, values_from_yaml(sys.stdin.read() if args.stdin else args.values))
+    msg = filled(msg_type(), args, 'values')
     count = 1 if args.once else args.times
     wait_for = args.wait_matching_subscriptions
     wait_for = (1 if count else 0) if wait_for is None else wait_for
