@@ -16,14 +16,16 @@ STABLE_GRAPH_S = 0.5   # list verbs: the graph must stop growing for this long
 
 
 @contextlib.contextmanager
-def hidden_node(name: str):
+def hidden_node(name: str, rclpy_signals: bool = True):
     """An rclpy context and a node whose name starts with ``_`` (hidden from the graph's lists,
-    and so are its own services); both are shut down on leaving. Ctrl-C raises
-    ``KeyboardInterrupt`` in the verb (rclpy's handler would only end the context), so a verb
-    can cancel its goal or stop its loop cleanly."""
+    and so are its own services); both are shut down on leaving. With ``rclpy_signals`` False,
+    Ctrl-C only raises ``KeyboardInterrupt`` and the context stays up, so a verb can still talk
+    to the graph (``action send_goal`` cancels its goal); otherwise rclpy's handlers end the
+    context on SIGINT and SIGTERM."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
-    rclpy.init(args=None, signal_handler_options=SignalHandlerOptions.NO)   # Ctrl-C: ours
+    rclpy.init(args=None, signal_handler_options=None if rclpy_signals
+               else SignalHandlerOptions.NO)
     node = rclpy.create_node(f'_orienter_cli_{name}_{os.getpid()}',
                              start_parameter_services=False)
     try:
@@ -52,6 +54,12 @@ def not_found(what: str) -> int:
     from orienter_nodes.cli import EXIT_TIMEOUT
     print(f'error: {what}\n{domain_hint()}', file=sys.stderr)
     return EXIT_TIMEOUT
+
+
+def interrupted():
+    """The exceptions of Ctrl-C and SIGTERM under rclpy's signal handlers."""
+    from rclpy.executors import ExternalShutdownException
+    return (KeyboardInterrupt, ExternalShutdownException)
 
 
 def spin_until(node, found, timeout: float):

@@ -30,6 +30,7 @@ from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, settle_goal
 from orienter_nodes.nodes.executable import spin_node
 from orienter_nodes.nodes.conversions import joint_state_msg, polygon_to_array, pose2d_msg
+from orienter_nodes.nodes.diagnostics import health_of
 from orienter_nodes.sim import GripperConfig, GripperSim, LiveGripper, SHUTTING_DOWN, Stopped
 
 PARAMS = (
@@ -65,6 +66,8 @@ class GripperNode(Node):
         self.joint_pub = self.create_publisher(JointState, 'gripper/joint_states', qos.JAW_WIDTH)
         self.pose_pub = self.create_publisher(Pose2D, 'gripper/part_pose', qos.PART_POSE)
         self.shape_pub = self.create_publisher(PartShape, 'gripper/part_shape', qos.PART_SHAPE)
+        self.width_pub, self.joint_pub = health_of(self).watch(       # part_pose: once placed
+            p['publish_rate'], self.width_pub, self.joint_pub)
         self.create_service(PlacePart, 'gripper/place_part', self._on_place, callback_group=group,
                             qos_profile=qos.SERVICE_QOS)
         self.create_service(GraspTwoAxis, 'gripper/grasp_two_axis', self._on_two_axis,
@@ -162,7 +165,7 @@ class GripperNode(Node):
         else:
             log.warning(f'execute_plan: {message}')
         try:
-            settle_goal(goal_handle, ok)
+            settle_goal(goal_handle, ok, self, 'gripper/execute_plan', message)
         except Exception as exc:  # noqa: B902 - e.g. the context is already shut down
             log.debug(f'could not report the goal state: {exc}')
         return result

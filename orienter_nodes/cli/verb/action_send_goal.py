@@ -40,7 +40,7 @@ def main(args) -> int:
     goal = filled(action_type.Goal(), args, 'goal')
     from orienter_nodes.nodes.qos import ACTION_QOS
     from rclpy.action import ActionClient
-    with hidden_node('send_goal') as node:
+    with hidden_node('send_goal', rclpy_signals=False) as node:
         client = ActionClient(node, action_type, args.action_name, **ACTION_QOS)
         print('Waiting for an action server to become available...')
         refused = check_server(node, 'action', args.action_name, args.action_type,

@@ -12,7 +12,7 @@ import sys
 import time
 
 from orienter_nodes.cli import EXIT_BAD_INPUT, EXIT_TIMEOUT
-from orienter_nodes.cli.graph import hidden_node, check_server
+from orienter_nodes.cli.graph import check_server, hidden_node, interrupted
 from orienter_nodes.cli.message_yaml import (
     add_values_arguments, filled, import_type, message_to_yaml)
 
@@ -53,7 +53,7 @@ def main(args) -> int:
             return refused
         try:
             return _calls(node, client, request, repeat, args)
-        except KeyboardInterrupt:
+        except interrupted():
             return 0
 
 
@@ -65,6 +65,8 @@ def _calls(node, client, request, repeat, args) -> int:
         print(f'requester: making request: {request!r}\n')
         future = client.call_async(request)
         rclpy.spin_until_future_complete(node, future, timeout_sec=args.timeout)
+        if not rclpy.ok():                              # Ctrl-C or SIGTERM
+            return 0
         if not future.done():
             client.remove_pending_request(future)
             print(f'error: no response within {args.timeout:g} s', file=sys.stderr)

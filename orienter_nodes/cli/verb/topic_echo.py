@@ -12,7 +12,7 @@ import sys
 import time
 
 from orienter_nodes.cli import EXIT_TIMEOUT
-from orienter_nodes.cli.graph import discover_topic_type, hidden_node, not_found
+from orienter_nodes.cli.graph import discover_topic_type, hidden_node, interrupted, not_found
 from orienter_nodes.cli.message_yaml import (
     field_value, import_type, message_to_csv, value_to_yaml)
 from orienter_nodes.cli.topic_qos import add_qos_arguments, subscription_qos
@@ -48,7 +48,7 @@ def main(args) -> int:
     with hidden_node('echo') as node:
         try:
             return _echo(rclpy, node, args)
-        except KeyboardInterrupt:
+        except interrupted():
             return 0
 
 

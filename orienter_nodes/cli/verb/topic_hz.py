@@ -11,7 +11,7 @@ import collections
 import statistics
 import time
 
-from orienter_nodes.cli.graph import discover_topic_type, hidden_node, not_found
+from orienter_nodes.cli.graph import discover_topic_type, hidden_node, interrupted, not_found
 from orienter_nodes.cli.message_yaml import import_type
 from orienter_nodes.cli.topic_qos import add_qos_arguments, subscription_qos
 
@@ -64,6 +64,6 @@ def main(args) -> int:
                     line = rate_line(arrivals)
                     if line:
                         print(line, flush=True)
-        except KeyboardInterrupt:
+        except interrupted():
             pass
     return 0

@@ -10,7 +10,7 @@ import sys
 import time
 
 from orienter_nodes.cli import EXIT_BAD_INPUT
-from orienter_nodes.cli.graph import hidden_node
+from orienter_nodes.cli.graph import hidden_node, interrupted
 from orienter_nodes.cli.message_yaml import add_values_arguments, filled, import_type
 from orienter_nodes.cli.topic_qos import add_qos_arguments, publisher_qos
 
@@ -65,6 +65,6 @@ def main(args) -> int:
                 if count == 0 or sent < count:
                     time.sleep(1.0 / args.rate)
             time.sleep(args.keep_alive)
-        except KeyboardInterrupt:
+        except interrupted():
             pass
     return 0
