@@ -152,3 +152,54 @@ def test_topic_echo_prints_yaml_messages(ros_node):
     assert typed.returncode == 0, typed.stderr
     assert typed.stdout.startswith('3.141592653589793\n---')
     assert rclpy.ok()
+
+
+def test_a_field_array_prints_as_a_yaml_list_and_no_arr_summarises_it():
+    import array
+    import yaml
+    from sensor_msgs.msg import JointState
+    from orienter_nodes.cli.message_yaml import field_value, message_to_csv, value_to_yaml
+    msg = JointState(name=['l', 'r'], position=[0.05, 0.025])
+    printed = value_to_yaml(field_value(msg, 'position'))
+    assert 'array(' not in printed and yaml.safe_load(printed) == [0.05, 0.025]
+    assert value_to_yaml(array.array('d', [1.5])) == '- 1.5\n'
+    summary = yaml.safe_load(message_to_yaml(msg, no_arr=True))
+    assert summary['position'] == '<sequence type: double, length: 2>'
+    assert summary['header']['frame_id'] == ''
+    assert message_to_csv(msg).split(',')[-4:] == ['l', 'r', '0.05', '0.025']
+    with pytest.raises(FieldError, match="no field 'nope'"):
+        field_value(msg, 'header.nope')
+
+
+@pytest.mark.parametrize('name, hidden', [
+    ('/gripper/execute_plan/_action/status', True), ('/_orienter_cli_list_1/x', True),
+    ('/gripper/execute_plan', False), ('/plan_orientation', False)])
+def test_hidden_names_follow_ros2cli(name, hidden):
+    from orienter_nodes.cli.graph import is_hidden
+    assert is_hidden(name) is hidden
+
+
+def test_topic_hz_statistics_of_known_arrivals():
+    import statistics
+    from orienter_nodes.cli.verb.topic_hz import rate_line
+    rng = __import__('random').Random(3)
+    arrivals = [0.0]
+    for _ in range(20):
+        arrivals.append(arrivals[-1] + rng.uniform(0.01, 0.03))
+    deltas = [b - a for a, b in zip(arrivals, arrivals[1:])]
+    line = rate_line(arrivals)
+    assert line.startswith(f'average rate: {len(deltas) / (arrivals[-1] - arrivals[0]):.3f}\n')
+    assert f'min: {min(deltas):.3f}s max: {max(deltas):.3f}s' in line
+    assert f'std dev: {statistics.pstdev(deltas):.5f}s window: 21' in line
+    assert rate_line([1.0]) is None
+
+
+def test_interface_show_expands_nested_types_of_the_project_schemas():
+    from orienter_nodes.cli.interfaces import SCHEMAS, definition_lines, interface_files
+    files = interface_files()
+    assert files['orienter_interfaces/msg/PartShape'] == SCHEMAS / 'msg' / 'PartShape.msg'
+    lines = definition_lines('orienter_interfaces/msg/PartShape', False, False, files)
+    assert lines[:3] == ['string name', 'geometry_msgs/Polygon outline', '\tPoint32[] points']
+    assert lines[3:] == ['\t\tfloat32 x', '\t\tfloat32 y', '\t\tfloat32 z']
+    with pytest.raises(LookupError, match='unknown interface'):
+        definition_lines('orienter_interfaces/msg/Nope', True, False, files)
