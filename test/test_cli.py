@@ -2,8 +2,6 @@
 
 import math
 import os
-import subprocess
-import sys
 import threading
 import time
 
@@ -121,7 +119,8 @@ def test_service_call_against_the_planner_node(start_nodes):
         if '/plan_orientation [' in listed.stdout:
             break
     assert '/plan_orientation [orienter_interfaces/srv/PlanOrientation]' in listed.stdout
-    missing = run_cli('service', 'call', '/no_such_service', 'std_srvs/srv/Trigger', '--timeout', '1')
+    missing = run_cli('service', 'call', '/no_such_service', 'std_srvs/srv/Trigger',
+                      '--timeout', '1')
     assert missing.returncode == 2 and 'not available' in missing.stderr
 
 

@@ -51,13 +51,19 @@ def values_from_yaml(text: str | None) -> Any:
     return values or {}
 
 
-def add_values_arguments(parser, dest: str, what: str, example: str) -> None:
-    """The positional YAML ``dest`` (default ``{}``) and ``--stdin``, as ros2cli's call, pub and
-    send_goal take them."""
+def add_message_arguments(parser, kind: str, examples: tuple[str, str, str],
+                          dest: str = 'values') -> None:
+    """ros2cli's positional ``<kind>_name``, ``<kind>_type`` (``message_type`` for a topic) and
+    the YAML ``dest`` (default ``{}``), then ``--stdin``, as call, pub and send_goal take them;
+    ``examples``: a name, a type and the YAML."""
+    name, type_name, values = examples
+    parser.add_argument(f'{kind}_name', help=f'e.g. {name}')
+    parser.add_argument('message_type' if kind == 'topic' else f'{kind}_type',
+                        help=f'e.g. {type_name}')
     parser.add_argument(dest, nargs='?', default='{}',
-                        help=f'{what} fields as YAML, e.g. "{example}" (default \'{{}}\')')
+                        help=f'fields as YAML, e.g. "{values}" (default \'{{}}\')')
     parser.add_argument('--stdin', action='store_true',
-                        help=f'read the {what} fields from standard input')
+                        help='read the fields from standard input')
 
 
 def filled(msg, args, dest: str):

@@ -13,7 +13,7 @@ import sys
 from orienter_nodes.cli import EXIT_TIMEOUT
 from orienter_nodes.cli.graph import hidden_node, check_server
 from orienter_nodes.cli.message_yaml import (
-    add_values_arguments, filled, import_type, message_to_yaml)
+    add_message_arguments, filled, import_type, message_to_yaml)
 
 HELP = 'send an action goal (as ros2 action send_goal)'
 DESCRIPTION = __doc__.split('\n\n')[0].split(': ', 1)[1]
@@ -24,9 +24,9 @@ STATUS = {0: 'UNKNOWN', 1: 'ACCEPTED', 2: 'EXECUTING', 3: 'CANCELING', 4: 'SUCCE
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument('action_name', help='e.g. /gripper/execute_plan')
-    parser.add_argument('action_type', help='e.g. orienter_interfaces/action/ExecutePlan')
-    add_values_arguments(parser, 'goal', 'goal', '{gripper_angles: [0.0]}')
+    add_message_arguments(parser, 'action', (
+        '/gripper/execute_plan', 'orienter_interfaces/action/ExecutePlan',
+        '{gripper_angles: [0.0]}'), dest='goal')
     parser.add_argument('-f', '--feedback', action='store_true', help='echo the feedback')
     parser.add_argument('--timeout', type=float, default=10.0,
                         help='s to wait for the server and for the goal to be accepted '

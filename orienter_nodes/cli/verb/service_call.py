@@ -14,16 +14,15 @@ import time
 from orienter_nodes.cli import EXIT_BAD_INPUT, EXIT_TIMEOUT
 from orienter_nodes.cli.graph import check_server, hidden_node, interrupted
 from orienter_nodes.cli.message_yaml import (
-    add_values_arguments, filled, import_type, message_to_yaml)
+    add_message_arguments, filled, import_type, message_to_yaml)
 
 HELP = 'call a service with a YAML request (as ros2 service call)'
 DESCRIPTION = __doc__.split('\n\n')[1]
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument('service_name', help='e.g. /plan_orientation')
-    parser.add_argument('service_type', help='e.g. orienter_interfaces/srv/PlanOrientation')
-    add_values_arguments(parser, 'values', 'request', '{part: {name: a}}')
+    add_message_arguments(parser, 'service', (
+        '/plan_orientation', 'orienter_interfaces/srv/PlanOrientation', '{part: {name: a}}'))
     parser.add_argument('-r', '--rate', type=float, default=None,
                         help='repeat the call at this rate in Hz (until Ctrl-C, or --repeat '
                         'times)')

@@ -11,7 +11,7 @@ import time
 
 from orienter_nodes.cli import EXIT_BAD_INPUT
 from orienter_nodes.cli.graph import hidden_node, interrupted
-from orienter_nodes.cli.message_yaml import add_values_arguments, filled, import_type
+from orienter_nodes.cli.message_yaml import add_message_arguments, filled, import_type
 from orienter_nodes.cli.topic_qos import add_qos_arguments, publisher_qos
 
 HELP = 'publish a message on a topic (as ros2 topic pub)'
@@ -19,9 +19,7 @@ DESCRIPTION = __doc__.split('\n\n')[1]
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument('topic_name', help='e.g. /cmd')
-    parser.add_argument('message_type', help='e.g. std_msgs/msg/Float64')
-    add_values_arguments(parser, 'values', 'message', '{data: 0.02}')
+    add_message_arguments(parser, 'topic', ('/cmd', 'std_msgs/msg/Float64', '{data: 0.02}'))
     parser.add_argument('-r', '--rate', type=float, default=1.0,
                         help='publishing rate in Hz (default 1)')
     parser.add_argument('-p', '--print', type=int, default=1,
