@@ -1,7 +1,6 @@
 """The ``orienter`` client: YAML request parsing (unit) and both verbs against real nodes."""
 
 import math
-import os
 import threading
 import time
 
