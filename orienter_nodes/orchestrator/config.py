@@ -10,8 +10,8 @@ import numpy as np
 import yaml
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry import shapes
-from orienter_nodes.orchestrator.supervisor import NodeSpec
+from orienter_nodes.cell.catalogue import parts_map
+from orienter_nodes.orchestrator.supervisor import NodeSpec, RestartPolicy
 
 
 @dataclass
@@ -25,25 +25,8 @@ class CellConfig:
     seed: int = 2026
     ready_timeout: float = 30.0
     output_dir: str = 'out'
+    domain_id: int = 42
     sections: dict[str, Any] = field(default_factory=dict)   # per-scenario settings
-
-
-def part_outline(name: str, spec: dict) -> np.ndarray:
-    """One part of the ``parts:`` map: an explicit polygon or a named generator (metres)."""
-    if not isinstance(spec, dict) or len(spec) != 1:
-        raise InputError(f"part '{name}': give exactly one of polygon, regular_polygon, "
-                         'random_convex')
-    (kind, value), = spec.items()
-    if kind == 'polygon':
-        return np.asarray(value, dtype=float)
-    if kind == 'regular_polygon':
-        return shapes.regular_polygon(int(value['sides']), float(value['circumradius']),
-                                      float(value.get('phase', 0.0)))
-    if kind == 'random_convex':
-        rng = np.random.default_rng(int(value['seed']))
-        return shapes.random_convex_polygon(int(value['vertices']), rng, float(value['radius']))
-    raise InputError(f"part '{name}': unknown kind '{kind}' "
-                     '(polygon, regular_polygon, random_convex)')
 
 
 def load(path: str | pathlib.Path) -> CellConfig:
@@ -64,13 +47,17 @@ def load(path: str | pathlib.Path) -> CellConfig:
                 ros_args=tuple(str(a) for a in entry.get('ros_args', ())),
                 ready_services=tuple(entry.get('ready_services', ())),
                 ready_topics=tuple(entry.get('ready_topics', ())),
-                ready_actions=tuple(entry.get('ready_actions', ()))))
+                ready_actions=tuple(entry.get('ready_actions', ())),
+                restart=RestartPolicy(**(entry.get('restart') or {}))))
         except (KeyError, TypeError) as exc:
             raise InputError(f'{path}: node entry {entry!r} is missing {exc}') from None
-    parts = {name: part_outline(name, spec) for name, spec in (data.get('parts') or {}).items()}
+        except ValueError as exc:
+            raise InputError(f"{path}: node {entry.get('name')!r}: {exc}") from None
+    parts = parts_map(data.get('parts') or {})
     known = {'cell', 'nodes', 'scenarios', 'parts'}
     return CellConfig(
         path=path, nodes=nodes, scenarios=list(data.get('scenarios', [])), parts=parts,
         seed=int(cell.get('seed', 2026)), ready_timeout=float(cell.get('ready_timeout', 30.0)),
         output_dir=str(cell.get('output_dir', 'out')),
+        domain_id=int(cell.get('domain_id', 42)),
         sections={k: v for k, v in data.items() if k not in known})

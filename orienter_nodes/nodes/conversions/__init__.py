@@ -2,10 +2,12 @@
 
 Every message <-> core conversion of the nodes and the orchestrator lives in this package, once:
 ``shapes`` (outlines, parts, poses), ``sensors`` (the gripper's joint states, the camera's
-image and estimate), ``recognition`` (recognition requests, trees, results) and ``hex`` (the
-swarm).  Import from the package; the submodules are its layout.
+image and estimate), ``recognition`` (recognition requests, trees, results), ``hex`` (the
+swarm) and ``cell`` (the feeding cell's belt events, part reports and feed results).  Import from the package; the submodules are its layout.
 """
 
+from orienter_nodes.nodes.conversions.cell import (  # noqa: F401
+    arrival_from_msg, belt_event_msg, feed_result, part_report_msg, pose_tuple)
 from orienter_nodes.nodes.conversions.hex import (  # noqa: F401
     cells_from_msg, cells_to_msg, check_failure, check_response, intent_to_msg,
     move_from_intent, reconfigure_feedback, reconfigure_result, sensing_msg)
