@@ -179,3 +179,13 @@ def ready_for_goals(ros_node, client, timeout: float = 20.0) -> None:
     assert confirm_servers(ros_node, ServerWatch.for_action(ros_node, client,
                                                             client._action_name), timeout), \
         f"action server '{client._action_name}' did not answer a round trip"
+
+
+def run_cli(*args, timeout=90, stdin=None, env=None):
+    """``orienter ARGS`` in its own process on this test run's domain; the CompletedProcess."""
+    import os
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, '-m', 'orienter_nodes.cli.main', *args],
+                          capture_output=True, text=True, timeout=timeout,
+                          env={**os.environ, **(env or {})}, input=stdin)
