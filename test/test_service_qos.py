@@ -16,37 +16,31 @@ DEFAULT_QOS_ON_PURPOSE = {
 }
 
 
-def calls_without_qos():
-    """(file, line, call) of every create_service / create_client without qos_profile."""
-    out = []
+def calls_in_project():
+    """(file, call node) of every call in ``orienter_nodes/`` and ``bench/``."""
     for folder in ('orienter_nodes', 'bench'):
         for path in sorted((REPO_ROOT / folder).rglob('*.py')):
             rel = str(path.relative_to(REPO_ROOT))
             for node in ast.walk(ast.parse(path.read_text(), rel)):
-                if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
-                        and node.func.attr in CALLS):
-                    continue
-                has_qos = any(k.arg == 'qos_profile' for k in node.keywords)
-                if not has_qos and (rel, node.func.attr) not in DEFAULT_QOS_ON_PURPOSE:
-                    out.append((rel, node.lineno, node.func.attr))
-    return out
+                if isinstance(node, ast.Call):
+                    yield rel, node
+
+
+def calls_without_qos():
+    """(file, line, call) of every create_service / create_client without qos_profile."""
+    return [(rel, node.lineno, node.func.attr) for rel, node in calls_in_project()
+            if isinstance(node.func, ast.Attribute) and node.func.attr in CALLS
+            and not any(k.arg == 'qos_profile' for k in node.keywords)
+            and (rel, node.func.attr) not in DEFAULT_QOS_ON_PURPOSE]
 
 
 def actions_without_qos():
     """(file, line, class) of every ``ActionServer(...)`` / ``ActionClient(...)`` that does not
     pass ``**ACTION_QOS`` (its three services would fall back to rmw's depth 10)."""
-    out = []
-    for folder in ('orienter_nodes', 'bench'):
-        for path in sorted((REPO_ROOT / folder).rglob('*.py')):
-            rel = str(path.relative_to(REPO_ROOT))
-            for node in ast.walk(ast.parse(path.read_text(), rel)):
-                if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
-                        and node.func.id in ('ActionServer', 'ActionClient')):
-                    continue
-                if not any(k.arg is None and 'ACTION_QOS' in ast.unparse(k.value)
-                           for k in node.keywords):
-                    out.append((rel, node.lineno, node.func.id))
-    return out
+    return [(rel, node.lineno, node.func.id) for rel, node in calls_in_project()
+            if isinstance(node.func, ast.Name) and node.func.id in ('ActionServer', 'ActionClient')
+            and not any(k.arg is None and 'ACTION_QOS' in ast.unparse(k.value)
+                        for k in node.keywords)]
 
 
 def test_every_service_and_client_uses_the_service_qos():
