@@ -1,7 +1,9 @@
 """Test data shared by several test modules (importable: pytest puts test/ on sys.path)."""
 
+import importlib.util
 import math
 import pathlib
+import sys
 
 import numpy as np
 import yaml
@@ -22,6 +24,19 @@ def planner_cell_file(tmp_path, ros_args=()):
     path = tmp_path / 'cell.yaml'
     path.write_text(yaml.safe_dump(cfg))
     return path
+
+
+BENCH_DIR = REPO_ROOT / 'bench'
+
+
+def bench_module(name: str):
+    """The module ``bench/<name>.py``, loaded by its path: the benchmarks' helpers are scripts
+    beside them, not part of the package, and a test that drives the same load uses them."""
+    spec = importlib.util.spec_from_file_location(f'bench_{name}', BENCH_DIR / f'{name}.py')
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module          # dataclasses look their module up by name
+    spec.loader.exec_module(module)
+    return module
 
 
 def star_polygon(rng, n, r_min=0.3):
@@ -201,5 +216,16 @@ def ready_for_goals(ros_node, client, timeout: float = 20.0) -> None:
     from orienter_nodes.orchestrator.server_watch import ServerWatch
     assert client.wait_for_server(timeout_sec=timeout), \
         f"action server '{client._action_name}' is not available"
-    confirm_servers(ros_node, ServerWatch.for_action(ros_node, client, client._action_name),
-                    timeout)
+    assert confirm_servers(ros_node, ServerWatch.for_action(ros_node, client,
+                                                            client._action_name), timeout), \
+        f"action server '{client._action_name}' did not answer a round trip"
+
+
+def run_cli(*args, timeout=90, stdin=None, env=None):
+    """``orienter ARGS`` in its own process on this test run's domain; the CompletedProcess."""
+    import os
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, '-m', 'orienter_nodes.cli.main', *args],
+                          capture_output=True, text=True, timeout=timeout,
+                          env={**os.environ, **(env or {})}, input=stdin)

@@ -1,6 +1,7 @@
 """The house rules hold: the import contracts of ``.importlinter`` (layers, a ROS-free core,
-independent node and scenario modules, no import cycles inside a package), and node modules that
-stay thin (at most 200 lines, no loop over rounds or physics steps)."""
+independent node and scenario modules, no import cycles inside a package), node modules that
+stay thin (at most 200 lines, no loop over rounds or physics steps), and no test module imports
+another."""
 
 import ast
 import pathlib
@@ -92,3 +93,35 @@ def test_no_file_of_the_package_its_config_or_docs_cites_a_file_outside_the_repo
     found = {str(p.relative_to(REPO_ROOT)): unreachable_references(p.read_text())
              for p in files}
     assert not {path: lines for path, lines in found.items() if lines}
+
+
+def imported_test_modules(path: pathlib.Path, test_modules: set[str]) -> list[tuple[int, str]]:
+    """(line, module) of every import in ``path`` of one of ``test_modules`` (top-level names),
+    whether by ``import``, ``from ... import`` or ``pytest_plugins``."""
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names = [node.module]
+        elif isinstance(node, ast.Assign) and any(
+                isinstance(t, ast.Name) and t.id == 'pytest_plugins' for t in node.targets):
+            names = [c.value for c in ast.walk(node.value)
+                     if isinstance(c, ast.Constant) and isinstance(c.value, str)]
+        else:
+            continue
+        found += [(node.lineno, name) for name in names if name.split('.')[0] in test_modules]
+    return found
+
+
+def test_no_test_module_imports_another():
+    """A test module imported by another runs its tests twice, drags its fixtures along and
+    breaks when it is renamed: shared helpers live in modules that are not tests."""
+    tests = sorted((REPO_ROOT / 'test').glob('test_*.py'))
+    names = {path.stem for path in tests}
+    offences = [f'test/{path.name}:{line} imports {module}'
+                for path in tests for line, module in imported_test_modules(path, names)]
+    assert not offences, (
+        'test modules import other test modules:\n  ' + '\n  '.join(offences)
+        + '\nMove what they share to test/support.py, test/strategies.py, '
+        'test/node_clients.py or a fixture in test/conftest.py.')
