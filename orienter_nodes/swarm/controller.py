@@ -176,7 +176,7 @@ class ModuleController:
             self.phase = DONE
             return None
         if self.phase == WAITING:
-            if arc_count(contacts) != 1:
+            if not is_free(contacts):
                 return None
             self.phase = DELAYED
             self.start_round = round_number + plan.delay
@@ -184,22 +184,39 @@ class ModuleController:
             if round_number < self.start_round:
                 return None
             self.phase = MOVING
-        start = None
-        if self.last_pivot is not None:
-            start = direction_between(cell, self.last_pivot)
-            if start is not None and not has_contact(contacts, start):
-                start = None
-        if start is None:
-            if arc_count(contacts) != 1:                      # arc_count(0) == 0
-                return None
-            start = next(k for k in range(6) if has_contact(contacts, k))
-        pivot_direction = arc_end(contacts, start, plan.sense)
-        c1, c2 = swept_directions(pivot_direction, plan.sense)
-        if has_contact(contacts, c1) or has_contact(contacts, c2):
+        previous = None if self.last_pivot is None else direction_between(cell, self.last_pivot)
+        pivot_direction = rotation_choice(contacts, previous, plan.sense)
+        if pivot_direction is None:
             return None
         self.last_pivot = neighbour(cell, pivot_direction)
-        return Move(self.module_id, c1, self.last_pivot)
+        return Move(self.module_id, swept_directions(pivot_direction, plan.sense)[0],
+                    self.last_pivot)
+
+
+def is_free(contacts: int) -> bool:
+    """FREE of Fig. 18 as this project reads it: the contacts form exactly one contiguous arc."""
+    return arc_count(contacts) == 1
+
+
+def rotation_choice(contacts: int, previous: int | None, sense: int) -> int | None:
+    """The direction of the pivot a moving module rotates about this round, or None to stay.
+
+    Wall following (module docstring): ``previous`` is the direction of the module's previous
+    pivot (None before its first move); while that is still a contact, the pivot is the far end,
+    for ``sense``, of the arc holding it; otherwise the contacts must form a single arc, walked
+    from its first contact.  The module stays when C1 or C2 of that rotation is occupied.
+    A pure function of three small integers, so ``fast_engine`` evaluates it as a table.
+    """
+    if previous is None or not has_contact(contacts, previous):
+        if not is_free(contacts):                          # arc_count(0) == 0
+            return None
+        previous = next(k for k in range(6) if has_contact(contacts, k))
+    pivot_direction = arc_end(contacts, previous, sense)
+    c1, c2 = swept_directions(pivot_direction, sense)
+    if has_contact(contacts, c1) or has_contact(contacts, c2):
+        return None
+    return pivot_direction
 
 
 __all__ = ['CCW', 'CW', 'GoalOrdering', 'InadmissibleGoal', 'ModuleController', 'ModulePlan',
-           'Move', 'goal_ordering', 'module_plan']
+           'Move', 'goal_ordering', 'is_free', 'module_plan', 'rotation_choice']

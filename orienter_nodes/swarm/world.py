@@ -37,6 +37,10 @@ from orienter_nodes.swarm.rules import contact_mask, rotation_of, static_violati
 STALL_ROUNDS = 8
 #: Violations kept with their reasons (the count is always exact).
 VIOLATION_LOG_LIMIT = 1000
+#: Reasons of the rejections that need every intent of the round (the concurrency rules).
+PIVOT_MOVES = 'the pivot module moves in the same round'
+CELL_CONTESTED = 'another module enters the same cell'
+SWEPT_CELL_ENTERED = 'another module enters the swept cell C2'
 
 
 @dataclass(frozen=True)
@@ -125,11 +129,11 @@ class World:
         accepted = []
         for move, old, c1, c2 in candidates.values():
             if occupant[move.pivot] in candidates:
-                self._reject(report, move, 'the pivot module moves in the same round')
+                self._reject(report, move, PIVOT_MOVES)
             elif entering[c1] > 1:
-                self._reject(report, move, 'another module enters the same cell')
+                self._reject(report, move, CELL_CONTESTED)
             elif c2 in entering:
-                self._reject(report, move, 'another module enters the swept cell C2')
+                self._reject(report, move, SWEPT_CELL_ENTERED)
             else:
                 accepted.append((move, old, c1))
         goal = self.goal

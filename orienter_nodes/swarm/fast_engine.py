@@ -1,0 +1,266 @@
+"""Fast core engine: the reference run (``simulate``) on arrays, for 10^4 modules and more.
+
+Same semantics as ``simulate.simulate``, which stays the reference: n ``ModuleController``s
+(Walter-Welch-Amato Sec. VI-B, as this project reads it) and one ``World`` applying the movement
+rules of Sec. IV-B in synchronous rounds.  The engine produces the same accepted moves, round by
+round and module by module (``test_swarm_fast_engine.py`` compares the two on random admissible
+goals), the same violations and the same outcome.
+
+Where the speed comes from, keeping the module's decision rule in one place:
+
+* **The rule is evaluated, not rewritten.**  What a module decides from its sensors is the pure
+  function ``controller.rotation_choice`` (which pivot to rotate about, or stay) and
+  ``controller.is_free``; their inputs are small integers (6 contact bits, the previous pivot's
+  direction, the sense), so ``rule_tables`` tabulates them once by calling them, and a round
+  looks the answers up for all modules at once.  Targets, senses and delays are
+  ``controller.module_plan``'s.  What remains here is the controller's phase bookkeeping
+  (waiting -> delayed -> moving -> done, ``controller.ModuleController.decide``) over arrays.
+* **Only modules whose answer can change are evaluated**: the delayed and moving ones, and the
+  waiting ones whose contacts changed in the previous round (a waiting module reacts only to
+  its contacts, a finished one never again), as ``simulate`` does without ``poll_all``.
+* **Occupancy is an array over a compact numbering of cells** (``cell_index.CellIndex``:
+  the chain, the goal and a margin around them, grown on demand), so memory stays linear in n.
+* The world's concurrency rules (a moving pivot, two modules entering one cell, a swept cell
+  entered) are counted per cell on the round's candidate moves; the static rules hold by
+  construction (the rule only proposes rotations whose pivot is a contact and whose C1 and C2
+  are not), which ``test_swarm_fast_engine.py`` checks on the tables.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from orienter_nodes.swarm.canonical import C11, chain_cells
+from orienter_nodes.swarm.cell_index import CellIndex
+from orienter_nodes.swarm.controller import (CCW, CW, DELAYED, DONE, MOVING, WAITING, Move,
+                                             goal_ordering, is_free, module_plan,
+                                             rotation_choice)
+from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
+from orienter_nodes.swarm.lattice import DIRECTION_COUNT, lattice_distance
+from orienter_nodes.swarm.rules import swept_directions
+from orienter_nodes.swarm.run import COMPLETE, ROUND_LIMIT, STALLED, default_round_limit, \
+    replay_frames
+from orienter_nodes.swarm.simulate import SimulationResult, prepare
+from orienter_nodes.swarm.world import (CELL_CONTESTED, PIVOT_MOVES, STALL_ROUNDS,
+                                        SWEPT_CELL_ENTERED, VIOLATION_LOG_LIMIT, Violation)
+
+_MASKS = 1 << DIRECTION_COUNT
+_BIT_WEIGHTS = 1 << np.arange(DIRECTION_COUNT)
+
+
+def rule_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The decision rule as tables, built by calling it on every input.
+
+    * ``free[contacts]``: ``is_free``;
+    * ``pivot[sense, previous + 1, contacts]``: ``rotation_choice`` (-1 = stay; ``previous`` -1
+      = no previous pivot);
+    * ``swept[sense, pivot_direction]``: the directions (C1, C2) of that rotation.
+    """
+    free = np.array([is_free(mask) for mask in range(_MASKS)])
+    pivot = np.full((2, DIRECTION_COUNT + 1, _MASKS), -1, dtype=np.int64)
+    for sense in (CW, CCW):
+        for previous in range(-1, DIRECTION_COUNT):
+            for mask in range(_MASKS):
+                choice = rotation_choice(mask, None if previous < 0 else previous, sense)
+                pivot[sense, previous + 1, mask] = -1 if choice is None else choice
+    swept = np.array([[swept_directions(k, sense) for k in range(DIRECTION_COUNT)]
+                      for sense in (CW, CCW)], dtype=np.int64)
+    return free, pivot, swept
+
+
+FREE, PIVOT, SWEPT = rule_tables()
+
+
+class FastSwarm:
+    """One run from the canonical chain (module i in (0, i)) to an admissible canonical goal."""
+
+    def __init__(self, goal, heuristic: str = DEFAULT_HEURISTIC, max_rounds: int | None = None,
+                 stall_rounds: int = STALL_ROUNDS, log_moves: bool = False) -> None:
+        cells = prepare(goal, heuristic)
+        ordering = goal_ordering(cells, heuristic)
+        self.goal = cells
+        self.n = n = len(cells)
+        self.max_rounds = default_round_limit(n) if max_rounds is None else max_rounds
+        self.stall_rounds = stall_rounds
+        self.start = chain_cells(n)
+        plans = [module_plan(n - lattice_distance(cell, C11), ordering, n) for cell in self.start]
+        self.sense = np.array([p.sense for p in plans], dtype=np.int64)
+        self.delay = np.array([p.delay for p in plans], dtype=np.int64)
+        self.index = CellIndex(np.array(list(self.start) + sorted(cells)))
+        self.pos = self.index.lookup(self.start)
+        self.target = self.index.lookup([p.target for p in plans])
+        self.last_pivot = np.full(n, -1, dtype=np.int64)        # a cell number, -1 = none yet
+        self.phase = np.where(self.pos == self.target, DONE, WAITING).astype(np.int8)
+        self.start_round = np.zeros(n, dtype=np.int64)
+        self._allocate_cells(self.index.lookup(sorted(cells)))
+        self.round = self.moves = self.violations = 0
+        self.violation_log: list[Violation] = []
+        self.idle_streak = self.max_idle_streak = self.max_movers = 0
+        self.stalled = False
+        self.on_goal = int(self.is_goal[self.pos].sum())
+        self._busy = np.empty(0, dtype=np.int64)                 # delayed or moving modules
+        self._pending = np.flatnonzero(self.phase == WAITING)    # waiting, to be evaluated
+        self._mover = np.zeros(n, dtype=bool)
+        self._log: list[tuple[int, Move]] | None = [] if log_moves else None
+
+    def _allocate_cells(self, goal_numbers: np.ndarray) -> None:
+        size = self.index.size + 1                               # + the sentinel
+        self.occupant = np.full(size, -1, dtype=np.int64)
+        self.occupant[self.pos] = np.arange(self.n)
+        self.is_goal = np.zeros(size, dtype=bool)
+        self.is_goal[goal_numbers] = True
+        self._entering = np.zeros(size, dtype=np.int64)
+
+    def _grow(self, cells: np.ndarray) -> None:
+        """Number the cells around ``cells`` too, and renumber every cell reference."""
+        old = self.index
+        self.index = old.grown(old.xy[cells])
+        renumber = np.append(self.index.lookup(old.xy), self.index.size)
+        goal_numbers = renumber[np.flatnonzero(self.is_goal)]
+        self.pos, self.target = renumber[self.pos], renumber[self.target]
+        self.last_pivot = np.where(self.last_pivot >= 0, renumber[self.last_pivot], -1)
+        self._allocate_cells(goal_numbers)
+
+    @property
+    def complete(self) -> bool:
+        """True when every goal cell is occupied."""
+        return self.on_goal == self.n
+
+    @property
+    def outcome(self) -> str | None:
+        """COMPLETE, STALLED or ROUND_LIMIT once the run is over, else None (as ``run``)."""
+        if self.complete:
+            return COMPLETE
+        if self.stalled:
+            return STALLED
+        if self.round >= self.max_rounds:
+            return ROUND_LIMIT
+        return None
+
+    def _evaluate(self, r: int) -> tuple[np.ndarray, np.ndarray]:
+        """The phase bookkeeping of ``ModuleController.decide``: the moving modules, contacts."""
+        active = np.concatenate([self._busy, self._pending])
+        arrived = self.pos[active] == self.target[active]
+        self.phase[active[arrived]] = DONE
+        active = active[~arrived]
+        phase = self.phase[active]
+        contacts = (self.occupant[self.index.neighbours[self.pos[active]]] >= 0) @ _BIT_WEIGHTS
+        freed = (phase == WAITING) & FREE[contacts]
+        self.start_round[active[freed]] = r + self.delay[active[freed]]
+        phase[freed] = DELAYED
+        phase[(phase == DELAYED) & (self.start_round[active] <= r)] = MOVING
+        self.phase[active] = phase
+        self._busy = active[phase != WAITING]
+        moving = phase == MOVING
+        return active[moving], contacts[moving]
+
+    def _intents(self, movers: np.ndarray, contacts: np.ndarray):
+        """Each mover's rotation (``rotation_choice`` by table): who moves, pivot, C1, C2."""
+        around = self.index.neighbours[self.pos[movers]]
+        same = around == self.last_pivot[movers][:, None]
+        previous = np.where(same.any(axis=1), same.argmax(axis=1), -1)
+        sense = self.sense[movers]
+        pivot_direction = PIVOT[sense, previous + 1, contacts]
+        rotates = pivot_direction >= 0
+        movers, sense, pivot_direction = movers[rotates], sense[rotates], pivot_direction[rotates]
+        if not self.index.interior[self.pos[movers]].all():
+            self._grow(self.pos[movers])
+        around = self.index.neighbours[self.pos[movers]]
+        rows = np.arange(len(movers))
+        pivot = around[rows, pivot_direction]
+        self.last_pivot[movers] = pivot
+        c1_direction = SWEPT[sense, pivot_direction, 0]
+        return (movers, c1_direction, pivot, around[rows, c1_direction],
+                around[rows, SWEPT[sense, pivot_direction, 1]])
+
+    def step(self) -> np.ndarray:
+        """Apply the next round; returns the ids of the modules that moved, in id order."""
+        if self.outcome is not None:
+            raise RuntimeError(f'the run is over ({self.outcome}); it takes no more rounds')
+        r = self.round + 1
+        movers, c1_direction, pivot, c1, c2 = self._intents(*self._evaluate(r))
+        self._mover[movers] = True
+        pivot_moves = self._mover[self.occupant[pivot]]
+        self._mover[movers] = False
+        np.add.at(self._entering, c1, 1)
+        contested = self._entering[c1] > 1
+        swept_entered = self._entering[c2] > 0
+        self._entering[c1] = 0
+        rejected = pivot_moves | contested | swept_entered
+        if rejected.any():
+            self._reject(r, movers, c1_direction, pivot, pivot_moves, contested, rejected)
+        accepted = ~rejected
+        moved, old, new = movers[accepted], self.pos[movers[accepted]], c1[accepted]
+        self.occupant[old] = -1
+        self.occupant[new] = moved
+        self.pos[moved] = new
+        self.on_goal += int(self.is_goal[new].sum()) - int(self.is_goal[old].sum())
+        nearby = self.occupant[self.index.neighbours[np.concatenate([new, old])]].ravel()
+        nearby = nearby[nearby >= 0]
+        self._pending = np.unique(nearby[self.phase[nearby] == WAITING])
+        self.round = r
+        self.moves += len(moved)
+        self.max_movers = max(self.max_movers, len(moved))
+        if len(moved):
+            self.idle_streak = 0
+        else:
+            self.idle_streak += 1
+            self.max_idle_streak = max(self.max_idle_streak, self.idle_streak)
+        if not self.complete and self.idle_streak >= self.stall_rounds:
+            self.stalled = True
+        order = np.argsort(moved, kind='stable')
+        if self._log is not None:
+            self._log.extend((r, self._move(m, d, p)) for m, d, p in zip(
+                moved[order], c1_direction[accepted][order], pivot[accepted][order]))
+        return moved[order]
+
+    def _move(self, module_id, direction, pivot) -> Move:
+        x, y = self.index.xy[pivot]
+        return Move(int(module_id), int(direction), (int(x), int(y)))
+
+    def _reject(self, r, movers, c1_direction, pivot, pivot_moves, contested, rejected) -> None:
+        """Count the rejected intents; log their reasons (the world's order of checks)."""
+        self.violations += int(rejected.sum())
+        for k in np.flatnonzero(rejected):
+            if len(self.violation_log) >= VIOLATION_LOG_LIMIT:
+                break
+            reason = PIVOT_MOVES if pivot_moves[k] else \
+                CELL_CONTESTED if contested[k] else SWEPT_CELL_ENTERED
+            self.violation_log.append(Violation(
+                r, self._move(movers[k], c1_direction[k], pivot[k]), reason))
+
+    def move_log(self) -> list[tuple[int, Move]]:
+        """Every accepted move as (round, move), rounds in order, modules in id order."""
+        if self._log is None:
+            raise RuntimeError('this run does not log its moves (log_moves=False)')
+        return list(self._log)
+
+    def cells(self) -> tuple:
+        """Every module's cell, index = module id."""
+        return tuple((int(x), int(y)) for x, y in self.index.xy[self.pos])
+
+
+def simulate_fast(goal, heuristic: str = DEFAULT_HEURISTIC, max_rounds: int | None = None,
+                  progress: Callable[[FastSwarm], None] | None = None, record: bool = False,
+                  stall_rounds: int = STALL_ROUNDS) -> SimulationResult:
+    """``simulate.simulate`` on the fast engine; ``progress(swarm)`` is called after every round.
+
+    ``record`` logs every accepted move (``accepted_moves``) and rebuilds every round's cells
+    from them (``frames``); both grow as moves x n, so leave it off for large runs.
+    """
+    swarm = FastSwarm(goal, heuristic, max_rounds, stall_rounds, log_moves=record)
+    while swarm.outcome is None:
+        swarm.step()
+        if progress is not None:
+            progress(swarm)
+    moves = swarm.move_log() if record else []
+    frames = replay_frames(swarm.start, [(r, m.module_id, m.direction) for r, m in moves],
+                           swarm.round) if record else []
+    return SimulationResult(
+        n=swarm.n, heuristic=heuristic, rounds=swarm.round, moves=swarm.moves,
+        violations=swarm.violations, complete=swarm.complete, stalled=swarm.stalled,
+        max_idle_streak=swarm.max_idle_streak, max_movers=swarm.max_movers,
+        outcome=swarm.outcome, violation_reasons=[v.reason for v in swarm.violation_log],
+        frames=frames, accepted_moves=moves)
