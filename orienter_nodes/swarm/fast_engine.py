@@ -38,7 +38,8 @@ from orienter_nodes.swarm.controller import (CCW, CW, DELAYED, DONE, MOVING, WAI
                                              goal_ordering, is_free, module_plan,
                                              rotation_choice)
 from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
-from orienter_nodes.swarm.lattice import DIRECTION_COUNT, lattice_distance
+from orienter_nodes.swarm.lattice import (DIRECTION_COUNT, direction_between, lattice_distance,
+                                          neighbour)
 from orienter_nodes.swarm.rules import swept_directions
 from orienter_nodes.swarm.run import COMPLETE, ROUND_LIMIT, STALLED, default_round_limit, \
     replay_frames
@@ -50,13 +51,14 @@ _MASKS = 1 << DIRECTION_COUNT
 _BIT_WEIGHTS = 1 << np.arange(DIRECTION_COUNT)
 
 
-def rule_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def rule_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The decision rule as tables, built by calling it on every input.
 
     * ``free[contacts]``: ``is_free``;
     * ``pivot[sense, previous + 1, contacts]``: ``rotation_choice`` (-1 = stay; ``previous`` -1
       = no previous pivot);
-    * ``swept[sense, pivot_direction]``: the directions (C1, C2) of that rotation.
+    * ``swept[sense, pivot_direction]``: the directions (C1, C2) of that rotation;
+    * ``after[sense, pivot_direction]``: where the pivot lies seen from C1 after the rotation.
     """
     free = np.array([is_free(mask) for mask in range(_MASKS)])
     pivot = np.full((2, DIRECTION_COUNT + 1, _MASKS), -1, dtype=np.int64)
@@ -67,10 +69,14 @@ def rule_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
                 pivot[sense, previous + 1, mask] = -1 if choice is None else choice
     swept = np.array([[swept_directions(k, sense) for k in range(DIRECTION_COUNT)]
                       for sense in (CW, CCW)], dtype=np.int64)
-    return free, pivot, swept
+    after = np.array([[direction_between(neighbour(C11, c1), neighbour(C11, k))
+                       for k, (c1, _) in enumerate(row)] for row in swept], dtype=np.int64)
+    return free, pivot, swept, after
 
 
-FREE, PIVOT, SWEPT = rule_tables()
+FREE, PIVOT, SWEPT, AFTER = rule_tables()
+#: OPPOSITE[k]: the direction back from the neighbour in direction k.
+OPPOSITE = [direction_between(neighbour(C11, k), C11) for k in range(DIRECTION_COUNT)]
 
 
 class FastSwarm:
@@ -91,7 +97,9 @@ class FastSwarm:
         self.index = CellIndex(np.array(list(self.start) + sorted(cells)))
         self.pos = self.index.lookup(self.start)
         self.target = self.index.lookup([p.target for p in plans])
-        self.last_pivot = np.full(n, -1, dtype=np.int64)        # a cell number, -1 = none yet
+        # Direction of the module's previous pivot from its cell, -1 before its first rotation:
+        # the controller's ``direction_between(cell, last_pivot)``.
+        self.previous = np.full(n, -1, dtype=np.int64)
         self.phase = np.where(self.pos == self.target, DONE, WAITING).astype(np.int8)
         self.start_round = np.zeros(n, dtype=np.int64)
         self._allocate_cells(self.index.lookup(sorted(cells)))
@@ -103,6 +111,7 @@ class FastSwarm:
         self._busy = np.empty(0, dtype=np.int64)                 # delayed or moving modules
         self._pending = np.flatnonzero(self.phase == WAITING)    # waiting, to be evaluated
         self._mover = np.zeros(n, dtype=bool)
+        self._stamp = np.zeros(n, dtype=np.int64)
         self._log: list[tuple[int, Move]] | None = [] if log_moves else None
 
     def _allocate_cells(self, goal_numbers: np.ndarray) -> None:
@@ -112,6 +121,9 @@ class FastSwarm:
         self.is_goal = np.zeros(size, dtype=bool)
         self.is_goal[goal_numbers] = True
         self._entering = np.zeros(size, dtype=np.int64)
+        self._neighbours = self.index.neighbours.ravel()            # cell * 6 + direction
+        self.contacts = (self.occupant[self.index.neighbours] >= 0) @ _BIT_WEIGHTS
+        self.contacts[-1] = 0
 
     def _grow(self, cells: np.ndarray) -> None:
         """Number the cells around ``cells`` too, and renumber every cell reference."""
@@ -120,7 +132,6 @@ class FastSwarm:
         renumber = np.append(self.index.lookup(old.xy), self.index.size)
         goal_numbers = renumber[np.flatnonzero(self.is_goal)]
         self.pos, self.target = renumber[self.pos], renumber[self.target]
-        self.last_pivot = np.where(self.last_pivot >= 0, renumber[self.last_pivot], -1)
         self._allocate_cells(goal_numbers)
 
     @property
@@ -146,7 +157,7 @@ class FastSwarm:
         self.phase[active[arrived]] = DONE
         active = active[~arrived]
         phase = self.phase[active]
-        contacts = (self.occupant[self.index.neighbours[self.pos[active]]] >= 0) @ _BIT_WEIGHTS
+        contacts = self.contacts[self.pos[active]]
         freed = (phase == WAITING) & FREE[contacts]
         self.start_round[active[freed]] = r + self.delay[active[freed]]
         phase[freed] = DELAYED
@@ -158,29 +169,25 @@ class FastSwarm:
 
     def _intents(self, movers: np.ndarray, contacts: np.ndarray):
         """Each mover's rotation (``rotation_choice`` by table): who moves, pivot, C1, C2."""
-        around = self.index.neighbours[self.pos[movers]]
-        same = around == self.last_pivot[movers][:, None]
-        previous = np.where(same.any(axis=1), same.argmax(axis=1), -1)
         sense = self.sense[movers]
-        pivot_direction = PIVOT[sense, previous + 1, contacts]
+        pivot_direction = PIVOT[sense, self.previous[movers] + 1, contacts]
         rotates = pivot_direction >= 0
         movers, sense, pivot_direction = movers[rotates], sense[rotates], pivot_direction[rotates]
+        self.previous[movers] = pivot_direction
         if not self.index.interior[self.pos[movers]].all():
             self._grow(self.pos[movers])
-        around = self.index.neighbours[self.pos[movers]]
-        rows = np.arange(len(movers))
-        pivot = around[rows, pivot_direction]
-        self.last_pivot[movers] = pivot
+        base = self.pos[movers] * DIRECTION_COUNT
         c1_direction = SWEPT[sense, pivot_direction, 0]
-        return (movers, c1_direction, pivot, around[rows, c1_direction],
-                around[rows, SWEPT[sense, pivot_direction, 1]])
+        return (movers, pivot_direction, c1_direction, self._neighbours[base + pivot_direction],
+                self._neighbours[base + c1_direction],
+                self._neighbours[base + SWEPT[sense, pivot_direction, 1]])
 
     def step(self) -> np.ndarray:
-        """Apply the next round; returns the ids of the modules that moved, in id order."""
+        """Apply the next round; returns the ids of the modules that moved."""
         if self.outcome is not None:
             raise RuntimeError(f'the run is over ({self.outcome}); it takes no more rounds')
         r = self.round + 1
-        movers, c1_direction, pivot, c1, c2 = self._intents(*self._evaluate(r))
+        movers, pivot_direction, c1_direction, pivot, c1, c2 = self._intents(*self._evaluate(r))
         self._mover[movers] = True
         pivot_moves = self._mover[self.occupant[pivot]]
         self._mover[movers] = False
@@ -196,10 +203,12 @@ class FastSwarm:
         self.occupant[old] = -1
         self.occupant[new] = moved
         self.pos[moved] = new
+        self.previous[moved] = AFTER[self.sense[moved], pivot_direction[accepted]]
+        self._update_contacts(old, new)
         self.on_goal += int(self.is_goal[new].sum()) - int(self.is_goal[old].sum())
         nearby = self.occupant[self.index.neighbours[np.concatenate([new, old])]].ravel()
         nearby = nearby[nearby >= 0]
-        self._pending = np.unique(nearby[self.phase[nearby] == WAITING])
+        self._pending = self._once(nearby[self.phase[nearby] == WAITING])
         self.round = r
         self.moves += len(moved)
         self.max_movers = max(self.max_movers, len(moved))
@@ -210,11 +219,33 @@ class FastSwarm:
             self.max_idle_streak = max(self.max_idle_streak, self.idle_streak)
         if not self.complete and self.idle_streak >= self.stall_rounds:
             self.stalled = True
-        order = np.argsort(moved, kind='stable')
         if self._log is not None:
+            order = np.argsort(moved)
             self._log.extend((r, self._move(m, d, p)) for m, d, p in zip(
                 moved[order], c1_direction[accepted][order], pivot[accepted][order]))
-        return moved[order]
+        return moved
+
+    def _update_contacts(self, left: np.ndarray, entered: np.ndarray) -> None:
+        """Clear the contact bit of every vacated cell in its neighbours, then set the entered ones.
+
+        For one direction the neighbours of distinct cells are distinct cells, so each update
+        touches every cell once; a vacated and an entered cell are never the same neighbour.
+        """
+        for cells, set_bit in ((left, False), (entered, True)):
+            base = cells * DIRECTION_COUNT
+            for k in range(DIRECTION_COUNT):
+                around = self._neighbours[base + k]
+                bit = 1 << OPPOSITE[k]
+                if set_bit:
+                    self.contacts[around] |= bit
+                else:
+                    self.contacts[around] &= ~bit
+        self.contacts[-1] = 0
+
+    def _once(self, ids: np.ndarray) -> np.ndarray:
+        """``ids`` without repeats, in no particular order (cheaper than sorting them)."""
+        self._stamp[ids] = np.arange(len(ids))
+        return ids[self._stamp[ids] == np.arange(len(ids))]
 
     def _move(self, module_id, direction, pivot) -> Move:
         x, y = self.index.xy[pivot]
