@@ -8,8 +8,8 @@ Memory stays linear in n: only the chain, the goal and the cells within ``margin
 Number ``size`` is a sentinel standing for every cell outside the index: its neighbours are
 itself, so neighbour look-ups never leave the arrays, and callers keep it empty.  ``interior``
 says which cells have all six neighbours in the index; a module must be in an interior cell
-before it may rotate (its C1, C2 and pivot are neighbours), and ``grown`` adds the cells around
-the ones that are not.
+before it may rotate (its C1, C2 and pivot are neighbours), and ``grown`` adds the
+``GROWTH_RINGS`` rings around the ones that are not.
 """
 
 from __future__ import annotations
@@ -18,8 +18,10 @@ import numpy as np
 
 from orienter_nodes.swarm.lattice import OFFSETS
 
-#: Rings of cells numbered around the chain and goal, and around a cell that needs more room.
+#: Rings of cells numbered around the chain and the goal at the start.
 DEFAULT_MARGIN = 2
+#: Rings numbered around a cell that needs more room.
+GROWTH_RINGS = 2
 _OFFSETS = np.array(OFFSETS, dtype=np.int64)
 #: Cells are packed into one int64 key: (x + _BIAS) * _STRIDE + (y + _BIAS).
 _BIAS = 1 << 30
@@ -42,9 +44,8 @@ def _dilated(xy: np.ndarray, rings: int) -> np.ndarray:
 class CellIndex:
     """Cells numbered 0..size-1 (sorted by key), plus the sentinel ``size``."""
 
-    def __init__(self, xy, margin: int = DEFAULT_MARGIN, rings: int | None = None) -> None:
-        self.margin = margin
-        self.xy = _dilated(xy, margin if rings is None else rings)
+    def __init__(self, xy, margin: int = DEFAULT_MARGIN) -> None:
+        self.xy = _dilated(xy, margin)
         self.size = len(self.xy)
         self._sorted_keys = _keys(self.xy)
         nbr = self.lookup((self.xy[:, None, :] + _OFFSETS[None, :, :]).reshape(-1, 2))
@@ -61,6 +62,5 @@ class CellIndex:
         return np.where(self._sorted_keys[at] == keys, at, self.size)
 
     def grown(self, around) -> 'CellIndex':
-        """A larger index: these cells, this one's and everything within ``margin`` of ``around``."""
-        return CellIndex(np.concatenate([self.xy, _dilated(around, self.margin)]), self.margin,
-                         rings=0)
+        """A larger index: this one's cells and every cell within ``GROWTH_RINGS`` of ``around``."""
+        return CellIndex(np.concatenate([self.xy, _dilated(around, GROWTH_RINGS)]), 0)

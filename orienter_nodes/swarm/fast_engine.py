@@ -33,7 +33,7 @@ from typing import Callable
 import numpy as np
 
 from orienter_nodes.swarm.canonical import C11, chain_cells
-from orienter_nodes.swarm.cell_index import CellIndex
+from orienter_nodes.swarm.cell_index import DEFAULT_MARGIN, CellIndex
 from orienter_nodes.swarm.controller import (CCW, CW, DELAYED, DONE, MOVING, WAITING, Move,
                                              goal_ordering, is_free, module_plan,
                                              rotation_choice)
@@ -80,10 +80,15 @@ OPPOSITE = [direction_between(neighbour(C11, k), C11) for k in range(DIRECTION_C
 
 
 class FastSwarm:
-    """One run from the canonical chain (module i in (0, i)) to an admissible canonical goal."""
+    """One run from the canonical chain (module i in (0, i)) to an admissible canonical goal.
+
+    ``margin``: rings of cells numbered around the chain and the goal at the start (more are
+    numbered when a module needs them).
+    """
 
     def __init__(self, goal, heuristic: str = DEFAULT_HEURISTIC, max_rounds: int | None = None,
-                 stall_rounds: int = STALL_ROUNDS, log_moves: bool = False) -> None:
+                 stall_rounds: int = STALL_ROUNDS, log_moves: bool = False,
+                 margin: int = DEFAULT_MARGIN) -> None:
         cells = prepare(goal, heuristic)
         ordering = goal_ordering(cells, heuristic)
         self.goal = cells
@@ -94,7 +99,7 @@ class FastSwarm:
         plans = [module_plan(n - lattice_distance(cell, C11), ordering, n) for cell in self.start]
         self.sense = np.array([p.sense for p in plans], dtype=np.int64)
         self.delay = np.array([p.delay for p in plans], dtype=np.int64)
-        self.index = CellIndex(np.array(list(self.start) + sorted(cells)))
+        self.index = CellIndex(np.array(list(self.start) + sorted(cells)), margin)
         self.pos = self.index.lookup(self.start)
         self.target = self.index.lookup([p.target for p in plans])
         # Direction of the module's previous pivot from its cell, -1 before its first rotation:
