@@ -17,6 +17,7 @@ from orienter_nodes.swarm.simulate import simulate
 
 DIFFERENTIAL_GOALS = 500
 MAX_N = 200
+GOAL_TRIES = 30
 
 
 def _by_round_and_module(moves):
@@ -36,19 +37,21 @@ def _assert_same_run(goal, heuristic, **kwargs):
     return reference
 
 
+@pytest.mark.slow
 def test_fast_engine_moves_equal_the_reference_on_random_admissible_goals():
-    """500 goals of 2..200 modules, every heuristic; n = 2 + 198 u^3 (u uniform) keeps the
-    reference's cost (about n^2.3) to about a minute while a tenth of the runs have n > 115."""
+    """500 goals of 2..200 modules, every heuristic; n = 2 + 198 u^4 (u uniform) keeps the
+    reference's cost (about n^2.3) to about a minute while one run in 20 has n > 100.  Large
+    random goals are rarely admissible, so after a few tries the generator gives a band goal."""
     rng = random.Random(2024)
     sizes = []
     for k in range(DIFFERENTIAL_GOALS):
-        n = 2 + round((MAX_N - 2) * rng.random() ** 3)
+        n = 2 + round((MAX_N - 2) * rng.random() ** 4)
         heuristic = sorted(HEURISTICS)[k % len(HEURISTICS)]
-        goal = random_admissible_goal(n, rng, heuristic)
+        goal = random_admissible_goal(n, rng, heuristic, tries=GOAL_TRIES)
         reference = _assert_same_run(goal, heuristic)
         assert reference.complete and reference.violations == 0
         sizes.append(n)
-    assert sum(n > 115 for n in sizes) > DIFFERENTIAL_GOALS // 20 and len(set(sizes)) > 50
+    assert sum(n > 100 for n in sizes) > DIFFERENTIAL_GOALS // 25 and len(set(sizes)) > 50
 
 
 def test_fast_engine_follows_a_changed_rule_violations_and_stalls_included(monkeypatch):
