@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Swarm benchmark: the core simulation and the ROS cell, time against n.
 
-Core section (``core_section``): rounds per second and wall time to completion of the ROS-free
-simulation for n = 10 ... 10,000 on constructive admissible ``band_goal`` goals (moves grow as
-n^2), stopping when the total time limit is spent and reporting how far it got. Acceptance: a
-1,000-module reconfiguration completes in under 30 s. ROS section (``ros_section``): wall time end
+Core section (``core_section``): wall time to completion, rounds and moves of the ROS-free
+simulation for n = 10 ... 100,000 on constructive admissible ``band_goal`` goals (moves grow as
+n^2), with the fast engine (``swarm.fast_engine``) for every n and the reference
+(``swarm.simulate``) up to ``--reference-max``; each run stops at ``--time-limit`` seconds and
+reports how far it got (modules in goal cells). The fast rows give the speed-up over the
+reference run of the same goal. Acceptance: 10,000 modules complete in under 60 s with the fast
+engine, 0 violations; the 100,000-module row says how far that size gets in 10 minutes. ROS section (``ros_section``): wall time end
 to end through ROS for n = 12, 50, 100: the ``hex_world`` node and ceil(n / MODULES_PER_PROCESS)
 module host processes (one node per module), one ``hex/reconfigure`` goal (12: the default goal;
 otherwise a seeded band goal). "wall time" is the action (handshake + rounds); "start-up" the
@@ -17,61 +20,75 @@ run keeps its rows from the existing file.
 from __future__ import annotations
 
 import argparse
+import os
 import random
 import time
 from pathlib import Path
 
+from orienter_nodes.swarm.fast_engine import simulate_fast
 from orienter_nodes.swarm.goals import band_goal
 from orienter_nodes.swarm.simulate import simulate
 
 RESULTS = Path(__file__).resolve().parent / 'results' / 'swarm.md'
-DEFAULT_SIZES = [10, 30, 100, 300, 1000, 3000, 10000]
+DEFAULT_SIZES = [10, 30, 100, 300, 1000, 3000, 10000, 100000]
+REFERENCE_MAX = 1000
 ROS_SIZES = [12, 50, 100]
 ROS_ACCEPTANCE_N = 100
 MODULES_PER_PROCESS = 25
 ROS_DOMAIN = 61
-ACCEPTANCE_N = 1000
-ACCEPTANCE_SECONDS = 30.0
+ACCEPTANCE_N = 10000
+ACCEPTANCE_SECONDS = 60.0
 HEADER = ['section', 'n', 'outcome', 'rounds', 'moves', 'violations', 'wall time (s)',
-          'rounds/s', 'time ratio to previous n']
+          'rounds/s', 'time ratio to previous n', 'speed-up over reference']
+CORE_FAST, CORE_REFERENCE = 'core fast', 'core reference'
 
 
-def core_section(sizes: list[int], time_limit: float, seed: int) -> list[list]:
-    """Run the core simulation for each size until ``time_limit`` seconds have been used."""
-    rows, spent, previous = [], 0.0, None
+def timed_run(engine: str, goal, time_limit: float) -> tuple[dict, float, bool]:
+    """Run one engine on ``goal`` for at most ``time_limit`` s: (totals, seconds, finished)."""
+    reached = {}
+    start = time.perf_counter()
+
+    def record(world):
+        reached.update(rounds=world.round, moves=world.moves, violations=world.violations,
+                       on_goal=world.on_goal)
+        if time.perf_counter() - start > time_limit:
+            raise TimeoutError
+    try:
+        if engine == CORE_FAST:
+            result = simulate_fast(goal, progress=record)
+        else:
+            result = simulate(goal, progress=lambda report, world: record(world))
+    except TimeoutError:
+        return reached, time.perf_counter() - start, False
+    reached['outcome'] = result.outcome
+    return reached, time.perf_counter() - start, True
+
+
+def core_section(sizes: list[int], time_limit: float, seed: int,
+                 reference_max: int = REFERENCE_MAX) -> list[list]:
+    """Both engines on one band goal per size (the reference up to ``reference_max``)."""
+    rows, previous = [], {}
     rng = random.Random(seed)
     for n in sizes:
-        remaining = time_limit - spent
-        if remaining <= 0:
-            rows.append(['core', n, f'skipped: time limit {time_limit:g} s used', '', '', '', '',
-                         '', ''])
-            continue
         goal = band_goal(n, rng)
-        start = time.perf_counter()
-
-        reached = {}
-
-        def progress(report, world, start=start, remaining=remaining):
-            reached.update(rounds=world.round, moves=world.moves,
-                           violations=world.violations, on_goal=world.on_goal)
-            if time.perf_counter() - start > remaining:
-                raise TimeoutError
-        try:
-            result = simulate(goal, progress=progress)
-        except TimeoutError:
-            elapsed = time.perf_counter() - start
-            spent += elapsed
-            rows.append(['core', n, f"stopped at the time limit with {reached['on_goal']} of {n} "
-                         'modules in goal cells', reached['rounds'], reached['moves'],
+        seconds = {}
+        for engine in (CORE_REFERENCE, CORE_FAST):
+            if engine == CORE_REFERENCE and n > reference_max:
+                continue
+            reached, elapsed, finished = timed_run(engine, goal, time_limit)
+            outcome = reached['outcome'] if finished else (
+                f"stopped at the time limit {time_limit:g} s with {reached['on_goal']} of {n} "
+                'modules in goal cells')
+            ratio = f'{elapsed / previous[engine]:.1f}' if finished and previous.get(engine) \
+                else ''
+            speed_up = f'{seconds[CORE_REFERENCE] / elapsed:.1f}' if finished and \
+                CORE_REFERENCE in seconds and engine == CORE_FAST else ''
+            if finished:
+                previous[engine] = seconds[engine] = elapsed
+            rows.append([engine, n, outcome, reached['rounds'], reached['moves'],
                          reached['violations'], f'{elapsed:.2f}',
-                         f"{reached['rounds'] / elapsed:.0f}", ''])
-            continue
-        elapsed = time.perf_counter() - start
-        spent += elapsed
-        ratio = f'{elapsed / previous:.1f}' if previous else ''
-        previous = elapsed
-        rows.append(['core', n, result.outcome, result.rounds, result.moves, result.violations,
-                     f'{elapsed:.2f}', f'{result.rounds / elapsed:.0f}', ratio])
+                         f"{reached['rounds'] / elapsed:.0f}", ratio, speed_up])
+            print(' | '.join(str(v) for v in rows[-1]), flush=True)
     return rows
 
 
@@ -79,7 +96,6 @@ def ros_section(sizes: list[int], seed: int, per_process: int = MODULES_PER_PROC
                 timeout: float = 600.0) -> list[list]:
     """Reconfigure through ROS for each size: real node processes, one DDS domain."""
     import math
-    import os
     import tempfile
     os.environ['ROS_DOMAIN_ID'] = str(ROS_DOMAIN)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
@@ -116,7 +132,7 @@ def ros_section(sizes: list[int], seed: int, per_process: int = MODULES_PER_PROC
             previous = elapsed
             rows.append([f'ros ({len(specs) - 1} host processes, start-up {startup:.1f} s)', n,
                          outcome, result.rounds, result.moves, result.violations,
-                         f'{elapsed:.2f}', f'{result.rounds / elapsed:.0f}', ratio])
+                         f'{elapsed:.2f}', f'{result.rounds / elapsed:.0f}', ratio, ''])
             print(' | '.join(str(v) for v in rows[-1]), flush=True)
     finally:
         node.destroy_node()
@@ -149,6 +165,8 @@ def previous_rows(path: Path, section: str) -> list[list]:
     rows = []
     for line in path.read_text().splitlines():
         cells = [c.strip() for c in line.strip().strip('|').split('|')]
+        if len(cells) == len(HEADER) - 1:           # a file from before the speed-up column
+            cells.append('')
         if line.startswith('|') and cells[0].startswith(section) and len(cells) == len(HEADER):
             cells[1] = int(cells[1])
             if cells[5].isdigit():
@@ -167,7 +185,7 @@ def table(rows: list[list]) -> str:
 def acceptance(rows: list[list]) -> str:
     """Verdict on the core acceptance criterion."""
     for row in rows:
-        if row[0] == 'core' and row[1] == ACCEPTANCE_N and row[2] == 'complete':
+        if row[0] == CORE_FAST and row[1] == ACCEPTANCE_N and row[2] == 'complete':
             ok = float(row[6]) < ACCEPTANCE_SECONDS and row[5] == 0
             return (f'Acceptance (core, n = {ACCEPTANCE_N} in < {ACCEPTANCE_SECONDS:g} s, '
                     f'0 violations): {"PASS" if ok else "FAIL"} ({row[6]} s)')
@@ -179,9 +197,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--sizes', type=int, nargs='+', default=DEFAULT_SIZES,
-                        help='module counts (default: 10 30 100 300 1000 3000 10000)')
+                        help='module counts (default: 10 30 100 300 1000 3000 10000 100000)')
     parser.add_argument('--time-limit', type=float, default=600.0,
-                        help='total seconds for the core section (default 600)')
+                        help='seconds each core run may take before it is stopped and its '
+                        'progress reported (default 600)')
+    parser.add_argument('--reference-max', type=int, default=REFERENCE_MAX,
+                        help='largest n the reference engine runs for (default 1000)')
     parser.add_argument('--seed', type=int, default=1, help='random seed of the goals')
     parser.add_argument('--output', type=Path, default=RESULTS, help='markdown output file')
     parser.add_argument('--sections', nargs='+', choices=('core', 'ros'), default=['core', 'ros'],
@@ -192,13 +213,16 @@ def main() -> None:
     parser.add_argument('--modules-per-process', type=int, default=MODULES_PER_PROCESS,
                         help='module nodes per host process in the ROS section (default 25)')
     args = parser.parse_args()
-    core = core_section(args.sizes, args.time_limit, args.seed) if 'core' in args.sections \
-        else previous_rows(args.output, 'core')
+    load_average = ', '.join(f'{v:.1f}' for v in os.getloadavg())
+    core = core_section(args.sizes, args.time_limit, args.seed, args.reference_max) \
+        if 'core' in args.sections else previous_rows(args.output, 'core')
     ros = ros_section(args.ros_sizes, args.seed, args.modules_per_process) \
         if 'ros' in args.sections else previous_rows(args.output, 'ros')
     rows = core + ros
     text = ('# Swarm benchmark\n\nCore: ROS-free simulation, band goals (NE/SE substrate path '
-            'with runs of up to 3 cells above and below). ROS: hex_world + one node per module, '
+            'with runs of up to 3 cells above and below), the fast engine and the reference '
+            'on the same goal; the load average of the shared machine when the run started was '
+            f'{load_average}. ROS: hex_world + one node per module, '
             f'{args.modules_per_process} module nodes per host process, wall time of the '
             'Reconfigure action (handshake + rounds) on this 2-core machine.\n\n'
             + table(rows) + '\n\n' + acceptance(rows) + '\n\n' + ros_acceptance(rows) + '\n')

@@ -4,6 +4,9 @@ import math
 
 import numpy as np
 
+from orienter_nodes.swarm.admissibility import C10, C11, definition3_violation
+from orienter_nodes.swarm.lattice import N, NE, S, SE, neighbour
+
 
 def star_polygon(rng, n, r_min=0.3):
     """Random simple star-shaped (usually non-convex) polygon around the origin, radius <= 1."""
@@ -52,3 +55,21 @@ def zoom_grid_search(envelope, poly, feasible, grid, zoom_rounds):
             return best_val, None
         centre, half = best_pt, half * 4.0 / grid
     return best_val, best_pt
+
+
+def brute_force_admissible(goal, n):
+    """Walter-Welch-Amato Def. 4 by search: is there a simple N/S/NE/SE path c10, c11, ... to the
+    last column that Definition 3 admits (canonical frame)?"""
+    m = max(x for x, _ in goal)
+    stack = [[C10, C11]]
+    while stack:
+        path = stack.pop()
+        if path[-1][0] == m:
+            if definition3_violation(path, goal, n) is None:
+                return True
+            continue
+        for k in (N, S, NE, SE):
+            nxt = neighbour(path[-1], k)
+            if nxt in goal and nxt not in path:
+                stack.append(path + [nxt])
+    return False

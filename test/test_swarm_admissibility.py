@@ -12,7 +12,7 @@ from orienter_nodes.swarm.controller import goal_ordering
 from orienter_nodes.swarm.canonical import validate_goal
 from orienter_nodes.swarm.goals import band_goal, default_goal, random_admissible_goal, random_goal
 from orienter_nodes.swarm.heuristics import HEURISTICS
-from orienter_nodes.swarm.lattice import N, NE, S, SE, neighbour
+from support import brute_force_admissible
 
 EX6 = [(0, 0), (1, -1), (2, -1), (2, -2), (3, -1), (3, -2), (4, -1)]
 EX7 = sorted(set(EX6) - {(2, -1)} | {(1, -2)})
@@ -66,23 +66,6 @@ def test_noncontiguous_column_is_condition_1():
     assert result.refusal.cell == (3, -3)
 
 
-def _brute_force_admissible(goal, n):
-    """Depth-first search over all simple N/S/NE/SE paths c10, c11, ... to the last column."""
-    m = max(x for x, _ in goal)
-    stack = [[C10, C11]]
-    while stack:
-        path = stack.pop()
-        if path[-1][0] == m:
-            if definition3_violation(path, goal, n) is None:
-                return True
-            continue
-        for k in (N, S, NE, SE):
-            nxt = neighbour(path[-1], k)
-            if nxt in goal and nxt not in path:
-                stack.append(path + [nxt])
-    return False
-
-
 def test_find_path_succeeds_exactly_when_brute_force_finds_an_admissible_path():
     """Theorems 1 and 2 on 4000 random small goals, for every heuristic."""
     rng = random.Random(2024)
@@ -90,7 +73,7 @@ def test_find_path_succeeds_exactly_when_brute_force_finds_an_admissible_path():
     for _ in range(4000):
         n = rng.randint(3, 16)
         goal = random_goal(n, rng)
-        expected = _brute_force_admissible(goal, n)
+        expected = brute_force_admissible(goal, n)
         counts[expected] += 1
         for name in HEURISTICS:
             result = check_admissible(goal, n, name)

@@ -6,11 +6,18 @@ Walter-Welch-Amato Sec. V-A, WLOG assumptions) through ``placement.normalise``, 
 raises ``GoalRefused`` naming the case: one of the admissibility cases, or INVALID_REQUEST,
 INVALID_GOAL, PLACEMENT.  A ``PreparedGoal`` keeps the placement that maps the run back to the
 caller's frame.
+
+Every orientation of the chain about its touching end is tried, the given one first
+(``orientation.chain_orientations``; Condition 1 along the three lattice axes, Sec. V-B): the
+first that admits the goal is used, and ``PreparedGoal`` says which (``orientation``,
+``reoriented``, ``chain``).  When none does, the refusal is that of the first orientation whose
+columns are contiguous (the deepest case reached; Condition 1 only when no orientation's are),
+and its message lists the case of every orientation tried.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Iterable
 
 from orienter_nodes.errors import InputError
@@ -18,6 +25,8 @@ from orienter_nodes.swarm.admissibility import Admissibility, check_admissible
 from orienter_nodes.swarm.canonical import MAX_LISTED, chain_cells, check_size, validate_goal
 from orienter_nodes.swarm.heuristics import get_heuristic
 from orienter_nodes.swarm.lattice import Cell
+from orienter_nodes.swarm.orientation import chain_orientations, condition1_gaps, \
+    orientation_name
 from orienter_nodes.swarm.placement import Placement, normalise
 
 #: Refusal cases that are not admissibility cases (CheckAdmissible.srv ``refusal_case``).
@@ -43,6 +52,27 @@ class PreparedGoal:
     goal: frozenset[Cell]
     n: int
     admissibility: Admissibility
+    #: The chain the run starts from (user frame), its orientation ('N from (0, 0)') and
+    #: whether that is another orientation than the caller's chain.
+    chain: tuple[Cell, ...] = ()
+    orientation: str = ''
+    reoriented: bool = False
+    #: Every orientation tried and its case ('' = admissible), when the goal is refused.
+    tried: tuple[tuple[str, str], ...] = ()
+
+    def orientation_message(self) -> str:
+        """Which orientation of the chain the check used, in a sentence."""
+        if self.reoriented:
+            return (f'chain reoriented about its touching end: it runs {self.orientation} '
+                    '(the goal is not admissible for the chain as given)')
+        return f'chain as given: it runs {self.orientation}'
+
+    def refusal_message(self) -> str:
+        """The refusal (None if admissible) with the case of every orientation tried."""
+        refusal = self.admissibility.refusal
+        if refusal is None:
+            return ''
+        return refusal.message() + _tried_text(self.tried)
 
     def substrate_path_user(self) -> tuple[Cell, ...]:
         """The H path c10, c11, p... in the user frame."""
@@ -66,9 +96,16 @@ def _cells(items: Iterable, what: str) -> list[Cell]:
     return cells
 
 
+def _tried_text(tried) -> str:
+    if len(tried) < 2:
+        return ''
+    return '; chain orientations tried: ' + ', '.join(
+        f'{name}: {case or "admissible"}' for name, case in tried)
+
+
 def prepare_goal(goal: Iterable, chain: Iterable = (), n: int = 0, heuristic: str = 'prefer_se',
                  max_modules: int = 1000, admissible_only: bool = True) -> PreparedGoal:
-    """Normalise, validate and check a goal (see the module docstring).
+    """Normalise, validate and check a goal for every orientation of the chain (module docstring).
 
     ``chain`` empty means the canonical chain (0,0)..(0,n-1); ``n`` 0 means the size of the
     chain if given, else the number of goal cells.  With ``admissible_only`` an inadmissible goal
@@ -89,9 +126,54 @@ def prepare_goal(goal: Iterable, chain: Iterable = (), n: int = 0, heuristic: st
     if n > max_modules:
         raise GoalRefused(INVALID_REQUEST, f'n is {n}; at most {max_modules} modules are allowed '
                           '(parameter max_modules)')
-    chain_list = chain_given or list(chain_cells(n))
+    chain_list = tuple(chain_given or chain_cells(n))
     if len(chain_list) != n:
         raise GoalRefused(INVALID_GOAL, f'the chain has {len(chain_list)} cells but n is {n}')
+    attempts: list[PreparedGoal | GoalRefused] = []
+    for candidate in chain_orientations(chain_list, goal_cells):
+        try:
+            prepared = _prepare_oriented(goal_cells, candidate, n, heuristic)
+        except GoalRefused as exc:
+            attempts.append(exc)
+            continue
+        prepared = replace(prepared, reoriented=candidate != chain_list)
+        if prepared.admissibility.admissible:
+            return prepared
+        attempts.append(prepared)
+    tried = tuple((orientation_name(c, goal_cells) + (' (given)' if c == chain_list else ''),
+                   a.case if isinstance(a, GoalRefused) else a.admissibility.refusal.case)
+                  for c, a in zip(chain_orientations(chain_list, goal_cells), attempts))
+    refused = _reported(attempts, goal_cells)
+    if isinstance(refused, GoalRefused):
+        raise GoalRefused(refused.case, str(refused) + _tried_text(tried), refused.cell)
+    refused = replace(refused, tried=tried)
+    if admissible_only:
+        raise GoalRefused(refused.admissibility.refusal.case, refused.refusal_message(),
+                          refused.refusal_cell_user())
+    return refused
+
+
+def _reported(attempts, goal_cells) -> PreparedGoal | GoalRefused:
+    """The refusal to report: the first orientation past Condition 1, else the first checked
+    one (Condition 1, with the scan of all three axes), else the given chain's."""
+    checked = [a for a in attempts if isinstance(a, PreparedGoal)]
+    for prepared in checked:
+        if prepared.admissibility.refusal.case != 'condition1':
+            return prepared
+    if not checked:
+        return attempts[0]
+    first = checked[0]
+    gaps = '; '.join(f'{axis}: {"contiguous" if gap is None else f"gap at {gap}"}'
+                     for axis, gap in condition1_gaps(goal_cells).items())
+    refusal = first.admissibility.refusal
+    detail = f'{refusal.detail} (columns along the three lattice axes, caller\'s frame: {gaps})'
+    return replace(first, admissibility=replace(first.admissibility,
+                                                refusal=replace(refusal, detail=detail)))
+
+
+def _prepare_oriented(goal_cells: list[Cell], chain_list: tuple[Cell, ...], n: int,
+                      heuristic: str) -> PreparedGoal:
+    """Place, validate and check the goal for one chain (raises GoalRefused before the check)."""
     overlap = sorted(set(chain_list).intersection(goal_cells))
     if len(overlap) > 1:
         listed = ', '.join(str(c) for c in overlap[:MAX_LISTED])
@@ -106,8 +188,5 @@ def prepare_goal(goal: Iterable, chain: Iterable = (), n: int = 0, heuristic: st
         cells = validate_goal(canonical, n)
     except InputError as exc:
         raise GoalRefused(INVALID_GOAL, str(exc)) from None
-    result = check_admissible(cells, n, heuristic)
-    if admissible_only and not result.admissible:
-        refusal = result.refusal
-        raise GoalRefused(refusal.case, refusal.message(), placement.to_user(refusal.cell))
-    return PreparedGoal(placement, cells, n, result)
+    return PreparedGoal(placement, cells, n, check_admissible(cells, n, heuristic), chain_list,
+                        orientation_name(chain_list, goal_cells))
