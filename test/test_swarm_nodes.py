@@ -93,8 +93,8 @@ def test_inadmissible_goal_refused_before_any_module_moves(ros_node, swarm):
     from orienter_interfaces.msg import SwarmRound
     ticks = []
     sub = ros_node.create_subscription(SwarmRound, '/hex/round', ticks.append, 10)
-    ne_chain = [(k, 0) for k in range(N)]          # inadmissible (Case 1 at c10)
-    accepted, result = reconfigure(ros_node, ne_chain, '', 30.0)
+    hook = [(-1, 1), (0, 0), (1, 0)] + [(k, 1) for k in range(1, N - 2)]   # Case 1, any chain
+    accepted, result = reconfigure(ros_node, hook, '', 30.0)
     end = time.monotonic() + 0.5
     while time.monotonic() < end:
         import rclpy
@@ -120,14 +120,17 @@ def test_check_admissible_refuses_malformed_goals_with_reasons(check, goal, n, w
         assert word in response.message
 
 
-def test_check_admissible_reports_case_and_cell(check):
-    ne_chain = [(k, 0) for k in range(6)]
-    response = check(ne_chain)
-    assert response.success and not response.admissible
-    assert response.refusal_case == 'case1' and response.has_refusal_cell
-    assert (response.refusal_cell.x, response.refusal_cell.y) == (0, 1)
+def test_check_admissible_reports_case_cell_and_chain_orientation(check):
+    refused = check([(-1, 1), (0, 0), (1, 0), (1, 1), (2, 1)])      # no orientation admits it
+    assert refused.success and not refused.admissible
+    assert refused.refusal_case == 'case1' and refused.has_refusal_cell
+    assert (refused.refusal_cell.x, refused.refusal_cell.y) == (1, -1)
+    assert 'chain orientations tried' in refused.message
+    ne_chain = check([(k, 0) for k in range(6)])          # admissible for a turned chain only
+    assert ne_chain.success and ne_chain.admissible
+    assert 'chain reoriented' in ne_chain.message and 'NW from (0, 0)' in ne_chain.message
     ok = check(default_goal())
-    assert ok.success and ok.admissible
+    assert ok.success and ok.admissible and 'chain as given: it runs N from (0, 0)' in ok.message
     assert cells_from_msg(ok.substrate_path) == [(0, 1), (0, 0), (1, -1), (2, -2), (3, -2),
                                                  (4, -3), (5, -4), (6, -4)]
     placed = check([(x + 1, y) for x, y in default_goal()], chain=[(1, y) for y in range(N)])

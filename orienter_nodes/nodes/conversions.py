@@ -219,9 +219,9 @@ def check_response(response, prepared, heuristic: str):
     if result.admissible:
         response.substrate_path = cells_to_msg(prepared.substrate_path_user())
         response.message = (f'admissible: substrate path of {len(result.path)} cells '
-                            f'(heuristic {heuristic})')
+                            f'(heuristic {heuristic}); {prepared.orientation_message()}')
     else:
-        response.message = result.refusal.message()
+        response.message = prepared.refusal_message()
         response.refusal_case = result.refusal.case
         x, y = prepared.refusal_cell_user()
         response.refusal_cell = HexCell(x=x, y=y)
