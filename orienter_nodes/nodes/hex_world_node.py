@@ -150,7 +150,8 @@ class HexWorldNode(Node):
         self.assignment_pub.publish(SwarmAssignment(
             run=s.id, n=run.n, goal=cells_to_msg(sorted(run.goal)), heuristic=heuristic))
         log.info(f'run {s.id}: {run.n} modules, heuristic {heuristic}, substrate path '
-                 f'{len(prepared.admissibility.path)} cells; waiting for the modules')
+                 f'{len(prepared.admissibility.path)} cells, {prepared.orientation_message()}; '
+                 'waiting for the modules')
         s.round = RoundIntents(0, run.n, self.params['assignment_timeout'])
         success, message, unresponsive = await s.end
         if success:
@@ -162,6 +163,7 @@ class HexWorldNode(Node):
                 goal_handle.canceled()
             else:
                 goal_handle.abort()
+        message = f'{message}; {prepared.orientation_message()}'
         return reconfigure_result(s.id, run, success, message, unresponsive)
 
     def _on_intent(self, msg: ModuleIntent) -> None:

@@ -62,5 +62,5 @@ class CellIndex:
         return np.where(self._sorted_keys[at] == keys, at, self.size)
 
     def grown(self, around) -> 'CellIndex':
-        """A larger index: this one's cells and every cell within ``GROWTH_RINGS`` of ``around``."""
+        """A larger index: these cells and every cell within ``GROWTH_RINGS`` of ``around``."""
         return CellIndex(np.concatenate([self.xy, _dilated(around, GROWTH_RINGS)]), 0)

@@ -231,7 +231,7 @@ class FastSwarm:
         return moved
 
     def _update_contacts(self, left: np.ndarray, entered: np.ndarray) -> None:
-        """Clear the contact bit of every vacated cell in its neighbours, then set the entered ones.
+        """Clear the contact bit of each vacated cell in its neighbours, then set the entered ones.
 
         For one direction the neighbours of distinct cells are distinct cells, so each update
         touches every cell once; a vacated and an entered cell are never the same neighbour.
