@@ -8,7 +8,8 @@ n^2), with the fast engine (``swarm.fast_engine``) for every n and the reference
 reports how far it got (modules in goal cells). The fast rows give the speed-up over the
 reference run of the same goal. Acceptance: 10,000 modules complete in under 60 s with the fast
 engine, 0 violations; the 100,000-module row says how far that size gets in 10 minutes.
-ROS section (``ros_section``): wall time end to end through ROS for n = 12, 50, 100: the ``hex_world`` node and ceil(n / MODULES_PER_PROCESS)
+ROS section (``ros_section``): wall time end to end through ROS for n = 12, 50, 100: the
+``hex_world`` node and ceil(n / MODULES_PER_PROCESS)
 module host processes (one node per module), one ``hex/reconfigure`` goal (12: the default goal;
 otherwise a seeded band goal). "wall time" is the action (handshake + rounds); "start-up" the
 processes until the action server and every module's sensing subscription are visible (the next

@@ -57,6 +57,18 @@ def zoom_grid_search(envelope, poly, feasible, grid, zoom_rounds):
     return best_val, best_pt
 
 
+def admissible_random_goals(rng, count, sizes=(6, 24)):
+    """``count`` random goals (``swarm.goals.random_goal``) that pass the admissibility check."""
+    from orienter_nodes.swarm.admissibility import check_admissible
+    from orienter_nodes.swarm.goals import random_goal
+    found = 0
+    while found < count:
+        goal = random_goal(rng.randint(*sizes), rng)
+        if check_admissible(goal).admissible:
+            found += 1
+            yield goal
+
+
 def brute_force_admissible(goal, n):
     """Walter-Welch-Amato Def. 4 by search: is there a simple N/S/NE/SE path c10, c11, ... to the
     last column that Definition 3 admits (canonical frame)?"""

@@ -8,12 +8,13 @@ import pytest
 
 from orienter_nodes.swarm.controller import InadmissibleGoal, rotation_choice
 from orienter_nodes.swarm.fast_engine import FREE, PIVOT, SWEPT, FastSwarm, simulate_fast
-from orienter_nodes.swarm.goals import band_goal, random_admissible_goal, random_goal
+from orienter_nodes.swarm.goals import band_goal, random_admissible_goal
 from orienter_nodes.swarm.heuristics import HEURISTICS
-from orienter_nodes.swarm.admissibility import check_admissible
 from orienter_nodes.swarm.lattice import DIRECTION_COUNT
 from orienter_nodes.swarm.rules import FULL_MASK, has_contact
 from orienter_nodes.swarm.simulate import simulate
+
+from support import admissible_random_goals
 
 DIFFERENTIAL_GOALS = 500
 MAX_N = 200
@@ -59,13 +60,8 @@ def test_fast_engine_follows_a_changed_rule_violations_and_stalls_included(monke
     engine takes the delays from ``module_plan`` and makes the very same mistakes."""
     import orienter_nodes.swarm.controller as controller
     monkeypatch.setattr(controller, 'UNIDIRECTIONAL_DELAY', 1)
-    rng = random.Random(7)
-    failures = tried = 0
-    while tried < 60:
-        goal = random_goal(rng.randint(6, 24), rng)
-        if not check_admissible(goal).admissible:
-            continue
-        tried += 1
+    failures = 0
+    for goal in admissible_random_goals(random.Random(7), 60):
         reference = _assert_same_run(goal, 'prefer_se', max_rounds=40 * len(goal))
         failures += reference.violations > 0 or not reference.complete
     assert failures > 0

@@ -17,6 +17,8 @@ from orienter_nodes.swarm.render import ascii_frame, contact_sheet
 from orienter_nodes.swarm.simulate import simulate
 from orienter_nodes.swarm.world import World
 
+from support import admissible_random_goals
+
 EX1 = [(k, -k) for k in range(6)]
 
 
@@ -162,13 +164,8 @@ def test_the_checks_can_fail_one_unidirectional_ablation(monkeypatch):
     violations or stalls: the two empty cells between movers are needed."""
     import orienter_nodes.swarm.controller as controller
     monkeypatch.setattr(controller, 'UNIDIRECTIONAL_DELAY', 1)
-    rng = random.Random(7)
-    failures = tried = 0
-    while tried < 150:
-        goal = random_goal(rng.randint(6, 24), rng)
-        if not check_admissible(goal).admissible:
-            continue
-        tried += 1
+    failures = 0
+    for goal in admissible_random_goals(random.Random(7), 150):
         result = simulate(goal, max_rounds=40 * len(goal))
         failures += result.violations > 0 or not result.complete
     assert failures > 0

@@ -41,8 +41,7 @@ from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
 from orienter_nodes.swarm.lattice import (DIRECTION_COUNT, direction_between, lattice_distance,
                                           neighbour)
 from orienter_nodes.swarm.rules import swept_directions
-from orienter_nodes.swarm.run import COMPLETE, ROUND_LIMIT, STALLED, default_round_limit, \
-    replay_frames
+from orienter_nodes.swarm.run import default_round_limit, replay_frames, run_outcome
 from orienter_nodes.swarm.simulate import SimulationResult, prepare
 from orienter_nodes.swarm.world import (CELL_CONTESTED, PIVOT_MOVES, STALL_ROUNDS,
                                         SWEPT_CELL_ENTERED, VIOLATION_LOG_LIMIT, Violation)
@@ -146,14 +145,8 @@ class FastSwarm:
 
     @property
     def outcome(self) -> str | None:
-        """COMPLETE, STALLED or ROUND_LIMIT once the run is over, else None (as ``run``)."""
-        if self.complete:
-            return COMPLETE
-        if self.stalled:
-            return STALLED
-        if self.round >= self.max_rounds:
-            return ROUND_LIMIT
-        return None
+        """COMPLETE, STALLED or ROUND_LIMIT once the run is over, else None (``run``'s rules)."""
+        return run_outcome(self, self.max_rounds)
 
     def _evaluate(self, r: int) -> tuple[np.ndarray, np.ndarray]:
         """The phase bookkeeping of ``ModuleController.decide``: the moving modules, contacts."""

@@ -40,6 +40,20 @@ ROUND_LIMIT_BASE = 100
 COMPLETE, STALLED, ROUND_LIMIT = 'complete', 'stalled', 'round limit'
 
 
+def run_outcome(world, max_rounds: int) -> str | None:
+    """The stopping rules, in this order: complete, stalled, round limit; None while running.
+
+    ``world`` has ``complete``, ``stalled`` and ``round`` (a ``World`` or ``FastSwarm``).
+    """
+    if world.complete:
+        return COMPLETE
+    if world.stalled:
+        return STALLED
+    if world.round >= max_rounds:
+        return ROUND_LIMIT
+    return None
+
+
 def default_round_limit(n: int) -> int:
     """The round limit of a run of n modules when the caller gives none."""
     return ROUND_LIMIT_PER_MODULE * n + ROUND_LIMIT_BASE
@@ -73,14 +87,7 @@ class ReconfigurationRun:
     @property
     def outcome(self) -> str | None:
         """COMPLETE, STALLED or ROUND_LIMIT once the run is over, else None."""
-        world = self.world
-        if world.complete:
-            return COMPLETE
-        if world.stalled:
-            return STALLED
-        if world.round >= self.max_rounds:
-            return ROUND_LIMIT
-        return None
+        return run_outcome(self.world, self.max_rounds)
 
     def sensing(self, module_id: int) -> tuple[Cell, int]:
         """The module's cell and six contact sensors for the next round."""
