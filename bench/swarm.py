@@ -15,7 +15,7 @@ otherwise a seeded band goal). "wall time" is the action (handshake + rounds); "
 processes until the action server and every module's sensing subscription are visible (the next
 size waits until the previous world has left the graph). Acceptance: 100 module nodes complete a
 reconfiguration. Prints a markdown table and writes bench/results/swarm.md; a section that is not
-run keeps its rows from the existing file.
+run keeps its rows from the existing file, and so does a core size that is not run.
 """
 
 from __future__ import annotations
@@ -208,22 +208,25 @@ def main() -> None:
     parser.add_argument('--output', type=Path, default=RESULTS, help='markdown output file')
     parser.add_argument('--sections', nargs='+', choices=('core', 'ros'), default=['core', 'ros'],
                         help='sections to run (default both); the others keep their rows from '
-                        'the existing output file')
+                        'the existing output file, and so do the core sizes not run')
     parser.add_argument('--ros-sizes', type=int, nargs='+', default=ROS_SIZES,
                         help='module counts of the ROS section (default: 12 50 100)')
     parser.add_argument('--modules-per-process', type=int, default=MODULES_PER_PROCESS,
                         help='module nodes per host process in the ROS section (default 25)')
     args = parser.parse_args()
     load_average = ', '.join(f'{v:.1f}' for v in os.getloadavg())
-    core = core_section(args.sizes, args.time_limit, args.seed, args.reference_max) \
-        if 'core' in args.sections else previous_rows(args.output, 'core')
+    core = previous_rows(args.output, 'core')
+    if 'core' in args.sections:
+        fresh = core_section(args.sizes, args.time_limit, args.seed, args.reference_max)
+        core = sorted([row for row in core if row[1] not in args.sizes] + fresh,
+                      key=lambda row: (row[1], row[0] != CORE_REFERENCE))
     ros = ros_section(args.ros_sizes, args.seed, args.modules_per_process) \
         if 'ros' in args.sections else previous_rows(args.output, 'ros')
     rows = core + ros
     text = ('# Swarm benchmark\n\nCore: ROS-free simulation, band goals (NE/SE substrate path '
             'with runs of up to 3 cells above and below), the fast engine and the reference '
-            'on the same goal; the load average of the shared machine when the run started was '
-            f'{load_average}. ROS: hex_world + one node per module, '
+            'on the same goal; the load average of the shared machine when the latest core run '
+            f'(n = {", ".join(map(str, args.sizes))}) started was {load_average}. ROS: hex_world + one node per module, '
             f'{args.modules_per_process} module nodes per host process, wall time of the '
             'Reconfigure action (handshake + rounds) on this 2-core machine.\n\n'
             + table(rows) + '\n\n' + acceptance(rows) + '\n\n' + ros_acceptance(rows) + '\n')

@@ -33,6 +33,8 @@ from orienter_nodes.swarm.placement import Placement, normalise
 INVALID_REQUEST = 'invalid_request'
 INVALID_GOAL = 'invalid_goal'
 PLACEMENT = 'placement'
+#: The placement of a goal given in the canonical frame itself.
+IDENTITY = Placement((0, 0), 0, False)
 
 
 class GoalRefused(InputError):
@@ -68,11 +70,15 @@ class PreparedGoal:
         return f'chain as given: it runs {self.orientation}'
 
     def refusal_message(self) -> str:
-        """The refusal (None if admissible) with the case of every orientation tried."""
+        """The refusal ('' if admissible) with the case of every orientation tried."""
         refusal = self.admissibility.refusal
         if refusal is None:
             return ''
-        return refusal.message() + _tried_text(self.tried)
+        frame = ''
+        if self.placement != IDENTITY:
+            frame = (f' (cells in the frame of Sec. V-A for chain {self.orientation}; in the '
+                     f"caller's frame the cell is {self.refusal_cell_user()})")
+        return refusal.message() + frame + _tried_text(self.tried)
 
     def substrate_path_user(self) -> tuple[Cell, ...]:
         """The H path c10, c11, p... in the user frame."""
