@@ -21,7 +21,8 @@ from __future__ import annotations
 
 from typing import Iterable, Sequence
 
-from orienter_nodes.swarm.lattice import DIRECTION_COUNT, N, NE, NW, OFFSETS, Cell, neighbour
+from orienter_nodes.swarm.lattice import (DIRECTION_COUNT, N, NE, NW, OFFSETS, Cell, neighbour,
+                                          neighbours)
 
 DIRECTION_NAMES = ('NE', 'N', 'NW', 'SW', 'S', 'SE')
 #: The three lattice axes, each by one of its two directions.
@@ -45,9 +46,9 @@ def chain_direction(chain: Sequence[Cell], end: Cell) -> int | None:
 
 def touching_end(chain: Sequence[Cell], goal: Iterable[Cell]) -> Cell | None:
     """The end of the straight ``chain`` that is a goal cell (the first listed when both are)."""
-    goal = set(goal)
-    ends = [c for c in chain if c in goal and chain_direction(chain, c) is not None]
-    return ends[0] if ends else None
+    goal, cells = set(goal), set(chain)
+    ends = [c for c in chain if c in goal and sum(nb in cells for nb in neighbours(c)) <= 1]
+    return next((c for c in ends if chain_direction(chain, c) is not None), None)
 
 
 def chain_orientations(chain: Sequence[Cell], goal: Iterable[Cell]) -> list[tuple[Cell, ...]]:
