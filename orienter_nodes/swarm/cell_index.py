@@ -28,17 +28,19 @@ _BIAS = 1 << 30
 _STRIDE = 1 << 31
 
 
+_KEY_STEPS = _OFFSETS[:, 0] * _STRIDE + _OFFSETS[:, 1]
+
+
 def _keys(xy: np.ndarray) -> np.ndarray:
     return (xy[:, 0] + _BIAS) * _STRIDE + (xy[:, 1] + _BIAS)
 
 
 def _dilated(xy: np.ndarray, rings: int) -> np.ndarray:
-    """The cells of ``xy`` and every cell within ``rings`` steps of one, each once."""
-    cells = np.unique(np.asarray(xy, dtype=np.int64).reshape(-1, 2), axis=0)
+    """The cells of ``xy`` and every cell within ``rings`` steps of one, each once, by key."""
+    keys = np.unique(_keys(np.asarray(xy, dtype=np.int64).reshape(-1, 2)))
     for _ in range(rings):
-        around = (cells[:, None, :] + _OFFSETS[None, :, :]).reshape(-1, 2)
-        cells = np.unique(np.concatenate([cells, around]), axis=0)
-    return cells
+        keys = np.unique(np.concatenate([keys, (keys[:, None] + _KEY_STEPS).ravel()]))
+    return np.stack([keys // _STRIDE - _BIAS, keys % _STRIDE - _BIAS], axis=1)
 
 
 class CellIndex:
