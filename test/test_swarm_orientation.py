@@ -115,8 +115,10 @@ def test_a_goal_admissible_only_for_another_orientation_is_reconfigured_from_it(
     assert set(prepared.chain) & set(goal) == {(0, 0)}
     run = ReconfigurationRun(prepared.goal, placement=prepared.placement, log_moves=True)
     assert [run.placement.to_user(c) for c in run.start] == list(prepared.chain)
-    result = simulate(prepared.goal)
+    result = simulate(prepared.goal, record=True)
     assert result.complete and result.violations == 0
+    assert sorted(prepared.placement.to_user(c) for c in result.frames[-1]) == sorted(goal)
+    assert [prepared.placement.to_user(c) for c in result.frames[0]] == list(prepared.chain)
 
 
 def test_admissible_goals_keep_the_given_chain_in_any_placement():
