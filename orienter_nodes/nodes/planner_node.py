@@ -25,7 +25,8 @@ from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from orienter_nodes.nodes import orientation_service, recognition_service, registration_service
-from orienter_nodes.nodes.common import declare_parameters, PART_LIMITS, spin_node
+from orienter_nodes.nodes.common import declare_parameters, PART_LIMITS
+from orienter_nodes.nodes.executable import spin_node
 from orienter_nodes.nodes.qos import SERVICE_QOS
 
 SERVICE_MODULES = (orientation_service, registration_service, recognition_service)
@@ -47,12 +48,8 @@ class PlannerNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('planner', **kwargs)
-        limits = declare_parameters(self, PART_LIMITS)
-        shared = set(limits)
-        self.handlers = []
-        for module in SERVICE_MODULES:
-            own = declare_parameters(self, [p for p in module.PARAMS if p.name not in shared])
-            self.handlers.append(module.register(self, {**limits, **own}))
+        self.params = declare_parameters(self, planner_params())
+        self.handlers = [module.register(self, self.params) for module in SERVICE_MODULES]
         self.ping = self.create_service(Trigger, '~/ping', self._on_ping,
                                         qos_profile=SERVICE_QOS,
                                         callback_group=MutuallyExclusiveCallbackGroup())
