@@ -1,11 +1,30 @@
 """Test data shared by several test modules (importable: pytest puts test/ on sys.path)."""
 
 import math
+import pathlib
 
 import numpy as np
+import yaml
 
 from orienter_nodes.swarm.admissibility import C10, C11, definition3_violation
 from orienter_nodes.swarm.lattice import N, NE, S, SE, neighbour
+
+REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def planner_cell_file(tmp_path, ros_args=()):
+    """A cell configuration (written under ``tmp_path``) with the planner alone and scenario
+    orientation: the smallest real cell ``orienter_cell`` can run."""
+    cfg = yaml.safe_load((REPO_ROOT / 'config' / 'cell.yaml').read_text())
+    planner = next(n for n in cfg['nodes'] if n['name'] == 'planner')
+    planner['ready_services'] = ['/plan_orientation']
+    planner['ros_args'] = list(ros_args)
+    cfg['nodes'] = [planner]
+    cfg['scenarios'] = ['orientation']
+    cfg['cell']['ready_timeout'] = 20.0
+    path = tmp_path / 'cell.yaml'
+    path.write_text(yaml.safe_dump(cfg))
+    return path
 
 
 def star_polygon(rng, n, r_min=0.3):
@@ -13,6 +32,13 @@ def star_polygon(rng, n, r_min=0.3):
     t = (np.arange(n) + rng.uniform(0.05, 0.95, n)) * 2 * math.pi / n
     r = rng.uniform(r_min, 1.0, n)
     return np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
+
+
+def inscribed_polygons(rng, count, vertices, radius):
+    """``count`` convex polygons of ``vertices`` random points on a circle of ``radius``: parts
+    of one size whose widths crowd together (long recognition plans)."""
+    angles = np.sort(rng.uniform(0, 2 * math.pi, (count, vertices)), axis=1)
+    return [radius * np.stack([np.cos(t), np.sin(t)], axis=1) for t in angles]
 
 
 def random_poses(rng, k):
@@ -29,6 +55,16 @@ def fig_2_7_parts(d1, d2):
         'house': [(0, 0), (d2, 0), (d2, 0.7 * d1), (d2 / 2, d1), (0, 0.7 * d1)],
         'square': [(0, 0), (d2, 0), (d2, d2), (0, d2)],
     }
+
+
+def triangle_and_hexagon(x):
+    """Rao 1993, Fig. 2.3: triangle ABC, hexagon BDECGF with |DE| = x|BC|, |FG| = (1 - x)|BC|
+    (true twins, Thm 4)."""
+    a, b, c = np.array([0.35, 1.1]), np.array([0.0, 0.0]), np.array([1.4, 0.0])
+    d, e = a + x * (b - a), a + x * (c - a)
+    h = b + c - a
+    f, g = h + (1 - x) * (b - h), h + (1 - x) * (c - h)
+    return np.array([a, b, c]), np.array([b, d, e, c, g, f])
 
 
 def zoom_grid_search(envelope, poly, feasible, grid, zoom_rounds):
@@ -85,3 +121,78 @@ def brute_force_admissible(goal, n):
             if nxt in goal and nxt not in path:
                 stack.append(path + [nxt])
     return False
+
+
+# --------------------------------------------------------------------------- recognition cells
+# Node specs and goals of the recognition tests over DDS.  Message types are imported when
+# called, so the core's tests import this module without rclpy.
+
+def namespaced(names, ns: str) -> tuple[str, ...]:
+    """``names`` moved into namespace ``ns`` ('' leaves them)."""
+    return tuple(ns + n for n in names)
+
+
+def recognizer_spec(*ros_args, ns: str = '', name: str = 'recognizer'):
+    """The ``recognizer`` node on config/recognizer.yaml, in namespace ``ns``."""
+    from orienter_nodes.orchestrator.supervisor import NodeSpec
+    return NodeSpec(name, 'orienter_nodes.nodes.recognizer_node', 'config/recognizer.yaml',
+                    ros_args=tuple(ros_args) + (('-r', f'__ns:={ns}') if ns else ()),
+                    ready_actions=namespaced(('/recognize_part',), ns))
+
+
+def gripper_spec(*ros_args, ns: str = '', name: str = 'gripper', real_time: bool = False):
+    """The simulated ``gripper`` node on config/gripper.yaml (as fast as possible unless
+    ``real_time``), in namespace ``ns``."""
+    from orienter_nodes.orchestrator.supervisor import NodeSpec
+    pace = ('-p', f'real_time:={str(real_time).lower()}')
+    return NodeSpec(name, 'orienter_nodes.nodes.gripper_node', 'config/gripper.yaml',
+                    ros_args=pace + tuple(ros_args) + (('-r', f'__ns:={ns}') if ns else ()),
+                    ready_services=namespaced(('/gripper/place_part',), ns),
+                    ready_actions=namespaced(('/gripper/execute_plan',), ns),
+                    ready_topics=namespaced(('/jaw_width',), ns))
+
+
+def recognize_goal(parts, **fields):
+    """A ``RecognizePart`` goal for (name, outline) pairs, outlines in metres."""
+    from orienter_interfaces.action import RecognizePart
+    from orienter_nodes.nodes.conversions import part_msg
+    return RecognizePart.Goal(parts=[part_msg(n, o) for n, o in parts], **fields)
+
+
+def place_part(ros_node, name, outline, pose, ns: str = '') -> None:
+    """Put the part ``outline`` at ``pose`` (x, y, theta) in the gripper through
+    ``/gripper/place_part``; fails the test when it is refused."""
+    from geometry_msgs.msg import Pose2D
+    from orienter_interfaces.srv import PlacePart
+    from orienter_nodes.nodes.conversions import part_msg
+    from orienter_nodes.orchestrator.ros_client import call_service, service_client
+    client = service_client(ros_node, PlacePart, f'{ns}/gripper/place_part')
+    x, y, theta = (float(v) for v in pose)
+    try:
+        response = call_service(ros_node, client, PlacePart.Request(
+            part=part_msg(name, outline), pose=Pose2D(x=x, y=y, theta=theta)), timeout=10.0)
+    finally:
+        ros_node.destroy_client(client)
+    assert response.success, response.message
+
+
+def wait_for_exit(proc, seconds: float) -> tuple[int | None, float]:
+    """Wait at most ``seconds`` for the ``ManagedProcess`` ``proc`` to exit: (its exit code or
+    None, seconds waited)."""
+    import time
+    start = time.monotonic()
+    while proc.returncode() is None and time.monotonic() - start < seconds:
+        time.sleep(0.05)
+    return proc.returncode(), time.monotonic() - start
+
+
+def ready_for_goals(ros_node, client, timeout: float = 20.0) -> None:
+    """Wait until the action server of ``client`` is visible and has answered a round trip
+    (``ros_client.confirm_round_trip``): a goal sent to a server that has only just appeared may
+    otherwise have its answer dropped by Fast DDS."""
+    from orienter_nodes.orchestrator.ros_client import confirm_servers
+    from orienter_nodes.orchestrator.server_watch import ServerWatch
+    assert client.wait_for_server(timeout_sec=timeout), \
+        f"action server '{client._action_name}' is not available"
+    confirm_servers(ros_node, ServerWatch.for_action(ros_node, client, client._action_name),
+                    timeout)

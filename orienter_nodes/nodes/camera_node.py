@@ -27,7 +27,7 @@ from std_msgs.msg import Header
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import (
-    check_finite, declare_parameters, fail, guarded, Param)
+    check_finite, declare_parameters, fail, guarded, health_of, Param)
 from orienter_nodes.nodes.executable import spin_node
 from orienter_nodes.nodes.conversions import (
     image_msg, polygon_to_array, pose2d_msg, pose_estimate_msg, poses_from_msgs)
@@ -88,6 +88,7 @@ class CameraNode(Node):
         self.mark_pub = self.create_publisher(PointStamped, 'camera/mark', qos.CAMERA_OUTPUT)
         self.estimate_pub = self.create_publisher(PoseEstimate, 'camera/pose_estimate',
                                                   qos.CAMERA_OUTPUT)
+        self.image_pub = health_of(self).watch(None, self.image_pub)   # frames only with a part
         self.set_mark_srv = self.create_service(SetRegistrationMark, 'camera/set_mark',
                                                 self._on_set_mark, qos_profile=qos.SERVICE_QOS)
         self.capture_srv = self.create_service(CapturePose, 'camera/capture', self._on_capture,

@@ -4,17 +4,22 @@ from __future__ import annotations
 
 import argparse
 import pathlib
+import signal
 import sys
+import threading
 import textwrap
 from typing import Callable, Iterable
 
 import rclpy
 import rclpy.executors
 from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
+from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.parameters import Param, unknown_parameters
+from orienter_nodes.nodes.diagnostics import publish_diagnostics
 
 
 def parameters_help(params: Iterable[Param]) -> str | None:
@@ -43,6 +48,30 @@ def parse_node_args(argv, prog: str, doc: str | None, params: Iterable[Param] = 
     return parser.parse_args(remove_ros_args(list(argv))[1:])
 
 
+SPIN_PERIOD = 0.1
+"""s between two looks of the main thread at the executor's thread while it waits for a stop."""
+STOP_TIMEOUT = 10.0
+"""s the executor's thread gets to end its callbacks after the context is shut down."""
+
+
+def _spin(executor) -> None:
+    """The executor's thread: spin until the context is shut down; an error ends the node."""
+    thread = threading.current_thread()
+    thread.error = None
+    try:
+        executor.spin()
+    except ExternalShutdownException:
+        pass
+    except RuntimeError as exc:
+        # rclpy's RCLError (a RuntimeError): the context was shut down while the executor was
+        # building its wait set, the same clean stop reported late. Raised while the context
+        # is still valid, it is a real error.
+        if rclpy.ok():
+            thread.error = exc
+    except BaseException as exc:  # noqa: B902 - handed to the main thread, which raises it
+        thread.error = exc
+
+
 def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None, *,
               doc: str | None = None, params: Iterable[Param] = ()) -> int:
     """Create a node, spin it until Ctrl-C / SIGTERM, then shut down cleanly. Returns an exit code.
@@ -50,11 +79,24 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
     ``executor_factory`` (e.g. ``lambda: MultiThreadedExecutor(num_threads=4)``) is for nodes whose
     callbacks wait on other callbacks; the default is a single-threaded executor. ``doc`` and
     ``params`` make the executable's ``--help``.
+
+    The executor spins in a thread of its own. SIGINT and SIGTERM are handled here, not by
+    rclpy's signal handler: they wake the main thread, which shuts the context down (the
+    executor's spin ends and running callbacks see it), waits for the executor's thread, then
+    shuts down the executor and destroys the node, in that order. With rclpy's handler, its own
+    thread shut the context down while the executor was tearing down, and the planner (a
+    multi-threaded executor and a worker process) died of a segmentation fault in about one
+    stop in twenty.
+
+    Every node spun here publishes its ``/diagnostics`` (``diagnostics.publish_diagnostics``).
     """
     argv = args if args is not None else sys.argv
     parse_node_args(argv, pathlib.Path(argv[0]).name if argv else 'node', doc, params)
-    rclpy.init(args=argv)
-    node = None
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stop.set())
+    node = spinner = None
     executor = executor_factory() if executor_factory is not None else \
         rclpy.executors.SingleThreadedExecutor()
     try:
@@ -66,19 +108,31 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
                 f'such parameter (misspelt? `{pathlib.Path(argv[0]).name} --help` lists them); '
                 'not starting')
             return 2
+        publish_diagnostics(node)
         executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        # rclpy's RCLError (a RuntimeError): SIGINT shut the context down while the executor
-        # was building its wait set, the same clean shutdown reported late. Anything raised
-        # while the context is still valid is a real error.
-        if rclpy.ok():
-            raise
+        spinner = threading.Thread(target=_spin, args=(executor,), name='executor', daemon=True)
+        spinner.start()
+        while not stop.wait(SPIN_PERIOD) and spinner.is_alive():
+            pass
     finally:
+        rclpy.try_shutdown()            # the executor's spin ends, running callbacks see it
+        if spinner is not None:
+            spinner.join(STOP_TIMEOUT)
         executor.shutdown()
         if node is not None:
             node.destroy_node()
-        rclpy.try_shutdown()
+    error = getattr(spinner, 'error', None)
+    if error is not None:
+        raise error
     return 0
+
+
+def main_of(name: str, node_factory: Callable[[], Node], args=None, executor_factory=None, *,
+            doc: str | None = None, params: Iterable[Param] = ()) -> int:
+    """``spin_node`` for an executable whose node refuses bad parameters with ``InputError``:
+    the reason goes to stderr as '<name>: cannot start: ...' and the exit code is 2."""
+    try:
+        return spin_node(node_factory, args, executor_factory, doc=doc, params=params)
+    except InputError as exc:
+        print(f'{name}: cannot start: {exc}', file=sys.stderr)
+        return 2

@@ -5,11 +5,11 @@ compiled kernel for outlines of up to ``KERNEL_MAX_POINTS`` (1024) points (by th
 pipeline otherwise, and for every request it must refuse with a reason).
 
 The outline arrives as float32 (``geometry_msgs/Point32``) and is planned within the
-``length_tolerance`` (m), raised where needed to cover that rounding (docs/conventions.md,
-'Tolerances'), so a part gets the same plan at any pose.  Parts thinner than ``min_part_width``
-and points beyond ``max_coordinate`` (the planner's part limits, ``common.PART_LIMITS``) are
-refused.  Plans are kept for parts asked for again (``plan_cache``, bounded by
-``plan_cache_size`` entries and ``plan_cache_bytes``).
+``length_tolerance`` (m, one of the planner's part limits, ``common.PART_LIMITS``), raised
+where needed to cover that rounding (docs/conventions.md, 'Tolerances'), so a part gets the same
+plan at any pose.  Parts thinner than ``min_part_width`` and points beyond ``max_coordinate``
+(the other part limits) are refused.  Plans are kept for parts asked for again
+(``plan_cache``, bounded by ``plan_cache_size`` entries and ``plan_cache_bytes``).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from orienter_interfaces.srv import PlanOrientation
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL, FLOAT32_RTOL
+from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
     check_finite, check_part_outline, fail, guarded, Param, ServiceHandler)
 from orienter_nodes.nodes.conversions import polygon_coordinates
@@ -36,11 +36,6 @@ PARAMS = (
           dynamic=True),
     Param('max_hull_vertices', 1024,
           'Largest convex hull (vertices) the planner accepts.', 3, 100_000, dynamic=True),
-    Param('length_tolerance', DEFAULT_LENGTH_TOL,
-          'How far (m) the outline\'s points may be from the part\'s drawing (CAD precision); '
-          'edges parallel, extrema and symmetric features equal within it are planned as one, '
-          'so a part gets the same plan at any pose. Raised per request to cover the float32 '
-          'rounding of its coordinates (geometry_msgs/Point32).', 0.0, 1e-3, dynamic=True),
     Param('symmetry_tolerance', 1e-5,
           'Extra slack (rad) when two squeeze steps are compared to detect the symmetry period, '
           'on top of what length_tolerance implies for them.', 1e-12, 1e-2, dynamic=True),
@@ -55,11 +50,14 @@ PARAMS = (
           'Bytes the kept plans may take in all (keys are 16-byte digests of the outline, so an '
           'entry is a plan: about 1-3 kB); the least recently used go first. 0 disables the '
           'cache.', 0, 1_000_000_000, dynamic=True),
+    Param('log_summary_every', 100,
+          'Every this many plans served, one info line sums them up (each plan is logged at '
+          'debug level); 0 = never.', 0, 1_000_000_000, dynamic=True),
 )
 """All dynamic: a new value applies to the next request, and the kept plans, made with the old
 values, are dropped (``_OrientationHandler.reset_cache``)."""
 
-PLAN_INPUTS = {p.name for p in PARAMS} | {'min_part_width', 'max_part_size'}
+PLAN_INPUTS = {p.name for p in PARAMS if p.name != 'log_summary_every'} | {'min_part_width', 'max_part_size', 'length_tolerance'}
 """The parameters a kept plan depends on (the cache's own size among them)."""
 
 SUPPORTED_ACTIONS = (PlanOrientation.Request.ACTION_SQUEEZE,)
@@ -79,6 +77,7 @@ def register(node, params):
 class _OrientationHandler(ServiceHandler):
     def __init__(self, node, params) -> None:
         super().__init__(node, params)
+        self.served = 0
         self.reset_cache()
         self.params.on_change(lambda names: self.reset_cache() if names & PLAN_INPUTS else None)
 
@@ -135,4 +134,12 @@ class _OrientationHandler(ServiceHandler):
             f"part '{request.part.name}': {response.plan_length} squeeze(s), period "
             f'{math.degrees(plan.period):.2f} deg, final width {plan.final_width:.6g} m')
         self.get_logger().debug(response.message)   # per request: debug; refusals: warning
+        self.served += 1
+        every = self.params['log_summary_every']
+        if every and self.served % every == 0:
+            info = self.plan_cache.cache_info()
+            self.get_logger().info(
+                f'plan_orientation: {self.served} plans served so far ({info.hits} of the '
+                f'current cache\'s {info.hits + info.misses} lookups answered from it); '
+                f'last: {response.message}')
         return response
