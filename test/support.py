@@ -8,6 +8,9 @@ import sys
 import numpy as np
 import yaml
 
+from orienter_nodes.swarm.admissibility import C10, C11, definition3_violation
+from orienter_nodes.swarm.lattice import N, NE, S, SE, neighbour
+
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
@@ -143,6 +146,36 @@ class PartPoseReader:
 
     def close(self):
         self.node.destroy_subscription(self.sub)
+
+
+def admissible_random_goals(rng, count, sizes=(6, 24)):
+    """``count`` random goals (``swarm.goals.random_goal``) that pass the admissibility check."""
+    from orienter_nodes.swarm.admissibility import check_admissible
+    from orienter_nodes.swarm.goals import random_goal
+    found = 0
+    while found < count:
+        goal = random_goal(rng.randint(*sizes), rng)
+        if check_admissible(goal).admissible:
+            found += 1
+            yield goal
+
+
+def brute_force_admissible(goal, n):
+    """Walter-Welch-Amato Def. 4 by search: is there a simple N/S/NE/SE path c10, c11, ... to the
+    last column that Definition 3 admits (canonical frame)?"""
+    m = max(x for x, _ in goal)
+    stack = [[C10, C11]]
+    while stack:
+        path = stack.pop()
+        if path[-1][0] == m:
+            if definition3_violation(path, goal, n) is None:
+                return True
+            continue
+        for k in (N, S, NE, SE):
+            nxt = neighbour(path[-1], k)
+            if nxt in goal and nxt not in path:
+                stack.append(path + [nxt])
+    return False
 
 
 # --------------------------------------------------------------------------- recognition cells

@@ -137,8 +137,8 @@ class HexWorldNode(Node):
         else:
             log.error(f'run {run_id}: {ending.message}')
         settle_goal(goal_handle, ending.success, self, 'hex/reconfigure', ending.message)
-        return reconfigure_result(run_id, run, ending.success, ending.message,
-                                  ending.unresponsive)
+        message = f'{ending.message}; {prepared.orientation_message()}'
+        return reconfigure_result(run_id, run, ending.success, message, ending.unresponsive)
 
     def _on_intent(self, msg: ModuleIntent) -> None:
         g = self.session
