@@ -1,8 +1,10 @@
-"""The ``plan_orientation`` service: a thin wrapper around ``planning.fast_plan.plan_outline``.
+"""The ``plan_orientation`` service: a thin wrapper around ``planning.part_plan.plan_part``.
 
-``plan_outline`` is ``planning.orient.plan_orientation`` on the outline's hull, answered by the
-compiled kernel for outlines of up to ``KERNEL_MAX_POINTS`` (1024) points (by the reference
-pipeline otherwise, and for every request it must refuse with a reason).
+A polygon's squeeze plan is ``planning.orient.plan_orientation`` on the outline's hull, answered
+by the compiled kernel for outlines of up to ``KERNEL_MAX_POINTS`` (1024) points (by the
+reference pipeline otherwise, and for every request it must refuse with a reason); outlines with
+arcs (``PartShape.bulges``) and push-grasp plans go through Algorithm A' (Rao 1993, Secs.
+3.2-3.4).  A part of constant width is answered with an empty plan: it is always oriented.
 
 The outline arrives as float32 (``geometry_msgs/Point32``) and is planned within the
 ``length_tolerance`` (m), raised where needed to cover that rounding (docs/conventions.md,
@@ -25,10 +27,10 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL, FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
     check_finite, check_part_outline, fail, guarded, Param, ServiceHandler)
-from orienter_nodes.nodes.conversions import polygon_coordinates
+from orienter_nodes.nodes.conversions import part_bulges, polygon_coordinates
 from orienter_nodes.nodes.plan_cache import digest, PlanCache
 from orienter_nodes.nodes.qos import SERVICE_QOS
-from orienter_nodes.planning.fast_plan import plan_outline
+from orienter_nodes.planning.part_plan import ACTIONS, plan_part
 
 PARAMS = (
     Param('max_outline_points', 100_000,
@@ -62,8 +64,6 @@ values, are dropped (``_OrientationHandler.reset_cache``)."""
 PLAN_INPUTS = {p.name for p in PARAMS} | {'min_part_width', 'max_part_size'}
 """The parameters a kept plan depends on (the cache's own size among them)."""
 
-SUPPORTED_ACTIONS = (PlanOrientation.Request.ACTION_SQUEEZE,)
-
 
 def register(node, params):
     """Create the service on ``node`` (``SERVICE_QOS``: no request lost under load; its own
@@ -88,14 +88,15 @@ class _OrientationHandler(ServiceHandler):
         self.plan_cache = PlanCache(self.params['plan_cache_size'],
                                     self.params['plan_cache_bytes'])
 
-    def _plan(self, xs: list, ys: list, coordinates: np.ndarray, tol: float):
-        """(plan, hull vertices) of the outline ``xs``, ``ys`` (``coordinates``: the same as an
-        array), from the cache when the same outline and tolerance were planned before; a
-        refusal raises and is not stored."""
-        key = digest(coordinates, tol)
+    def _plan(self, xs: list, ys: list, bulges: list, action: str, coordinates: np.ndarray,
+              tol: float):
+        """(plan, hull features) of the outline ``xs``, ``ys`` with ``bulges`` for ``action``
+        (``coordinates``: the outline as an array), from the cache when the same request was
+        planned before; a refusal raises and is not stored."""
+        key = digest(coordinates, tol, ACTIONS.index(action), *bulges)
         answer = self.plan_cache.get(key)
         if answer is None:
-            answer = plan_outline(xs, ys, angle_tolerance=tol,
+            answer = plan_part(xs, ys, bulges, action=action, angle_tolerance=tol,
                                   symmetry_tol=self.params['symmetry_tolerance'],
                                   length_tol=self.params['length_tolerance'],
                                   coordinate_rtol=FLOAT32_RTOL,
@@ -108,11 +109,9 @@ class _OrientationHandler(ServiceHandler):
     @guarded(fail)
     def handle(self, request, response):
         action = request.action or PlanOrientation.Request.ACTION_SQUEEZE
-        if action == PlanOrientation.Request.ACTION_PUSH_GRASP:
-            raise InputError("action 'push_grasp' is not supported yet; use 'squeeze'")
-        if action not in SUPPORTED_ACTIONS:
+        if action not in ACTIONS:
             raise InputError(f"unknown action '{action}'; supported: "
-                             + ', '.join(repr(a) for a in SUPPORTED_ACTIONS))
+                             + ', '.join(repr(a) for a in ACTIONS))
         tol = check_finite(request.angular_tolerance, 'angular_tolerance',
                            0.0, self.params['max_angular_tolerance'])
         what = f"outline of part '{request.part.name}'"
@@ -120,7 +119,8 @@ class _OrientationHandler(ServiceHandler):
                                      self.params['max_outline_points'])
         coordinates = np.array((xs, ys), dtype=np.float64)
         check_part_outline(coordinates.T, what, self.params)
-        plan, hull_vertices = self._plan(xs, ys, coordinates, tol)
+        bulges = part_bulges(request.part, len(xs))
+        plan, hull_vertices = self._plan(xs, ys, bulges, action, coordinates, tol)
         # The plan's fields are already Python floats (OrientationPlan); array('d') is what the
         # message stores, so the setters take it as it is.
         response.success = True
@@ -131,8 +131,12 @@ class _OrientationHandler(ServiceHandler):
         response.plan_length = len(plan.gripper_angles)
         response.step_margins = array('d', plan.margins)
         response.hull_vertices = hull_vertices
-        response.message = (
-            f"part '{request.part.name}': {response.plan_length} squeeze(s), period "
-            f'{math.degrees(plan.period):.2f} deg, final width {plan.final_width:.6g} m')
+        if not plan.gripper_angles:
+            response.message = (f"part '{request.part.name}' has constant width "
+                                f'{plan.final_width:.6g} m: always oriented, no {action} needed')
+        else:
+            response.message = (
+                f"part '{request.part.name}': {response.plan_length} {action}(s), period "
+                f'{math.degrees(plan.period):.2f} deg, final width {plan.final_width:.6g} m')
         self.get_logger().debug(response.message)   # per request: debug; refusals: warning
         return response

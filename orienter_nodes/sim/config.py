@@ -45,6 +45,8 @@ DESCRIPTIONS = {
                          'relative to the first, rad (the default of grasp_two_axis).',
     'centring_speed': 'Two-axis gripper: speed of the carriage that centres a braked pair, m/s.',
     'two_axis_iterations': 'Two-axis gripper: solver iterations while a pair is braked.',
+    'push_speed': 'Push-grasp (Rao 1993, Sec. 3.4): speed at which the braked pair moves along '
+                  'its axis so that the lower jaw pushes the part, m/s.',
     'areal_density': 'Areal density of the part (uniform), kg/m^2.',
     'drag_time': 'Table drag (quasi-static sliding): a force f moves the part at '
                  'f * drag_time / m, s.',
@@ -117,6 +119,10 @@ class GripperConfig:
     two_axis_iterations: int = 40           # solver iterations while a pair is braked (the
                                             # wedged part needs them to stay out of the jaws)
 
+    # Push-grasp (Rao 1993, Sec. 3.4; GripperSim._push_grasp_steps): the open pair is braked
+    # and moves along its +y axis at ``push_speed`` until the part rests flush on the lower jaw.
+    push_speed: float = 0.01                # m/s
+
     # Part and table.
     areal_density: float = 10.0             # kg/m^2, uniform (4 mm aluminium plate is ~10.8)
     drag_time: float = 0.002                # s, table drag: a force f moves the part at
@@ -161,7 +167,7 @@ class GripperConfig:
         positive = ('time_step', 'collision_slop', 'overlap_time', 'squeeze_force',
                     'closing_speed', 'jaw_mass', 'jaw_length', 'jaw_thickness', 'open_margin',
                     'areal_density', 'drag_time', 'jaw_drag_time',
-                    'centring_speed',
+                    'centring_speed', 'push_speed',
                     'rest_window', 'rest_width', 'rest_angle', 'rest_distance',
                     'max_squeeze_time',
                     'max_release_time',

@@ -13,7 +13,9 @@ runs that advance one physics step per ``SimState`` they yield and yield a ``Res
 squeeze comes to rest, so a node can publish the jaw width while a squeeze runs, in real time
 (``pacing.RealTimePacer``) or as fast as possible.  ``squeeze``, ``release`` and
 ``execute_plan`` run to the end.  ``start_two_axis``/``grasp_two_axis`` add a second jaw pair
-for one two-axis grasp (Rao 1993, App. B).
+for one two-axis grasp (Rao 1993, App. B).  A plan of push-grasps (Rao 1993, Sec. 3.4;
+``start_plan(..., action='push_grasp')``) pushes the part with the lower jaw until it rests
+flush on it, then squeezes (``_push_grasp_steps``).
 """
 
 from __future__ import annotations
@@ -235,7 +237,7 @@ class GripperSim:
 
     # Part ---------------------------------------------------------------------------------
 
-    def place_part(self, outline, pose: Sequence[float]) -> PartPose:
+    def place_part(self, outline, pose: Sequence[float], bulges=None) -> PartPose:
         """Put a part (outline in its own frame, metres) at ``pose`` (x, y, psi) between the jaws.
 
         The pose is the part frame's: its origin goes to (x, y) and the outline is turned by psi
@@ -244,8 +246,9 @@ class GripperSim:
         ``part.squeeze_force``.  Raises InputError for a degenerate or out-of-bounds outline, a
         non-finite pose, or a part (as placed) out of the jaws' reach; the new part is built and
         checked before it replaces the old one, so a refused part leaves the simulation as it was.
+        ``bulges`` (one per outline point, DXF convention) make edges circular arcs.
         """
-        points, hull, size = part_outline(outline, self.config)
+        points, hull, size = part_outline(outline, self.config, bulges)
         pose = check_pose(pose)
         body, shape, mass = build_part_body(points, hull, size, pose, self.config)
         self._check_reach(self._clearance_half_gap(body, shape))
@@ -327,17 +330,18 @@ class GripperSim:
     def start_plan(self, gripper_angles: Sequence[float], max_length: int = MAX_PLAN_LENGTH,
                    action: str = SQUEEZE) -> SimRun:
         """Validate a plan (its ``action`` kind, then ``check_plan``) and return the run that
-        squeezes and releases at each angle."""
+        squeezes (or push-grasps) and releases at each angle."""
         check_action(action)
         angles = check_plan(gripper_angles, max_length)
         self._require_part()
-        return SimRun(self._plan_steps(angles))
+        return SimRun(self._plan_steps(angles, action))
 
     def execute_plan(self, gripper_angles: Sequence[float],
                      on_step: Callable[[SimState], None] | None = None,
-                     max_length: int = MAX_PLAN_LENGTH) -> PlanExecution:
-        """Squeeze and release at each gripper angle in order; return widths and final pose."""
-        return self.start_plan(gripper_angles, max_length).run(on_step)
+                     max_length: int = MAX_PLAN_LENGTH, action: str = SQUEEZE) -> PlanExecution:
+        """Squeeze (or push-grasp) and release at each gripper angle in order; return widths and
+        final pose."""
+        return self.start_plan(gripper_angles, max_length, action).run(on_step)
 
     def start_two_axis(self, gripper_angle: float, axis_angle: float | None = None) -> SimRun:
         """Return the run of one two-axis grasp (Rao 1993, App. B); ``axis_angle`` defaults to the
@@ -554,6 +558,63 @@ class GripperSim:
         yield RestEvent(self.time, result.width, step_index, settled)
         return result
 
+    def _push_grasp_steps(self, beta: float, step_index: int) -> Iterator[SimEvent]:
+        """One push-grasp at beta (Rao 1993, Sec. 3.4): push, then squeeze.
+
+        The open gripper first moves over the part (its centre onto the part's centre of mass, a
+        free-space move of the arm), so repeated pushes never carry the part out of reach.  The
+        pair is braked and moves along its +y axis at ``push_speed``: the lower jaw pushes the
+        part, which turns (frictionless jaw, quasi-static table) until its centre of mass lies
+        on the normal at the contact, a minimum of the radius function (Fact 2); the push ends
+        when the part is at rest relative to the jaw (the window test of
+        ``_single_squeeze_steps`` on its angle, the lower jaw pressing), at most
+        ``max_squeeze_time``.  The jaws at that separation never touch the part from above:
+        each is a clearance radius from the centre of mass.  Then the pair floats and closes
+        as in a squeeze (Fact 3), so the part ends at beta + (Gamma o p)(psi - beta).
+        """
+        if self._closed:
+            yield from self._release_steps(step_index)
+        body = self._require_part()
+        self.frame.position = body.local_to_world(body.center_of_gravity)
+        self._open_gripper_at(beta)
+        t0, n0 = self.time, self.steps
+        jaws = self.jaws
+        jaws.lock()
+        jaws.push(self.config.push_speed)
+        pushed = yield from self._push_until_rest(jaws, step_index)
+        jaws.push(0.0)
+        jaws.float_free()
+        jaws.command(Drive.CLOSE)
+        settled, _ = yield from self._press_until_rest(jaws, step_index)
+        self._closed = True
+        result = SqueezeResult(gripper_angle=beta, width=self.jaw_width(),
+                               true_width=jaws.width(), pose=self.part_pose(),
+                               sim_time=self.time - t0, steps=self.steps - n0,
+                               settled=settled and pushed)
+        yield RestEvent(self.time, result.width, step_index, result.settled)
+        return result
+
+    def _push_until_rest(self, pair: JawPair, step_index: int) -> Iterator[SimState]:
+        """Step the pushing ``pair`` until the part rests on its lower jaw; True if it did."""
+        cfg = self.config
+        window = cfg.rest_steps
+        body = self._part
+        previous = None
+        total = 0.0
+        for n in range(1, int(math.ceil(cfg.max_squeeze_time / cfg.time_step)) + 1):
+            self._step()
+            total += body.angle
+            yield SimState(self.time, 'push', self.jaw_width(), step_index)
+            if n % window:
+                continue
+            current = (total / window, pair.touches(body))
+            total = 0.0
+            if (previous is not None and previous[1] and current[1]
+                    and abs(current[0] - previous[0]) < cfg.rest_angle):
+                return True
+            previous = current
+        return False
+
     def _press_until_rest(self, pair: JawPair, step_index: int) -> Iterator[SimState]:
         """Step until ``pair`` presses the part at rest (see ``_single_squeeze_steps``).
 
@@ -623,11 +684,12 @@ class GripperSim:
         return ReleaseResult(width=self.jaws.width(), sim_time=self.time - t0,
                              steps=self.steps - n0, settled=settled)
 
-    def _plan_steps(self, angles: list[float]) -> Iterator[SimEvent]:
+    def _plan_steps(self, angles: list[float], action: str = SQUEEZE) -> Iterator[SimEvent]:
         t0, n0 = self.time, self.steps
         squeezes = []
+        act = self._push_grasp_steps if action == PUSH_GRASP else self._squeeze_steps
         for index, beta in enumerate(angles):
-            squeezes.append((yield from self._squeeze_steps(beta, index)))
+            squeezes.append((yield from act(beta, index)))
             yield from self._release_steps(index)
         return PlanExecution(squeezes=tuple(squeezes), final_pose=self.part_pose(),
                              sim_time=self.time - t0, steps=self.steps - n0)
@@ -635,12 +697,9 @@ class GripperSim:
 
 def check_action(kind: str) -> None:
     """Raise InputError unless ``kind`` is an action the simulated gripper executes."""
-    if kind == PUSH_GRASP:
-        raise InputError(f"action '{PUSH_GRASP}' is not supported yet by the simulated "
-                         f"gripper; use '{SQUEEZE}'")
-    if kind != SQUEEZE:
-        raise InputError(f"unknown action kind '{kind}'; the gripper knows '{SQUEEZE}' "
-                         f"('{PUSH_GRASP}' is not supported yet)")
+    if kind not in (SQUEEZE, PUSH_GRASP):
+        raise InputError(f"unknown action kind '{kind}'; the gripper knows '{SQUEEZE}' and "
+                         f"'{PUSH_GRASP}'")
 
 
 def check_plan(gripper_angles: Sequence[float],

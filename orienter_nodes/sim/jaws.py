@@ -113,13 +113,7 @@ class JawPair:
 
     def presses(self, part: pymunk.Body) -> bool:
         """True if both jaws pushed on ``part`` during the last step (non-zero contact impulse)."""
-        pressing = set()
-
-        def collect(arbiter: pymunk.Arbiter) -> None:
-            if arbiter.total_impulse.length > 0.0:
-                pressing.update(arbiter.bodies)
-
-        part.each_arbiter(collect)
+        pressing = _pushing_on(part)
         return self.low in pressing and self.high in pressing
 
     # Motion ---------------------------------------------------------------------------------
@@ -180,6 +174,17 @@ class JawPair:
             jaw.velocity = (self._axis.x * v, self._axis.y * v)
         return abs(offset + velocity * step)
 
+    def push(self, speed: float) -> None:
+        """Move the braked pair along its axis (from ``low`` to ``high``) at ``speed`` m/s until
+        told otherwise, separation unchanged: the lower jaw pushes the part (a push-grasp)."""
+        self._play = 0.0
+        for jaw in (self.low, self.high):
+            jaw.velocity = (self._axis.x * speed, self._axis.y * speed)
+
+    def touches(self, part: pymunk.Body) -> bool:
+        """True if jaw ``low`` pushed on ``part`` during the last step."""
+        return self.low in _pushing_on(part)
+
     def lock(self) -> None:
         """Brake the pair's separation where it is (App. B: the first pair holds).
 
@@ -228,3 +233,15 @@ class JawPair:
         for joint in self._grooves():
             joint.groove_a, joint.groove_b = ends
         self.place(half_gap)
+
+
+def _pushing_on(part: pymunk.Body) -> set:
+    """The bodies that pushed on ``part`` during the last step (non-zero contact impulse)."""
+    pressing = set()
+
+    def collect(arbiter: pymunk.Arbiter) -> None:
+        if arbiter.total_impulse.length > 0.0:
+            pressing.update(arbiter.bodies)
+
+    part.each_arbiter(collect)
+    return pressing

@@ -1,7 +1,11 @@
 """The simulated part: a rigid, uniform-density plate built from an outline.
 
 The collision shape is the outline's convex hull: a parallel-jaw gripper only ever touches the
-hull (Rao 1993, Sec. 1.4, assumptions 1-2).  Mass, centre of mass and moment of inertia come
+hull (Rao 1993, Sec. 1.4, assumptions 1-2).  An outline with circular arcs (a GP-part, per-vertex
+bulges in the DXF convention) becomes a chain of chords, each spanning ``ARC_STEP`` at most:
+where the jaws rest on an arc (a ramp of the transfer function, Rao 1993, Sec. 3.3) the chain
+turns the part to the nearest chord, at most ARC_STEP / 2 away, far below the gripper's angular
+accuracy, and where they rest on a segment the chain is exact.  Mass, centre of mass and moment of inertia come
 from the outline itself when it is a simple polygon (uniform areal density), so a non-convex part
 has its true inertia; a point set that is not a simple polygon gets the inertia of its hull.
 """
@@ -16,9 +20,15 @@ import pymunk
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import check_angle
+from orienter_nodes.geometry.gp_part import GPPart
 from orienter_nodes.geometry.hull import convex_hull, polygon_area
 from orienter_nodes.geometry.tolerances import AREA_RTOL
 from orienter_nodes.sim.config import GripperConfig
+
+ARC_STEP = math.radians(0.25)
+"""rad: the largest angle an arc's chord spans in the collision shape."""
+MAX_CHAIN_POINTS = 8192
+"""Largest outline, arcs as chords included, a part becomes (bounds the collision shape)."""
 
 
 class PartPose(NamedTuple):
@@ -45,21 +55,28 @@ def check_pose(pose: Sequence[float]) -> PartPose:
     return PartPose(values[0], values[1], check_angle(values[2], 'the part angle theta'))
 
 
-def part_outline(outline, config: GripperConfig) -> tuple[np.ndarray, np.ndarray, float]:
+def part_outline(outline, config: GripperConfig,
+                 bulges=None) -> tuple[np.ndarray, np.ndarray, float]:
     """Validate an outline (part frame, metres); return it as an (n, 2) array, its hull and the
     hull's diameter (m, the part's size).
 
     Accepts anything ``convex_hull`` reads as (n, 2), or an object with an ``outline``,
-    ``points`` or ``vertices`` attribute holding one (a ``PartShape``).  Refuses, with
-    ``InputError``, what ``convex_hull`` refuses (NaN, fewer than 3 distinct points, all points
-    on a line), more than ``max_vertices`` points, and parts outside the size bounds.
+    ``points`` or ``vertices`` attribute holding one (a ``PartShape``).  ``bulges`` (one per
+    point, DXF convention; None or empty: a polygon) turn edges into arcs, which the returned
+    outline carries as chains of chords (``arc_chain``).  Refuses, with ``InputError``, what
+    ``convex_hull`` refuses (NaN, fewer than 3 distinct points, all points on a line), what
+    ``GPPart.from_bulges`` refuses, more than ``max_vertices`` points, and parts outside the
+    size bounds.
     """
     for attribute in ('outline', 'points', 'vertices'):
         if hasattr(outline, attribute) and not isinstance(outline, np.ndarray):
             outline = getattr(outline, attribute)
             break
-    hull = convex_hull(outline, max_points=config.max_vertices,
-                       max_vertices=config.max_vertices)
+    limit = config.max_vertices
+    if bulges is not None and np.any(np.asarray(bulges, dtype=np.float64) != 0.0):
+        outline = arc_chain(outline, bulges, config.max_vertices)
+        limit = len(outline)
+    hull = convex_hull(outline, max_points=limit, max_vertices=limit)
     points = np.asarray(outline, dtype=np.float64)
     size = _diameter(hull)
     if not config.min_part_size <= size <= config.max_part_size:
@@ -71,6 +88,19 @@ def part_outline(outline, config: GripperConfig) -> tuple[np.ndarray, np.ndarray
         raise InputError(f'the part is only {thinnest:.4g} m thick at its thinnest; the jaws '
                          f'need at least {config.min_part_width} m (parameter min_part_width)')
     return points, hull, size
+
+
+def arc_chain(outline, bulges, max_vertices: int) -> np.ndarray:
+    """The outline of a GP-part (points and bulges, at most ``max_vertices`` points) with every
+    arc replaced by chords of at most ``ARC_STEP``; refuses more than ``MAX_CHAIN_POINTS``."""
+    part = GPPart.from_bulges(outline, bulges, max_features=max_vertices)
+    turns = float(np.sum(4.0 * np.abs(np.arctan(part.bulges)))) / (2 * math.pi)
+    per_turn = int(math.ceil(2 * math.pi / ARC_STEP))
+    if len(part.vertices) + turns * per_turn > MAX_CHAIN_POINTS:
+        raise InputError(f'the arcs of the part turn through {turns:.3g} full circles; the '
+                         f'simulated gripper takes outlines of at most {MAX_CHAIN_POINTS} points '
+                         f'with arcs as chords of {math.degrees(ARC_STEP):g} deg')
+    return part.sample(points_per_turn=per_turn)
 
 
 class PartBody(NamedTuple):

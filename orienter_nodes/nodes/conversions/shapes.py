@@ -33,9 +33,31 @@ def polygon_msg(points) -> Polygon:
     return Polygon(points=[Point32(x=float(x), y=float(y), z=0.0) for x, y in points])
 
 
-def part_msg(name: str, points) -> PartShape:
-    """``orienter_interfaces/PartShape`` from a name and an outline (metres, part frame)."""
-    return PartShape(name=name, outline=polygon_msg(points))
+def part_msg(name: str, points, bulges=()) -> PartShape:
+    """``orienter_interfaces/PartShape`` from a name, an outline (metres, part frame) and its
+    per-vertex bulges (DXF convention; empty for a polygon)."""
+    return PartShape(name=name, outline=polygon_msg(points),
+                     bulges=[float(b) for b in bulges])
+
+
+def part_bulges(part, n_points: int) -> list[float]:
+    """The bulges of a ``PartShape`` whose outline has ``n_points`` points: empty (a polygon)
+    or one finite number per point."""
+    bulges = [float(b) for b in part.bulges]
+    if bulges and len(bulges) != n_points:
+        raise InputError(f"part '{part.name}' has {n_points} outline points but {len(bulges)} "
+                         'bulges: give one bulge per point (0 for a straight edge) or none')
+    if not all(np.isfinite(bulges)):
+        raise InputError(f"the bulges of part '{part.name}' must be finite numbers")
+    return bulges
+
+
+def refuse_arcs(part, service: str) -> None:
+    """InputError when the ``PartShape`` has arcs (a non-zero bulge) and ``service`` plans or
+    handles polygons only."""
+    if any(b != 0.0 for b in part.bulges):
+        raise InputError(f"part '{part.name}' has arcs (non-zero bulges): arcs are not "
+                         f'supported by {service} yet; give its outline as a polygon')
 
 
 def poses_from_msgs(poses, max_poses: int, param: str) -> np.ndarray:
