@@ -30,7 +30,7 @@ from orienter_nodes.nodes.common import (
     check_finite, declare_parameters, fail, guarded, Param)
 from orienter_nodes.nodes.executable import spin_node
 from orienter_nodes.nodes.conversions import (
-    image_msg, polygon_to_array, pose2d_msg, pose_estimate_msg, poses_from_msgs)
+    drawn_outline, image_msg, pose2d_msg, pose_estimate_msg, poses_from_msgs)
 from orienter_nodes.vision.blob import find_mark
 from orienter_nodes.vision.pose_id import identify_pose
 from orienter_nodes.vision.render import CameraModel, render_part, RenderSettings
@@ -102,8 +102,8 @@ class CameraNode(Node):
 
     def _on_shape(self, msg: PartShape) -> None:
         try:
-            pts = polygon_to_array(msg.outline, f"outline of part '{msg.name}'",
-                                   self.params['max_outline_points'])
+            pts = drawn_outline(msg, f"outline of part '{msg.name}'",
+                                self.params['max_outline_points'])
             if len(pts) < 3 or not np.all(np.isfinite(pts)):
                 raise InputError(f"the outline of part '{msg.name}' needs at least 3 finite "
                                  f'points; got {len(pts)}')

@@ -29,7 +29,8 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, settle_goal
 from orienter_nodes.nodes.executable import spin_node
-from orienter_nodes.nodes.conversions import joint_state_msg, polygon_to_array, pose2d_msg
+from orienter_nodes.nodes.conversions import (joint_state_msg, part_bulges, polygon_to_array,
+                                             pose2d_msg)
 from orienter_nodes.sim import GripperConfig, GripperSim, LiveGripper, SHUTTING_DOWN, Stopped
 
 PARAMS = (
@@ -108,7 +109,8 @@ class GripperNode(Node):
             outline = polygon_to_array(request.part.outline, f"outline of part '{name}'",
                                        self.sim.config.max_vertices, 'max_vertices')
             pose = self.live.place_part(outline, (request.pose.x, request.pose.y,
-                                                  request.pose.theta))
+                                                  request.pose.theta),
+                                        part_bulges(request.part, len(outline)))
             opened = self.sim.jaws.width()
             self.shape_pub.publish(request.part)
             self._pose_changed()

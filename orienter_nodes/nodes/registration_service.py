@@ -25,7 +25,8 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.common import (
     check_angle, check_coordinates, check_finite, check_part_outline, fail, guarded, MAX_ANGLE,
     Param, ServiceHandler)
-from orienter_nodes.nodes.conversions import polygon_to_array, pose_msgs, poses_from_msgs
+from orienter_nodes.nodes.conversions import (polygon_to_array, pose_msgs, poses_from_msgs,
+                                             refuse_arcs)
 from orienter_nodes.nodes.qos import SERVICE_QOS
 from orienter_nodes.planning.registration import place_registration_mark, validate_outline
 from orienter_nodes.planning.two_axis import two_axis_poses
@@ -74,6 +75,7 @@ class _RegistrationHandler(ServiceHandler):
         p = self.params
         name = request.part.name
         what = f"outline of part '{name}'"
+        refuse_arcs(request.part, 'registration')
         outline = polygon_to_array(request.part.outline, what, p['registration_max_vertices'],
                                    'registration_max_vertices')
         check_part_outline(outline, what, p)

@@ -78,9 +78,9 @@ class LiveGripper:
         finally:
             self.busy.release()
 
-    def place_part(self, outline, pose) -> PartPose:
+    def place_part(self, outline, pose, bulges=None) -> PartPose:
         """``GripperSim.place_part``, then cache the open jaws' width and the part pose."""
-        placed = self.sim.place_part(outline, pose)
+        placed = self.sim.place_part(outline, pose, bulges)
         self._width = self.sim.jaws.width()
         self._pose = placed
         return placed

@@ -15,5 +15,5 @@ from orienter_nodes.nodes.conversions.recognition import (  # noqa: F401
 from orienter_nodes.nodes.conversions.sensors import (  # noqa: F401
     image_msg, joint_state_msg, JOINT_NAMES, pose2d_msg, pose_estimate_msg)
 from orienter_nodes.nodes.conversions.shapes import (  # noqa: F401
-    part_bulges, part_msg, polygon_coordinates, polygon_msg, polygon_to_array, pose_msgs,
+    drawn_outline, part_bulges, part_msg, polygon_coordinates, polygon_msg, polygon_to_array, pose_msgs,
     poses_from_msgs, refuse_arcs)

@@ -12,7 +12,7 @@ from orienter_interfaces.srv import PlanRecognition
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap
 from orienter_nodes.nodes.common import check_finite, check_part_outline
-from orienter_nodes.nodes.conversions.shapes import polygon_to_array
+from orienter_nodes.nodes.conversions.shapes import polygon_to_array, refuse_arcs
 from orienter_nodes.nodes.recognition_params import PREFIX
 from orienter_nodes.planning.recognition import (
     plan_recognition, PlanningBudget, RecognitionPlan, RecognitionTree)
@@ -30,6 +30,8 @@ def parts_from_msgs(parts: Sequence, params) -> list[tuple[str, object]]:
     if len(parts) > limit:
         raise InputError(f'{len(parts)} parts requested; the limit is max_parts={limit} '
                          f'(parameter {PREFIX}max_parts)')
+    for p in parts:
+        refuse_arcs(p, 'recognition')
     return [(p.name, polygon_to_array(p.outline, f"outline of part '{p.name}'",
                                       params[PREFIX + 'max_outline_points'],
                                       PREFIX + 'max_outline_points')) for p in parts]

@@ -7,6 +7,10 @@ import numpy as np
 from orienter_interfaces.msg import PartShape
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.gp_part import GPPart
+
+DRAWN_POINTS_PER_TURN = 720
+"""Points per full turn of an arc drawn or rendered as a polygon (0.5 deg chords)."""
 
 
 def polygon_coordinates(polygon, what: str = 'outline', max_points: int | None = None,
@@ -50,6 +54,16 @@ def part_bulges(part, n_points: int) -> list[float]:
     if not all(np.isfinite(bulges)):
         raise InputError(f"the bulges of part '{part.name}' must be finite numbers")
     return bulges
+
+
+def drawn_outline(part, what: str, max_points: int) -> np.ndarray:
+    """The outline of a ``PartShape`` as an (n, 2) array for drawing and rendering: the polygon,
+    or for a part with arcs a polygon through points of them (``DRAWN_POINTS_PER_TURN``)."""
+    points = polygon_to_array(part.outline, what, max_points)
+    bulges = part_bulges(part, len(points))
+    if not any(b != 0.0 for b in bulges):
+        return points
+    return GPPart.from_bulges(points, bulges).sample(DRAWN_POINTS_PER_TURN)
 
 
 def refuse_arcs(part, service: str) -> None:
