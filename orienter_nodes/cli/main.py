@@ -9,6 +9,7 @@ cell software scripts most, with the same YAML request syntax and the same print
     orienter topic echo /jaw_width --once
     orienter service list / orienter topic list
     orienter plot my_part.yaml          (the orienting plan of a part file, as a PNG)
+    orienter part import plate.dxf      (the PartShape of a DXF drawing's outline)
 
 Unlike ``ros2 service call`` it never waits forever: ``--timeout`` bounds discovery and the call,
 and a timeout exits with status 2.
@@ -21,12 +22,14 @@ import sys
 
 from orienter_nodes.cli import EXIT_BAD_INPUT
 from orienter_nodes.cli.message_yaml import FieldError
-from orienter_nodes.cli.verb import plot, service_call, service_list, topic_echo, topic_list
+from orienter_nodes.cli.verb import (part_import, plot, service_call, service_list, topic_echo,
+                                    topic_list)
 
 COMMANDS = {
     'service': ('call or list services', {'call': service_call, 'list': service_list}),
     'topic': ('echo or list topics', {'echo': topic_echo, 'list': topic_list}),
     'plot': ('plot the orienting plan of a part file', plot),
+    'part': ('import a part outline from CAD', {'import': part_import}),
 }
 """command -> (its help line, {verb: verb module}, or the module of a command without verbs);
 a new verb is a module and one entry here."""

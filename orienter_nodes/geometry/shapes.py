@@ -30,6 +30,21 @@ def _positive(**values: float) -> None:
             raise InputError(f'{name} must be a positive finite number, got {value!r}')
 
 
+def self_intersects(points: np.ndarray) -> bool:
+    """True if two edges of the closed polygon properly cross (vectorised, O(n^2), n bounded)."""
+    a = points
+    b = np.roll(points, -1, axis=0)
+
+    def orient(u, v, w):
+        return ((v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1])
+                - (v[..., 1] - u[..., 1]) * (w[..., 0] - u[..., 0]))
+
+    p, q = a[:, None, :], b[:, None, :]
+    r, s = a[None, :, :], b[None, :, :]
+    cross = (orient(r, s, p) * orient(r, s, q) < 0) & (orient(p, q, r) * orient(p, q, s) < 0)
+    return bool(cross.any())
+
+
 def regular_polygon(k: int, circumradius: float = 1.0, phase: float = 0.0) -> np.ndarray:
     """Regular k-gon (k >= 3) with its first vertex at angle ``phase`` (rad)."""
     if int(k) != k or k < 3:

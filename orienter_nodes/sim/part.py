@@ -22,6 +22,7 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import check_angle
 from orienter_nodes.geometry.gp_part import GPPart
 from orienter_nodes.geometry.hull import convex_hull, polygon_area
+from orienter_nodes.geometry.shapes import self_intersects
 from orienter_nodes.geometry.tolerances import AREA_RTOL
 from orienter_nodes.sim.config import GripperConfig
 
@@ -170,7 +171,7 @@ def _mass_polygon(points: np.ndarray, hull: np.ndarray, size: float) -> np.ndarr
 
     ``size`` is the hull's diameter (m); it scales the test for an outline of (near) zero area.
     """
-    if _self_intersects(points):
+    if self_intersects(points):
         return hull
     if abs(polygon_area(points)) <= AREA_RTOL * size ** 2:
         return hull
@@ -185,21 +186,6 @@ def _centroid(polygon: np.ndarray) -> tuple[float, float]:
     six_area = 3.0 * cross.sum()
     return (float(((x + xn) * cross).sum() / six_area),
             float(((y + yn) * cross).sum() / six_area))
-
-
-def _self_intersects(points: np.ndarray) -> bool:
-    """True if two edges of the closed polygon properly cross (vectorised, O(n^2), n bounded)."""
-    a = points
-    b = np.roll(points, -1, axis=0)
-
-    def orient(u, v, w):
-        return ((v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1])
-                - (v[..., 1] - u[..., 1]) * (w[..., 0] - u[..., 0]))
-
-    p, q = a[:, None, :], b[:, None, :]
-    r, s = a[None, :, :], b[None, :, :]
-    cross = (orient(r, s, p) * orient(r, s, q) < 0) & (orient(p, q, r) * orient(p, q, s) < 0)
-    return bool(cross.any())
 
 
 def _minimum_width(hull: np.ndarray) -> float:
