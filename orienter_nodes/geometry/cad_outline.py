@@ -162,6 +162,13 @@ def _chains(edges: list[_Edge], loops: list) -> list[list[_Edge]]:
     ends = np.array([e.start for e in edges] + [e.end for e in edges]
                     + [e.start for loop in loops for e in loop])
     tol = JOIN_RTOL * max(float(np.max(np.ptp(ends, axis=0))), 1e-300)
+    free = ends[:2 * len(edges)]
+    meeting = np.sum(np.hypot(*(free[:, None, :] - free[None, :, :]).transpose(2, 0, 1)) <= tol,
+                     axis=1)
+    if np.any(meeting > 2):
+        x, y = free[int(np.argmax(meeting))]
+        raise InputError(f'{int(np.max(meeting))} lines or arcs meet at ({x:.6g}, {y:.6g}) '
+                         '(drawing units); a contour has exactly two at each corner')
     left = list(edges)
     chains = []
     while left:
@@ -178,13 +185,9 @@ def _chains(edges: list[_Edge], loops: list) -> list[list[_Edge]]:
 
 
 def _take_next(point, left: list[_Edge], tol: float) -> _Edge | None:
-    """Remove and return the one edge of ``left`` that starts (or, reversed, ends) at
-    ``point``; None if none does; InputError if several do (a branch)."""
+    """Remove and return the edge of ``left`` that starts (or, reversed, ends) at ``point``;
+    None if none does (no branches: ``_chains`` refused them)."""
     found = [i for i, e in enumerate(left) if _near(e.start, point, tol) or _near(e.end, point, tol)]
-    if len(found) > 1:
-        x, y = point
-        raise InputError(f'{len(found) + 1} lines or arcs meet at ({x:.6g}, {y:.6g}) (drawing '
-                         'units); a contour has exactly two at each corner')
     if not found:
         return None
     edge = left.pop(found[0])
