@@ -120,7 +120,6 @@ def test_bad_parts_and_poses_are_refused_with_a_reason(fast, outline, pose, reas
     ([0.0, math.nan], 'squeeze', 'gripper angle 1'),
     ([math.inf], 'squeeze', 'finite'),
     ([0.1] * 101, 'squeeze', 'at most 100'),
-    ([0.0], 'push_grasp', 'not supported yet'),
     ([0.0], 'poke', "unknown action kind 'poke'"),
 ])
 def test_bad_goals_are_aborted_with_a_reason(fast, angles, action, reason):

@@ -81,7 +81,6 @@ def test_random_part_plan_orients_from_every_start(planner):
     ([(0.0, 0.0), (0.01, 0.01), (0.02, 0.02), (0.03, 0.03)], {}, 'on one line'),
     ([(0.0, 0.0), (float('nan'), 0.0), (0.0, 0.01)], {}, 'finite'),
     ([(0.0, 0.0), (float('inf'), 0.0), (0.0, 0.01)], {}, 'finite'),
-    ([(0.0, 0.0), (0.01, 0.0), (0.0, 0.01)], {'action': 'push_grasp'}, 'push_grasp'),
     ([(0.0, 0.0), (0.01, 0.0), (0.0, 0.01)], {'action': 'throw'}, 'unknown action'),
     ([(0.0, 0.0), (0.01, 0.0), (0.0, 0.01)], {'angular_tolerance': float('nan')}, 'finite'),
     ([(0.0, 0.0), (0.01, 0.0), (0.0, 0.01)], {'angular_tolerance': -0.1}, 'angular_tolerance'),
