@@ -5,6 +5,9 @@
 # scenarios: what to run, in order (orienter_cell --list-scenarios).
 # parts:     the default part set, outlines in metres in the part frame: an explicit polygon,
 #            a regular polygon, or a seeded random convex polygon.
+# curved_parts: parts with circular arcs, planned (squeeze and push-grasp) by the orientation and
+#            gripper scenarios: a pie slice, a filleted rectangle, an outline with per-vertex
+#            bulges (DXF convention) or the contour of a DXF file (dxf: path, relative to here).
 cell:
   seed: 2026
   ready_timeout: 30.0    # s to wait for every node's interfaces
@@ -37,9 +40,15 @@ nodes:
 
 scenarios: [orientation, gripper, registration, recognition, swarm]
 
+# Scenario orientation: every part (and curved part) gets a squeeze plan; those listed here a
+# push-grasp plan too.
+orientation:
+  push_grasp: [pie, plate, triangle_345]
+
 # Scenario gripper: each default part is placed (centroid at the gripper centre) at a random
 # orientation and the gripper executes its /plan_orientation plan through /gripper/execute_plan.
 gripper:
+  push_grasp: [pie, triangle_345]    # parts that also get a push-grasp plan (Rao 1993, Sec. 3.4)
   orientation_tolerance: 0.017453292519943295   # rad (1 deg), final vs predicted, mod period
   width_rtol: 0.005                  # measured final width vs the plan's final_width
   timeout: 120.0                     # s, per plan
@@ -75,6 +84,10 @@ parts:
   regular_pentagon:    {regular_polygon: {sides: 5, circumradius: 0.02}}
   regular_hexagon:     {regular_polygon: {sides: 6, circumradius: 0.02}}
   random_12gon:        {random_convex: {vertices: 12, radius: 0.025, seed: 12}}
+
+curved_parts:
+  pie:   {pie: {radius: 0.04, half_angle: 0.3490658503988659}}   # 40 deg slice (Rao 1993, Fig. 3.6)
+  plate: {filleted_rectangle: {width: 0.05, height: 0.03, radius: 0.005}}
 
 # Scenario swarm: settings in config/swarm.yaml (goal, n, processes, heuristic); keys here override.
 swarm:

@@ -17,7 +17,7 @@ from orienter_nodes.planning.step_ramp import squeeze_function
 from orienter_nodes.sim.gripper import GripperSim
 
 AGREEMENT = math.radians(1.0)
-CLEARANCE = math.radians(2.0)      # starts this close to a step boundary are left out
+CLEARANCE = math.radians(2.0)      # starts this close to a piece boundary are left out
 PARTS = {
     'pie': gp_shapes.pie(0.04, math.radians(10.0)),
     'filleted_rectangle': gp_shapes.filleted_rectangle(0.06, 0.03, 0.005),
@@ -27,8 +27,10 @@ FUNCTIONS = {'squeeze': lambda p: squeeze_function(p)[0], 'push_grasp': push_gra
 
 
 def _near_boundary(fn, phi):
+    """True within ``CLEARANCE`` of a boundary between two pieces (an unstable equilibrium, or
+    where a step meets a ramp)."""
     d = np.abs(wrap(fn.starts - phi + math.pi) - math.pi)
-    return bool(np.min(d[~fn.ramp]) < CLEARANCE) if fn.has_steps else False
+    return bool(np.min(d) < CLEARANCE) if fn.has_steps else False
 
 
 def _agreement(part, action, trials, seed):

@@ -1,4 +1,9 @@
-"""Read and check ``config/cell.yaml``: the processes to start, the scenarios, the parts."""
+"""Read and check ``config/cell.yaml``: the processes to start, the scenarios, the parts.
+
+``parts`` are polygons; ``curved_parts`` are parts with circular arcs (``GPPart``): a pie slice
+(Rao 1993, Figs. 1.3, 3.6), a filleted rectangle, an explicit outline with bulges, or the one
+closed contour of a DXF drawing (``geometry.cad_outline``, path relative to the config file).
+"""
 
 from __future__ import annotations
 
@@ -10,7 +15,9 @@ import numpy as np
 import yaml
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry import shapes
+from orienter_nodes.geometry import gp_shapes, shapes
+from orienter_nodes.geometry.cad_outline import read_dxf_outline
+from orienter_nodes.geometry.gp_part import GPPart
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 
 
@@ -22,6 +29,7 @@ class CellConfig:
     nodes: list[NodeSpec]
     scenarios: list[str]
     parts: dict[str, np.ndarray]
+    curved_parts: dict[str, GPPart] = field(default_factory=dict)
     seed: int = 2026
     ready_timeout: float = 30.0
     output_dir: str = 'out'
@@ -46,6 +54,30 @@ def part_outline(name: str, spec: dict) -> np.ndarray:
                      '(polygon, regular_polygon, random_convex)')
 
 
+def curved_part(name: str, spec: dict, base: pathlib.Path) -> GPPart:
+    """One part of the ``curved_parts:`` map (metres, radians; ``base``: the config's folder)."""
+    kinds = 'pie, filleted_rectangle, outline, dxf'
+    if not isinstance(spec, dict) or len(spec) != 1:
+        raise InputError(f"curved part '{name}': give exactly one of {kinds}")
+    (kind, value), = spec.items()
+    try:
+        if kind == 'pie':
+            return gp_shapes.pie(float(value['radius']), float(value['half_angle']))
+        if kind == 'filleted_rectangle':
+            return gp_shapes.filleted_rectangle(float(value['width']), float(value['height']),
+                                                float(value['radius']))
+        if kind == 'outline':
+            return GPPart.from_bulges(value['points'], value.get('bulges'))
+        if kind == 'dxf':
+            points, bulges, _ = read_dxf_outline(base / str(value))
+            return GPPart.from_bulges(points, bulges)
+    except (KeyError, TypeError) as exc:
+        raise InputError(f"curved part '{name}': {kind} needs {exc}") from None
+    except InputError as exc:
+        raise InputError(f"curved part '{name}': {exc}") from None
+    raise InputError(f"curved part '{name}': unknown kind '{kind}' ({kinds})")
+
+
 def load(path: str | pathlib.Path) -> CellConfig:
     """Parse cell.yaml; raises InputError naming the bad entry."""
     path = pathlib.Path(path)
@@ -68,9 +100,12 @@ def load(path: str | pathlib.Path) -> CellConfig:
         except (KeyError, TypeError) as exc:
             raise InputError(f'{path}: node entry {entry!r} is missing {exc}') from None
     parts = {name: part_outline(name, spec) for name, spec in (data.get('parts') or {}).items()}
-    known = {'cell', 'nodes', 'scenarios', 'parts'}
+    curved = {name: curved_part(name, spec, path.parent)
+              for name, spec in (data.get('curved_parts') or {}).items()}
+    known = {'cell', 'nodes', 'scenarios', 'parts', 'curved_parts'}
     return CellConfig(
         path=path, nodes=nodes, scenarios=list(data.get('scenarios', [])), parts=parts,
+        curved_parts=curved,
         seed=int(cell.get('seed', 2026)), ready_timeout=float(cell.get('ready_timeout', 30.0)),
         output_dir=str(cell.get('output_dir', 'out')),
         sections={k: v for k, v in data.items() if k not in known})

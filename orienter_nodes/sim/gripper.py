@@ -223,7 +223,10 @@ class GripperSim:
         self.space.solver_mode = pymunk.SolverMode.BASELINE             # pinned: determinism
         self.space.damping = math.exp(-1.0 / cfg.jaw_drag_time)  # jaws; the part has its own
         self.frame = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        self.frame.position = tuple(float(c) for c in centre)
+        self.home = tuple(float(c) for c in centre)
+        """The gripper centre (m, world) where every part is placed; a push-grasp moves the
+        gripper over the part, ``place_part`` brings it back."""
+        self.frame.position = self.home
         self.space.add(self.frame)
         self.jaws = JawPair(self.space, self.frame, cfg)
         self.second: JawPair | None = None      # second pair, in the space only while in use
@@ -251,7 +254,12 @@ class GripperSim:
         points, hull, size = part_outline(outline, self.config, bulges)
         pose = check_pose(pose)
         body, shape, mass = build_part_body(points, hull, size, pose, self.config)
-        self._check_reach(self._clearance_half_gap(body, shape))
+        moved, self.frame.position = self.frame.position, self.home
+        try:
+            self._check_reach(self._clearance_half_gap(body, shape))
+        except InputError:
+            self.frame.position = moved
+            raise
         if self._part is not None:
             self.space.remove(self._part, self._part_shape)
         self._part, self._part_shape, self._part_size = body, shape, size

@@ -108,7 +108,7 @@ def _draw_squeeze(ax, squeeze, plan) -> list:
                Line2D([], [], color='0.75', lw=0.8, ls=':', label='Γ = φ (no change)')]
     low, left = 0.0, 0.0
     if plan is not None:
-        handles += _draw_plan(ax, plan, squeeze.period)
+        handles += draw_plan(ax, plan, squeeze.period)
         low, left = -PLAN_ROW * plan.length - 4, -PLAN_ROW * plan.length - 4
     ax.set_xlabel(PHI_LABEL)
     ax.set_ylabel(GAMMA_LABEL)
@@ -124,9 +124,10 @@ PLAN_ROW = 20.0
 """Degrees of axis each squeeze of the plan gets below and left of the [0, 360) square."""
 
 
-def _draw_plan(ax, plan, period: float) -> list:
-    """Each executed squeeze k: a band under the phi axis over the orientations Phi it takes,
-    a bar left of the Gamma axis over its result Gamma(Phi), both in its colour."""
+def draw_plan(ax, plan, period: float, action: str = 'squeeze') -> list:
+    """Each executed action k (a squeeze, or a push-grasp): a band under the phi axis over the
+    orientations Phi it takes, a bar left of the transfer function's axis over its result
+    Gamma(Phi), both in its colour; the key's entries."""
     count = plan.length
     colours = matplotlib.colormaps['viridis'](np.linspace(0.0, 0.85, max(count, 2)))
     handles = []
@@ -136,16 +137,16 @@ def _draw_plan(ax, plan, period: float) -> list:
         base = -PLAN_ROW * (k + 1)
         half = max(0.5 * (img_hi - img_lo), math.radians(2.0))   # a single point stays visible
         mid = 0.5 * (img_lo + img_hi)
-        for start, end in _within_turn(lo, hi):
+        for start, end in within_turn(lo, hi):
             ax.fill_between([start, end], base + 2, base + PLAN_ROW - 2, color=colour, lw=0)
-        for start, end in _within_turn(mid - half, mid + half):
+        for start, end in within_turn(mid - half, mid + half):
             ax.fill_betweenx([start, end], base + 2, base + PLAN_ROW - 2, color=colour, lw=0)
         ax.text(min(max(math.degrees(0.5 * (lo + hi)) % 360, 40), 320), base + PLAN_ROW / 2,
                 f'{k + 1}: β = {math.degrees(beta):.1f}°', fontsize=7, ha='center',
                 va='center', color='white' if k < count / 2 else 'black')
         taken = ('any orientation' if hi - lo >= period - 1e-9
                  else f'an interval Φ of {math.degrees(hi - lo):.1f}°')
-        handles.append(Patch(color=colour, label=f'squeeze {k + 1} at gripper angle '
+        handles.append(Patch(color=colour, label=f'{action} {k + 1} at gripper angle '
                              f'β = {math.degrees(beta):.1f}°:\n  takes {taken} (band under φ), '
                              'leaves Γ(Φ) (bar beside Γ)'))
     ax.axhline(0.0, color='black', lw=0.6)
@@ -153,7 +154,7 @@ def _draw_plan(ax, plan, period: float) -> list:
     return handles
 
 
-def _within_turn(lo: float, hi: float) -> list[tuple[float, float]]:
+def within_turn(lo: float, hi: float) -> list[tuple[float, float]]:
     """The arc [lo, hi] (rad) as pieces (deg) inside [0, 360], split where it wraps."""
     pieces = []
     for shift in (-TWO_PI, 0.0, TWO_PI):

@@ -6,7 +6,9 @@ Rao 1993, Sec. 3.1.1) and ``/gripper/execute_plan`` runs it, physics deciding ev
 report puts the final orientation relative to the last gripper angle, modulo the period, beside
 the predicted one (the nearest of the plan's ``final_orientations``), and the measured jaw widths
 beside the predicted final width.  A part passes when both agree within the ``gripper:``
-section's ``orientation_tolerance`` and ``width_rtol``.
+section's ``orientation_tolerance`` and ``width_rtol``.  The curved parts (``curved_parts``, arcs
+simulated as fine chords) follow, and the parts listed under ``gripper: push_grasp`` run a
+push-grasp plan too (Rao 1993, Sec. 3.4: the lower jaw pushes, then the jaws close).
 
 No exception is made for zero-torque stops: the cell's gripper (config/gripper.yaml,
 ``modified_grasp_delta``) runs Rao's modified grasp (Rao 1993, App. A.1), which moves a part off
@@ -45,6 +47,18 @@ def orientation_check(final_psi: float, last_angle: float, predicted, period: fl
     return nearest + diff, nearest, abs(diff)
 
 
+def _trials(ctx: ScenarioContext, push: set):
+    """(label, PartShape, vertices for the pose, action) of every plan to execute."""
+    parts = [(name, part_msg(name, outline), outline)
+             for name, outline in ctx.config.parts.items()]
+    parts += [(name, part_msg(name, part.vertices, part.bulges), part.vertices)
+              for name, part in ctx.config.curved_parts.items()]
+    for name, msg, vertices in parts:
+        yield name, msg, vertices, 'squeeze'
+        if name in push:
+            yield f'{name} (push)', msg, vertices, 'push_grasp'
+
+
 def run(ctx: ScenarioContext) -> ScenarioResult:
     from geometry_msgs.msg import Pose2D
     from orienter_interfaces.action import ExecutePlan
@@ -57,22 +71,22 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     action = action_client(ctx.node, ExecutePlan, cfg['action'])
     lines = [f"{'part':<20} {'start':>7} {'steps':>5} {'final':>8} {'predicted':>9} "
              f"{'period':>7}  {'widths (mm)':<28} {'predicted':>9}  check"]
-    good = 0
-    for name, outline in ctx.config.parts.items():
+    good = total = 0
+    for name, msg, vertices, kind in _trials(ctx, set(cfg.get('push_grasp') or ())):
+        total += 1
         psi = float(rng.uniform(0.0, 2 * math.pi))
-        plan = call_service(ctx.node, planner, PlanOrientation.Request(
-            part=part_msg(name, outline)), timeout=30.0)
+        plan = call_service(ctx.node, planner, PlanOrientation.Request(part=msg, action=kind),
+                            timeout=30.0)
         if not plan.success:
             lines.append(f'{name:<20} /plan_orientation refused: {plan.message}')
             continue
-        x, y, theta = centred_pose(outline, psi)
+        x, y, theta = centred_pose(vertices, psi)
         placed = call_service(ctx.node, place, PlacePart.Request(
-            part=part_msg(name, outline), pose=Pose2D(x=x, y=y, theta=theta)))
+            part=msg, pose=Pose2D(x=x, y=y, theta=theta)))
         if not placed.success:
             lines.append(f'{name:<20} place_part refused: {placed.message}')
             continue
-        goal = ExecutePlan.Goal(gripper_angles=list(plan.gripper_angles),
-                                action=ExecutePlan.Goal.ACTION_SQUEEZE)
+        goal = ExecutePlan.Goal(gripper_angles=list(plan.gripper_angles), action=kind)
         accepted, result = run_action(ctx.node, action, goal, timeout=float(cfg['timeout']))
         if not accepted or not result.success:
             why = 'goal rejected' if not accepted else result.message
@@ -95,7 +109,6 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         ctx.log(f'{name}: final {math.degrees(phi):.2f} deg, predicted '
                 f'{math.degrees(predicted):.2f} deg')
     lines.append('final / predicted: orientation relative to the last gripper angle, modulo '
-                 'the period; widths: measured at the end of each squeeze')
-    total = len(ctx.config.parts)
-    summary = f'{good}/{total} parts ended in the predicted orientation and width'
+                 'the period; widths: measured at the end of each squeeze (or push-grasp)')
+    summary = f'{good}/{total} plans ended in the predicted orientation and width'
     return ScenarioResult('gripper', good == total, lines, summary)
