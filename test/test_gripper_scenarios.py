@@ -43,8 +43,12 @@ def test_gripper_scenario_orients_every_default_part(ros_node, cell, tmp_path, s
     ctx = context(ros_node, cell, tmp_path, seed)
     result = load('gripper').run(ctx)
     assert result.ok, '\n'.join(result.lines)
-    rows = result.lines[1:1 + len(ctx.config.parts)]
-    assert [row.split()[0] for row in rows] == list(ctx.config.parts)
+    rows = [row.split() for row in result.lines[1:-1]]
+    squeezed = [row[0] for row in rows if row[1] != '(push)']
+    pushed = [row[0] for row in rows if row[1] == '(push)']
+    assert squeezed == list(ctx.config.parts) + list(ctx.config.curved_parts)
+    assert set(pushed) == set(ctx.config.sections['gripper']['push_grasp'])
+    assert 'pie' in ctx.config.curved_parts and 'pie' in pushed
     cell.check()
 
 
