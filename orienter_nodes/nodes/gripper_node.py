@@ -29,8 +29,8 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, settle_goal
 from orienter_nodes.nodes.executable import spin_node
-from orienter_nodes.nodes.conversions import (joint_state_msg, part_bulges, polygon_to_array,
-                                             pose2d_msg)
+from orienter_nodes.nodes.conversions import joint_state_msg, part_geometry, pose2d_msg
+from orienter_nodes.nodes.diagnostics import health_of
 from orienter_nodes.sim import GripperConfig, GripperSim, LiveGripper, SHUTTING_DOWN, Stopped
 
 PARAMS = (
@@ -66,6 +66,8 @@ class GripperNode(Node):
         self.joint_pub = self.create_publisher(JointState, 'gripper/joint_states', qos.JAW_WIDTH)
         self.pose_pub = self.create_publisher(Pose2D, 'gripper/part_pose', qos.PART_POSE)
         self.shape_pub = self.create_publisher(PartShape, 'gripper/part_shape', qos.PART_SHAPE)
+        self.width_pub, self.joint_pub = health_of(self).watch(       # part_pose: once placed
+            p['publish_rate'], self.width_pub, self.joint_pub)
         self.create_service(PlacePart, 'gripper/place_part', self._on_place, callback_group=group,
                             qos_profile=qos.SERVICE_QOS)
         self.create_service(GraspTwoAxis, 'gripper/grasp_two_axis', self._on_two_axis,
@@ -106,11 +108,10 @@ class GripperNode(Node):
     def _on_place(self, request, response):
         with self.live.exclusive('place the part'):
             name = request.part.name or 'part'
-            outline = polygon_to_array(request.part.outline, f"outline of part '{name}'",
-                                       self.sim.config.max_vertices, 'max_vertices')
+            outline, bulges = part_geometry(request.part, f"outline of part '{name}'",
+                                            self.sim.config.max_vertices, 'max_vertices')
             pose = self.live.place_part(outline, (request.pose.x, request.pose.y,
-                                                  request.pose.theta),
-                                        part_bulges(request.part, len(outline)))
+                                                  request.pose.theta), bulges)
             opened = self.sim.jaws.width()
             self.shape_pub.publish(request.part)
             self._pose_changed()
@@ -164,7 +165,7 @@ class GripperNode(Node):
         else:
             log.warning(f'execute_plan: {message}')
         try:
-            settle_goal(goal_handle, ok)
+            settle_goal(goal_handle, ok, self, 'gripper/execute_plan', message)
         except Exception as exc:  # noqa: B902 - e.g. the context is already shut down
             log.debug(f'could not report the goal state: {exc}')
         return result

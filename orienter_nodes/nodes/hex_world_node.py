@@ -116,7 +116,7 @@ class HexWorldNode(Node):
             heuristic, prepared = self._prepare(goal_handle.request, 0)
         except GoalRefused as exc:
             log.warning(f'refused reconfiguration goal before any module moved: {exc}')
-            goal_handle.abort()
+            settle_goal(goal_handle, False, self, 'hex/reconfigure', f'refused: {exc}')
             return Reconfigure.Result(message=f'refused: {exc}')
         run = ReconfigurationRun(prepared.goal, goal_handle.request.max_rounds or None,
                                  p['stall_rounds'], prepared.placement, log_moves=True)
@@ -136,7 +136,7 @@ class HexWorldNode(Node):
             log.info(f'run {run_id}: {ending.message}')
         else:
             log.error(f'run {run_id}: {ending.message}')
-        settle_goal(goal_handle, ending.success)
+        settle_goal(goal_handle, ending.success, self, 'hex/reconfigure', ending.message)
         return reconfigure_result(run_id, run, ending.success, ending.message,
                                   ending.unresponsive)
 

@@ -56,11 +56,18 @@ def part_bulges(part, n_points: int) -> list[float]:
     return bulges
 
 
+def part_geometry(part, what: str, max_points: int,
+                  param: str = 'max_outline_points') -> tuple[np.ndarray, list[float]]:
+    """The outline of a ``PartShape`` as an (n, 2) array (at most ``max_points``, the value of
+    the parameter ``param``) and its bulges (``part_bulges``)."""
+    points = polygon_to_array(part.outline, what, max_points, param)
+    return points, part_bulges(part, len(points))
+
+
 def drawn_outline(part, what: str, max_points: int) -> np.ndarray:
     """The outline of a ``PartShape`` as an (n, 2) array for drawing and rendering: the polygon,
     or for a part with arcs a polygon through points of them (``DRAWN_POINTS_PER_TURN``)."""
-    points = polygon_to_array(part.outline, what, max_points)
-    bulges = part_bulges(part, len(points))
+    points, bulges = part_geometry(part, what, max_points)
     if not any(b != 0.0 for b in bulges):
         return points
     return GPPart.from_bulges(points, bulges).sample(DRAWN_POINTS_PER_TURN)
