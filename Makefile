@@ -25,7 +25,7 @@ check: setup  ## the quick tests: all but those marked ros or slow (see pytest.i
 
 # The benchmark scripts; bench/dds_latency.py (run by plan_orientation.py) and
 # bench/message_floor_server.py (a node it starts) are parts of them, not benchmarks of their own.
-BENCHES := plan_orientation service_load gripper_sim recognition registration swarm swarm_heuristics curved_plans
+BENCHES := plan_orientation service_load gripper_sim recognition registration swarm swarm_heuristics curved_plans curved_gripper
 
 bench: setup  ## run the benchmarks; tables go to bench/results/
 	@for b in $(BENCHES); do echo "== bench/$$b.py"; $(PY) bench/$$b.py || exit 1; done

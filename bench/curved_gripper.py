@@ -1,0 +1,157 @@
+#!/usr/bin/env python3
+"""Physics against prediction for curved parts: squeeze and push-grasp plans in the simulator.
+
+Sections (the cell's gripper parameters, ``config/gripper.yaml``; arcs as chords of
+``sim.part.ARC_STEP``):
+
+* ``plans``: per part and action, the plan of ``planning.part_plan.plan_part`` (the planner's
+  defaults) executed from random initial orientations whose first action starts at least
+  ``--clearance`` from every boundary between two pieces of its transfer function (Rao 1993,
+  Secs. 3.3-3.4: an unstable equilibrium, or a step meeting a ramp); the rate that end within
+  1 degree of the plan's final orientation, and the worst error.  Parts: the pie (Rao 1993,
+  Figs. 3.6, 3.19), the filleted plate of ``config/cell.yaml`` and random GP-parts (convex
+  polygons with arcs, ``gp_shapes.rounded_polygon``, one per trial);
+* ``near boundaries``: single actions that start exactly a given angle from a piece boundary
+  (random part, action side and boundary): the rate that end as predicted, against that angle.
+
+Writes the tables to ``bench/results/curved_gripper.md``.
+"""
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from orienter_nodes.geometry import gp_shapes  # noqa: E402
+from orienter_nodes.geometry.angles import wrap  # noqa: E402
+from orienter_nodes.planning.part_plan import plan_part  # noqa: E402
+from orienter_nodes.planning.push_grasp import push_grasp_function  # noqa: E402
+from orienter_nodes.planning.step_ramp import squeeze_function  # noqa: E402
+from orienter_nodes.sim import GripperConfig, GripperSim  # noqa: E402
+
+PARAMS_FILE = Path(__file__).resolve().parents[1] / 'config' / 'gripper.yaml'
+RESULTS = Path(__file__).resolve().parent / 'results' / 'curved_gripper.md'
+AGREEMENT = math.radians(1.0)
+SYMMETRY_TOL = 1e-5            # rad, the planner's symmetry_tolerance (config/planner.yaml)
+DISTANCES_DEG = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0)
+ACTIONS = ('squeeze', 'push_grasp')
+
+
+def transfer(part, action):
+    """The exact transfer function of one action on ``part``."""
+    if action == 'squeeze':
+        return squeeze_function(part, symmetry_tol=SYMMETRY_TOL)[0]
+    return push_grasp_function(part, symmetry_tol=SYMMETRY_TOL)
+
+
+def boundary_distance(fn, phi: float) -> float:
+    """Angle (rad) from ``phi`` to the nearest boundary between two pieces of ``fn``."""
+    return float(np.min(np.abs(wrap(fn.starts - phi + math.pi) - math.pi)))
+
+
+def angular_error(a: float, b: float) -> float:
+    return abs(float(wrap(a - b + math.pi)) - math.pi)
+
+
+def run_plan(sim, part, action, rng, clearance):
+    """Error (rad) of one plan from a random start at least ``clearance`` from a boundary."""
+    v = part.vertices
+    plan, _ = plan_part(v[:, 0].tolist(), v[:, 1].tolist(), part.bulges.tolist(),
+                        action=action, symmetry_tol=SYMMETRY_TOL)
+    fn = transfer(part, action)
+    beta = plan.gripper_angles[0]
+    while True:
+        psi = rng.uniform(0.0, 2 * math.pi)
+        if boundary_distance(fn, float(wrap(psi - beta))) >= clearance:
+            break
+    sim.place_part(v, (0.0, 0.0, psi), part.bulges)
+    run = sim.execute_plan(list(plan.gripper_angles), action=action)
+    got = float(wrap(run.final_pose.psi - plan.gripper_angles[-1]))
+    return min(angular_error(got, f) for f in plan.final_orientations), len(plan.gripper_angles)
+
+
+def plans(config, trials: int, seed: int, clearance: float) -> str:
+    rng = np.random.default_rng(seed)
+    fixed = {'pie (40 deg, r 40 mm)': gp_shapes.pie(0.04, math.radians(20.0)),
+             'filleted plate 50 x 30 mm': gp_shapes.filleted_rectangle(0.05, 0.03, 0.005)}
+    rows = ['## Plans from random starts', '',
+            f'{trials} plans per row; starts at least {math.degrees(clearance):g} deg from a '
+            'piece boundary of the first action; agreement within 1 deg of the plan\'s final '
+            'orientation.', '',
+            '| part | action | actions per plan | within 1 deg | worst (deg) |',
+            '|---|---|---|---|---|']
+    sim = GripperSim(config)
+    for name in list(fixed) + ['random GP-parts (6-gons with arcs, 25-35 mm)']:
+        for action in ACTIONS:
+            errors, lengths = [], []
+            for _ in range(trials):
+                part = fixed.get(name) or gp_shapes.rounded_polygon(
+                    6, rng, rng.uniform(0.0125, 0.0175))
+                error, length = run_plan(sim, part, action, rng, clearance)
+                errors.append(error)
+                lengths.append(length)
+            errors = np.array(errors)
+            rows.append(f'| {name} | {action} | {min(lengths)}-{max(lengths)} | '
+                        f'{np.mean(errors < AGREEMENT):.1%} | '
+                        f'{math.degrees(errors.max()):.3f} |')
+            print(rows[-1], flush=True)
+    return '\n'.join(rows) + '\n'
+
+
+def near_boundaries(config, trials: int, seed: int) -> str:
+    rng = np.random.default_rng(seed + 1)
+    rows = ['## Single actions near a piece boundary', '',
+            f'{trials} actions per cell, random 6-gons with arcs, a random boundary and side.', '',
+            '| distance (deg) | ' + ' | '.join(ACTIONS) + ' |',
+            '|---|' + '---|' * len(ACTIONS)]
+    sim = GripperSim(config)
+    for distance in DISTANCES_DEG:
+        cells = []
+        for action in ACTIONS:
+            good = 0
+            for _ in range(trials):
+                part = gp_shapes.rounded_polygon(6, rng, 0.015)
+                fn = transfer(part, action)
+                phi = float(rng.choice(fn.starts)) + rng.choice((-1, 1)) * math.radians(distance)
+                beta = rng.uniform(0.0, 2 * math.pi)
+                sim.place_part(part.vertices, (0.0, 0.0, beta + phi), part.bulges)
+                run = sim.execute_plan([beta], action=action)
+                got = float(wrap(run.final_pose.psi - beta))
+                good += angular_error(got, float(fn(wrap(phi)))) < AGREEMENT
+            cells.append(f'{good / trials:.1%}')
+        rows.append(f'| {distance:g} | ' + ' | '.join(cells) + ' |')
+        print(rows[-1], flush=True)
+    return '\n'.join(rows) + '\n'
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--trials', type=int, default=500, help='plans per row (default 500)')
+    parser.add_argument('--near-trials', type=int, default=100,
+                        help='actions per cell of the near-boundary table (default 100)')
+    parser.add_argument('--clearance-deg', type=float, default=1.0,
+                        help='starts at least this far from a boundary (default 1 deg, the '
+                             "gripper's angular_accuracy)")
+    parser.add_argument('--seed', type=int, default=5, help='random seed (default 5)')
+    parser.add_argument('--params-file', type=Path, default=PARAMS_FILE,
+                        help=f'gripper parameters (ROS YAML, default {PARAMS_FILE})')
+    parser.add_argument('--output', type=Path, default=RESULTS,
+                        help=f'Markdown file to write (default {RESULTS})')
+    args = parser.parse_args()
+    if min(args.trials, args.near_trials) < 1:
+        parser.error('--trials and --near-trials must be at least 1')
+    config = GripperConfig.from_params_file(args.params_file)
+    report = '\n'.join(['# Curved parts in the simulated gripper (bench/curved_gripper.py)', '',
+                        plans(config, args.trials, args.seed, math.radians(args.clearance_deg)),
+                        near_boundaries(config, args.near_trials, args.seed)])
+    args.output.write_text(report)
+    print(f'wrote {args.output}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
