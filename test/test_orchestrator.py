@@ -59,9 +59,15 @@ def test_orientation_scenario_prints_a_checked_plan_per_part_and_stops_cleanly(t
     assert 'regular_pentagon' in result.stdout and '-> PASS' in result.stdout
     assert 'stopped 1 node process(es) cleanly' in result.stdout
     assert (tmp_path / 'out' / 'logs' / 'planner.log').exists()
-    parts = len(cell_config.load(ROOT / 'config' / 'cell.yaml').parts)
+    cfg = cell_config.load(ROOT / 'config' / 'cell.yaml')
+    for part in cfg.curved_parts:          # squeeze, and push-grasp where the config asks
+        assert any(line.strip().startswith(part) and '1 final orientation' in line
+                   for line in result.stdout.splitlines()), part
+    pushed = cfg.sections['orientation']['push_grasp']
+    assert all(f'{name} (push)' in result.stdout for name in pushed)
+    plans = len(cfg.parts) + len(cfg.curved_parts) + len(pushed)
     health = result.stdout.split('health (/diagnostics):\n', 1)[1].splitlines()
-    assert health[0].split() == ['/planner', 'OK', str(parts), 'served,', '0', 'refused,', '0',
+    assert health[0].split() == ['/planner', 'OK', str(plans), 'served,', '0', 'refused,', '0',
                                  'internal', 'error(s)']
 
 
