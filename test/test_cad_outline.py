@@ -116,3 +116,15 @@ def test_cli_prints_the_part_shape_service_call_takes(tmp_path, capsys):
     _same_part(points, list(msg.bulges), part, rtol=1e-6)      # float32 points
     assert orienter(['part', 'import', str(tmp_path / 'missing.dxf')]) == 3
     assert 'cannot read' in capsys.readouterr().err
+
+
+def test_plot_of_an_imported_part_shows_both_plans(tmp_path, capsys):
+    part = gp_shapes.pie(0.04, math.radians(20.0))
+    path = _drawing(tmp_path, 'pie', _polyline(part, 1000.0))
+    assert orienter(['part', 'import', str(path)]) == 0
+    (tmp_path / 'pie.yaml').write_text(capsys.readouterr().out)
+    png = tmp_path / 'pie.png'
+    assert orienter(['plot', str(tmp_path / 'pie.yaml'), '-o', str(png)]) == 0
+    out = capsys.readouterr().out
+    assert '3 squeeze(s)' in out and '3 push-grasp(s)' in out and 'period 360.0 deg' in out
+    assert png.read_bytes()[:4] == b'\x89PNG'

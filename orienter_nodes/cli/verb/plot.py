@@ -5,7 +5,10 @@ The file holds one part in the ``PartShape`` syntax that ``orienter service call
 part frame; the whole request ``{part: {...}}`` is read too).  The plan is made in this process
 with the planner's defaults (Algorithm A, Rao 1993, Sec. 3.1.1; the length tolerance of
 ``config/planner.yaml``), no ROS graph needed, and drawn by ``viz.orientation_plots``: d and
-Gamma with the plan's squeezes, the outline at the final orientation between the jaws.
+Gamma with the plan's squeezes, the outline at the final orientation between the jaws.  A part
+with arcs (``bulges``) gets the curved parts' figure instead (``viz.curved_plots``: d, Gamma and
+the push-grasp function with their ramps shaded, both plans by Algorithm A', Rao 1993, Secs.
+3.2-3.4).
 """
 
 from __future__ import annotations
@@ -19,9 +22,13 @@ from orienter_nodes.cli.message_yaml import FieldError, set_message_fields, valu
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.hull import convex_hull
 from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL
-from orienter_nodes.nodes.conversions import polygon_to_array
+from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.nodes.conversions import part_geometry
+from orienter_nodes.planning.algorithm_a_prime import plan_step_ramp
 from orienter_nodes.planning.orient import plan_orientation
+from orienter_nodes.planning.push_grasp import plan_push_grasp, push_grasp_function
 from orienter_nodes.planning.squeeze import SqueezeFunction
+from orienter_nodes.planning.step_ramp import squeeze_function
 
 HELP = 'plot the orienting plan of your own part (a PartShape YAML file)'
 DESCRIPTION = __doc__.split('\n\n')[1]
@@ -63,8 +70,11 @@ def main(args) -> int:
         return EXIT_BAD_INPUT
     part = read_part(text)
     name = part.name or ('part' if args.part_file == '-' else Path(args.part_file).stem)
+    path = args.output or Path('out') / f'orientation_{name}.png'
     try:
-        outline = polygon_to_array(part.outline, f"outline of part '{name}'", MAX_POINTS)
+        outline, bulges = part_geometry(part, f"outline of part '{name}'", MAX_POINTS)
+        if any(b != 0.0 for b in bulges):
+            return _plot_curved(GPPart.from_bulges(outline, bulges), name, path, args)
         squeeze = SqueezeFunction(convex_hull(outline), symmetry_tol=SYMMETRY_TOL,
                                   length_tol=args.length_tolerance)
         plan = plan_orientation(squeeze, angle_tolerance=args.angular_tolerance)
@@ -72,13 +82,28 @@ def main(args) -> int:
         print(f'error: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     from orienter_nodes.viz.orientation_plots import plot_diameter_and_squeeze
-    path = plot_diameter_and_squeeze(
-        squeeze, args.output or Path('out') / f'orientation_{name}.png', plan, name=name,
-        outline=outline)
+    path = plot_diameter_and_squeeze(squeeze, path, plan, name=name, outline=outline)
     angles = ', '.join(f'{math.degrees(b):.1f}' for b in plan.gripper_angles)
     print(f"part '{name}': {len(squeeze.hull)}-vertex hull, {plan.length} squeeze(s) at "
           f'{angles} deg, final width {plan.final_width * 1000:.3f} mm, period '
           f'{math.degrees(plan.period):.1f} deg')
+    print(f'figure: {path}')
+    return 0
+
+
+def _plot_curved(part: GPPart, name: str, path: Path, args) -> int:
+    """The curved parts' figure of ``part`` (squeeze and push-grasp plans) at ``path``."""
+    fn, diameter = squeeze_function(part, args.length_tolerance, SYMMETRY_TOL)
+    push = push_grasp_function(part, length_tol=args.length_tolerance, symmetry_tol=SYMMETRY_TOL)
+    plans = [plan_step_ramp(fn, diameter=diameter, angle_tolerance=args.angular_tolerance),
+             plan_push_grasp(part, angle_tolerance=args.angular_tolerance,
+                             length_tol=args.length_tolerance, symmetry_tol=SYMMETRY_TOL)]
+    from orienter_nodes.viz.curved_plots import plot_curved_plans
+    path = plot_curved_plans(path, name, diameter, fn, plans[0], push, plans[1])
+    for action, plan in zip(('squeeze', 'push-grasp'), plans):
+        angles = ', '.join(f'{math.degrees(b):.1f}' for b in plan.gripper_angles) or 'none'
+        print(f"part '{name}': {len(plan.gripper_angles)} {action}(s) at {angles} deg, period "
+              f'{math.degrees(plan.period):.1f} deg')
     print(f'figure: {path}')
     return 0
 
