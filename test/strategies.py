@@ -96,6 +96,16 @@ def outline_of(shape: PartShape) -> np.ndarray:
         return np.array([(p.x, p.y) for p in pts], dtype=np.float32).reshape(-1, 2).astype(float)
 
 
+def extent_outline(shape: PartShape) -> np.ndarray:
+    """Points whose extent bounds the part's: ``outline_of`` for a polygon, and for a part with
+    arcs (non-zero bulges the cell accepted) points along its arcs too, every 0.5 deg."""
+    outline = outline_of(shape)
+    if not any(b != 0.0 for b in shape.bulges):
+        return outline
+    from orienter_nodes.geometry.gp_part import GPPart
+    return GPPart.from_bulges(outline, list(shape.bulges)).sample(720)
+
+
 def diameter_bound(points: np.ndarray) -> float:
     """An upper bound of the largest distance between two points (m), at most 0.03 % above it:
     the widest of 64 projections, over cos(pi / 128) (the true diameter's direction is at most
@@ -256,7 +266,18 @@ def z_values():
 
 @st.composite
 def part_shapes(draw, valid_weight: int = 4):
-    return part_shape(draw(names()), draw(outlines(valid_weight)), z=draw(z_values()))
+    shape = part_shape(draw(names()), draw(outlines(valid_weight)), z=draw(z_values()))
+    shape.bulges = draw(bulge_lists(len(shape.outline.points)))
+    return shape
+
+
+def bulge_lists(n: int):
+    """Bulges for an outline of n points: mostly none (a polygon), else one arc-ish number per
+    point (DXF convention), else hostile (wrong count, NaN, inf, huge)."""
+    return weighted((6, st.just([])),
+                    (2, st.lists(reals(-0.6, 0.6, near=(0.0, 1.0, -1.0, 1e3)), min_size=n,
+                                 max_size=n)),
+                    (1, st.lists(hostile_floats(), min_size=0, max_size=n + 2)))
 
 
 # ----------------------------------------------------------------------------- poses
@@ -555,9 +576,15 @@ def all_finite(*values) -> bool:
 
 def check_orientation_plan(request, response) -> None:
     """A PlanOrientation answer: a plan of finite angles ending in the orientations of one
-    period, with a final width the part can have (at most its diameter)."""
-    outline = outline_of(request.part)
+    period, with a final width the part can have (at most its diameter); for a part of
+    constant width (arcs) no action at all."""
+    outline = extent_outline(request.part)
     n = response.plan_length
+    curved = any(b != 0.0 for b in request.part.bulges)
+    if curved and n == 0:
+        assert response.period == 0.0 and not response.final_orientations
+        assert 'always oriented' in response.message, response.message
+        return
     assert n >= 1 and len(response.gripper_angles) == n == len(response.step_margins)
     assert all_finite(response.gripper_angles, response.final_orientations, response.period,
                       response.final_width)
@@ -565,11 +592,14 @@ def check_orientation_plan(request, response) -> None:
     k = len(response.final_orientations)
     assert k >= 1 and abs(k * response.period - TWO_PI) < 1e-6 * k, (k, response.period)
     assert all(0 <= o < TWO_PI + 1e-9 for o in response.final_orientations)
-    assert 0 < response.final_width <= diameter_bound(outline) * (1 + 1e-6) + 1e-9, \
+    slack = 1e-4 if curved else 1e-6     # the chords at 0.5 deg lie inside the arcs
+    assert 0 < response.final_width <= diameter_bound(outline) * (1 + slack) + 1e-9, \
         (response.final_width, diameter_bound(outline))
     assert math.isinf(response.step_margins[0]) and response.step_margins[0] > 0
     assert all(m >= 0 and math.isfinite(m) for m in response.step_margins[1:])
-    assert 3 <= response.hull_vertices <= len(outline)
+    points = len(request.part.outline.points)     # arcs add at most one hull feature each
+    assert (1 <= response.hull_vertices <= 2 * points if curved
+            else 3 <= response.hull_vertices <= points)
 
 
 def check_recognition_plan(request, response) -> None:

@@ -331,7 +331,7 @@ def test_place_part_accepts_only_parts_the_gripper_can_squeeze(gripper, request)
         goal = ExecutePlan.Goal(gripper_angles=[0.0])
         result = gripper.execute(goal)
         assert result.success, f'placed ({response.message}) but: {result.message}'
-        gripper.check_plan_result(goal, result, fuzz.outline_of(request.part))
+        gripper.check_plan_result(goal, result, fuzz.extent_outline(request.part))
     else:
         fuzz.assert_clean_refusal(response.message, request)
     gripper.assert_serves()

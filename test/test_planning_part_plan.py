@@ -100,3 +100,16 @@ def test_refusals_say_why(kwargs, words):
     bulges = kwargs.pop('bulges', bulges)
     with pytest.raises(InputError, match=words):
         plan_part(xs, ys, bulges, **kwargs)
+
+
+@pytest.mark.parametrize('action', ['squeeze', 'push_grasp'])
+def test_a_vanishing_bulge_is_a_straight_edge(action):
+    """A bulge whose arc departs from its chord by less than the length tolerance (here 1e-82)
+    plans as the polygon; no arc centre 1e80 m away."""
+    triangle = np.array([(0.015625, 0.0), (-0.0078125, 0.0135316), (-0.0078125, -0.0135316)])
+    xs, ys = triangle[:, 0].tolist(), triangle[:, 1].tolist()
+    got, _ = plan_part(xs, ys, [0.0, 0.0, 2e-82], action=action)
+    want, _ = plan_part(xs, ys, [0.0, 0.0, 0.0] if action == 'push_grasp' else [],
+                        action=action)
+    assert got.gripper_angles == pytest.approx(want.gripper_angles, abs=1e-12)
+    assert got.final_orientations == pytest.approx(want.final_orientations, abs=1e-12)

@@ -100,6 +100,10 @@ class GPPart:
         if scale == 0.0 or np.any(np.hypot(chords[:, 0], chords[:, 1]) <= LENGTH_RTOL * scale):
             raise InputError('the outline repeats a vertex (two consecutive points coincide); '
                              'remove the duplicate')
+        # An arc whose sagitta (|bulge| chord / 2 for a flat arc) is within the length tolerance
+        # is straight: its centre would lie ~chord / |bulge| away, beyond float64's reach.
+        lengths = np.hypot(chords[:, 0], chords[:, 1])
+        bulge = np.where(0.5 * np.abs(bulge) * lengths <= LENGTH_RTOL * scale, 0.0, bulge)
         part = cls(pts, bulge)
         area = part.area()
         if abs(area) <= AREA_RTOL * scale * scale:
