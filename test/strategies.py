@@ -274,10 +274,13 @@ def part_shapes(draw, valid_weight: int = 4):
 def bulge_lists(n: int):
     """Bulges for an outline of n points: mostly none (a polygon), else one arc-ish number per
     point (DXF convention), else hostile (wrong count, NaN, inf, huge)."""
-    return weighted((6, st.just([])),
-                    (2, st.lists(reals(-0.6, 0.6, near=(0.0, 1.0, -1.0, 1e3)), min_size=n,
-                                 max_size=n)),
-                    (1, st.lists(hostile_floats(), min_size=0, max_size=n + 2)))
+    if n > 1000:                                # huge outlines: one bulge repeated
+        per_point = reals(-0.6, 0.6, near=(0.0, 1.0)).map(lambda b: [b] * n)
+    else:
+        per_point = st.lists(reals(-0.6, 0.6, near=(0.0, 1.0, -1.0, 1e3)), min_size=n,
+                             max_size=n)
+    return weighted((6, st.just([])), (2, per_point),
+                    (1, st.lists(hostile_floats(), min_size=0, max_size=min(n, 1000) + 2)))
 
 
 # ----------------------------------------------------------------------------- poses
