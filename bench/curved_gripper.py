@@ -4,11 +4,13 @@
 Sections (the cell's gripper parameters, ``config/gripper.yaml``; arcs as chords of
 ``sim.part.ARC_STEP``):
 
-* ``plans``: per part and action, the plan of ``planning.part_plan.plan_part`` (the planner's
-  defaults) executed from random initial orientations whose first action starts at least
+* ``plans``: per part and action, the plan of ``planning.part_plan.plan_part`` for the gripper's
+  ``angular_accuracy`` (every step's margin covers it: later steps start at least that far from
+  a boundary), executed from random initial orientations whose first action starts at least
   ``--clearance`` from every boundary between two pieces of its transfer function (Rao 1993,
   Secs. 3.3-3.4: an unstable equilibrium, or a step meeting a ramp); the rate that end within
-  1 degree of the plan's final orientation, and the worst error.  Parts: the pie (Rao 1993,
+  1 degree of the plan's final orientation, and the worst error.  A random part for which no
+  plan absorbs the accuracy is replaced by another (counted).  Parts: the pie (Rao 1993,
   Figs. 3.6, 3.19), the filleted plate of ``config/cell.yaml`` and random GP-parts (convex
   polygons with arcs, ``gp_shapes.rounded_polygon``, one per trial);
 * ``near boundaries``: single actions that start exactly a given angle from a piece boundary
@@ -26,6 +28,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from orienter_nodes.errors import InputError  # noqa: E402
 from orienter_nodes.geometry import gp_shapes  # noqa: E402
 from orienter_nodes.geometry.angles import wrap  # noqa: E402
 from orienter_nodes.planning.part_plan import plan_part  # noqa: E402
@@ -58,10 +61,15 @@ def angular_error(a: float, b: float) -> float:
 
 
 def run_plan(sim, part, action, rng, clearance):
-    """Error (rad) of one plan from a random start at least ``clearance`` from a boundary."""
+    """(error (rad), actions) of one plan from a random start at least ``clearance`` from a
+    boundary; None when no plan absorbs the gripper's angular accuracy."""
     v = part.vertices
-    plan, _ = plan_part(v[:, 0].tolist(), v[:, 1].tolist(), part.bulges.tolist(),
-                        action=action, symmetry_tol=SYMMETRY_TOL)
+    try:
+        plan, _ = plan_part(v[:, 0].tolist(), v[:, 1].tolist(), part.bulges.tolist(),
+                            action=action, symmetry_tol=SYMMETRY_TOL,
+                            angle_tolerance=sim.config.angular_accuracy)
+    except InputError:
+        return None
     fn = transfer(part, action)
     beta = plan.gripper_angles[0]
     while True:
@@ -82,22 +90,25 @@ def plans(config, trials: int, seed: int, clearance: float) -> str:
             f'{trials} plans per row; starts at least {math.degrees(clearance):g} deg from a '
             'piece boundary of the first action; agreement within 1 deg of the plan\'s final '
             'orientation.', '',
-            '| part | action | actions per plan | within 1 deg | worst (deg) |',
-            '|---|---|---|---|---|']
+            '| part | action | actions per plan | within 1 deg | worst (deg) | parts without a plan |',
+            '|---|---|---|---|---|---|']
     sim = GripperSim(config)
     for name in list(fixed) + ['random GP-parts (6-gons with arcs, 25-35 mm)']:
         for action in ACTIONS:
-            errors, lengths = [], []
-            for _ in range(trials):
+            errors, lengths, replaced = [], [], 0
+            while len(errors) < trials:
                 part = fixed.get(name) or gp_shapes.rounded_polygon(
                     6, rng, rng.uniform(0.0125, 0.0175))
-                error, length = run_plan(sim, part, action, rng, clearance)
-                errors.append(error)
-                lengths.append(length)
+                outcome = run_plan(sim, part, action, rng, clearance)
+                if outcome is None:
+                    replaced += 1
+                    continue
+                errors.append(outcome[0])
+                lengths.append(outcome[1])
             errors = np.array(errors)
             rows.append(f'| {name} | {action} | {min(lengths)}-{max(lengths)} | '
                         f'{np.mean(errors < AGREEMENT):.1%} | '
-                        f'{math.degrees(errors.max()):.3f} |')
+                        f'{math.degrees(errors.max()):.3f} | {replaced} |')
             print(rows[-1], flush=True)
     return '\n'.join(rows) + '\n'
 
@@ -105,7 +116,8 @@ def plans(config, trials: int, seed: int, clearance: float) -> str:
 def near_boundaries(config, trials: int, seed: int) -> str:
     rng = np.random.default_rng(seed + 1)
     rows = ['## Single actions near a piece boundary', '',
-            f'{trials} actions per cell, random 6-gons with arcs, a random boundary and side.', '',
+            f'{trials} actions per cell, random 6-gons with arcs, a random boundary and side (no '
+            'other boundary nearer).', '',
             '| distance (deg) | ' + ' | '.join(ACTIONS) + ' |',
             '|---|' + '---|' * len(ACTIONS)]
     sim = GripperSim(config)
@@ -114,9 +126,13 @@ def near_boundaries(config, trials: int, seed: int) -> str:
         for action in ACTIONS:
             good = 0
             for _ in range(trials):
-                part = gp_shapes.rounded_polygon(6, rng, 0.015)
-                fn = transfer(part, action)
-                phi = float(rng.choice(fn.starts)) + rng.choice((-1, 1)) * math.radians(distance)
+                while True:
+                    part = gp_shapes.rounded_polygon(6, rng, 0.015)
+                    fn = transfer(part, action)
+                    phi = (float(rng.choice(fn.starts))
+                           + rng.choice((-1, 1)) * math.radians(distance))
+                    if boundary_distance(fn, phi) > 0.999 * math.radians(distance):
+                        break
                 beta = rng.uniform(0.0, 2 * math.pi)
                 sim.place_part(part.vertices, (0.0, 0.0, beta + phi), part.bulges)
                 run = sim.execute_plan([beta], action=action)
