@@ -2,8 +2,9 @@
 
 Each test states the behaviour the user expects: a refusal with a reason a person can act on,
 or a correct answer; the node survives, stays responsive and can be stopped.  The nodes are
-started as in ``test_fuzz_nodes`` (the cell's parameter files); tests that leave a node busy or
-dead get their own processes in their own namespace, stopped at the end of the test.
+started as in ``test_fuzz_nodes`` (``node_clients``: the cell's parameter files, and the
+conftest's ``planner`` and ``gripper`` fixtures); tests that leave a node busy or dead get their
+own processes in their own namespace, stopped at the end of the test.
 """
 
 from __future__ import annotations
@@ -17,12 +18,11 @@ import time
 import numpy as np
 import pytest
 
+from node_clients import CAMERA, GRIPPER, PLANNER, RECOGNIZER, spin_for, Supervised
 from orienter_nodes.orchestrator.ros_client import call_service, CallTimeout, run_action
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 import strategies as fuzz
 from support import ready_for_goals
-from test_fuzz_nodes import CAMERA, GRIPPER, PLANNER, RECOGNIZER, spin_for, Supervised
-from test_fuzz_nodes import gripper, planner  # noqa: F401 - fixtures
 
 pytestmark = pytest.mark.ros
 
@@ -203,6 +203,37 @@ def test_run_action_reports_a_gripper_killed_mid_plan(ros_node, own_cell):
         reason = result.message
     assert reason.strip(), 'the failure has no reason'
     assert seconds < KILL_BOUND, f'run_action returned {seconds:.1f} s after the kill: {reason}'
+
+
+def test_run_action_cancels_the_goal_it_stops_waiting_for(ros_node, own_cell):
+    from orienter_interfaces.action import ExecutePlan
+    from orienter_interfaces.srv import PlacePart
+    from orienter_nodes.orchestrator.ros_client import action_client, service_client
+    own_cell(in_namespace(GRIPPER, '/patient', '-p', 'real_time:=true'))
+    place = service_client(ros_node, PlacePart, '/patient/gripper/place_part')
+    action = action_client(ros_node, ExecutePlan, '/patient/gripper/execute_plan')
+    try:
+        placed = call_service(ros_node, place, PlacePart.Request(
+            part=fuzz.part_shape('square', fuzz.SQUARE), pose=fuzz.pose2d(-0.01, -0.01, 0.3)))
+        assert placed.success, placed.message
+        # 20 modified grasps in real time take minutes: only a cancel frees the gripper soon.
+        with pytest.raises(CallTimeout, match='cancelled'):
+            run_action(ros_node, action, ExecutePlan.Goal(
+                gripper_angles=[0.3 * k for k in range(20)]), timeout=3.0)
+        deadline = time.monotonic() + 30.0
+        while True:
+            accepted, result = run_action(ros_node, action,
+                                          ExecutePlan.Goal(gripper_angles=[0.0]), timeout=60.0)
+            assert accepted, 'the gripper rejected a goal'
+            if result.success or time.monotonic() > deadline:
+                break
+            assert 'another plan' in result.message, result.message
+            time.sleep(0.5)
+        assert result.success, f'the gripper was still busy 30 s later: {result.message}'
+        assert result.measured_widths[0] == pytest.approx(SQUARE_WIDTH, rel=5e-3)
+    finally:
+        ros_node.destroy_client(place)
+        action.destroy()
 
 
 # ------------------------------------------------------------------------------ planner

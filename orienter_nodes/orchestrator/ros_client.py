@@ -90,10 +90,23 @@ def confirm_round_trip(node, server_node: str, timeout: float) -> bool:
     return False
 
 
-def confirm_servers(node, watch: ServerWatch, timeout: float = HANDSHAKE_TIMEOUT) -> None:
-    """``confirm_round_trip`` with each server node of ``watch`` whose name the graph knows."""
-    for server in sorted({s.node for s in watch.servers if UNKNOWN_NODE not in s.node}):
-        confirm_round_trip(node, server, timeout)
+def confirm_servers(node, watch: ServerWatch, timeout: float = HANDSHAKE_TIMEOUT) -> bool:
+    """``confirm_round_trip`` with each server node of ``watch``; True when all answered.
+
+    Just after a server appears the graph may know its endpoints before its node's name
+    (``UNKNOWN_NODE``); the watch is read again, while ``node`` spins, until every server has a
+    name or ``timeout`` s have passed.
+    """
+    deadline = time.monotonic() + timeout
+    while not watch.servers or any(UNKNOWN_NODE in s.node for s in watch.servers):
+        if time.monotonic() >= deadline:
+            break
+        rclpy.spin_once(node, timeout_sec=0.05)
+        watch.refresh()
+    names = sorted({s.node for s in watch.servers if UNKNOWN_NODE not in s.node})
+    answered = [confirm_round_trip(node, server, max(1.0, deadline - time.monotonic()))
+                for server in names]
+    return bool(names) and all(answered)
 
 
 def client_watch(node, client, build) -> ServerWatch:
@@ -155,7 +168,9 @@ def run_action(node, client, goal, timeout: float = 60.0, on_feedback=None):
     """Send an action goal, wait for its result; returns (accepted, result or None).
 
     ``timeout`` bounds the goal request and, separately, the wait for the result;
-    ``ServerGone`` is raised as soon as the action server dies in either.
+    ``ServerGone`` is raised as soon as the action server dies in either. A goal whose result
+    does not come in time is cancelled before ``CallTimeout`` is raised, so that the server
+    does not go on working for a caller that has stopped waiting (and refusing the next goal).
     """
     name = client._action_name
     if not client.wait_for_server(timeout_sec=timeout):
@@ -169,5 +184,7 @@ def run_action(node, client, goal, timeout: float = 60.0, on_feedback=None):
         return False, None
     result_future = handle.get_result_async()
     if not wait_for_future(node, result_future, timeout, watch):
-        raise CallTimeout(f"action '{name}' did not finish within {timeout:g} s")
+        handle.cancel_goal_async()          # the request goes out now; its answer is not awaited
+        raise CallTimeout(f"action '{name}' did not finish within {timeout:g} s; the goal was "
+                          'cancelled')
     return True, result_future.result().result
