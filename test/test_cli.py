@@ -198,6 +198,6 @@ def test_interface_show_expands_nested_types_of_the_project_schemas():
     assert files['orienter_interfaces/msg/PartShape'] == SCHEMAS / 'msg' / 'PartShape.msg'
     lines = definition_lines('orienter_interfaces/msg/PartShape', False, False, files)
     assert lines[:3] == ['string name', 'geometry_msgs/Polygon outline', '\tPoint32[] points']
-    assert lines[3:] == ['\t\tfloat32 x', '\t\tfloat32 y', '\t\tfloat32 z']
+    assert lines[3:] == ['\t\tfloat32 x', '\t\tfloat32 y', '\t\tfloat32 z', 'float64[] bulges']
     with pytest.raises(LookupError, match='unknown interface'):
         definition_lines('orienter_interfaces/msg/Nope', True, False, files)
