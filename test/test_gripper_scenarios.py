@@ -46,10 +46,14 @@ def test_gripper_scenario_orients_every_default_part(ros_node, cell, tmp_path, s
     assert result.ok, '\n'.join(result.lines)
     assert result.lines[0].startswith('plans with angular_tolerance 1.000° (the angular_accuracy '
                                       'of /gripper: 1.000°)'), result.lines[0]
-    rows = result.lines[2:2 + len(ctx.config.parts)]
-    assert [row.split()[0] for row in rows] == list(ctx.config.parts)
-    for row in rows:
-        margin = row.split()[3]
+    rows = [row.split() for row in result.lines[2:-1]]
+    squeezed = [row for row in rows if row[1] != '(push)']
+    pushed = [row[0] for row in rows if row[1] == '(push)']
+    assert [row[0] for row in squeezed] == list(ctx.config.parts) + list(ctx.config.curved_parts)
+    assert set(pushed) == set(ctx.config.sections['gripper']['push_grasp'])
+    assert 'pie' in ctx.config.curved_parts and 'pie' in pushed
+    for row in squeezed:
+        margin = row[3]
         assert margin == 'any' or float(margin.rstrip('°')) >= 1.0, row
     cell.check()
 

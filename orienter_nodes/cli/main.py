@@ -14,6 +14,7 @@ integrators use, with ros2cli's argument order, YAML syntax and printout:
     orienter plot my_part.yaml          (the orienting plan of a part file, as a PNG)
     orienter bag record -a -o run1 / orienter bag info run1 / orienter bag play run1 --rate 2
     orienter diagnostics [--once]
+    orienter part import plate.dxf      (the PartShape of a DXF drawing's outline)
 
 Unlike ros2cli it never waits forever for the graph: ``--timeout`` bounds discovery and each
 answer (exit status 2, with the ROS_DOMAIN_ID searched), a wrong type or YAML is exit status 3.
@@ -29,8 +30,9 @@ from orienter_nodes.cli.message_yaml import FieldError
 from orienter_nodes.cli.verb import (
     action_info, action_list, action_send_goal, bag_info, bag_play, bag_record, diagnostics,
     interface_list, interface_show, node_info, node_list, param_describe, param_dump, param_get,
-    param_list, param_load, param_set, plot, service_call, service_find, service_list,
-    service_type, topic_echo, topic_hz, topic_info, topic_list, topic_pub, topic_type)
+    param_list, param_load, param_set, part_import, plot, service_call, service_find,
+    service_list, service_type, topic_echo, topic_hz, topic_info, topic_list, topic_pub,
+    topic_type)
 
 COMMANDS = {
     'action': ('list actions, show one, send a goal', {
@@ -48,6 +50,7 @@ COMMANDS = {
         'echo': topic_echo, 'hz': topic_hz, 'info': topic_info, 'list': topic_list,
         'pub': topic_pub, 'type': topic_type}),
     'plot': ('plot the orienting plan of a part file', plot),
+    'part': ('import a part outline from CAD', {'import': part_import}),
     'bag': ('record, describe or replay rosbag2 bags (MCAP)',
             {'record': bag_record, 'info': bag_info, 'play': bag_play}),
     'diagnostics': ("show the nodes' /diagnostics live", diagnostics),

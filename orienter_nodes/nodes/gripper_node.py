@@ -29,7 +29,7 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, fail, guarded, Param, settle_goal
 from orienter_nodes.nodes.executable import spin_node
-from orienter_nodes.nodes.conversions import joint_state_msg, polygon_to_array, pose2d_msg
+from orienter_nodes.nodes.conversions import joint_state_msg, part_geometry, pose2d_msg
 from orienter_nodes.nodes.diagnostics import health_of
 from orienter_nodes.sim import GripperConfig, GripperSim, LiveGripper, SHUTTING_DOWN, Stopped
 
@@ -108,10 +108,10 @@ class GripperNode(Node):
     def _on_place(self, request, response):
         with self.live.exclusive('place the part'):
             name = request.part.name or 'part'
-            outline = polygon_to_array(request.part.outline, f"outline of part '{name}'",
-                                       self.sim.config.max_vertices, 'max_vertices')
+            outline, bulges = part_geometry(request.part, f"outline of part '{name}'",
+                                            self.sim.config.max_vertices, 'max_vertices')
             pose = self.live.place_part(outline, (request.pose.x, request.pose.y,
-                                                  request.pose.theta))
+                                                  request.pose.theta), bulges)
             opened = self.sim.jaws.width()
             self.shape_pub.publish(request.part)
             self._pose_changed()
