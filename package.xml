@@ -30,6 +30,8 @@
   <!-- pymunk (the gripper simulator) is on PyPI only and has no rosdep rule in rosdistro; the
        key follows rosdistro's convention for pip packages and needs a local rosdep source -->
   <exec_depend>python3-pymunk-pip</exec_depend>
+  <!-- ezdxf (DXF import of part outlines, geometry/cad_outline.py) likewise -->
+  <exec_depend>python3-ezdxf-pip</exec_depend>
   <!-- rosbags (rosbag2 bags in MCAP storage, orienter_nodes/recording) likewise -->
   <exec_depend>python3-rosbags-pip</exec_depend>
 

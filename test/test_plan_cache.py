@@ -44,12 +44,12 @@ def test_many_large_outlines_stay_within_the_byte_bound_and_a_hit_is_the_same_pl
     for seed in range(32):
         coordinates = big_outline(seed)
         xs, ys = coordinates.tolist()
-        plan = planner._plan(xs, ys, coordinates, 0.0)
+        plan = planner._plan(xs, ys, [], 'squeeze', coordinates, 0.0)
         info = planner.plan_cache.cache_info()
         assert info.nbytes <= bound, info
         assert info.currsize >= 1 and info.misses == seed + 1
     assert planner.plan_cache.cache_info().currsize < 32       # the bound dropped some
-    again = planner._plan(xs, ys, coordinates, 0.0)
+    again = planner._plan(xs, ys, [], 'squeeze', coordinates, 0.0)
     assert again is plan and planner.plan_cache.cache_info().hits == 1
     assert again == plan_outline(xs, ys, length_tol=DEFAULT_LENGTH_TOL,
                                  symmetry_tol=1e-5, coordinate_rtol=2.0 ** -24)
@@ -63,7 +63,7 @@ def test_a_cached_plan_keeps_no_outline_alive():
         for seed in range(3):
             coordinates = big_outline(seed)
             xs, ys = coordinates.tolist()
-            planner._plan(xs, ys, coordinates, 0.0)
+            planner._plan(xs, ys, [], 'squeeze', coordinates, 0.0)
             del coordinates, xs, ys
         kept = tracemalloc.get_traced_memory()[0] - before
     finally:
