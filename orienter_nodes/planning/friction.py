@@ -1,0 +1,346 @@
+"""Squeeze plans under Coulomb friction between the jaws and the part (Rao 1993, Sec. 3.5).
+
+With friction coefficient mu (the smaller of the two jaws') and friction angle alpha = atan mu,
+a part can wedge only at the *friction orientations*: within alpha of an end of a step or ramp
+of the frictionless transfer function Gamma (Sec. 3.5.1).  Two models:
+
+* **deterministic** (Sec. 3.5.2): inside the friction orientations the part always wedges,
+  Gamma_f(x) = x, outside it never does.  Gamma_f is again a step-ramp function (each step
+  [b, c) keeps its value on [b + alpha, c - alpha), the rest is ramp), so Algorithm A' plans
+  it optimally (``deterministic_function``); its period may differ from Gamma's.
+* **non-deterministic** (Sec. 3.5.3): for x within alpha of an end b, Gamma_f(x) is anywhere in
+  [x, Gamma(x)].  The plan must hold whatever friction decides.  Theorem 19 bounds
+  Gamma_f between Gamma_1 (the pointwise largest outcome) and Gamma_2 (the smallest,
+  ``adversarial_bounds``).  When alpha < c_1 it plans by the box method with friction as an
+  adversary (``guaranteed_stages``).  When alpha > c_2 it refuses.
+
+How c_2 was read.  The text prints c_2 = max over steps of (y - x).  The proof of Theorem 19
+(2) says that alpha > c_2 makes *every* orientation a friction orientation.  That holds exactly
+when alpha is at least the largest step half-width: a point of step [b, c) lies within alpha of
+b or c iff (c - b) / 2 <= alpha, and on a ramp the part does not turn at all.  So this module
+reads c_2 = max over steps of (c - b) / 2.  It is the tight value for the stated proof.  The
+full width would also satisfy the theorem, but it would refuse later than necessary.  Above
+c_2, Gamma_f under the deterministic model has no step left: no plan of either model moves
+the part.  Between c_1 and c_2, Theorem 19 guarantees nothing; a plan exists under the
+deterministic model only, and the answer says so (``DETERMINISTIC_ONLY``).
+
+The guaranteed plan is built so that each image is the hull of every outcome.  The image of
+Phi = [x, y) is [Gamma_2(x), Gamma_1(y-)].  Bottom-left placements start at the pieces of
+Gamma_2, top-right placements end at the pieces of Gamma_1, as in Theorem 19's variant of the
+box method.  Like the theorem's plan it is guaranteed but not necessarily the shortest.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import TWO_PI, wrap_float
+from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.planning.algorithm_a_prime import MAX_STAGES, plan_step_ramp, Stage
+from orienter_nodes.planning.orient import (checked_angle_tolerance, OrientationPlan,
+                                            plan_from_intervals, STRICT_SLACK)
+from orienter_nodes.planning.step_ramp import _rotated_to_zero, StepRampFunction
+
+DETERMINISTIC = 'deterministic'
+NON_DETERMINISTIC = 'non_deterministic'
+MODELS = (DETERMINISTIC, NON_DETERMINISTIC)
+
+GUARANTEED = 'guaranteed'
+"""alpha < c_1 (or mu = 0): the plan holds under both models (Theorem 19 (1))."""
+DETERMINISTIC_ONLY = 'deterministic_only'
+"""c_1 <= alpha <= c_2: a plan holds under the deterministic model; none is guaranteed."""
+
+MAX_FRICTION = 1e3
+"""Largest friction coefficient accepted.  alpha = atan(1e3) is 89.94 deg, beyond every c_2."""
+
+_TURNS = np.arange(-1, 3)
+
+
+@dataclass(frozen=True)
+class FrictionBounds:
+    """Theorem 19's bounds on the friction angle, in rad: ``c1`` (below it a guaranteed plan
+    exists) and ``c2`` (above it none does)."""
+
+    c1: float
+    c2: float
+
+    def describe(self) -> str:
+        """Both bounds as angles and as friction coefficients, for a person."""
+        return (f'c1 = {math.degrees(self.c1):.4g} deg (mu {_mu_text(self.c1)}), '
+                f'c2 = {math.degrees(self.c2):.4g} deg (mu {_mu_text(self.c2)})')
+
+
+@dataclass(frozen=True)
+class FrictionPlan:
+    """A plan under friction and what it promises.
+
+    ``case`` is ``GUARANTEED`` or ``DETERMINISTIC_ONLY``.  ``alpha`` (rad) is atan mu.
+    ``bounds`` holds Theorem 19's c_1 and c_2.  ``message`` is one line for a person.
+    """
+
+    plan: OrientationPlan
+    case: str
+    model: str
+    alpha: float
+    bounds: FrictionBounds
+    message: str
+
+
+def friction_angle(mu) -> float:
+    """alpha = atan mu (rad) for a friction coefficient 0 <= mu <= ``MAX_FRICTION``."""
+    try:
+        mu = float(mu)
+    except (TypeError, ValueError):
+        raise InputError(f'the friction coefficient must be a number, not {mu!r}') from None
+    if not math.isfinite(mu) or mu < 0.0 or mu > MAX_FRICTION:
+        raise InputError(f'the friction coefficient must be in [0, {MAX_FRICTION:g}], '
+                         f'not {mu!r}')
+    return math.atan(mu)
+
+
+def friction_orientations(fn: StepRampFunction, mu) -> np.ndarray:
+    """The friction orientations of ``fn`` at ``mu``: intervals [lo, hi] (rad, shape (k, 2),
+    sorted, disjoint, lo in [0, 2 pi), hi possibly past 2 pi).  They lie within alpha of an end
+    of a step or ramp.  They are empty for mu = 0 and cover the circle once alpha reaches half
+    the widest gap between ends."""
+    alpha = friction_angle(mu)
+    if alpha == 0.0:
+        return np.zeros((0, 2))
+    ends = _piece_ends(fn)
+    if len(ends) == 0:
+        return np.zeros((0, 2))
+    gaps = np.diff(np.append(ends, ends[0] + TWO_PI))
+    if np.all(gaps <= 2.0 * alpha):
+        return np.array([[0.0, TWO_PI]])
+    keep = gaps > 2.0 * alpha                   # an interval ends where a gap stays open
+    his = ends[keep] + alpha
+    los = np.roll(np.append(ends[1:], ends[0] + TWO_PI)[keep], 1) - alpha
+    los[0] -= TWO_PI
+    out = np.stack([los, his], axis=1)
+    turns = np.floor(out[:, 0] / TWO_PI)
+    out -= (turns * TWO_PI)[:, None]
+    return out[np.argsort(out[:, 0])]
+
+
+def in_friction_orientation(fn: StepRampFunction, mu, x) -> np.ndarray:
+    """True where x (rad, relative to the gripper) is within alpha of an end of ``fn``."""
+    alpha = friction_angle(mu)
+    ends = _piece_ends(fn)
+    x = np.asarray(x, dtype=np.float64)
+    if len(ends) == 0 or alpha == 0.0:
+        return np.zeros(x.shape, dtype=bool)
+    offset = np.mod(x[..., None] - ends, TWO_PI)
+    return np.minimum(offset, TWO_PI - offset).min(axis=-1) <= alpha
+
+
+def theorem_19_bounds(fn: StepRampFunction) -> FrictionBounds:
+    """c_1 = min over steps [b, c) with value a of min(a - b, c - a); c_2 = max over steps of
+    (c - b) / 2 (the reading is explained in the module's docstring).  A step whose value lies
+    outside it (a push-grasp) makes c_1 negative: no friction angle is then guaranteed."""
+    if not fn.has_steps:
+        raise InputError('the transfer function has no step: friction bounds are undefined')
+    step = ~fn.ramp
+    b, c, a = fn.starts[step], fn.ends[step], fn.values[step]
+    return FrictionBounds(c1=float(np.min(np.minimum(a - b, c - a))),
+                          c2=float(np.max(c - b) / 2.0))
+
+
+def deterministic_function(fn: StepRampFunction, mu) -> StepRampFunction:
+    """Gamma_f under the deterministic model: the part wedges within alpha of every end.
+    ``fn`` itself for mu = 0."""
+    alpha = friction_angle(mu)
+    return fn if alpha == 0.0 else _trimmed(fn, alpha, alpha)
+
+
+def adversarial_bounds(fn: StepRampFunction, mu) -> tuple[StepRampFunction, StepRampFunction]:
+    """(Gamma_1, Gamma_2) of Theorem 19: the largest and the smallest outcome under the
+    non-deterministic model.  For x in [b - alpha, b), Gamma_1(x) = x and Gamma_2(x) = Gamma(x).
+    For x in [b, b + alpha), Gamma_1(x) = Gamma(x) and Gamma_2(x) = x.  Defined for
+    alpha < c_1, where every fixed point lies outside the friction orientations."""
+    alpha = friction_angle(mu)
+    if alpha == 0.0:
+        return fn, fn
+    bounds = theorem_19_bounds(fn)
+    if alpha >= bounds.c1:
+        raise InputError(f'the friction angle {math.degrees(alpha):.4g} deg is not below '
+                         f'c1: Gamma_1 and Gamma_2 bound friction only below c1 '
+                         f'({bounds.describe()})')
+    return _trimmed(fn, 0.0, alpha), _trimmed(fn, alpha, 0.0)
+
+
+def guaranteed_stages(fn: StepRampFunction, mu, *, angle_tolerance: float = 0.0,
+                      max_stages: int = MAX_STAGES) -> list[Stage] | None:
+    """Stages Phi_1..Phi_N (``Stage`` tuples, lifted) that orient the part whatever the
+    friction does under the non-deterministic model, for alpha < c_1.  The result is None when
+    the tolerance blocks every plan.  Phi_1 is the widest stretch of a step outside the friction
+    orientations.  Each later Phi is the widest interval whose guaranteed image is narrower
+    than the last (Theorem 19 (1), the box method on Gamma_1 and Gamma_2)."""
+    tol = checked_angle_tolerance(angle_tolerance)
+    upper, lower = adversarial_bounds(fn, mu)
+    alpha = friction_angle(mu)
+    need = max(2.0 * tol, STRICT_SLACK)
+    step = np.flatnonzero(~fn.ramp)
+    widths = fn.ends[step] - fn.starts[step] - 2.0 * alpha
+    k = int(step[np.argmax(widths >= widths.max() - ANGLE_TOL)])
+    value = float(fn.values[k])
+    stages = [(float(fn.starts[k]) + alpha, float(fn.ends[k]) - alpha, value, value)]
+    width = stages[0][1] - stages[0][0]
+    box = _AdversarialBox(upper, lower, fn.period)
+    while width < fn.period - ANGLE_TOL:
+        if width < need or len(stages) >= max_stages:
+            return None
+        stage = box.widest(width - need)
+        if stage[1] - stage[0] <= width + ANGLE_TOL:
+            return None
+        stages.append(stage)
+        width = stage[1] - stage[0]
+    return stages
+
+
+def plan_with_friction(fn: StepRampFunction, mu, *, model: str = NON_DETERMINISTIC,
+                       diameter=None, angle_tolerance: float = 0.0) -> FrictionPlan:
+    """The plan for ``fn`` at friction ``mu`` under ``model``, with the case it falls in.
+
+    At mu = 0 the plan is exactly ``plan_step_ramp(fn)``.  For alpha < c_1 under the
+    non-deterministic model it is the guaranteed plan (Theorem 19 (1)).  Otherwise it is
+    Algorithm A' on the deterministic Gamma_f, and the case says whether it also holds without
+    that model.  Raises ``InputError`` naming c_1 and c_2 when alpha > c_2 (no guaranteed
+    plan, Theorem 19 (2)).  It also raises when the model is unknown or nothing absorbs the
+    tolerance.
+    """
+    if model not in MODELS:
+        raise InputError(f"unknown friction model {model!r}; use one of "
+                         + ', '.join(repr(m) for m in MODELS))
+    alpha = friction_angle(mu)
+    if not fn.has_steps:
+        plan = plan_step_ramp(fn, diameter=diameter, angle_tolerance=angle_tolerance)
+        return FrictionPlan(plan, GUARANTEED, model, alpha, FrictionBounds(math.inf, math.inf),
+                            'constant width: always oriented, with or without friction')
+    bounds = theorem_19_bounds(fn)
+    mu_text = f'mu = {math.tan(alpha):.4g} (friction angle {math.degrees(alpha):.4g} deg)'
+    if alpha == 0.0:
+        plan = plan_step_ramp(fn, diameter=diameter, angle_tolerance=angle_tolerance)
+        return FrictionPlan(plan, GUARANTEED, model, alpha, bounds, 'frictionless plan')
+    if alpha > bounds.c2:
+        raise InputError(f'no plan is guaranteed at {mu_text}: it exceeds c2, so the part may '
+                         f'wedge at every orientation (Rao 1993, Thm 19); {bounds.describe()}')
+    if alpha < bounds.c1:
+        if model == NON_DETERMINISTIC:
+            plan = _guaranteed_plan(fn, mu, diameter, angle_tolerance)
+        else:
+            plan = plan_step_ramp(deterministic_function(fn, mu), diameter=diameter,
+                                  angle_tolerance=angle_tolerance)
+        return FrictionPlan(plan, GUARANTEED, model, alpha, bounds,
+                            f'guaranteed at {mu_text}: below c1 no fixed point is disturbed; '
+                            f'{bounds.describe()}')
+    plan = plan_step_ramp(deterministic_function(fn, mu), diameter=diameter,
+                          angle_tolerance=angle_tolerance)
+    return FrictionPlan(plan, DETERMINISTIC_ONLY, model, alpha, bounds,
+                        f'holds under the deterministic friction model only at {mu_text}: '
+                        f'between c1 and c2 no plan is guaranteed; {bounds.describe()}')
+
+
+def _guaranteed_plan(fn, mu, diameter, angle_tolerance) -> OrientationPlan:
+    """The ``OrientationPlan`` of ``guaranteed_stages`` (Eq. 3.1, as for Algorithm A')."""
+    tol = checked_angle_tolerance(angle_tolerance)
+    stages = guaranteed_stages(fn, mu, angle_tolerance=tol)
+    if stages is None:
+        raise InputError(f'no guaranteed plan under friction absorbs an angle tolerance of '
+                         f'{tol:.6g} rad ({math.degrees(tol):.4g} deg) for this part')
+    final = wrap_float(stages[0][2])
+    width = float(diameter(final)) if diameter is not None else math.nan
+    return plan_from_intervals([(s[0], s[1]) for s in stages], [(s[2], s[3]) for s in stages],
+                               fn.period, final, width, tol)
+
+
+def _piece_ends(fn: StepRampFunction) -> np.ndarray:
+    """The ends of steps and ramps where the part can wedge, sorted in [0, 2 pi).  A boundary
+    between two ramps does not count.  For the identity, nothing counts."""
+    if not fn.has_steps:
+        return np.zeros(0)
+    after_ramp = np.roll(fn.ramp, 1)
+    return fn.starts[~(fn.ramp & after_ramp)]
+
+
+def _trimmed(fn: StepRampFunction, left: float, right: float) -> StepRampFunction:
+    """``fn`` with the first ``left`` and the last ``right`` rad of every step turned into
+    ramp; a step no wider than left + right becomes ramp entirely."""
+    starts, ramp, values = [], [], []
+    for b, c, is_ramp, v in zip(fn.starts, fn.ends, fn.ramp, fn.values):
+        keep = not is_ramp and c - b > left + right
+        pieces = ((b, True, math.nan), (b + left, False, v), (c - right, True, math.nan))
+        lengths = (left, c - b - left - right, right) if keep else (c - b, 0.0, 0.0)
+        for (start, kind, value), length in zip(pieces, lengths):
+            if length > 0.0:
+                starts.append(start)
+                ramp.append(kind)
+                values.append(value)
+    return StepRampFunction(*_rotated_to_zero(np.array(starts), np.array(ramp),
+                                              np.array(values)))
+
+
+class _AdversarialBox:
+    """Box placements for guaranteed images: Phi = [x, y) has image [Gamma_2(x), Gamma_1(y-)].
+
+    Bottom-left: x at a piece start of Gamma_2, y as far as Gamma_1 stays within the box.
+    Top-right: y at a piece end of Gamma_1, x as near as Gamma_2 stays within the box.  Both
+    functions are lifted over four turns so that every search lands inside the arrays.
+    """
+
+    def __init__(self, upper: StepRampFunction, lower: StepRampFunction, period: float):
+        self.period = period
+        self.upper, self.lower = upper, lower
+        self.u = _lifted_pieces(upper)
+        self.l_ = _lifted_pieces(lower)
+        self.n_lower, self.n_upper = len(lower.starts), len(upper.starts)
+
+    def widest(self, reach: float) -> Stage:
+        """The widest interval (at most one period) whose guaranteed image is at most
+        ``reach`` wide; ties go to the earliest start."""
+        us, ue, ur, ul, uh = self.u
+        ls, le, lr, ll, lh = self.l_
+        first_l = self.n_lower                          # turn 0 of the lower pieces
+        first_u = self.n_upper
+        bl_x = ls[first_l:2 * first_l]
+        bl_lo = ll[first_l:2 * first_l]
+        level = bl_lo + reach
+        j = np.searchsorted(ul, level, side='right') - 1
+        cross = ur[j] & (level < ue[j])
+        bl_y = np.where(cross, level, ue[j])
+        bl_hi = np.where(cross, level, uh[j])
+        tr_y = ue[first_u:2 * first_u]
+        tr_hi = uh[first_u:2 * first_u]
+        level = tr_hi - reach
+        i = np.searchsorted(lh, level, side='left')
+        cross = lr[i] & (level > ls[i])
+        tr_x = np.where(cross, level, ls[i])
+        tr_lo = np.where(cross, level, ll[i])
+        xs = np.concatenate((bl_x, tr_x))
+        ys = np.concatenate((bl_y, tr_y))
+        los = np.concatenate((bl_lo, tr_lo))
+        his = np.concatenate((bl_hi, tr_hi))
+        widths = np.minimum(ys - xs, self.period)
+        tied = np.flatnonzero(widths >= widths.max() - ANGLE_TOL)
+        k = int(tied[np.argmin(np.mod(xs[tied], TWO_PI))])
+        x, y, lo, hi = float(xs[k]), float(ys[k]), float(los[k]), float(his[k])
+        if y - x > self.period:
+            y = x + self.period
+            hi = float(self.upper.lifted_before(y))
+        return x, y, lo, hi
+
+
+def _lifted_pieces(fn: StepRampFunction):
+    """(starts, ends, ramp, low, high) of ``fn`` over turns -1..2, lifted and in order."""
+    shift = (TWO_PI * _TURNS[:, None])
+    return ((fn.starts[None, :] + shift).ravel(), (fn.ends[None, :] + shift).ravel(),
+            np.tile(fn.ramp, len(_TURNS)), (fn.low[None, :] + shift).ravel(),
+            (fn.high[None, :] + shift).ravel())
+
+
+def _mu_text(angle: float) -> str:
+    """tan(angle) for a message; 'none' when the angle admits no friction at all."""
+    return f'{math.tan(angle):.4g}' if 0.0 <= angle < math.pi / 2 else 'none'
