@@ -24,10 +24,24 @@ c_2, Gamma_f under the deterministic model has no step left: no plan of either m
 the part.  Between c_1 and c_2, Theorem 19 guarantees nothing; a plan exists under the
 deterministic model only, and the answer says so (``DETERMINISTIC_ONLY``).
 
-The guaranteed plan is built so that each image is the hull of every outcome.  The image of
-Phi = [x, y) is [Gamma_2(x), Gamma_1(y-)].  Bottom-left placements start at the pieces of
-Gamma_2, top-right placements end at the pieces of Gamma_1, as in Theorem 19's variant of the
-box method.  Like the theorem's plan it is guaranteed but not necessarily the shortest.
+Which outcomes the adversary may pick.  The text allows Gamma_f(x) anywhere in [x, Gamma(x)],
+and its footnote 18 offers the two ends {x, Gamma(x)} "for ease of understanding".  Theorem
+19 (1) holds only for the two ends.  If the part may stop anywhere between, a part that starts
+just past an end b can stop anywhere up to its fixed point.  Then the image of every arc that
+holds such a start reaches that fixed point, and no guaranteed plan exists at any alpha > 0.
+Letting it stop anywhere in the friction orientations it passes is not enough either.  A random
+triangle at alpha = 0.75 c_1 shows this: after one squeeze from an unknown orientation the
+outcomes still span 137 deg of its 180 deg period.  No arc of initial orientations wider than
+121 deg has an image that fits into a narrower one.  The guaranteed plans here therefore assume
+the two outcomes of footnote 18: the part wedges where it is, or it turns as without friction.
+
+The guaranteed plan is built so that each image is the hull of every outcome.  That hull is
+the shortest arc of the circle of one period that holds them.  It lies within
+[Gamma_2(x), Gamma_1(y-)] for Phi = [x, y) and is narrower when Phi reaches a copy of its own
+fixed point.  The search follows Theorem 19's variant of the box method.  It places
+bottom-left and top-right boxes at every piece end and at every edge of the friction
+orientations, and grows each interval by bisection.  Like the theorem's plan, the result is
+guaranteed but not necessarily the shortest.
 """
 
 from __future__ import annotations
@@ -58,6 +72,10 @@ MAX_FRICTION = 1e3
 """Largest friction coefficient accepted.  alpha = atan(1e3) is 89.94 deg, beyond every c_2."""
 
 _TURNS = np.arange(-1, 3)
+"""Turns over which the pieces are lifted, so that any interval of one period is covered."""
+
+_BISECTIONS = 60
+"""Halvings of one period when an interval is grown: 2 pi / 2**60 is below 1e-17 rad."""
 
 
 @dataclass(frozen=True)
@@ -180,7 +198,7 @@ def guaranteed_stages(fn: StepRampFunction, mu, *, angle_tolerance: float = 0.0,
     orientations.  Each later Phi is the widest interval whose guaranteed image is narrower
     than the last (Theorem 19 (1), the box method on Gamma_1 and Gamma_2)."""
     tol = checked_angle_tolerance(angle_tolerance)
-    upper, lower = adversarial_bounds(fn, mu)
+    adversarial_bounds(fn, mu)                  # refuses alpha >= c_1
     alpha = friction_angle(mu)
     need = max(2.0 * tol, STRICT_SLACK)
     step = np.flatnonzero(~fn.ramp)
@@ -189,11 +207,11 @@ def guaranteed_stages(fn: StepRampFunction, mu, *, angle_tolerance: float = 0.0,
     value = float(fn.values[k])
     stages = [(float(fn.starts[k]) + alpha, float(fn.ends[k]) - alpha, value, value)]
     width = stages[0][1] - stages[0][0]
-    box = _AdversarialBox(upper, lower, fn.period)
+    outcomes = _Outcomes(fn, alpha)
     while width < fn.period - ANGLE_TOL:
         if width < need or len(stages) >= max_stages:
             return None
-        stage = box.widest(width - need)
+        stage = outcomes.widest(width - need)
         if stage[1] - stage[0] <= width + ANGLE_TOL:
             return None
         stages.append(stage)
@@ -283,62 +301,91 @@ def _trimmed(fn: StepRampFunction, left: float, right: float) -> StepRampFunctio
                                               np.array(values)))
 
 
-class _AdversarialBox:
-    """Box placements for guaranteed images: Phi = [x, y) has image [Gamma_2(x), Gamma_1(y-)].
+class _Outcomes:
+    """Where a squeeze can leave the part, as arcs on the circle of one period T.
 
-    Bottom-left: x at a piece start of Gamma_2, y as far as Gamma_1 stays within the box.
-    Top-right: y at a piece end of Gamma_1, x as near as Gamma_2 stays within the box.  Both
-    functions are lifted over four turns so that every search lands inside the arrays.
+    A part that starts at z in step [b, c) with value a ends at a.  If z lies within alpha of
+    b or c, it may also stay wedged at z (the two outcomes of Rao 1993, Sec. 3.5.3, footnote
+    18).  On a ramp it stays where it is.  The image of Phi = [x, y) is the shortest arc of the T-circle
+    that holds all of these outcomes.  This is T minus the widest gap between them.  It is never
+    wider than [Gamma_2(x), Gamma_1(y-)] and can be narrower, when Phi reaches past a copy of
+    its own fixed point.
     """
 
-    def __init__(self, upper: StepRampFunction, lower: StepRampFunction, period: float):
-        self.period = period
-        self.upper, self.lower = upper, lower
-        self.u = _lifted_pieces(upper)
-        self.l_ = _lifted_pieces(lower)
-        self.n_lower, self.n_upper = len(lower.starts), len(upper.starts)
+    def __init__(self, fn: StepRampFunction, alpha: float):
+        self.period, self.alpha = fn.period, alpha
+        shift = (TWO_PI * _TURNS[:, None])
+        self.starts = (fn.starts[None, :] + shift).ravel()
+        self.ends = (fn.ends[None, :] + shift).ravel()
+        self.ramp = np.tile(fn.ramp, len(_TURNS))
+        self.values = (fn.values[None, :] + shift).ravel()
+        self.bounds = np.unique(np.concatenate((fn.starts, fn.starts + alpha,
+                                                fn.ends - alpha)) % TWO_PI)
+
+    def image(self, x: float, y: float) -> tuple[float, float]:
+        """The image arc (lifted start, lifted end) of [x, y), y - x <= T."""
+        lo, hi = np.maximum(self.starts, x), np.minimum(self.ends, y)
+        on = lo < hi
+        if not np.any(on):
+            return x, x
+        lo, hi, ramp, v = lo[on], hi[on], self.ramp[on], self.values[on]
+        b, c = self.starts[on], self.ends[on]
+        head_end = np.minimum(hi, b + self.alpha)       # wedged near the step's start
+        tail_start = np.maximum(lo, c - self.alpha)     # wedged near its end
+        head, tail = ~ramp & (lo < head_end), ~ramp & (tail_start < hi)
+        arcs_lo = np.concatenate((np.where(ramp, lo, v), lo[head], tail_start[tail]))
+        arcs_hi = np.concatenate((np.where(ramp, hi, v), head_end[head], hi[tail]))
+        return _shortest_arc(arcs_lo, arcs_hi, self.period)
 
     def widest(self, reach: float) -> Stage:
-        """The widest interval (at most one period) whose guaranteed image is at most
-        ``reach`` wide; ties go to the earliest start."""
-        us, ue, ur, ul, uh = self.u
-        ls, le, lr, ll, lh = self.l_
-        first_l = self.n_lower                          # turn 0 of the lower pieces
-        first_u = self.n_upper
-        bl_x = ls[first_l:2 * first_l]
-        bl_lo = ll[first_l:2 * first_l]
-        level = bl_lo + reach
-        j = np.searchsorted(ul, level, side='right') - 1
-        cross = ur[j] & (level < ue[j])
-        bl_y = np.where(cross, level, ue[j])
-        bl_hi = np.where(cross, level, uh[j])
-        tr_y = ue[first_u:2 * first_u]
-        tr_hi = uh[first_u:2 * first_u]
-        level = tr_hi - reach
-        i = np.searchsorted(lh, level, side='left')
-        cross = lr[i] & (level > ls[i])
-        tr_x = np.where(cross, level, ls[i])
-        tr_lo = np.where(cross, level, ll[i])
-        xs = np.concatenate((bl_x, tr_x))
-        ys = np.concatenate((bl_y, tr_y))
-        los = np.concatenate((bl_lo, tr_lo))
-        his = np.concatenate((bl_hi, tr_hi))
-        widths = np.minimum(ys - xs, self.period)
-        tied = np.flatnonzero(widths >= widths.max() - ANGLE_TOL)
-        k = int(tied[np.argmin(np.mod(xs[tied], TWO_PI))])
-        x, y, lo, hi = float(xs[k]), float(ys[k]), float(los[k]), float(his[k])
-        if y - x > self.period:
-            y = x + self.period
-            hi = float(self.upper.lifted_before(y))
-        return x, y, lo, hi
+        """The widest interval (at most T) from a candidate end whose image is at most
+        ``reach``: left ends at every piece boundary and friction-zone edge, the right end
+        as far as the image allows, and the mirror image (ties: the earliest start)."""
+        best = None
+        for edge in self.bounds:
+            for stage in (self._grown(edge, reach, +1), self._grown(edge, reach, -1)):
+                width = stage[1] - stage[0]
+                if best is None or width > best[1] - best[0] + ANGLE_TOL:
+                    best = stage
+        return best
+
+    def _grown(self, fixed: float, reach: float, sign: int) -> Stage:
+        """The interval with one end at ``fixed`` grown (right for sign +1, left for -1) by
+        bisection as long as its image stays within ``reach`` (images only grow with it)."""
+        def interval(t):
+            return (fixed, fixed + t) if sign > 0 else (fixed - t, fixed)
+        good, bad = 0.0, self.period
+        if self._width(*interval(bad)) <= reach:
+            good = bad
+        else:
+            for _ in range(_BISECTIONS):
+                mid = 0.5 * (good + bad)
+                if self._width(*interval(mid)) <= reach:
+                    good = mid
+                else:
+                    bad = mid
+        x, y = interval(good)
+        return (x, y, *self.image(x, y))
+
+    def _width(self, x: float, y: float) -> float:
+        lo, hi = self.image(x, y)
+        return hi - lo
 
 
-def _lifted_pieces(fn: StepRampFunction):
-    """(starts, ends, ramp, low, high) of ``fn`` over turns -1..2, lifted and in order."""
-    shift = (TWO_PI * _TURNS[:, None])
-    return ((fn.starts[None, :] + shift).ravel(), (fn.ends[None, :] + shift).ravel(),
-            np.tile(fn.ramp, len(_TURNS)), (fn.low[None, :] + shift).ravel(),
-            (fn.high[None, :] + shift).ravel())
+def _shortest_arc(los: np.ndarray, his: np.ndarray, period: float) -> tuple[float, float]:
+    """The shortest arc of the circle of length ``period`` holding the arcs [los, his]."""
+    if np.any(his - los >= period):
+        return float(los[0]), float(los[0]) + period
+    starts = np.mod(los, period)
+    stops = starts + (his - los)
+    order = np.argsort(starts)
+    starts, stops = starts[order], np.maximum.accumulate(stops[order])
+    gaps = np.append(starts[1:], starts[0] + period) - stops
+    k = int(np.argmax(gaps))
+    if gaps[k] <= 0.0:
+        return float(starts[0]), float(starts[0]) + period
+    first = float(starts[(k + 1) % len(starts)]) + (period if k + 1 == len(starts) else 0.0)
+    return first, first + period - float(gaps[k])
 
 
 def _mu_text(angle: float) -> str:

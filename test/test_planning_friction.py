@@ -1,0 +1,217 @@
+"""Plans under Coulomb friction (Rao 1993, Sec. 3.5): friction orientations, Gamma_f of the
+deterministic model, Theorem 19's bounds and guaranteed plans.  The guaranteed plan is checked
+against an adversary that lets the part wedge anywhere in the friction orientations it passes
+or turn as without friction."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import TWO_PI
+from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.gp_shapes import pie
+from orienter_nodes.geometry.shapes import random_convex_polygon
+from orienter_nodes.planning.algorithm_a_prime import apply_plan, plan_step_ramp
+from orienter_nodes.planning.friction import (adversarial_bounds, DETERMINISTIC,
+                                              DETERMINISTIC_ONLY, deterministic_function,
+                                              friction_angle, friction_orientations,
+                                              GUARANTEED, in_friction_orientation,
+                                              NON_DETERMINISTIC, plan_with_friction,
+                                              theorem_19_bounds)
+from orienter_nodes.planning.step_ramp import squeeze_function
+
+RECTANGLE = np.array([[0.0, 0.0], [0.02, 0.0], [0.02, 0.01], [0.0, 0.01]])
+
+
+def _squeeze(points, seed_angle=0.0, scale=1.0, offset=(0.0, 0.0)):
+    """Gamma and d of the polygon ``points`` rotated, scaled and moved."""
+    c, s = math.cos(seed_angle), math.sin(seed_angle)
+    moved = scale * points @ np.array([[c, s], [-s, c]]) + np.asarray(offset)
+    return squeeze_function(GPPart.from_bulges(moved, None))
+
+
+def _polygon(seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return random_convex_polygon(int(rng.integers(3, 9)), rng, radius=0.02)
+
+
+def _finals(fn, plan, outcome, starts):
+    """Final orientations relative to the last gripper angle, modulo the plan's period, when
+    each squeeze at relative orientation x ends at ``outcome(x)`` (lifted)."""
+    psi = np.asarray(starts, dtype=float)
+    for beta in plan.gripper_angles:
+        x = np.mod(psi - beta, TWO_PI)
+        psi = np.mod(beta + outcome(x), TWO_PI)
+    return np.mod(psi - plan.gripper_angles[-1], plan.period)
+
+
+def _adversary(fn, mu, rng):
+    """A non-deterministic squeeze (Rao 1993, Sec. 3.5.3, footnote 18): in the friction
+    orientations the part stays wedged at x or turns to Gamma(x), at random."""
+    def outcome(x):
+        wedged = in_friction_orientation(fn, mu, x) & (rng.uniform(size=x.shape) < 0.5)
+        return np.where(wedged, x, fn.lifted(x))
+    return outcome
+
+
+def _off_final(plan, finals):
+    """How far (rad) each final orientation is from the plan's, modulo its period."""
+    rel = np.mod(finals - plan.final_orientations[0], plan.period)
+    return np.minimum(rel, plan.period - rel)
+
+
+@pytest.mark.parametrize('seed', range(12))
+def test_zero_friction_gives_todays_plan(seed):
+    fn, d = _squeeze(_polygon(seed))
+    today = plan_step_ramp(fn, diameter=d)
+    for model in (DETERMINISTIC, NON_DETERMINISTIC):
+        got = plan_with_friction(fn, 0.0, model=model, diameter=d)
+        assert got.case == GUARANTEED
+        assert got.plan == today
+    assert deterministic_function(fn, 0.0) is fn
+    assert friction_orientations(fn, 0.0).shape == (0, 2)
+
+
+def test_zero_friction_curved_part_gives_todays_plan():
+    fn, d = squeeze_function(pie(5.0, math.radians(20.0)))
+    assert plan_with_friction(fn, 0.0, diameter=d).plan == plan_step_ramp(fn, diameter=d)
+
+
+def test_fig_3_26_mu_024_no_fixed_point_disturbed_and_a_plan_exists():
+    assert round(math.degrees(friction_angle(0.24))) == 13
+    fn, d = _squeeze(RECTANGLE)
+    bounds = theorem_19_bounds(fn)
+    assert friction_angle(0.24) < bounds.c1
+    fixed = fn.values[~fn.ramp]
+    assert not np.any(in_friction_orientation(fn, 0.24, fixed))
+    result = plan_with_friction(fn, 0.24, diameter=d)
+    assert result.case == GUARANTEED and result.plan.length >= 1
+    assert 'c1' in result.message and 'c2' in result.message
+    rng = np.random.default_rng(326)
+    starts = rng.uniform(0.0, TWO_PI, 4000)
+    finals = _finals(fn, result.plan, _adversary(fn, 0.24, rng), starts)
+    assert np.all(_off_final(result.plan, finals) < 1e-7)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), share=st.floats(0.05, 0.95),
+       angle=st.floats(0.0, TWO_PI), scale=st.floats(0.2, 5.0))
+def test_guaranteed_plan_holds_against_any_friction(seed, share, angle, scale):
+    fn, d = _squeeze(_polygon(seed), angle, scale, (0.3, -0.1))
+    bounds = theorem_19_bounds(fn)
+    if bounds.c1 <= 1e-6:
+        return
+    mu = math.tan(share * bounds.c1)
+    result = plan_with_friction(fn, mu, diameter=d)
+    assert result.case == GUARANTEED
+    rng = np.random.default_rng(seed)
+    starts = rng.uniform(0.0, TWO_PI, 3000)
+    plan = result.plan
+    always_wedged = lambda x: np.where(in_friction_orientation(fn, mu, x), x, fn.lifted(x))
+    for outcome in (_adversary(fn, mu, rng), fn.lifted, always_wedged):
+        assert np.all(_off_final(plan, _finals(fn, plan, outcome, starts)) < 1e-7)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), mu=st.floats(0.01, 0.6),
+       xs=st.lists(st.floats(0.0, TWO_PI), min_size=1, max_size=40))
+def test_deterministic_gamma_f_wedges_exactly_in_the_friction_orientations(seed, mu, xs):
+    fn, _ = _squeeze(_polygon(seed))
+    gf = deterministic_function(fn, mu)
+    x = np.array(xs)
+    zone = in_friction_orientation(fn, mu, x)
+    clear = np.abs(np.mod(x[:, None] - friction_orientations(fn, mu).ravel() + 1.0, TWO_PI)
+                   - 1.0).min(axis=1) > 1e-8             # not on a zone's edge
+    x, zone = x[clear], zone[clear]
+    assert np.allclose(np.where(zone, x, fn.lifted(x)), gf.lifted(x), atol=1e-9)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), share=st.floats(0.05, 0.95),
+       xs=st.lists(st.floats(0.0, TWO_PI), min_size=1, max_size=40))
+def test_gamma_1_and_gamma_2_bound_every_outcome(seed, share, xs):
+    fn, _ = _squeeze(_polygon(seed))
+    c1 = theorem_19_bounds(fn).c1
+    if c1 <= 1e-6:
+        return
+    mu = math.tan(share * c1)
+    upper, lower = adversarial_bounds(fn, mu)
+    x = np.array(xs)
+    zone = in_friction_orientation(fn, mu, x)
+    gamma = fn.lifted(x)
+    hi = np.where(zone, np.maximum(x, gamma), gamma)
+    lo = np.where(zone, np.minimum(x, gamma), gamma)
+    near_edge = np.abs(np.mod(x[:, None] - friction_orientations(fn, mu).ravel() + 1.0,
+                              TWO_PI) - 1.0).min(axis=1) < 1e-8
+    keep = ~near_edge
+    assert np.allclose(upper.lifted(x)[keep], hi[keep], atol=1e-9)
+    assert np.allclose(lower.lifted(x)[keep], lo[keep], atol=1e-9)
+
+
+@pytest.mark.parametrize('seed', range(10))
+def test_between_c1_and_c2_only_the_deterministic_model_holds(seed):
+    fn, d = _squeeze(_polygon(seed))
+    bounds = theorem_19_bounds(fn)
+    alpha = 0.5 * (max(bounds.c1, 0.0) + bounds.c2)
+    result = plan_with_friction(fn, math.tan(alpha), diameter=d)
+    assert result.case == DETERMINISTIC_ONLY
+    assert 'deterministic' in result.message and 'c1' in result.message
+    gf = deterministic_function(fn, math.tan(alpha))
+    starts = np.linspace(0.0, TWO_PI, 3600, endpoint=False)
+    out = apply_plan(gf, result.plan.gripper_angles, starts) - result.plan.gripper_angles[-1]
+    assert np.all(_off_final(result.plan, out) < 1e-7)
+
+
+@pytest.mark.parametrize('seed', range(10))
+@pytest.mark.parametrize('model', [DETERMINISTIC, NON_DETERMINISTIC])
+def test_above_c2_is_refused_naming_c1_and_c2(seed, model):
+    fn, d = _squeeze(_polygon(seed))
+    bounds = theorem_19_bounds(fn)
+    mu = math.tan(min(bounds.c2 * 1.01, math.pi / 2 - 1e-3))
+    with pytest.raises(InputError, match=r'c1 = .* c2 = '):
+        plan_with_friction(fn, mu, model=model, diameter=d)
+    assert not deterministic_function(fn, mu).has_steps       # Gamma_f is the identity
+    assert np.allclose(friction_orientations(fn, mu), [[0.0, TWO_PI]])
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), angle=st.floats(0.0, TWO_PI), scale=st.floats(0.1, 10.0))
+def test_bounds_are_invariant_under_rotation_scale_and_float32(seed, angle, scale):
+    points = _polygon(seed)
+    reference = theorem_19_bounds(_squeeze(points)[0])
+    moved = theorem_19_bounds(_squeeze(points, angle, scale, (1.0, 2.0))[0])
+    rounded = theorem_19_bounds(squeeze_function(
+        GPPart.from_bulges(points.astype(np.float32).astype(np.float64), None))[0])
+    for other, tol in ((moved, 1e-7), (rounded, 1e-4)):
+        assert abs(other.c1 - reference.c1) < tol and abs(other.c2 - reference.c2) < tol
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), mu=st.floats(0.001, 2.0))
+def test_friction_orientations_are_the_points_within_alpha_of_an_end(seed, mu):
+    fn, _ = _squeeze(_polygon(seed))
+    zones = friction_orientations(fn, mu)
+    x = np.random.default_rng(seed).uniform(0.0, TWO_PI, 500)
+    inside = np.zeros(x.shape, dtype=bool)
+    for lo, hi in zones:
+        inside |= np.mod(x - lo, TWO_PI) <= hi - lo
+    assert np.array_equal(inside, in_friction_orientation(fn, mu, x))
+    alpha = friction_angle(mu)
+    total = float(np.sum(zones[:, 1] - zones[:, 0]))
+    assert total <= min(2 * alpha * len(fn.starts), TWO_PI) + 1e-9
+
+
+@pytest.mark.parametrize('mu', [-0.1, math.nan, math.inf, 'x', 1e4])
+def test_bad_friction_is_refused(mu):
+    fn, _ = _squeeze(RECTANGLE)
+    with pytest.raises(InputError, match='friction coefficient'):
+        plan_with_friction(fn, mu)
+
+
+def test_unknown_model_is_refused():
+    fn, _ = _squeeze(RECTANGLE)
+    with pytest.raises(InputError, match='friction model'):
+        plan_with_friction(fn, 0.1, model='sticky')
