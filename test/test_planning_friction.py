@@ -19,6 +19,7 @@ from orienter_nodes.planning.friction import (adversarial_bounds, DETERMINISTIC,
                                               DETERMINISTIC_ONLY, deterministic_function,
                                               friction_angle, friction_orientations,
                                               GUARANTEED, in_friction_orientation,
+                                              MAX_FRICTION,
                                               NON_DETERMINISTIC, plan_with_friction,
                                               theorem_19_bounds)
 from orienter_nodes.planning.step_ramp import squeeze_function
@@ -69,6 +70,7 @@ def test_zero_friction_gives_todays_plan(seed):
     today = plan_step_ramp(fn, diameter=d)
     for model in (DETERMINISTIC, NON_DETERMINISTIC):
         got = plan_with_friction(fn, 0.0, model=model, diameter=d)
+        assert got.bounds == theorem_19_bounds(fn)
         assert got.case == GUARANTEED
         assert got.plan == today
     assert deterministic_function(fn, 0.0) is fn
@@ -107,6 +109,7 @@ def test_guaranteed_plan_holds_against_any_friction(seed, share, angle, scale):
     mu = math.tan(share * bounds.c1)
     result = plan_with_friction(fn, mu, diameter=d)
     assert result.case == GUARANTEED
+    assert plan_with_friction(fn, mu, model=DETERMINISTIC).case == DETERMINISTIC_ONLY
     rng = np.random.default_rng(seed)
     starts = rng.uniform(0.0, TWO_PI, 3000)
     plan = result.plan
@@ -126,7 +129,16 @@ def test_deterministic_gamma_f_wedges_exactly_in_the_friction_orientations(seed,
     clear = np.abs(np.mod(x[:, None] - friction_orientations(fn, mu).ravel() + 1.0, TWO_PI)
                    - 1.0).min(axis=1) > 1e-8             # not on a zone's edge
     x, zone = x[clear], zone[clear]
-    assert np.allclose(np.where(zone, x, fn.lifted(x)), gf.lifted(x), atol=1e-9)
+    gamma, got = fn.lifted(x), gf.lifted(x)
+    assert np.allclose(got[zone], x[zone], atol=1e-9)
+    # Outside them the part turns as without friction, unless its fixed point lies in them:
+    # then it wedges where it enters them, between x and Gamma(x).
+    free = ~zone & ~in_friction_orientation(fn, mu, gamma)
+    assert np.allclose(got[free], gamma[free], atol=1e-9)
+    stopped = ~zone & ~free
+    assert np.all(in_friction_orientation(fn, mu, got[stopped] + 1e-9 * np.sign(
+        gamma[stopped] - got[stopped])) | np.isclose(got[stopped], gamma[stopped]))
+    assert np.all((got[stopped] - x[stopped]) * (gamma[stopped] - got[stopped]) >= -1e-12)
 
 
 @settings(max_examples=30, deadline=None)
@@ -170,7 +182,10 @@ def test_between_c1_and_c2_only_the_deterministic_model_holds(seed):
 def test_above_c2_is_refused_naming_c1_and_c2(seed, model):
     fn, d = _squeeze(_polygon(seed))
     bounds = theorem_19_bounds(fn)
-    mu = math.tan(min(bounds.c2 * 1.01, math.pi / 2 - 1e-3))
+    if bounds.c2 >= math.pi / 2 - 1e-9:     # a step of half a turn: no friction angle exceeds it
+        assert plan_with_friction(fn, MAX_FRICTION, model=model, diameter=d).plan.length >= 1
+        return
+    mu = math.tan(0.5 * (bounds.c2 + math.pi / 2))
     with pytest.raises(InputError, match=r'c1 = .* c2 = '):
         plan_with_friction(fn, mu, model=model, diameter=d)
     assert not deterministic_function(fn, mu).has_steps       # Gamma_f is the identity

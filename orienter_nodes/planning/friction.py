@@ -7,7 +7,10 @@ of the frictionless transfer function Gamma (Sec. 3.5.1).  Two models:
 * **deterministic** (Sec. 3.5.2): inside the friction orientations the part always wedges,
   Gamma_f(x) = x, outside it never does.  Gamma_f is again a step-ramp function (each step
   [b, c) keeps its value on [b + alpha, c - alpha), the rest is ramp), so Algorithm A' plans
-  it optimally (``deterministic_function``); its period may differ from Gamma's.
+  it optimally (``deterministic_function``); its period may differ from Gamma's.  Above c_1
+  a fixed point a can lie in the friction orientations.  A part turning towards it then
+  wedges where it enters them, at b + alpha or c - alpha.  This reading keeps Gamma_f
+  non-decreasing; the text does not say what happens there.
 * **non-deterministic** (Sec. 3.5.3): for x within alpha of an end b, Gamma_f(x) is anywhere in
   [x, Gamma(x)].  The plan must hold whatever friction decides.  Theorem 19 bounds
   Gamma_f between Gamma_1 (the pointwise largest outcome) and Gamma_2 (the smallest,
@@ -64,9 +67,12 @@ NON_DETERMINISTIC = 'non_deterministic'
 MODELS = (DETERMINISTIC, NON_DETERMINISTIC)
 
 GUARANTEED = 'guaranteed'
-"""alpha < c_1 (or mu = 0): the plan holds under both models (Theorem 19 (1))."""
+"""The plan holds whatever friction does: mu = 0, or alpha < c_1 under the
+non-deterministic model (Theorem 19 (1))."""
 DETERMINISTIC_ONLY = 'deterministic_only'
-"""c_1 <= alpha <= c_2: a plan holds under the deterministic model; none is guaranteed."""
+"""The plan is Algorithm A' on Gamma_f: it holds if the part wedges exactly as the
+deterministic model says.  This is the case when that model is asked for, or when
+c_1 <= alpha <= c_2, where no plan is guaranteed."""
 
 MAX_FRICTION = 1e3
 """Largest friction coefficient accepted.  alpha = atan(1e3) is 89.94 deg, beyond every c_2."""
@@ -96,7 +102,7 @@ class FrictionBounds:
 class FrictionPlan:
     """A plan under friction and what it promises.
 
-    ``case`` is ``GUARANTEED`` or ``DETERMINISTIC_ONLY``.  ``alpha`` (rad) is atan mu.
+    ``case`` is ``GUARANTEED`` or ``DETERMINISTIC_ONLY`` (see those constants).  ``alpha`` (rad) is atan mu.
     ``bounds`` holds Theorem 19's c_1 and c_2.  ``message`` is one line for a person.
     """
 
@@ -225,8 +231,7 @@ def plan_with_friction(fn: StepRampFunction, mu, *, model: str = NON_DETERMINIST
 
     At mu = 0 the plan is exactly ``plan_step_ramp(fn)``.  For alpha < c_1 under the
     non-deterministic model it is the guaranteed plan (Theorem 19 (1)).  Otherwise it is
-    Algorithm A' on the deterministic Gamma_f, and the case says whether it also holds without
-    that model.  Raises ``InputError`` naming c_1 and c_2 when alpha > c_2 (no guaranteed
+    Algorithm A' on the deterministic Gamma_f, and its case is ``DETERMINISTIC_ONLY``.  Raises ``InputError`` naming c_1 and c_2 when alpha > c_2 (no guaranteed
     plan, Theorem 19 (2)).  It also raises when the model is unknown or nothing absorbs the
     tolerance.
     """
@@ -246,20 +251,18 @@ def plan_with_friction(fn: StepRampFunction, mu, *, model: str = NON_DETERMINIST
     if alpha > bounds.c2:
         raise InputError(f'no plan is guaranteed at {mu_text}: it exceeds c2, so the part may '
                          f'wedge at every orientation (Rao 1993, Thm 19); {bounds.describe()}')
-    if alpha < bounds.c1:
-        if model == NON_DETERMINISTIC:
-            plan = _guaranteed_plan(fn, mu, diameter, angle_tolerance)
-        else:
-            plan = plan_step_ramp(deterministic_function(fn, mu), diameter=diameter,
-                                  angle_tolerance=angle_tolerance)
+    if alpha < bounds.c1 and model == NON_DETERMINISTIC:
+        plan = _guaranteed_plan(fn, mu, diameter, angle_tolerance)
         return FrictionPlan(plan, GUARANTEED, model, alpha, bounds,
                             f'guaranteed at {mu_text}: below c1 no fixed point is disturbed; '
                             f'{bounds.describe()}')
     plan = plan_step_ramp(deterministic_function(fn, mu), diameter=diameter,
                           angle_tolerance=angle_tolerance)
+    why = ('a guaranteed plan exists under the non-deterministic model' if alpha < bounds.c1
+           else 'between c1 and c2 no plan is guaranteed')
     return FrictionPlan(plan, DETERMINISTIC_ONLY, model, alpha, bounds,
-                        f'holds under the deterministic friction model only at {mu_text}: '
-                        f'between c1 and c2 no plan is guaranteed; {bounds.describe()}')
+                        f'holds under the deterministic friction model only at {mu_text} '
+                        f'({why}); {bounds.describe()}')
 
 
 def _guaranteed_plan(fn, mu, diameter, angle_tolerance) -> OrientationPlan:
@@ -286,10 +289,14 @@ def _piece_ends(fn: StepRampFunction) -> np.ndarray:
 
 def _trimmed(fn: StepRampFunction, left: float, right: float) -> StepRampFunction:
     """``fn`` with the first ``left`` and the last ``right`` rad of every step turned into
-    ramp; a step no wider than left + right becomes ramp entirely."""
+    ramp; a step no wider than left + right becomes ramp entirely.  A fixed point inside the
+    new ramp moves to the edge of the step that is left: the part turning towards it wedges as
+    it enters the friction orientations, so the function stays non-decreasing."""
     starts, ramp, values = [], [], []
     for b, c, is_ramp, v in zip(fn.starts, fn.ends, fn.ramp, fn.values):
         keep = not is_ramp and c - b > left + right
+        if keep and b <= v < c:                     # a disturbed fixed point: the part wedges
+            v = min(max(v, b + left), c - right)    # where it enters the friction orientations
         pieces = ((b, True, math.nan), (b + left, False, v), (c - right, True, math.nan))
         lengths = (left, c - b - left - right, right) if keep else (c - b, 0.0, 0.0)
         for (start, kind, value), length in zip(pieces, lengths):
