@@ -47,7 +47,8 @@ MAX_MEASURE_OBJECTS = 4_000_000
 """Largest number of measure-space objects (fixed and variable intervals) built; beyond it
 ``auto`` keeps the box method and ``measure`` is refused (memory is linear in the objects)."""
 
-__all__ = ['METHODS', 'algorithm_a_prime', 'apply_plan', 'plan_step_ramp', 'Stage']
+__all__ = ['METHODS', 'algorithm_a_prime', 'apply_plan', 'plan_from_stages', 'plan_step_ramp',
+           'Stage']
 
 Stage = tuple[float, float, float, float]
 """(start, end, image start, image end) of one interval Phi and its image, lifted (rad)."""
@@ -72,10 +73,17 @@ def plan_step_ramp(fn: StepRampFunction, *, diameter=None, method: str = 'auto',
     if stages is None:
         raise InputError(f'no plan absorbs an angle tolerance of {tol:.6g} rad '
                          f'({math.degrees(tol):.4g} deg) for this part')
+    return plan_from_stages(stages, fn.period, diameter, tol)
+
+
+def plan_from_stages(stages: list[Stage], period: float, diameter, tol: float
+                     ) -> OrientationPlan:
+    """The ``OrientationPlan`` of stages Phi_1..Phi_N by Eq. 3.1: the final orientation is the
+    value of Phi_1, ``final_width`` d there (NaN without ``diameter``)."""
     final = wrap_float(stages[0][2])
     width = float(diameter(final)) if diameter is not None else math.nan
     return plan_from_intervals([(s[0], s[1]) for s in stages], [(s[2], s[3]) for s in stages],
-                               fn.period, final, width, tol)
+                               period, final, width, tol)
 
 
 def algorithm_a_prime(fn: StepRampFunction, *, method: str = 'auto',

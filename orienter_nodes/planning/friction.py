@@ -55,11 +55,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from orienter_nodes.errors import InputError
-from orienter_nodes.geometry.angles import TWO_PI, wrap_float
+from orienter_nodes.geometry.angles import TWO_PI
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
-from orienter_nodes.planning.algorithm_a_prime import MAX_STAGES, plan_step_ramp, Stage
-from orienter_nodes.planning.orient import (checked_angle_tolerance, OrientationPlan,
-                                            plan_from_intervals, STRICT_SLACK)
+from orienter_nodes.planning.algorithm_a_prime import (MAX_STAGES, plan_from_stages,
+                                                       plan_step_ramp, Stage)
+from orienter_nodes.planning.orient import checked_angle_tolerance, OrientationPlan, STRICT_SLACK
 from orienter_nodes.planning.step_ramp import _rotated_to_zero, StepRampFunction
 
 DETERMINISTIC = 'deterministic'
@@ -272,10 +272,7 @@ def _guaranteed_plan(fn, mu, diameter, angle_tolerance) -> OrientationPlan:
     if stages is None:
         raise InputError(f'no guaranteed plan under friction absorbs an angle tolerance of '
                          f'{tol:.6g} rad ({math.degrees(tol):.4g} deg) for this part')
-    final = wrap_float(stages[0][2])
-    width = float(diameter(final)) if diameter is not None else math.nan
-    return plan_from_intervals([(s[0], s[1]) for s in stages], [(s[2], s[3]) for s in stages],
-                               fn.period, final, width, tol)
+    return plan_from_stages(stages, fn.period, diameter, tol)
 
 
 def _piece_ends(fn: StepRampFunction) -> np.ndarray:
