@@ -19,10 +19,10 @@ from orienter_nodes.planning.friction import (adversarial_bounds, DETERMINISTIC,
                                               DETERMINISTIC_ONLY, deterministic_function,
                                               friction_angle, friction_orientations,
                                               GUARANTEED, in_friction_orientation,
-                                              MAX_FRICTION,
+                                              lemma_23_part, MAX_FRICTION,
                                               NON_DETERMINISTIC, plan_with_friction,
                                               theorem_19_bounds)
-from orienter_nodes.planning.step_ramp import squeeze_function
+from orienter_nodes.planning.step_ramp import squeeze_function, StepRampFunction
 
 RECTANGLE = np.array([[0.0, 0.0], [0.02, 0.0], [0.02, 0.01], [0.0, 0.01]])
 
@@ -230,3 +230,44 @@ def test_unknown_model_is_refused():
     fn, _ = _squeeze(RECTANGLE)
     with pytest.raises(InputError, match='friction model'):
         plan_with_friction(fn, 0.1, model='sticky')
+
+
+def _same_function(f, g, tol=1e-7):
+    return (len(f.starts) == len(g.starts) and np.array_equal(f.ramp, g.ramp)
+            and np.allclose(f.starts, g.starts, atol=tol)
+            and np.allclose(f.values[~f.ramp], g.values[~g.ramp], atol=tol)
+            and abs(f.period - g.period) < tol)
+
+
+@settings(max_examples=40, deadline=None)
+@given(sides=st.integers(3, 8), aspect=st.floats(1.0, 4.0), mu=st.floats(0.01, 0.5),
+       angle=st.floats(0.0, TWO_PI), scale=st.floats(0.1, 10.0))
+def test_theorem_17_polygon_under_friction_is_a_frictionless_gp_part(sides, aspect, mu, angle,
+                                                                      scale):
+    """Rao 1993, Thm 17 by Lemma 23's construction: Gamma_f of a polygon equals the
+    frictionless Gamma of a GP-part built from it.  The parts are those whose fan closes
+    (fixed points midway in their steps): rectangles of any aspect and regular polygons."""
+    if sides == 4:
+        points = np.array([[0.0, 0.0], [aspect, 0.0], [aspect, 1.0], [0.0, 1.0]])
+    else:
+        t = np.arange(sides) * TWO_PI / sides
+        points = np.stack((np.cos(t), np.sin(t)), axis=1)
+    fn, _ = _squeeze(points, angle, scale)
+    if math.atan(mu) >= theorem_19_bounds(fn).c2:
+        return
+    frictional = deterministic_function(fn, mu)
+    part = lemma_23_part(frictional, radius=scale)
+    frictionless, _ = squeeze_function(part)
+    assert _same_function(frictionless, frictional)
+    ours, theirs = plan_step_ramp(frictionless), plan_step_ramp(frictional)
+    assert ours.length == theirs.length
+    assert np.allclose(ours.gripper_angles, theirs.gripper_angles, atol=1e-6)
+
+
+def test_lemma_23_refuses_a_fan_that_does_not_close():
+    """The text's construction needs the scales cos(a - u) / cos(v - a) to multiply to 1 over
+    half a turn; steps [0, 90) -> 30 and [90, 180) -> 135 (deg) give sqrt(3)."""
+    fn = StepRampFunction(np.radians([0.0, 90.0, 180.0, 270.0]), [False] * 4,
+                          np.radians([30.0, 135.0, 210.0, 315.0]))
+    with pytest.raises(InputError, match='does not close: .*1.732'):
+        lemma_23_part(fn)
