@@ -34,10 +34,10 @@ and its footnote 18 offers the two ends {x, Gamma(x)} "for ease of understanding
 19 (1) holds only for the two ends.  If the part may stop anywhere between, a part that starts
 just past an end b can stop anywhere up to its fixed point.  Then the image of every arc that
 holds such a start reaches that fixed point, and no guaranteed plan exists at any alpha > 0.
-Letting it stop anywhere in the friction orientations it passes is not enough either.  A random
-triangle at alpha = 0.75 c_1 shows this: after one squeeze from an unknown orientation the
-outcomes still span 137 deg of its 180 deg period.  No arc of initial orientations wider than
-121 deg has an image that fits into a narrower one.  The guaranteed plans here therefore assume
+Letting it stop anywhere in the friction orientations it passes is not enough either.  In one
+such case, a triangle at alpha = 0.75 c_1, one squeeze from an unknown orientation still leaves
+outcomes over 137 deg of its 180 deg period.  The box search then finds no arc wider than
+121 deg whose image fits into a narrower arc.  The guaranteed plans here therefore assume
 the two outcomes of footnote 18: the part wedges where it is, or it turns as without friction.
 
 The guaranteed plan is built so that each image is the hull of every outcome.  That hull is
