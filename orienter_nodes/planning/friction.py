@@ -1,0 +1,435 @@
+"""Squeeze plans under Coulomb friction between the jaws and the part (Rao 1993, Sec. 3.5).
+
+With friction coefficient mu (the smaller of the two jaws') and friction angle alpha = atan mu,
+a part can wedge only at the *friction orientations*: within alpha of an end of a step or ramp
+of the frictionless transfer function Gamma (Sec. 3.5.1).  Two models:
+
+* **deterministic** (Sec. 3.5.2): inside the friction orientations the part always wedges,
+  Gamma_f(x) = x, outside it never does.  Gamma_f is again a step-ramp function (each step
+  [b, c) keeps its value on [b + alpha, c - alpha), the rest is ramp), so Algorithm A' plans
+  it optimally (``deterministic_function``); its period may differ from Gamma's.  Above c_1
+  a fixed point a can lie in the friction orientations.  A part turning towards it then
+  wedges where it enters them, at b + alpha or c - alpha.  This reading keeps Gamma_f
+  non-decreasing; the text does not say what happens there.
+* **non-deterministic** (Sec. 3.5.3): for x within alpha of an end b, Gamma_f(x) is anywhere in
+  [x, Gamma(x)].  The plan must hold whatever friction decides.  Theorem 19 bounds
+  Gamma_f between Gamma_1 (the pointwise largest outcome) and Gamma_2 (the smallest,
+  ``adversarial_bounds``).  When alpha < c_1 it plans by the box method with friction as an
+  adversary (``guaranteed_stages``).  When alpha > c_2 it refuses.
+* **Theorem 17 / Lemma 23**: under deterministic friction a polygon behaves like a
+  frictionless GP-part; ``lemma_23_part`` builds that part from Gamma_f.
+
+How c_2 was read.  The text prints c_2 = max over steps of (y - x).  The proof of Theorem 19
+(2) says that alpha > c_2 makes *every* orientation a friction orientation.  That holds exactly
+when alpha is at least the largest step half-width: a point of step [b, c) lies within alpha of
+b or c iff (c - b) / 2 <= alpha, and on a ramp the part does not turn at all.  So this module
+reads c_2 = max over steps of (c - b) / 2.  It is the tight value for the stated proof.  The
+full width would also satisfy the theorem, but it would refuse later than necessary.  Above
+c_2, Gamma_f under the deterministic model has no step left: no plan of either model moves
+the part.  Between c_1 and c_2, Theorem 19 guarantees nothing; a plan exists under the
+deterministic model only, and the answer says so (``DETERMINISTIC_ONLY``).
+
+Which outcomes the adversary may pick.  The text allows Gamma_f(x) anywhere in [x, Gamma(x)],
+and its footnote 18 offers the two ends {x, Gamma(x)} "for ease of understanding".  Theorem
+19 (1) holds only for the two ends.  If the part may stop anywhere between, a part that starts
+just past an end b can stop anywhere up to its fixed point.  Then the image of every arc that
+holds such a start reaches that fixed point, and no guaranteed plan exists at any alpha > 0.
+Letting it stop anywhere in the friction orientations it passes is not enough either.  In one
+such case, a triangle at alpha = 0.75 c_1, one squeeze from an unknown orientation still leaves
+outcomes over 137 deg of its 180 deg period.  The box search then finds no arc wider than
+121 deg whose image fits into a narrower arc.  The guaranteed plans here therefore assume
+the two outcomes of footnote 18: the part wedges where it is, or it turns as without friction.
+
+The guaranteed plan is built so that each image is the hull of every outcome.  That hull is
+the shortest arc of the circle of one period that holds them.  It lies within
+[Gamma_2(x), Gamma_1(y-)] for Phi = [x, y) and is narrower when Phi reaches a copy of its own
+fixed point.  The search follows Theorem 19's variant of the box method.  It places
+bottom-left and top-right boxes at every piece end and at every edge of the friction
+orientations, and grows each interval by bisection.  Like the theorem's plan, the result is
+guaranteed but not necessarily the shortest.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.angles import TWO_PI
+from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.tolerances import ANGLE_TOL
+from orienter_nodes.planning.algorithm_a_prime import (MAX_STAGES, plan_from_stages,
+                                                       plan_step_ramp, Stage)
+from orienter_nodes.planning.orient import checked_angle_tolerance, OrientationPlan, STRICT_SLACK
+from orienter_nodes.planning.step_ramp import _rotated_to_zero, StepRampFunction
+
+DETERMINISTIC = 'deterministic'
+NON_DETERMINISTIC = 'non_deterministic'
+MODELS = (DETERMINISTIC, NON_DETERMINISTIC)
+
+GUARANTEED = 'guaranteed'
+"""The plan holds whatever friction does: mu = 0, or alpha < c_1 under the
+non-deterministic model (Theorem 19 (1))."""
+DETERMINISTIC_ONLY = 'deterministic_only'
+"""The plan is Algorithm A' on Gamma_f: it holds if the part wedges exactly as the
+deterministic model says.  This is the case when that model is asked for, or when
+c_1 <= alpha <= c_2, where no plan is guaranteed."""
+
+MAX_FRICTION = 1e3
+"""Largest friction coefficient accepted.  alpha = atan(1e3) is 89.94 deg, beyond every c_2."""
+
+_TURNS = np.arange(-1, 3)
+"""Turns over which the pieces are lifted, so that any interval of one period is covered."""
+
+_BISECTIONS = 60
+"""Halvings of one period when an interval is grown: 2 pi / 2**60 is below 1e-17 rad."""
+
+
+@dataclass(frozen=True)
+class FrictionBounds:
+    """Theorem 19's bounds on the friction angle, in rad: ``c1`` (below it a guaranteed plan
+    exists) and ``c2`` (above it none does)."""
+
+    c1: float
+    c2: float
+
+    def describe(self) -> str:
+        """Both bounds as angles and as friction coefficients, for a person."""
+        return (f'c1 = {math.degrees(self.c1):.4g} deg (mu {_mu_text(self.c1)}), '
+                f'c2 = {math.degrees(self.c2):.4g} deg (mu {_mu_text(self.c2)})')
+
+
+@dataclass(frozen=True)
+class FrictionPlan:
+    """A plan under friction and what it promises.
+
+    ``case`` is ``GUARANTEED`` or ``DETERMINISTIC_ONLY`` (see those constants).  ``alpha`` (rad) is atan mu.
+    ``bounds`` holds Theorem 19's c_1 and c_2.  ``message`` is one line for a person.
+    """
+
+    plan: OrientationPlan
+    case: str
+    model: str
+    alpha: float
+    bounds: FrictionBounds
+    message: str
+
+
+def friction_angle(mu) -> float:
+    """alpha = atan mu (rad) for a friction coefficient 0 <= mu <= ``MAX_FRICTION``."""
+    try:
+        mu = float(mu)
+    except (TypeError, ValueError):
+        raise InputError(f'the friction coefficient must be a number, not {mu!r}') from None
+    if not math.isfinite(mu) or mu < 0.0 or mu > MAX_FRICTION:
+        raise InputError(f'the friction coefficient must be in [0, {MAX_FRICTION:g}], '
+                         f'not {mu!r}')
+    return math.atan(mu)
+
+
+def friction_orientations(fn: StepRampFunction, mu) -> np.ndarray:
+    """The friction orientations of ``fn`` at ``mu``: intervals [lo, hi] (rad, shape (k, 2),
+    sorted, disjoint, lo in [0, 2 pi), hi possibly past 2 pi).  They lie within alpha of an end
+    of a step or ramp.  They are empty for mu = 0 and cover the circle once alpha reaches half
+    the widest gap between ends."""
+    alpha = friction_angle(mu)
+    if alpha == 0.0:
+        return np.zeros((0, 2))
+    ends = _piece_ends(fn)
+    if len(ends) == 0:
+        return np.zeros((0, 2))
+    gaps = np.diff(np.append(ends, ends[0] + TWO_PI))
+    if np.all(gaps <= 2.0 * alpha):
+        return np.array([[0.0, TWO_PI]])
+    keep = gaps > 2.0 * alpha                   # an interval ends where a gap stays open
+    his = ends[keep] + alpha
+    los = np.roll(np.append(ends[1:], ends[0] + TWO_PI)[keep], 1) - alpha
+    los[0] -= TWO_PI
+    out = np.stack([los, his], axis=1)
+    turns = np.floor(out[:, 0] / TWO_PI)
+    out -= (turns * TWO_PI)[:, None]
+    return out[np.argsort(out[:, 0])]
+
+
+def in_friction_orientation(fn: StepRampFunction, mu, x) -> np.ndarray:
+    """True where x (rad, relative to the gripper) is within alpha of an end of ``fn``."""
+    alpha = friction_angle(mu)
+    ends = _piece_ends(fn)
+    x = np.asarray(x, dtype=np.float64)
+    if len(ends) == 0 or alpha == 0.0:
+        return np.zeros(x.shape, dtype=bool)
+    offset = np.mod(x[..., None] - ends, TWO_PI)
+    return np.minimum(offset, TWO_PI - offset).min(axis=-1) <= alpha
+
+
+def theorem_19_bounds(fn: StepRampFunction) -> FrictionBounds:
+    """c_1 = min over steps [b, c) with value a of min(a - b, c - a); c_2 = max over steps of
+    (c - b) / 2 (the reading is explained in the module's docstring).  A step whose value lies
+    outside it (a push-grasp) makes c_1 negative: no friction angle is then guaranteed."""
+    if not fn.has_steps:
+        raise InputError('the transfer function has no step: friction bounds are undefined')
+    step = ~fn.ramp
+    b, c, a = fn.starts[step], fn.ends[step], fn.values[step]
+    return FrictionBounds(c1=float(np.min(np.minimum(a - b, c - a))),
+                          c2=float(np.max(c - b) / 2.0))
+
+
+def deterministic_function(fn: StepRampFunction, mu) -> StepRampFunction:
+    """Gamma_f under the deterministic model: the part wedges within alpha of every end.
+    ``fn`` itself for mu = 0."""
+    alpha = friction_angle(mu)
+    return fn if alpha == 0.0 else _trimmed(fn, alpha, alpha)
+
+
+def adversarial_bounds(fn: StepRampFunction, mu) -> tuple[StepRampFunction, StepRampFunction]:
+    """(Gamma_1, Gamma_2) of Theorem 19: the largest and the smallest outcome under the
+    non-deterministic model.  For x in [b - alpha, b), Gamma_1(x) = x and Gamma_2(x) = Gamma(x).
+    For x in [b, b + alpha), Gamma_1(x) = Gamma(x) and Gamma_2(x) = x.  Defined for
+    alpha < c_1, where every fixed point lies outside the friction orientations."""
+    alpha = friction_angle(mu)
+    if alpha == 0.0:
+        return fn, fn
+    bounds = theorem_19_bounds(fn)
+    if alpha >= bounds.c1:
+        raise InputError(f'the friction angle {math.degrees(alpha):.4g} deg is not below '
+                         f'c1: Gamma_1 and Gamma_2 bound friction only below c1 '
+                         f'({bounds.describe()})')
+    return _trimmed(fn, 0.0, alpha), _trimmed(fn, alpha, 0.0)
+
+
+def guaranteed_stages(fn: StepRampFunction, mu, *, angle_tolerance: float = 0.0,
+                      max_stages: int = MAX_STAGES) -> list[Stage] | None:
+    """Stages Phi_1..Phi_N (``Stage`` tuples, lifted) that orient the part whatever the
+    friction does under the non-deterministic model, for alpha < c_1.  The result is None when
+    the tolerance blocks every plan.  Phi_1 is the widest stretch of a step outside the friction
+    orientations.  Each later Phi is the widest interval whose guaranteed image is narrower
+    than the last (Theorem 19 (1), the box method on Gamma_1 and Gamma_2)."""
+    tol = checked_angle_tolerance(angle_tolerance)
+    adversarial_bounds(fn, mu)                  # refuses alpha >= c_1
+    alpha = friction_angle(mu)
+    need = max(2.0 * tol, STRICT_SLACK)
+    step = np.flatnonzero(~fn.ramp)
+    widths = fn.ends[step] - fn.starts[step] - 2.0 * alpha
+    k = int(step[np.argmax(widths >= widths.max() - ANGLE_TOL)])
+    value = float(fn.values[k])
+    stages = [(float(fn.starts[k]) + alpha, float(fn.ends[k]) - alpha, value, value)]
+    width = stages[0][1] - stages[0][0]
+    outcomes = _Outcomes(fn, alpha)
+    while width < fn.period - ANGLE_TOL:
+        if width < need or len(stages) >= max_stages:
+            return None
+        stage = outcomes.widest(width - need)
+        if stage[1] - stage[0] <= width + ANGLE_TOL:
+            return None
+        stages.append(stage)
+        width = stage[1] - stage[0]
+    return stages
+
+
+def plan_with_friction(fn: StepRampFunction, mu, *, model: str = NON_DETERMINISTIC,
+                       diameter=None, angle_tolerance: float = 0.0) -> FrictionPlan:
+    """The plan for ``fn`` at friction ``mu`` under ``model``, with the case it falls in.
+
+    At mu = 0 the plan is exactly ``plan_step_ramp(fn)``.  For alpha < c_1 under the
+    non-deterministic model it is the guaranteed plan (Theorem 19 (1)).  Otherwise it is
+    Algorithm A' on the deterministic Gamma_f, and its case is ``DETERMINISTIC_ONLY``.  Raises ``InputError`` naming c_1 and c_2 when alpha > c_2 (no guaranteed
+    plan, Theorem 19 (2)).  It also raises when the model is unknown or nothing absorbs the
+    tolerance.
+    """
+    if model not in MODELS:
+        raise InputError(f"unknown friction model {model!r}; use one of "
+                         + ', '.join(repr(m) for m in MODELS))
+    alpha = friction_angle(mu)
+    if not fn.has_steps:
+        plan = plan_step_ramp(fn, diameter=diameter, angle_tolerance=angle_tolerance)
+        return FrictionPlan(plan, GUARANTEED, model, alpha, FrictionBounds(math.inf, math.inf),
+                            'constant width: always oriented, with or without friction')
+    bounds = theorem_19_bounds(fn)
+    mu_text = f'mu = {math.tan(alpha):.4g} (friction angle {math.degrees(alpha):.4g} deg)'
+    if alpha == 0.0:
+        plan = plan_step_ramp(fn, diameter=diameter, angle_tolerance=angle_tolerance)
+        return FrictionPlan(plan, GUARANTEED, model, alpha, bounds, 'frictionless plan')
+    if alpha > bounds.c2:
+        raise InputError(f'no plan is guaranteed at {mu_text}: it exceeds c2, so the part may '
+                         f'wedge at every orientation (Rao 1993, Thm 19); {bounds.describe()}')
+    if alpha < bounds.c1 and model == NON_DETERMINISTIC:
+        plan = _guaranteed_plan(fn, mu, diameter, angle_tolerance)
+        return FrictionPlan(plan, GUARANTEED, model, alpha, bounds,
+                            f'guaranteed at {mu_text}: below c1 no fixed point is disturbed; '
+                            f'{bounds.describe()}')
+    plan = plan_step_ramp(deterministic_function(fn, mu), diameter=diameter,
+                          angle_tolerance=angle_tolerance)
+    why = ('a guaranteed plan exists under the non-deterministic model' if alpha < bounds.c1
+           else 'between c1 and c2 no plan is guaranteed')
+    return FrictionPlan(plan, DETERMINISTIC_ONLY, model, alpha, bounds,
+                        f'holds under the deterministic friction model only at {mu_text} '
+                        f'({why}); {bounds.describe()}')
+
+
+def _guaranteed_plan(fn, mu, diameter, angle_tolerance) -> OrientationPlan:
+    """The ``OrientationPlan`` of ``guaranteed_stages`` (Eq. 3.1, as for Algorithm A')."""
+    tol = checked_angle_tolerance(angle_tolerance)
+    stages = guaranteed_stages(fn, mu, angle_tolerance=tol)
+    if stages is None:
+        raise InputError(f'no guaranteed plan under friction absorbs an angle tolerance of '
+                         f'{tol:.6g} rad ({math.degrees(tol):.4g} deg) for this part')
+    return plan_from_stages(stages, fn.period, diameter, tol)
+
+
+def _piece_ends(fn: StepRampFunction) -> np.ndarray:
+    """The ends of steps and ramps where the part can wedge, sorted in [0, 2 pi).  A boundary
+    between two ramps does not count.  For the identity, nothing counts."""
+    if not fn.has_steps:
+        return np.zeros(0)
+    after_ramp = np.roll(fn.ramp, 1)
+    return fn.starts[~(fn.ramp & after_ramp)]
+
+
+def _trimmed(fn: StepRampFunction, left: float, right: float) -> StepRampFunction:
+    """``fn`` with the first ``left`` and the last ``right`` rad of every step turned into
+    ramp; a step no wider than left + right becomes ramp entirely.  A fixed point inside the
+    new ramp moves to the edge of the step that is left: the part turning towards it wedges as
+    it enters the friction orientations, so the function stays non-decreasing."""
+    starts, ramp, values = [], [], []
+    for b, c, is_ramp, v in zip(fn.starts, fn.ends, fn.ramp, fn.values):
+        keep = not is_ramp and c - b > left + right
+        if keep and b <= v < c:                     # a disturbed fixed point: the part wedges
+            v = min(max(v, b + left), c - right)    # where it enters the friction orientations
+        pieces = ((b, True, math.nan), (b + left, False, v), (c - right, True, math.nan))
+        lengths = (left, c - b - left - right, right) if keep else (c - b, 0.0, 0.0)
+        for (start, kind, value), length in zip(pieces, lengths):
+            if length > 0.0:
+                starts.append(start)
+                ramp.append(kind)
+                values.append(value)
+    return StepRampFunction(*_rotated_to_zero(np.array(starts), np.array(ramp),
+                                              np.array(values)))
+
+
+class _Outcomes:
+    """Where a squeeze can leave the part, as arcs on the circle of one period T.
+
+    A part that starts at z in step [b, c) with value a ends at a.  If z lies within alpha of
+    b or c, it may also stay wedged at z (the two outcomes of Rao 1993, Sec. 3.5.3, footnote
+    18).  On a ramp it stays where it is.  The image of Phi = [x, y) is the shortest arc of the T-circle
+    that holds all of these outcomes.  This is T minus the widest gap between them.  It is never
+    wider than [Gamma_2(x), Gamma_1(y-)] and can be narrower, when Phi reaches past a copy of
+    its own fixed point.
+    """
+
+    def __init__(self, fn: StepRampFunction, alpha: float):
+        self.period, self.alpha = fn.period, alpha
+        shift = (TWO_PI * _TURNS[:, None])
+        self.starts = (fn.starts[None, :] + shift).ravel()
+        self.ends = (fn.ends[None, :] + shift).ravel()
+        self.ramp = np.tile(fn.ramp, len(_TURNS))
+        self.values = (fn.values[None, :] + shift).ravel()
+        self.bounds = np.unique(np.concatenate((fn.starts, fn.starts + alpha,
+                                                fn.ends - alpha)) % TWO_PI)
+
+    def image(self, x: float, y: float) -> tuple[float, float]:
+        """The image arc (lifted start, lifted end) of [x, y), y - x <= T."""
+        lo, hi = np.maximum(self.starts, x), np.minimum(self.ends, y)
+        on = lo < hi
+        if not np.any(on):
+            return x, x
+        lo, hi, ramp, v = lo[on], hi[on], self.ramp[on], self.values[on]
+        b, c = self.starts[on], self.ends[on]
+        head_end = np.minimum(hi, b + self.alpha)       # wedged near the step's start
+        tail_start = np.maximum(lo, c - self.alpha)     # wedged near its end
+        head, tail = ~ramp & (lo < head_end), ~ramp & (tail_start < hi)
+        arcs_lo = np.concatenate((np.where(ramp, lo, v), lo[head], tail_start[tail]))
+        arcs_hi = np.concatenate((np.where(ramp, hi, v), head_end[head], hi[tail]))
+        return _shortest_arc(arcs_lo, arcs_hi, self.period)
+
+    def widest(self, reach: float) -> Stage:
+        """The widest interval (at most T) from a candidate end whose image is at most
+        ``reach``: left ends at every piece boundary and friction-zone edge, the right end
+        as far as the image allows, and the mirror image (ties: the earliest start)."""
+        best = None
+        for edge in self.bounds:
+            for stage in (self._grown(edge, reach, +1), self._grown(edge, reach, -1)):
+                width = stage[1] - stage[0]
+                if best is None or width > best[1] - best[0] + ANGLE_TOL:
+                    best = stage
+        return best
+
+    def _grown(self, fixed: float, reach: float, sign: int) -> Stage:
+        """The interval with one end at ``fixed`` grown (right for sign +1, left for -1) by
+        bisection as long as its image stays within ``reach`` (images only grow with it)."""
+        def interval(t):
+            return (fixed, fixed + t) if sign > 0 else (fixed - t, fixed)
+        good, bad = 0.0, self.period
+        if self._width(*interval(bad)) <= reach:
+            good = bad
+        else:
+            for _ in range(_BISECTIONS):
+                mid = 0.5 * (good + bad)
+                if self._width(*interval(mid)) <= reach:
+                    good = mid
+                else:
+                    bad = mid
+        x, y = interval(good)
+        return (x, y, *self.image(x, y))
+
+    def _width(self, x: float, y: float) -> float:
+        lo, hi = self.image(x, y)
+        return hi - lo
+
+
+def _shortest_arc(los: np.ndarray, his: np.ndarray, period: float) -> tuple[float, float]:
+    """The shortest arc of the circle of length ``period`` holding the arcs [los, his]."""
+    if np.any(his - los >= period):
+        return float(los[0]), float(los[0]) + period
+    starts = np.mod(los, period)
+    stops = starts + (his - los)
+    order = np.argsort(starts)
+    starts, stops = starts[order], np.maximum.accumulate(stops[order])
+    gaps = np.append(starts[1:], starts[0] + period) - stops
+    k = int(np.argmax(gaps))
+    if gaps[k] <= 0.0:
+        return float(starts[0]), float(starts[0]) + period
+    first = float(starts[(k + 1) % len(starts)]) + (period if k + 1 == len(starts) else 0.0)
+    return first, first + period - float(gaps[k])
+
+
+def _mu_text(angle: float) -> str:
+    """tan(angle) for a message; 'none' when the angle admits no friction at all."""
+    return f'{math.tan(angle):.4g}' if 0.0 <= angle < math.pi / 2 else 'none'
+
+
+def lemma_23_part(fn: StepRampFunction, radius: float = 1.0, *,
+                  closure_tol: float = 1e-9) -> GPPart:
+    """A GP-part whose frictionless squeeze function is the step-ramp ``fn`` (Rao 1993, Lemma 23,
+    the construction behind Theorem 17).
+
+    Every ramp [u, v) becomes a step about its midpoint.  The parallelogram fan then sets one
+    vertex per step end u, at angle pi/2 - u from the centre O.  That vertex and its mirror
+    through O give the width at relative orientation u (docs/conventions.md); the outline
+    runs clockwise.  Each step [u, v) with value
+    a scales the next vertex by |OM| / |OL| = cos(a - u) / cos(v - a).  The edge between them
+    lies flush at a.  A ramp's scale is 1, so its edge becomes an arc about O.  The part is
+    centrally symmetric, so ``fn`` must have a period dividing pi.  The fan closes only if the
+    scales over half a turn multiply to 1 (a gap in the text's proof, which claims every step
+    function).  Otherwise this raises ``InputError``, as it does for a value outside its step.
+    """
+    if not fn.has_steps or round(math.pi / fn.period, 9) % 1 != 0:
+        raise InputError('Lemma 23 builds a centrally symmetric part: the function needs steps '
+                         'and a period that divides pi')
+    half = fn.starts < fn.starts[0] + math.pi - ANGLE_TOL
+    u, v, ramp = fn.starts[half], fn.ends[half], fn.ramp[half]
+    a = np.where(ramp, 0.5 * (u + v), fn.values[half])
+    if np.any((a < u) | (a >= v)):
+        raise InputError('Lemma 23 needs every step to hold its fixed point')
+    scale = np.cos(a - u) / np.cos(v - a)
+    radii = radius * np.concatenate(([1.0], np.cumprod(scale)))
+    if abs(radii[-1] / radius - 1.0) > closure_tol:
+        raise InputError(f'the parallelogram fan does not close: the scales multiply to '
+                         f'{radii[-1] / radius:.6g}, not 1')
+    angles = math.pi / 2 - u
+    vertices = radii[:-1, None] * np.stack((np.cos(angles), np.sin(angles)), axis=1)
+    bulges = np.where(ramp, -np.tan((v - u) / 4.0), 0.0)   # clockwise
+    return GPPart.from_bulges(np.concatenate((vertices, -vertices)),
+                              np.concatenate((bulges, bulges)))
