@@ -6,7 +6,10 @@ By Theorem 4 a polygon's d is fixed by its ANGLES (edge orientations mod pi) and
 * ``central_symmetrisation``: Theorem 3's "if" direction (Fig. 2.1): the centrally symmetric
   polygon with edges +-(PARTIALS_j / 2) e(gamma_j), one pair per breakpoint;
 * ``triangle_to_hexagon`` and ``quadrilateral_to_octagon``: Theorem 5 (Fig. 2.3), the families
-  of other parts with the diameter function of a triangle or a quadrilateral.
+  of other parts with the diameter function of a triangle or a quadrilateral;
+* ``reversed_edges``: the principle behind Theorem 6 (Fig. 2.5): reversing edges that sum to
+  zero keeps every edge's orientation and length, so a minimal polygon can have a minimal
+  twin.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ import numpy as np
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import TWO_PI
-from orienter_nodes.geometry.tolerances import AREA_RTOL
+from orienter_nodes.geometry.tolerances import AREA_RTOL, LENGTH_RTOL
 from orienter_nodes.planning.design.diameter_data import slope_jumps, validity
 
 
@@ -75,6 +78,24 @@ def quadrilateral_to_octagon(quadrilateral, x: float, y: float) -> np.ndarray:
     return _polygon_from_edges(np.concatenate((share * sides, (share - 1.0) * sides)))
 
 
+def reversed_edges(hull, edges) -> np.ndarray:
+    """The convex polygon (CCW, centred on the origin) with the edges of ``hull`` (CCW) whose
+    indices are in ``edges`` (edge i runs from vertex i to vertex i + 1) reversed: the same
+    ANGLES and PARTIALS, so the same d (Theorem 4).  The reversed edges must sum to zero
+    (within ``LENGTH_RTOL`` of the perimeter), or the polygon would not close."""
+    v = _vertices(hull, len(np.asarray(hull)), 'polygon')
+    vectors = np.roll(v, -1, axis=0) - v
+    chosen = np.zeros(len(v), dtype=bool)
+    try:
+        chosen[np.asarray(list(edges), dtype=np.intp)] = True
+    except (IndexError, ValueError) as exc:
+        raise InputError(f'edge indices must lie in 0..{len(v) - 1}: {exc}') from exc
+    perimeter = float(np.hypot(vectors[:, 0], vectors[:, 1]).sum())
+    if np.hypot(*vectors[chosen].sum(axis=0)) > LENGTH_RTOL * perimeter:
+        raise InputError('the reversed edges must sum to zero, or the polygon does not close')
+    return _polygon_from_edges(np.where(chosen[:, None], -vectors, vectors))
+
+
 def _polygon_from_edges(edges: np.ndarray) -> np.ndarray:
     """The convex polygon (CCW, centred on the origin) whose edges are ``edges`` (closing
     vectors) taken in order of direction."""
@@ -85,7 +106,7 @@ def _polygon_from_edges(edges: np.ndarray) -> np.ndarray:
 
 def _vertices(points, n: int, what: str) -> np.ndarray:
     v = np.asarray(points, dtype=np.float64)
-    if v.shape != (n, 2) or not np.all(np.isfinite(v)):
+    if v.shape != (n, 2) or n < 3 or not np.all(np.isfinite(v)):
         raise InputError(f'a {what} needs {n} finite (x, y) vertices; got shape {v.shape}')
     return _convex_ccw(v, what)
 
