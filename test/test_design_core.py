@@ -70,8 +70,8 @@ def test_polygon_classes_follow_d_and_its_rotation(seed):
             sign = {C.STABLE: 1.0, C.UNSTABLE_EQUILIBRIUM: -1.0}[r.kind]
             assert sign * left > 0 and sign * right > 0
         else:
-            inside = np.linspace(r.start, r.end, 7)[1:-1]
-            assert np.all(np.diff(d(inside)) != 0.0)
+            change = np.diff(d(np.linspace(r.start, r.end, 7)[1:-1]))
+            assert np.all(change > 0.0) or np.all(change < 0.0)        # monotone: unstable
     stable = sorted(r.start % math.pi for r in regions if r.kind is C.STABLE)
     np.testing.assert_allclose(stable, d.minima(), atol=1e-12)
     # Turning the part by rho turns its classes by -rho (d_turned(phi) = d(phi + rho)).
@@ -80,6 +80,20 @@ def test_polygon_classes_follow_d_and_its_rotation(seed):
     regions_turned = orientation_classes(polygon_runs(DiameterFunction(turned)))
     for phi in rng.uniform(0.0, math.pi, 50):
         assert classify(regions_turned, phi - rho) is classify(regions, phi)
+
+
+def test_right_triangle_legs_are_unstable():
+    """Sec. 1.4.4, Lemma 1: a leg of a right triangle flush, the opposite vertex over its end,
+    is unilaterally unstable: no equilibrium; the hypotenuse flush is the one stable class."""
+    hull = convex_hull(shapes.triangle_345())
+    d = DiameterFunction(hull)
+    regions = orientation_classes(polygon_runs(d))
+    edges = np.roll(hull, -1, axis=0) - hull
+    flush = np.mod(-np.arctan2(edges[:, 1], edges[:, 0]), math.pi)
+    length = np.hypot(edges[:, 0], edges[:, 1])
+    kinds = [classify(regions, phi, tol=1e-9) for phi in flush]
+    assert kinds[int(np.argmax(length))] is C.STABLE
+    assert sorted(k.value for k in kinds) == ['stable', 'unstable', 'unstable']
 
 
 def test_pie_classes_and_quality_e14():

@@ -19,7 +19,7 @@ import numpy as np
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import TWO_PI
 from orienter_nodes.geometry.tolerances import AREA_RTOL, LENGTH_RTOL
-from orienter_nodes.planning.design.diameter_data import slope_jumps, validity
+from orienter_nodes.planning.design.diameter_data import MAX_BREAKPOINTS, slope_jumps, validity
 
 
 def central_symmetrisation(breakpoints, values) -> np.ndarray:
@@ -83,7 +83,10 @@ def reversed_edges(hull, edges) -> np.ndarray:
     indices are in ``edges`` (edge i runs from vertex i to vertex i + 1) reversed: the same
     ANGLES and PARTIALS, so the same d (Theorem 4).  The reversed edges must sum to zero
     (within ``LENGTH_RTOL`` of the perimeter), or the polygon would not close."""
-    v = _vertices(hull, len(np.asarray(hull)), 'polygon')
+    n = len(np.asarray(hull))
+    if n > MAX_BREAKPOINTS:
+        raise InputError(f'at most {MAX_BREAKPOINTS} vertices; got {n}')
+    v = _vertices(hull, n, 'polygon')
     vectors = np.roll(v, -1, axis=0) - v
     chosen = np.zeros(len(v), dtype=bool)
     try:

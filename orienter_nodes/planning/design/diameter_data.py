@@ -124,7 +124,7 @@ def validity(breakpoints, values, rtol: float = LENGTH_RTOL) -> Validity:
 def recover_values(breakpoints, partials) -> np.ndarray:
     """The values of d at its breakpoints from the breakpoints and PARTIALS there, by the
     linear system of Rao 1993, App. A.3, Eq. A.6 (a unique solution)."""
-    check_breakpoints(breakpoints, partials)
+    check_breakpoints(breakpoints, partials)          # PARTIALS are checked as the values
     phi = np.asarray(breakpoints, dtype=np.float64)
     length = np.asarray(partials, dtype=np.float64)
     if np.any(length <= 0.0):
