@@ -41,6 +41,7 @@ RESULTS = Path(__file__).resolve().parent / 'results' / 'curved_gripper.md'
 AGREEMENT = math.radians(1.0)
 SYMMETRY_TOL = 1e-5            # rad, the planner's symmetry_tolerance (config/planner.yaml)
 DISTANCES_DEG = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0)
+MARGIN_EDGES_DEG = (0.0, 1.0, 1.5, 2.0, 3.0, 5.0, 10.0, math.inf)
 ACTIONS = ('squeeze', 'push_grasp')
 
 
@@ -61,8 +62,9 @@ def angular_error(a: float, b: float) -> float:
 
 
 def run_plan(sim, part, action, rng, clearance):
-    """(error (rad), actions) of one plan from a random start at least ``clearance`` from a
-    boundary; None when no plan absorbs the gripper's angular accuracy."""
+    """(error (rad), actions, margin (rad)) of one plan from a random start at least
+    ``clearance`` from a boundary, the margin being the smallest of the later steps (infinite
+    for a one-step plan); None when no plan absorbs the gripper's angular accuracy."""
     v = part.vertices
     try:
         plan, _ = plan_part(v[:, 0].tolist(), v[:, 1].tolist(), part.bulges.tolist(),
@@ -79,7 +81,20 @@ def run_plan(sim, part, action, rng, clearance):
     sim.place_part(v, (0.0, 0.0, psi), part.bulges)
     run = sim.execute_plan(list(plan.gripper_angles), action=action)
     got = float(wrap(run.final_pose.psi - plan.gripper_angles[-1]))
-    return min(angular_error(got, f) for f in plan.final_orientations), len(plan.gripper_angles)
+    return (min(angular_error(got, f) for f in plan.final_orientations),
+            len(plan.gripper_angles), min(plan.margins[1:], default=math.inf))
+
+
+def by_margin(name: str, action: str, errors, margins) -> list[str]:
+    """Rows of agreement against the plan's smallest later-step margin."""
+    rows = []
+    edges = np.radians(MARGIN_EDGES_DEG)
+    for low, high in zip(edges, edges[1:]):
+        chosen = (margins >= low) & (margins < high)
+        if chosen.any():
+            rows.append(f'| {name} | {action} | {math.degrees(low):g}-{math.degrees(high):g} | '
+                        f'{chosen.sum()} | {np.mean(errors[chosen] < AGREEMENT):.1%} |')
+    return rows
 
 
 def plans(config, trials: int, seed: int, clearance: float) -> str:
@@ -92,10 +107,14 @@ def plans(config, trials: int, seed: int, clearance: float) -> str:
             'orientation.', '',
             '| part | action | actions per plan | within 1 deg | worst (deg) | parts without a plan |',
             '|---|---|---|---|---|---|']
+    margin_rows = ['', '### Agreement by plan margin', '',
+                   'The smallest margin of the plan\'s later steps (how far the image of one '
+                   'step lies inside the next step\'s interval; a one-step plan has none).', '',
+                   '| part | action | margin (deg) | plans | within 1 deg |', '|---|---|---|---|---|']
     sim = GripperSim(config)
     for name in list(fixed) + ['random GP-parts (6-gons with arcs, 25-35 mm)']:
         for action in ACTIONS:
-            errors, lengths, replaced = [], [], 0
+            errors, lengths, margins, replaced = [], [], [], 0
             while len(errors) < trials:
                 part = fixed.get(name) or gp_shapes.rounded_polygon(
                     6, rng, rng.uniform(0.0125, 0.0175))
@@ -105,12 +124,14 @@ def plans(config, trials: int, seed: int, clearance: float) -> str:
                     continue
                 errors.append(outcome[0])
                 lengths.append(outcome[1])
+                margins.append(outcome[2])
             errors = np.array(errors)
+            margin_rows += by_margin(name, action, errors, np.array(margins))
             rows.append(f'| {name} | {action} | {min(lengths)}-{max(lengths)} | '
                         f'{np.mean(errors < AGREEMENT):.1%} | '
                         f'{math.degrees(errors.max()):.3f} | {replaced} |')
             print(rows[-1], flush=True)
-    return '\n'.join(rows) + '\n'
+    return '\n'.join(rows + margin_rows) + '\n'
 
 
 def near_boundaries(config, trials: int, seed: int) -> str:
