@@ -41,8 +41,8 @@ def test_fig_3_20_push_function_of_the_pie():
 
 def test_fig_3_21_push_grasp_plan_of_the_pie():
     """A' on Gamma o p: Phi_1 = 142.1 deg, Phi_2 = 284.2 deg (image 140 deg), Phi_3 = 2 pi;
-    the printed plan 0, -56, -128 deg and A''s own plan each leave one orientation over 2 pi,
-    where the squeeze plan leaves two, 180 deg apart."""
+    A''s plan leaves one orientation over 2 pi, where the squeeze plan leaves two, 180 deg
+    apart."""
     fn = push_grasp_function(PIE, PIE_COM)
     assert fn.period == pytest.approx(2 * math.pi)
     for method in ('box', 'measure'):
@@ -53,12 +53,70 @@ def test_fig_3_21_push_grasp_plan_of_the_pie():
         assert math.degrees(plan.images[1][1] - plan.images[1][0]) == pytest.approx(140.0)
         assert len(plan.final_orientations) == 1
         assert len(_outcomes(fn, plan.gripper_angles)) == 1
-    assert len(_outcomes(fn, np.radians([0.0, -56.0, -128.0]))) == 1
     squeeze, _ = squeeze_function(PIE)
     squeeze_plan = plan_step_ramp(squeeze)
     ends = _outcomes(squeeze, squeeze_plan.gripper_angles)
     assert len(ends) == 2
     assert math.degrees(ends[1] - ends[0]) == pytest.approx(180.0)
+
+
+PRINTED_PUSH_ANGLES = np.radians([0.0, -56.0, -128.0])
+"""Rao 1993, Fig. 3.21: the push angles of the pie's 3-step push-grasp plan, in execution order."""
+
+
+def _rotations(angles):
+    """The gripper's rotation (rad, in (-pi, pi]) from each step to the next."""
+    return -np.angle(np.exp(-1j * np.diff(angles)))
+
+
+def test_fig_3_21_printed_plan_is_a_primes_plan_in_the_same_convention():
+    """The printed push angles are this project's gripper angles unchanged.
+
+    Rao 1993, Sec. 3.4 orients the gripper "at angle alpha with respect a fixed world frame" and
+    pushes "in direction alpha + pi/2"; here the gripper angle beta is counter-clockwise from the
+    world x axis and the lower jaw pushes along the gripper's +y axis, i.e. along beta + pi/2:
+    alpha = beta, with no sign flip and no offset.  Through this identity the printed plan is
+    A''s measure-space plan (Eq. 3.1 gives 0, -55, -126.1 deg): every rotation between two steps
+    differs from A''s by less than that step's margin (the slack Eq. 3.1 leaves), and the plan
+    leaves one orientation, A''s final orientation relative to the last gripper.  Leaving one orientation alone cannot tell the conventions
+    apart: the pie with its centre of mass on its axis is mirror-symmetric, so the mirrored
+    (negated) plan orients it too; the margins do tell them apart.
+
+    The plan 0, 65, 125 deg that `make demo` prints for the pie is not this plan because it is a
+    different part: a uniform pie has its centre of mass at 2 R sin(a) / (3 a) = 3.27 from the
+    apex, not at Fig. 3.19's assumed 2.5.  The fixed points stay at 70, 180 and 290 deg (a side
+    flush, the arc's top), but the maxima of r move from 142.12 and 217.88 deg to 129.95 and
+    230.05 deg, so the steps, A''s plan and the printed plan's outcome change.  Neither a
+    convention nor a defect."""
+    fn = push_grasp_function(PIE, PIE_COM)
+    plan = plan_push_grasp(PIE, PIE_COM, method='measure')
+    printed_off = np.abs(_rotations(PRINTED_PUSH_ANGLES) - _rotations(plan.gripper_angles))
+    assert np.all(printed_off < np.array(plan.margins[1:]))
+    mirrored_off = np.abs(_rotations(-PRINTED_PUSH_ANGLES) - _rotations(plan.gripper_angles))
+    assert np.all(mirrored_off > np.array(plan.margins[1:]))
+    printed_ends = _outcomes(fn, PRINTED_PUSH_ANGLES)
+    assert len(printed_ends) == 1
+    assert len(_outcomes(fn, -PRINTED_PUSH_ANGLES)) == 1
+    final = np.mod(plan.gripper_angles[-1] + plan.final_orientations[0], 2 * math.pi)
+    shift = PRINTED_PUSH_ANGLES[-1] - plan.gripper_angles[-1]
+    assert np.angle(np.exp(1j * (printed_ends[0] - final - shift))) == pytest.approx(0, abs=1e-6)
+
+
+def test_fig_3_21_printed_plan_needs_the_figures_centre_of_mass():
+    """With the uniform pie's own centre of mass the maxima of r sit where the normal from the
+    centre of mass meets the arc's end corners, the fixed points are unchanged, and the printed
+    plan no longer leaves one orientation, while A''s plan for that part does."""
+    half = math.radians(20.0)
+    com = PIE.centre_of_mass()
+    assert com[0] == pytest.approx(0.0, abs=1e-12)
+    assert com[1] == pytest.approx(2 * 5.0 * math.sin(half) / (3 * half))
+    corner = math.degrees(math.atan2(5.0 * math.cos(half) - com[1], 5.0 * math.sin(half)))
+    p = push_function(PIE)
+    assert np.degrees(p.starts) == pytest.approx([0.0, 90.0 + corner, 270.0 - corner], abs=1e-6)
+    assert np.degrees(np.mod(p.values, 2 * math.pi)) == pytest.approx([70.0, 180.0, 290.0])
+    fn = push_grasp_function(PIE)
+    assert len(_outcomes(fn, PRINTED_PUSH_ANGLES)) > 1
+    assert len(_outcomes(fn, plan_push_grasp(PIE).gripper_angles)) == 1
 
 
 ASYMMETRIC = {
