@@ -90,7 +90,7 @@ def by_margin(name: str, action: str, errors, margins) -> list[str]:
     rows = []
     edges = np.radians(MARGIN_EDGES_DEG)
     for low, high in zip(edges, edges[1:]):
-        chosen = (margins >= low) & (margins < high)
+        chosen = (margins >= low) & ((margins < high) | (high == math.inf))
         if chosen.any():
             rows.append(f'| {name} | {action} | {math.degrees(low):g}-{math.degrees(high):g} | '
                         f'{chosen.sum()} | {np.mean(errors[chosen] < AGREEMENT):.1%} |')
