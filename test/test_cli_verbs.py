@@ -77,9 +77,9 @@ def test_action_list_info_and_send_goal_with_feedback(placed):
     assert '/gripper/execute_plan [orienter_interfaces/action/ExecutePlan]' in \
         actions.stdout.splitlines()
     info = run_cli('action', 'info', '/gripper/execute_plan', '-t')
-    assert info.stdout.startswith('Action: /gripper/execute_plan\nAction clients: 0\n'
-                                  'Action servers: 1\n    /gripper '
-                                  '[orienter_interfaces/action/ExecutePlan]\n'), info.stdout
+    assert info.stdout.startswith('Action: /gripper/execute_plan\nAction clients: '), info.stdout
+    assert info.stdout.endswith('Action servers: 1\n    /gripper '
+                                '[orienter_interfaces/action/ExecutePlan]\n'), info.stdout
     angles = [0.0, 0.7]
     goal = run_cli('action', 'send_goal', '/gripper/execute_plan',
                    'orienter_interfaces/action/ExecutePlan',
@@ -220,7 +220,7 @@ def test_service_list_type_find_and_call(cell):
     hidden = run_cli('service', 'list', '--include-hidden-services', '--wait', '3').stdout
     assert '/gripper/execute_plan/_action/send_goal' in hidden
     assert run_cli('service', 'type', '/planner/ping').stdout == 'std_srvs/srv/Trigger\n'
-    found = run_cli('service', 'find', 'std_srvs/srv/Trigger').stdout.split()
+    found = run_cli('service', 'find', 'std_srvs/srv/Trigger', '--wait', '5').stdout.split()
     assert '/planner/ping' in found and all(not n.startswith('/gripper/') for n in found)
     wrong = run_cli('service', 'call', '/plan_orientation', 'std_srvs/srv/Trigger',
                     '--timeout', '5')

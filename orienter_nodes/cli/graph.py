@@ -12,7 +12,7 @@ import os
 import sys
 import time
 
-STABLE_GRAPH_S = 0.5   # list verbs: the graph must stop growing for this long
+STABLE_GRAPH_S = 1.0   # list verbs: the graph must stop growing for this long
 
 
 @contextlib.contextmanager

@@ -30,10 +30,10 @@ def endpoints(node, action: str) -> dict[str, list[tuple[str, list[str]]]]:
     return found
 
 
-def _with_endpoints(node, action: str):
-    """``endpoints`` once it names a client or a server, else None."""
+def _with_servers(node, action: str):
+    """``endpoints`` once it names a server, else None."""
     found = endpoints(node, action)
-    return found if any(found.values()) else None
+    return found if found['servers'] else None
 
 
 def main(args) -> int:
@@ -41,8 +41,9 @@ def main(args) -> int:
         if not spin_until(node, lambda: args.action_name in names_and_types(node, 'action'),
                           args.timeout):
             return not_found(f"action '{args.action_name}' not found within {args.timeout:g} s")
-        # the name can be seen before the node that serves it: wait for an endpoint's node
-        found = spin_until(node, lambda: _with_endpoints(node, args.action_name),
+        # the name can be seen before the node that serves it (a client's endpoints may come
+        # first): wait for a server's node, and print what there is when none comes in time
+        found = spin_until(node, lambda: _with_servers(node, args.action_name),
                            args.timeout) or endpoints(node, args.action_name)
     print(f'Action: {args.action_name}')
     for kind in ('clients', 'servers'):
