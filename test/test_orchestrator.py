@@ -383,3 +383,17 @@ def test_a_client_that_finds_no_server_says_where_it_looked(ros_node):
                                           r'\(discovery range LOCALHOST\).*Set ROS_DOMAIN_ID'):
         call_service(ros_node, client, Trigger.Request(), timeout=0.5)
     ros_node.destroy_client(client)
+
+
+def test_the_test_run_honours_an_exported_ros_domain_id():
+    """``make test`` on $ROS_DOMAIN_ID when one is exported (and ORIENTER_TEST_DOMAIN_ID is not);
+    a domain from the process id otherwise (test/conftest.py)."""
+    probe = ('import conftest; print(conftest.TEST_DOMAIN_ID)')
+    env = {k: v for k, v in os.environ.items()
+           if k not in ('ORIENTER_TEST_DOMAIN_ID', 'ROS_DOMAIN_ID')}
+    exported = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
+                              cwd=ROOT / 'test', env={**env, 'ROS_DOMAIN_ID': '77'}, timeout=60)
+    assert exported.stdout.strip() == '77', exported.stderr
+    chosen = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
+                            cwd=ROOT / 'test', env=env, timeout=60)
+    assert 10 <= int(chosen.stdout) <= 99, chosen.stderr
