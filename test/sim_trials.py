@@ -15,11 +15,10 @@ from typing import Callable
 import numpy as np
 
 from orienter_nodes.geometry.angles import wrap_signed
-from orienter_nodes.geometry.hull import minimum_width
+from orienter_nodes.geometry.hull import maximum_width, minimum_width
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim.config import GripperConfig
-from orienter_nodes.sim.part import _diameter
 
 MIN_THICKNESS = 0.002
 """m: random parts thinner than this are drawn again (slivers)."""
@@ -42,7 +41,7 @@ def nearly_round_part(rng: np.random.Generator, size: float, n: int = 10) -> np.
     t = (np.arange(n) + rng.uniform(-0.15, 0.15, n)) * 2.0 * math.pi / n
     r = 1.0 + rng.uniform(-0.03, 0.03, n)
     outline = np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
-    return outline * (size / _diameter(outline))
+    return outline * (size / maximum_width(outline))
 
 
 def random_start(rng: np.random.Generator, squeeze: SqueezeFunction, margin: float) -> float:

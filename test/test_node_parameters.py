@@ -20,9 +20,9 @@ import sys
 import numpy as np
 import pytest
 
-from orienter_nodes.geometry.hull import exceeds_size, maximum_width
+from orienter_nodes.geometry.hull import convex_hull, exceeds_size, maximum_width
 from orienter_nodes.geometry.shapes import random_convex_polygon, regular_polygon
-from orienter_nodes.orchestrator.ros_client import call_service
+from orienter_nodes.orchestrator.ros_client import call_service, get_parameter
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -62,7 +62,7 @@ def test_the_part_size_is_the_largest_distance_at_any_pose():
         theta, offset = rng.uniform(0, 2 * np.pi), rng.uniform(-5, 5, 2)
         c, s = np.cos(theta), np.sin(theta)
         moved = outline @ np.array([[c, s], [-s, c]]) + offset
-        assert maximum_width(moved) == pytest.approx(brute, rel=1e-12)
+        assert maximum_width(convex_hull(moved)) == pytest.approx(brute, rel=1e-12)
         assert exceeds_size(moved, brute * 1.001) is None
         assert exceeds_size(moved, brute * 0.999) == pytest.approx(brute, rel=1e-12)
 
@@ -115,17 +115,6 @@ def set_parameter(ros_node, node_name: str, name: str, value):
         ros_node.destroy_client(client)
 
 
-def get_parameter(ros_node, node_name: str, name: str):
-    from rcl_interfaces.srv import GetParameters
-    from rclpy.parameter import parameter_value_to_python
-    client = ros_node.create_client(GetParameters, f'/{node_name}/get_parameters')
-    try:
-        answer = call_service(ros_node, client, GetParameters.Request(names=[name]), timeout=20.0)
-        return parameter_value_to_python(answer.values[0])
-    finally:
-        ros_node.destroy_client(client)
-
-
 @pytest.fixture(scope='module')
 def cell(ros_node, start_nodes):
     return start_nodes(PLANNER, GRIPPER, timeout=60.0)
@@ -156,7 +145,7 @@ def test_a_dynamic_parameter_is_honoured_at_the_next_request(ros_node, plan):
         # an integer for a double: taken as 0.0
         result = set_parameter(ros_node, 'planner', 'max_angular_tolerance', 0)
         assert result.successful, result.reason
-        assert get_parameter(ros_node, 'planner', 'max_angular_tolerance') == 0.0
+        assert get_parameter(ros_node, '/planner', 'max_angular_tolerance') == 0.0
     finally:
         assert set_parameter(ros_node, 'planner', 'max_angular_tolerance', 0.5).successful
 
@@ -199,7 +188,7 @@ def test_a_read_only_parameter_is_refused_with_its_name(ros_node, cell):
 
 @pytest.mark.ros
 def test_an_integer_for_a_double_parameter_starts_the_node(ros_node, cell):
-    value = get_parameter(ros_node, 'gripper', 'contact_friction')
+    value = get_parameter(ros_node, '/gripper', 'contact_friction')
     assert isinstance(value, float) and value == 1.0
 
 

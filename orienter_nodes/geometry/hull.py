@@ -100,15 +100,15 @@ def minimum_width(hull: np.ndarray) -> float:
     return float(height.max(axis=1).min())
 
 
-def maximum_width(points) -> float:
-    """The part's size: the largest distance between two of its points, which is the largest
-    width between parallel jaws, the maximum of its diameter function (Rao 1993, Sec. 1.4.1).
+def maximum_width(hull: np.ndarray) -> float:
+    """Maximum width of a convex polygon (``convex_hull``'s output), the part's size: the
+    largest distance between two of its vertices, which is the largest width between parallel
+    jaws, the maximum of its diameter function (Rao 1993, Sec. 1.4.1).
 
-    Exact and independent of the pose: the hull's vertex pairs are compared, a block of rows at
-    a time so that memory stays linear.
+    Exact and independent of the pose: the vertex pairs are compared, a block of rows at a time
+    so that memory stays linear.
     """
-    pts = np.asarray(points, dtype=np.float64)
-    hull = convex_hull(pts, max_points=len(pts), max_vertices=len(pts))
+    hull = np.asarray(hull, dtype=np.float64)
     best = 0.0
     for start in range(0, len(hull), 256):
         gap = hull[start:start + 256, None, :] - hull[None, :, :]
@@ -128,7 +128,7 @@ def exceeds_size(points, size: float) -> float | None:
     extent = pts.max(axis=0) - pts.min(axis=0)
     if float(np.hypot(extent[0], extent[1])) <= size:
         return None
-    width = maximum_width(pts)
+    width = maximum_width(convex_hull(pts, max_points=len(pts), max_vertices=len(pts)))
     return width if width > size else None
 
 

@@ -21,7 +21,7 @@ import pymunk
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import check_angle
 from orienter_nodes.geometry.gp_part import GPPart
-from orienter_nodes.geometry.hull import convex_hull, minimum_width, polygon_area
+from orienter_nodes.geometry.hull import convex_hull, maximum_width, minimum_width, polygon_area
 from orienter_nodes.geometry.shapes import self_intersects
 from orienter_nodes.geometry.tolerances import AREA_RTOL
 from orienter_nodes.sim.config import GripperConfig
@@ -79,7 +79,7 @@ def part_outline(outline, config: GripperConfig,
         limit = len(outline)
     hull = convex_hull(outline, max_points=limit, max_vertices=limit)
     points = np.asarray(outline, dtype=np.float64)
-    size = _diameter(hull)
+    size = maximum_width(hull)
     if not config.min_part_size <= size <= config.max_part_size:
         raise InputError(f'the part is {size:.4g} m across; the gripper takes parts from '
                          f'{config.min_part_size} to {config.max_part_size} m '
@@ -186,9 +186,3 @@ def _centroid(polygon: np.ndarray) -> tuple[float, float]:
     six_area = 3.0 * cross.sum()
     return (float(((x + xn) * cross).sum() / six_area),
             float(((y + yn) * cross).sum() / six_area))
-
-
-def _diameter(hull: np.ndarray) -> float:
-    """Largest distance between two hull vertices, m."""
-    diff = hull[:, None, :] - hull[None, :, :]
-    return float(np.sqrt((diff ** 2).sum(-1)).max())
