@@ -19,8 +19,8 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.orchestrator import config as cell_config
 from orienter_nodes.orchestrator.ros_client import (
     call_service, CallTimeout, run_action, ServerGone, service_client)
-from orienter_nodes.orchestrator.server_watch import (
-    fast_dds_pid_bits, process_alive, request_topic)
+from orienter_nodes.nodes.process_probe import fast_dds_pid_bits, process_alive
+from orienter_nodes.orchestrator.server_watch import request_topic
 from support import planner_cell_file
 
 pytestmark = pytest.mark.ros

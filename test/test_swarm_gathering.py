@@ -138,3 +138,48 @@ def test_the_round_limit_ends_a_gathered_run_unsuccessfully():
     g = _drive(_gathered(max_rounds=3)[0])
     assert not g.ending.success and g.run.round == 3
     assert g.ending.message == 'round limit 3 reached before the goal'
+
+
+def _round_one_without(g, silent):
+    _handshake(g)
+    g.next_round()
+    for i in range(g.run.n):
+        if i not in silent:
+            g.round.add(i, None)
+
+
+def test_a_lost_host_is_named_at_the_round_timeout_with_all_its_modules():
+    """Modules 3..5 share a process that died: 4 and 5 are silent, 3 had answered; 1 is late
+    but alive.  Exactly the lost host's modules are named, at round_timeout."""
+    g, clock = _gathered()
+    g.alive_grace = 30.0
+    _round_one_without(g, silent={1, 4, 5})
+    lost = [3, 4, 5]
+    assert g.close_round(lambda: True, lambda: lost) is None and g.ending is None   # not yet due
+    clock.now += 1.1
+    assert g.close_round(lambda: True, lambda: lost) is None
+    assert not g.ending.success and g.ending.unresponsive == lost
+    assert 'stopped answering' in g.ending.message and str(lost) in g.ending.message
+
+
+def test_a_late_module_whose_process_lives_is_waited_for_during_the_grace():
+    g, clock = _gathered()
+    g.alive_grace = 30.0
+    _round_one_without(g, silent={2})
+    clock.now += 20.0                         # far past round_timeout, within the grace
+    assert g.close_round(lambda: True, lambda: []) is None and g.ending is None
+    g.round.add(2, None)                      # it answers after all: the round goes on
+    kind, gathered = g.close_round(lambda: True, lambda: [])
+    assert kind == ROUND_GATHERED and gathered.round == 1 and g.ending is None
+
+
+def test_a_late_live_module_is_declared_unresponsive_after_the_grace():
+    g, clock = _gathered()
+    g.alive_grace = 30.0
+    _round_one_without(g, silent={2})
+    clock.now += 30.5
+    assert g.close_round(lambda: True, lambda: [4]) is None and g.ending is None
+    clock.now += 0.6                          # round_timeout 1 s + alive_grace 30 s are over
+    g.close_round(lambda: True, lambda: [4])  # a lost module that did answer is not blamed
+    assert not g.ending.success and g.ending.unresponsive == [2]
+    assert 'alive_grace' in g.ending.message

@@ -5,8 +5,9 @@
 * a rotated placement of the same goal is normalised and the final cells come back in the user's
   frame;
 * an inadmissible goal is refused before any module moves (no assignment is published);
-* a module process killed mid-run is reported by id within a few seconds, the action returns,
-  the other module processes keep running, and after restarting the killed one a new run works;
+* a module process killed mid-run is reported within a few seconds, by the ids of exactly its
+  modules, the action returns, the other module processes keep running, and after restarting the
+  killed one a new run works;
 * CheckAdmissible refuses duplicates, a disconnected goal, a wrong size, an overlap with the
   chain, and inadmissible goals with the case and cell.
 """
@@ -21,6 +22,7 @@ from orienter_nodes.orchestrator.scenarios.swarm import module_host_specs, recon
 from orienter_nodes.orchestrator.supervisor import NodeSpec
 from orienter_nodes.swarm.canonical import chain_cells
 from orienter_nodes.swarm.goals import default_goal
+from orienter_nodes.swarm.lattice import neighbour, NW
 from orienter_nodes.swarm.placement import _rotate
 from orienter_nodes.swarm.run import replay_frames
 from orienter_nodes.swarm.simulate import simulate
@@ -130,8 +132,15 @@ def test_check_admissible_reports_case_cell_and_chain_orientation(check):
     ne_chain = check([(k, 0) for k in range(6)])          # admissible for a turned chain only
     assert ne_chain.success and ne_chain.admissible
     assert 'chain reoriented' in ne_chain.message and 'NW from (0, 0)' in ne_chain.message
+    assert ne_chain.chain_reoriented and ne_chain.chain_orientation == 'NW from (0, 0)'
+    walk = [(0, 0)]                         # the chain used: 6 cells NW from the touching end
+    while len(walk) < 6:
+        walk.append(neighbour(walk[-1], NW))
+    assert sorted(cells_from_msg(ne_chain.chain_used)) == sorted(walk)
     ok = check(default_goal())
     assert ok.success and ok.admissible and 'chain as given: it runs N from (0, 0)' in ok.message
+    assert not ok.chain_reoriented and ok.chain_orientation == 'N from (0, 0)'
+    assert cells_from_msg(ok.chain_used) == list(chain_cells(N))
     assert cells_from_msg(ok.substrate_path) == [(0, 1), (0, 0), (1, -1), (2, -2), (3, -2),
                                                  (4, -3), (5, -4), (6, -4)]
     placed = check([(x + 1, y) for x, y in default_goal()], chain=[(1, y) for y in range(N)])
@@ -165,9 +174,9 @@ def test_killed_module_process_is_detected_and_reported(ros_node, swarm):
     result = future.result().result
     assert not result.success and 'stopped answering' in result.message, \
         (future.result().status, '\n'.join(swarm.processes['hex_world'].last_lines(30)))
-    # the modules of the killed host that had not answered the round in flight
+    # exactly the killed host's modules, and none of the live host's (late or not)
     lost = list(result.unresponsive_modules)
-    assert lost and set(lost) <= set(range(6, 12)), lost
+    assert lost == list(range(6, 12)), lost
     assert detected < DETECTION_BOUND
     assert swarm.processes[HOSTS[0].name].returncode() is None   # the others did not die
     # the log line travels through the world's stdout pipe, the result through DDS: either may

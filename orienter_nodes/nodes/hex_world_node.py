@@ -21,39 +21,16 @@ from orienter_interfaces.msg import ModuleIntent, ModuleSensing, SwarmAssignment
 from orienter_interfaces.srv import CheckAdmissible
 
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import declare_parameters, guarded, Param, settle_goal
+from orienter_nodes.nodes.common import declare_parameters, guarded, settle_goal
 from orienter_nodes.nodes.executable import spin_node
+from orienter_nodes.nodes.hex_world_params import PARAMS
 from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg, check_failure, \
-    check_response, move_from_intent, reconfigure_feedback, reconfigure_result, sensing_msg
-from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
+    check_response, module_node_name, move_from_intent, reconfigure_feedback, \
+    reconfigure_result, sensing_msg
+from orienter_nodes.nodes.process_probe import PublisherProcesses
 from orienter_nodes.swarm.placed_goal import GoalRefused, prepare_goal
 from orienter_nodes.swarm.gathering import GatheredRun, HANDSHAKE_DONE
 from orienter_nodes.swarm.run import ReconfigurationRun
-from orienter_nodes.swarm.world import STALL_ROUNDS
-
-PARAMS = (
-    Param('max_modules', 1000, 'Largest swarm (goal cells, chain cells) a request may use.',
-          2, 100_000),
-    Param('round_timeout', 2.0,
-          'Seconds the world waits for every module\'s intent in a round; a module that has not '
-          'answered by then is declared unresponsive and the run is aborted. This bounds how long '
-          'a killed module process goes unnoticed.', 0.05, 600.0),
-    Param('assignment_timeout', 30.0,
-          'Seconds to wait, before round 1, until every module has acknowledged the assignment '
-          'and subscribed to its sensing topic (module processes may still be starting).',
-          0.1, 3600.0),
-    Param('stall_rounds', STALL_ROUNDS,
-          'Consecutive rounds without an accepted move (while incomplete) that end a run as '
-          'stalled.', 1, 10_000),
-    Param('default_heuristic', DEFAULT_HEURISTIC,
-          'Substrate-path heuristic when a request leaves it empty (prefer_se, prefer_ne, '
-          'balance, straight).'),
-    Param('feedback_every', 1, 'Rounds between two action feedback messages.', 1, 100_000),
-    Param('log_every', 50, 'Rounds between two progress lines in the log (0 = none).',
-          0, 1_000_000),
-    Param('max_logged_violations', 20, 'Violations logged with their reason per run.',
-          0, 100_000),
-)
 
 #: Period (s) of the timer that enforces the timeouts while a round is gathered.
 WATCHDOG_PERIOD = 0.02
@@ -71,6 +48,7 @@ class HexWorldNode(Node):
         self.sensing_pubs: dict[int, object] = {}
         self.intent_sub = self.create_subscription(ModuleIntent, 'hex/intent', self._on_intent,
                                                    qos.swarm_intent(p['max_modules']))
+        self.module_processes = PublisherProcesses(self, 'hex/intent')
         self.check_srv = self.create_service(CheckAdmissible, 'hex/check_admissible',
                                              self._on_check, qos_profile=qos.SERVICE_QOS)
         self.action = ActionServer(self, Reconfigure, 'hex/reconfigure', self._execute,
@@ -130,7 +108,7 @@ class HexWorldNode(Node):
                  f'{len(prepared.admissibility.path)} cells; waiting for the modules')
         self.goal_handle, self.end = goal_handle, Future()
         self.session = GatheredRun(run_id, run, p['assignment_timeout'], p['round_timeout'],
-                                   p['max_logged_violations'])
+                                   p['max_logged_violations'], alive_grace=p['alive_grace'])
         ending = await self.end
         if ending.success:      # rclpy: one call site, one severity
             log.info(f'run {run_id}: {ending.message}')
@@ -153,8 +131,10 @@ class HexWorldNode(Node):
             return
         try:
             closed = g.close_round(lambda: all(
-                self.sensing_pubs[i].get_subscription_count() > 0 for i in range(g.run.n)))
+                self.sensing_pubs[i].get_subscription_count() > 0 for i in range(g.run.n)),
+                lambda: self._lost_modules(g.run.n))
             if closed is not None and closed[0] == HANDSHAKE_DONE:
+                self.module_processes.learn()
                 self.get_logger().info(f'run {g.id}: all {g.run.n} modules ready after '
                                        f'{g.elapsed():.2f} s')
                 self._start_round(g)
@@ -166,6 +146,11 @@ class HexWorldNode(Node):
             g.finish(False, f'internal error: {type(exc).__name__}: {exc}')
         if g.ending is not None and not self.end.done():
             self.end.set_result(g.ending)
+
+    def _lost_modules(self, n: int) -> list[int]:
+        """The modules of the run whose host process is known to be gone."""
+        ids = {module_node_name(i): i for i in range(n)}
+        return [ids[name] for name in self.module_processes.gone(ids)]
 
     def _step(self, g: GatheredRun, gathered) -> None:
         log, p, world = self.get_logger(), self.params, g.run.world

@@ -1,30 +1,25 @@
 """Notice that the server behind a pending service call or action goal is gone.
 
 A server that exits cleanly leaves the ROS graph at once, but one killed without a goodbye
-(``kill -9``, a crash) stays in the graph until its DDS participant's lease expires: 20 s with
-Fast DDS's defaults, during which ``service_is_ready()`` still says yes. The cell runs on one
-host (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), so ``ServerWatch`` also looks at the server's
-process: Fast DDS writes the low 16 bits of the process id into the GUID prefix of every endpoint
-(bytes 4-5, little endian, after the vendor id 0x010f and a 2-byte host id), and the graph gives
-the GUID (``TopicEndpointInfo.endpoint_gid``) of the server's request reader. Once no process on
-this host with those low bits is alive any more (gone, or a zombie), the server is dead.
+(``kill -9``, a crash) stays in the graph until its DDS participant's lease expires (20 s with
+Fast DDS's defaults), during which ``service_is_ready()`` still says yes. The cell runs on one
+host (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), so ``ServerWatch`` also probes the server's
+process (``nodes.process_probe``) through the GUID of the server's request reader.
 
-The process probe only ever speeds up a verdict the graph reaches later: it is used only for a
-server on this host (same host id as this process's own endpoint) whose process was seen alive
-when the watch first met it (so a server in another pid namespace is left to the graph), and a
-reused pid can only make it say "alive". With any rmw and host, ``service_is_ready()`` turning
-false (the server left the graph) is a verdict too.
+The probe is used only for a server on this host (same host id as this process's own endpoint)
+whose process was seen alive when the watch first met it (so a server in another pid namespace is
+left to the graph). With any rmw and host, ``service_is_ready()`` turning false (the server left
+the graph) is a verdict too.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-import os
 from typing import Callable
 import weakref
 
-FAST_DDS_VENDOR = bytes((0x01, 0x0F))
-PID_MASK = 0xFFFF
+from orienter_nodes.nodes.process_probe import endpoint_pids, fast_dds_host, process_alive
+
 UNKNOWN_NODE = '_NODE_NAME_UNKNOWN_'
 """rmw's node name of an endpoint whose participant's node list has not arrived yet."""
 
@@ -44,33 +39,6 @@ def request_topic(service_name: str) -> str:
 
 def _qualified(namespace: str, name: str) -> str:
     return f"{namespace.rstrip('/')}/{name}"
-
-
-def process_alive(pid: int) -> bool:
-    """True while ``pid`` exists and is not a zombie (a killed child nobody reaped yet)."""
-    try:
-        with open(f'/proc/{pid}/stat', 'rb') as stat:
-            return stat.read().rsplit(b')', 1)[1].split()[0] != b'Z'
-    except (OSError, IndexError):
-        return False
-
-
-def _pids_matching(low_bits: int) -> frozenset[int]:
-    """Live processes of this host whose pid has these low 16 bits."""
-    try:
-        entries = os.listdir('/proc')
-    except OSError:
-        return frozenset()
-    return frozenset(int(e) for e in entries if e.isdigit() and int(e) & PID_MASK == low_bits
-                     and process_alive(int(e)))
-
-
-def fast_dds_pid_bits(gid, host: bytes | None) -> int | None:
-    """The low 16 bits of the pid in a Fast DDS endpoint GUID on ``host``; else None."""
-    gid = bytes(gid)
-    if host is None or len(gid) < 6 or gid[:2] != FAST_DDS_VENDOR or gid[2:4] != host:
-        return None
-    return int.from_bytes(gid[4:6], 'little')
 
 
 class ServerWatch:
@@ -94,7 +62,7 @@ class ServerWatch:
         own = [bytes(info.endpoint_gid)
                for info in node.get_publishers_info_by_topic(topic, no_mangle=True)
                if _qualified(info.node_namespace, info.node_name) == me]
-        self._host = own[0][2:4] if own and own[0][:2] == FAST_DDS_VENDOR else None
+        self._host = fast_dds_host(own[0]) if own else None
         self._known: dict[bytes, ServerEndpoint] = {}
         self.servers: tuple[ServerEndpoint, ...] = ()
         self.refresh()
@@ -125,8 +93,7 @@ class ServerWatch:
         self.servers = tuple(known.values())
 
     def _pids_of(self, gid: bytes) -> frozenset[int]:
-        bits = fast_dds_pid_bits(gid, self._host)
-        return _pids_matching(bits) if bits is not None else frozenset()
+        return endpoint_pids(gid, self._host)
 
     def server_names(self) -> str:
         return ', '.join(sorted({f"'{s.node}'" for s in self.servers})) or '(none seen)'

@@ -8,7 +8,11 @@ protocol what happens next.  ``GatheredRun`` wraps one ``run.ReconfigurationRun`
   0) within ``assignment_timeout`` seconds, and the driver confirms that every module's sensing
   channel is connected.  No module moves before it is complete.
 * Every round r >= 1 gathers one intent per module within ``round_timeout`` seconds
-  (``run.RoundIntents``); a module without one by then is unresponsive and the run is aborted.
+  (``run.RoundIntents``).  When some are missing by then, the driver is asked which modules are
+  known to be lost (``lost``: their process has exited or left the network); if a missing module
+  is among them, the run is aborted at once and the lost modules are named.  A missing module not
+  known to be lost is only late (a loaded machine delays live processes too): it is waited for
+  ``alive_grace`` seconds more before it is declared unresponsive and the run aborted.
 * ``close_round`` ends the round being gathered once it is complete or overdue and says what
   follows: the handshake is done, a round is ready to step, or the run failed (why, and which
   modules).  ``step`` applies a gathered round; after it the run ends when its stopping rules say
@@ -46,14 +50,16 @@ class GatheredRun:
     """The round protocol of one run whose intents are gathered (see the module docstring).
 
     ``run_id`` tags every message of the run; ``max_logged_violations`` bounds how many rejected
-    moves ``step`` hands back to be logged over the whole run.  ``clock`` is injectable for tests.
+    moves ``step`` hands back to be logged over the whole run; ``alive_grace`` is the extra wait
+    for a late module not known to be lost.  ``clock`` is injectable for tests.
     """
 
     def __init__(self, run_id: int, run: ReconfigurationRun, assignment_timeout: float,
                  round_timeout: float, max_logged_violations: int = 0,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+                 clock: Callable[[], float] = time.monotonic, alive_grace: float = 0.0) -> None:
         self.id, self.run = run_id, run
         self.assignment_timeout, self.round_timeout = assignment_timeout, round_timeout
+        self.alive_grace = alive_grace
         self._log_budget = max_logged_violations
         self._clock = clock
         self.started = clock()
@@ -65,36 +71,43 @@ class GatheredRun:
         return (self.round is not None and self.ending is None
                 and (run_id, round_number) == (self.id, self.round.round))
 
-    def due(self, connected: Callable[[], bool]) -> bool:
-        """True when the round being gathered should be closed: complete (round 0: and
-        ``connected()``, every sensing channel has its module) or overdue."""
+    def close_round(self, connected: Callable[[], bool],
+                    lost: Callable[[], Iterable[int]] = tuple) -> tuple[str, RoundIntents] | None:
+        """End the round being gathered once it is complete (round 0: and ``connected()``, every
+        sensing channel has its module) or overdue: (HANDSHAKE_DONE or ROUND_GATHERED, the
+        round's intents), or None when the run failed (``ending`` says why) or the round goes
+        on.  ``lost()`` gives the modules known to be lost (module docstring)."""
         gathered = self.round
         if gathered is None:
-            return False
-        return gathered.overdue() or (gathered.complete and (gathered.round > 0 or connected()))
-
-    def close_round(self, connected: Callable[[], bool]) -> tuple[str, RoundIntents] | None:
-        """End the round being gathered if it is ``due``: (HANDSHAKE_DONE or ROUND_GATHERED,
-        the round's intents), or None when the run failed (``ending`` says why) or the round is
-        not due yet."""
-        if not self.due(connected):
             return None
-        gathered, self.round = self.round, None
+        if gathered.complete and (gathered.round > 0 or connected()):
+            self.round = None
+            return (HANDSHAKE_DONE if gathered.round == 0 else ROUND_GATHERED), gathered
+        if not gathered.overdue():
+            return None
         number, missing = gathered.round, gathered.missing()
         if number == 0 and missing:
             self.finish(False, f'modules {missing} did not acknowledge the assignment within '
                         f'{self.assignment_timeout:g} s (parameter assignment_timeout; are their '
                         'processes running?); no module moved', missing)
-        elif number == 0 and not connected():
+        elif number == 0:
             self.finish(False, 'not every module subscribed to its sensing topic within '
                         f'{self.assignment_timeout:g} s; no module moved')
-        elif missing:
-            self.finish(False, f'module(s) {missing} stopped answering: no intent for round '
-                        f'{number} within {self.round_timeout:g} s (parameter round_timeout); '
-                        'run aborted', missing)
         else:
-            return (HANDSHAKE_DONE if number == 0 else ROUND_GATHERED), gathered
+            self._blame(gathered, missing, sorted(set(lost())))
         return None
+
+    def _blame(self, gathered: RoundIntents, missing: list[int], dead: list[int]) -> None:
+        """Abort an overdue round if a missing module is lost, or once the grace is over."""
+        if set(dead).intersection(missing):
+            self.finish(False, f'module(s) {dead} stopped answering: their process has exited '
+                        f'or left the network (no intent for round {gathered.round} within '
+                        f'{self.round_timeout:g} s, parameter round_timeout); run aborted', dead)
+        elif self._clock() > gathered.deadline + self.alive_grace:
+            self.finish(False, f'module(s) {missing} stopped answering: no intent for round '
+                        f'{gathered.round} within {self.round_timeout + self.alive_grace:g} s '
+                        '(parameters round_timeout + alive_grace), although their process was '
+                        'not seen to exit; run aborted', missing)
 
     def next_round(self) -> int:
         """Start gathering the next round; its number."""

@@ -10,7 +10,7 @@ from orienter_nodes.nodes.conversions.cell import (  # noqa: F401
     arrival_from_msg, belt_event_msg, feed_result, part_report_msg, pose_tuple)
 from orienter_nodes.nodes.conversions.hex import (  # noqa: F401
     cells_from_msg, cells_to_msg, check_failure, check_response, intent_to_msg,
-    move_from_intent, reconfigure_feedback, reconfigure_result, sensing_msg)
+    module_node_name, move_from_intent, reconfigure_feedback, reconfigure_result, sensing_msg)
 from orienter_nodes.nodes.conversions.recognition import (  # noqa: F401
     fill_recognition_result, FLOAT32_WIDTH_RTOL, groups_to_msgs, outline_width_resolution, parts_from_msgs,
     recognition_arguments, recognition_plan_from_msgs, recognition_plan_summary, tree_to_msgs)

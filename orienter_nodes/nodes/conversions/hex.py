@@ -11,6 +11,11 @@ from orienter_nodes.swarm.controller import Move
 from orienter_nodes.swarm.placed_goal import INVALID_REQUEST
 
 
+def module_node_name(module_id: int) -> str:
+    """The ROS name of the node of module ``module_id`` (its host process names it so)."""
+    return f'hex_module_{module_id}'
+
+
 def cells_from_msg(cells) -> list[tuple[int, int]]:
     """``HexCell[]`` -> list of (x, y)."""
     return [(int(c.x), int(c.y)) for c in cells]
@@ -50,6 +55,9 @@ def check_response(response, prepared, heuristic: str):
     result = prepared.admissibility
     response.success = True
     response.admissible = result.admissible
+    response.chain_used = cells_to_msg(prepared.chain)
+    response.chain_orientation = prepared.orientation
+    response.chain_reoriented = prepared.reoriented
     if result.admissible:
         response.substrate_path = cells_to_msg(prepared.substrate_path_user())
         response.message = (f'admissible: substrate path of {len(result.path)} cells '
