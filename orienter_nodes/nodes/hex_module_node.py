@@ -12,7 +12,11 @@ interface table.
 
 Scale: module nodes are created without parameter services and without /rosout (their log lines
 still go to the process output), and all modules of a process share one executor, so that 100+
-modules cost a few processes.  Executable: ``hex_module --first-id F --count C`` hosts the
+modules cost a few processes.  That executor is rclpy's ``EventsExecutor``: it dispatches each
+arriving message to its callback directly, where the ``SingleThreadedExecutor`` rebuilds and
+scans a wait set over every node of the process for each wake-up (for 100 modules in one process
+about 7x the time per round, ``bench/swarm_ros.py profile``).  It is driven by ``spin_once``
+(``EventsExecutor.spin()`` of rclpy Kilted delivered nothing from other processes here).  Executable: ``hex_module --first-id F --count C`` hosts the
 modules F .. F+C-1 (arguments after ROS argument removal), parameters from
 ``config/hex_module.yaml`` (``/**:`` applies them to every module node).
 """
@@ -23,7 +27,8 @@ import argparse
 import sys
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.utilities import remove_ros_args
@@ -38,6 +43,8 @@ from orienter_nodes.nodes.conversions import cells_from_msg, intent_to_msg
 from orienter_nodes.nodes.diagnostics import health_of, publish_diagnostics
 from orienter_nodes.swarm.controller import DONE, goal_ordering, ModuleController
 
+#: Seconds one ``spin_once`` of the host's executor waits at most (a shutdown is seen then).
+SPIN_TIMEOUT = 0.5
 #: Most module nodes one process may host (argument --count).
 MAX_MODULES_PER_PROCESS = 1000
 PARAMS = (
@@ -127,7 +134,7 @@ def main(args=None) -> int:
     if opts.first_id < 0 or not 1 <= opts.count <= MAX_MODULES_PER_PROCESS:
         parser.error(f'need --first-id >= 0 and --count in 1..{MAX_MODULES_PER_PROCESS}')
     rclpy.init(args=argv)
-    executor = SingleThreadedExecutor()
+    executor = EventsExecutor()
     nodes = []
     try:
         for module_id in range(opts.first_id, opts.first_id + opts.count):
@@ -142,7 +149,8 @@ def main(args=None) -> int:
         publish_diagnostics(nodes[0], [health_of(n) for n in nodes])   # one array per host
         nodes[0].get_logger().info(f'hosting modules {opts.first_id}..'
                                    f'{opts.first_id + opts.count - 1}')
-        executor.spin()
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=SPIN_TIMEOUT)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
