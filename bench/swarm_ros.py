@@ -154,16 +154,25 @@ def ros_run(node, n: int, processes: int, goal, timeout: float, domain: int,
     specs = [world] + module_host_specs(n, processes)
     with Cell(ROOT, domain, Path(tempfile.mkdtemp(prefix='bench_swarm_ros_'))) as cell:
         t0 = time.perf_counter()
-        for spec in specs:
-            cell.start(spec)
+        pids = [cell.start(spec).pid for spec in specs]
         wait_until_ready(node, cell, specs[:1], 60.0, progress=lambda m: None)
         startup = time.perf_counter() - t0
+        before = [cpu_seconds(pid) for pid in pids]
         start = time.perf_counter()
         accepted, result = reconfigure(node, goal, '', timeout)
         elapsed = time.perf_counter() - start
+        cpu = [cpu_seconds(pid) - b for pid, b in zip(pids, before)]
     wait_graph(node, lambda: '/hex/reconfigure/_action/send_goal' not in
                {name for name, _ in node.get_service_names_and_types()})
-    return dict(accepted=accepted, result=result, seconds=elapsed, startup=startup)
+    return dict(accepted=accepted, result=result, seconds=elapsed, startup=startup,
+                world_cpu=cpu[0], hosts_cpu=sum(cpu[1:]))
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU seconds of a process so far (Linux /proc)."""
+    with open(f'/proc/{pid}/stat') as stat:
+        fields = stat.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
 def wait_graph(node, condition, timeout: float = 60.0) -> None:
@@ -190,8 +199,9 @@ def run(sizes: list[int], per_process: int, seed: int, timeout: float, domain: i
     rclpy.init(args=[], domain_id=domain)
     node = rclpy.create_node('bench_swarm_ros')
     print('| n | host processes | outcome | rounds | moves | violations | wall time (s) | '
-          'rounds/s | moves identical to the core | start-up (s) |')
-    print('|---|---|---|---|---|---|---|---|---|---|')
+          'rounds/s | CPU ms/round: world | CPU ms/round: all hosts | moves identical to the '
+          'core | start-up (s) |')
+    print('|---|---|---|---|---|---|---|---|---|---|---|---|')
     try:
         for n in sizes:
             goal = sorted(band_goal(n, random.Random(seed)))
@@ -203,7 +213,10 @@ def run(sizes: list[int], per_process: int, seed: int, timeout: float, domain: i
             same = same_moves_as_core(goal, result) if ok else False
             print(f"| {n} | {processes} | {outcome} | {result.rounds} | {result.moves} | "
                   f"{result.violations} | {got['seconds']:.2f} | "
-                  f"{result.rounds / got['seconds']:.1f} | {'yes' if same else 'NO'} | "
+                  f"{result.rounds / got['seconds']:.1f} | "
+                  f"{1000 * got['world_cpu'] / max(result.rounds, 1):.1f} | "
+                  f"{1000 * got['hosts_cpu'] / max(result.rounds, 1):.1f} | "
+                  f"{'yes' if same else 'NO'} | "
                   f"{got['startup']:.1f} |", flush=True)
     finally:
         node.destroy_node()

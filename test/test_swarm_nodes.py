@@ -67,13 +67,40 @@ def test_twelve_module_goal_reached_by_module_nodes(ros_node, swarm):
     assert result.violations == 0 and result.stalls == 0
     final = cells_from_msg(result.final_cells)
     assert sorted(final) == sorted(default_goal())
-    core = simulate(default_goal(), 'prefer_se')
+    core = simulate(default_goal(), 'prefer_se', record=True)
     assert (result.rounds, result.moves) == (core.rounds, core.moves)
+    # the same moves as the core, round by round and module by module (the world logs a round's
+    # moves in the order the intents arrived)
+    assert sorted((m.round, m.module_id, m.direction, (m.pivot.x, m.pivot.y))
+                  for m in result.accepted_moves) == \
+        sorted((r, m.module_id, m.direction, tuple(m.pivot)) for r, m in core.accepted_moves)
     frames = replay_frames(chain_cells(N), [(m.round, m.module_id, m.direction)
                                             for m in result.accepted_moves], result.rounds)
     assert list(frames[-1]) == final and len(result.accepted_moves) == result.moves
     # feedback is a separate topic and may trail the result: check what has arrived
     assert feedback and feedback == sorted(feedback) and max(feedback) <= result.rounds
+
+
+def test_every_module_node_hears_only_the_assignment_and_its_own_sensing(ros_node, swarm):
+    """The paper's model on the graph: module i subscribes to /hex/assignment and
+    /hex/module_i/sensing and nothing else, and publishes only intents (plus its host's
+    diagnostics and rclpy's parameter events)."""
+    import rclpy
+    names = [f'hex_module_{i}' for i in range(N)]
+    deadline = time.monotonic() + 30.0
+    while not set(names) <= set(ros_node.get_node_names()) and time.monotonic() < deadline:
+        rclpy.spin_once(ros_node, timeout_sec=0.1)
+    for i, name in enumerate(names):
+        subscribed = {topic for topic, _ in
+                      ros_node.get_subscriber_names_and_types_by_node(name, '/')}
+        assert subscribed == {'/hex/assignment', f'/hex/module_{i}/sensing'}, (name, subscribed)
+        published = {topic for topic, _ in
+                     ros_node.get_publisher_names_and_types_by_node(name, '/')}
+        assert '/hex/intent' in published, (name, published)
+        assert published <= {'/hex/intent', '/diagnostics', '/parameter_events'}, published
+    for i in range(N):                      # and each sensing topic has exactly one reader
+        readers = ros_node.get_subscriptions_info_by_topic(f'/hex/module_{i}/sensing')
+        assert [r.node_name for r in readers] == [f'hex_module_{i}'], readers
 
 
 def test_rotated_placement_is_normalised_and_mapped_back(ros_node, swarm):

@@ -136,3 +136,19 @@ def main_of(name: str, node_factory: Callable[[], Node], args=None, executor_fac
     except InputError as exc:
         print(f'{name}: cannot start: {exc}', file=sys.stderr)
         return 2
+
+
+def queued_messages(subscription):
+    """Take the messages already queued on ``subscription``, one by one, without waiting.
+
+    For a callback that handles a burst (one message from each of many publishers) in one
+    wake-up of its executor: rclpy's ``SingleThreadedExecutor`` otherwise takes one message per
+    wait, rebuilding its wait set each time. Uses the subscription's handle as the executor
+    itself does (``Executor._take_subscription``).
+    """
+    with subscription.handle:
+        while True:
+            taken = subscription.handle.take_message(subscription.msg_type, subscription.raw)
+            if taken is None:
+                return
+            yield taken[0]

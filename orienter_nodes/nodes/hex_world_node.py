@@ -22,7 +22,7 @@ from orienter_interfaces.srv import CheckAdmissible
 
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, guarded, settle_goal
-from orienter_nodes.nodes.executable import spin_node
+from orienter_nodes.nodes.executable import queued_messages, spin_node
 from orienter_nodes.nodes.hex_world_params import PARAMS
 from orienter_nodes.nodes.conversions import cells_from_msg, cells_to_msg, check_failure, \
     check_response, module_node_name, move_from_intent, reconfigure_feedback, \
@@ -119,10 +119,12 @@ class HexWorldNode(Node):
         return reconfigure_result(run_id, run, ending.success, message, ending.unresponsive)
 
     def _on_intent(self, msg: ModuleIntent) -> None:
-        g = self.session
-        if g is not None and g.accepts(msg.run, msg.round):
-            g.round.add(msg.module_id, msg)      # anything else is stale, early or foreign
-            self._on_watchdog()
+        """File an intent and those queued behind it (a round's intents come in a burst)."""
+        for intent in (msg, *queued_messages(self.intent_sub)):
+            g = self.session
+            if g is not None and g.accepts(intent.run, intent.round):
+                g.round.add(intent.module_id, intent)  # else stale, early or foreign
+        self._on_watchdog()
 
     def _on_watchdog(self) -> None:
         """Close the round being gathered once it is complete or overdue (``GatheredRun``)."""
