@@ -15,6 +15,8 @@ integrators use, with ros2cli's argument order, YAML syntax and printout:
     orienter bag record -a -o run1 / orienter bag info run1 / orienter bag play run1 --rate 2
     orienter diagnostics [--once]
     orienter part import plate.dxf      (the PartShape of a DXF drawing's outline)
+    orienter catalogue check parts.yaml (report.md and figures in out/catalogue)
+    orienter catalogue suggest parts.yaml (the smallest chamfer that separates twins)
 
 Unlike ros2cli it never waits forever for the graph: ``--timeout`` bounds discovery and each
 answer (exit status 2, with the ROS_DOMAIN_ID searched), a wrong type or YAML is exit status 3.
@@ -28,7 +30,8 @@ import sys
 from orienter_nodes.cli import EXIT_BAD_INPUT
 from orienter_nodes.cli.message_yaml import FieldError
 from orienter_nodes.cli.verb import (
-    action_info, action_list, action_send_goal, bag_info, bag_play, bag_record, diagnostics,
+    action_info, action_list, action_send_goal, bag_info, bag_play, bag_record,
+    catalogue_check, catalogue_suggest, diagnostics,
     interface_list, interface_show, node_info, node_list, param_describe, param_dump, param_get,
     param_list, param_load, param_set, part_import, plot, service_call, service_find,
     service_list, service_type, topic_echo, topic_hz, topic_info, topic_list, topic_pub,
@@ -51,6 +54,8 @@ COMMANDS = {
         'pub': topic_pub, 'type': topic_type}),
     'plot': ('plot the orienting plan of a part file', plot),
     'part': ('import a part outline from CAD', {'import': part_import}),
+    'catalogue': ("check a catalogue of parts, suggest changes for the sensor's twins",
+                  {'check': catalogue_check, 'suggest': catalogue_suggest}),
     'bag': ('record, describe or replay rosbag2 bags (MCAP)',
             {'record': bag_record, 'info': bag_info, 'play': bag_play}),
     'diagnostics': ("show the nodes' /diagnostics live", diagnostics),

@@ -14,7 +14,8 @@ at eps ends every branch on a single part.
 The search (``suggest_chamfer``): every hull vertex of either part is a candidate; the legs
 grow geometrically from eps up to ``MAX_LEG_FRACTION`` of the shorter adjacent edge; the
 first leg at which some vertex works is refined by bisection between it and the last leg that
-failed there, and the smallest refined leg wins.  No leg is shorter than eps: a smaller cut
+failed there, and the smallest refined leg wins (ties: the shallower, then the smaller
+recognition plan).  No leg is shorter than eps: a smaller cut
 gives the part a resting face narrower than the sensor resolves, whose plan relies on landing
 on that face (its basin shrinks with the cut), which no designer should build on.  The result is the smallest chamfer on that
 search, verified; a separation that is not monotone in the leg could hide a smaller one
@@ -170,10 +171,43 @@ def _refined(working, low: float | None, high: float, attempt, pair, base, tried
                 lo = mid
             else:
                 hi, plan, outline = mid, found, changed
-        if best is None or hi < best[0]:
-            best = (hi, name, vertex, plan, outline)
-    leg, name, vertex, plan, outline = best
+        key = (hi, plan.depth, len(plan.tree.nodes))
+        if best is None or key < best[0]:
+            best = (key, name, vertex, plan, outline)
+    (leg, _, _), name, vertex, plan, outline = best
     corner = base[name][vertex]
     cut = float(np.hypot(*(outline[vertex + 1] - outline[vertex])))
     chamfer = Chamfer(name, vertex, (float(corner[0]), float(corner[1])), float(leg), cut)
     return Suggestion(pair, chamfer, outline, plan, tried())
+
+
+MAX_SUGGESTED_PAIRS = 20
+"""Most pairs one catalogue gets a suggestion for (each is a search of recognition plans)."""
+
+
+def catalogue_pairs(result) -> list[tuple[str, str]]:
+    """The pairs of a ``CatalogueCheck`` the sensor cannot tell apart: within every Theorem 4
+    group and every group not separated at the tolerance, each part with the group's first."""
+    pairs = []
+    for group in [*result.twins, *(g for g, _ in result.unseparated)]:
+        pairs += [(group[0], other) for other in group[1:]]
+    return pairs
+
+
+def suggest_for_catalogue(result, parts: Sequence[CataloguePart]
+                          ) -> tuple[list[Suggestion], list[str]]:
+    """(a verified ``Suggestion`` per indistinguishable pair of the check ``result`` of
+    ``parts``, at most ``MAX_SUGGESTED_PAIRS``; a sentence for each pair without one)."""
+    by_name = {p.name: p for p in parts}
+    found, failed = [], []
+    polygons = [p for p in parts if not p.curved]
+    for a, b in catalogue_pairs(result)[:MAX_SUGGESTED_PAIRS]:
+        others = [p for p in polygons if p.name not in (a, b)] if len(polygons) <= 50 else []
+        try:
+            found.append(suggest_chamfer(by_name[a], by_name[b],
+                                         sensor_tolerance=result.settings.sensor_tolerance,
+                                         length_tol=result.settings.length_tol,
+                                         others=others))
+        except InputError as exc:
+            failed.append(f'{a} / {b}: {exc}')
+    return found, failed
