@@ -30,3 +30,11 @@ planner:
     recognition_optimal_max_states: 20000    # optimal planner: candidate sets it may solve
     recognition_max_total_faces: 640         # hull edges of all parts together (work, memory)
     recognition_budget: 5.0                  # s a plan may take, then refused with the reason
+    # check_catalogue (orienter_nodes.nodes.catalogue_service)
+    catalogue_max_parts: 1000                # parts in one catalogue
+    catalogue_max_outline_points: 1000       # outline points of one part
+    catalogue_sensor_tolerance: 0.0001       # m, eps of the recognition plan when a request gives 0
+    catalogue_max_sensor_tolerance: 0.01     # m, largest sensor_tolerance a request may give
+    catalogue_max_angular_tolerance: 0.5     # rad, largest angular_tolerance a request may give
+    catalogue_recognition_budget: 30.0       # s the catalogue's recognition plan may take
+    catalogue_workers: 2                     # worker processes for a large catalogue

@@ -1,7 +1,7 @@
 """Node ``planner``: the cell's plan services.
 
 Interfaces: the rows of node ``planner`` in the README's "Interfaces" table (``plan_orientation``,
-``plan_registration_mark``, ``plan_recognition`` and the health check ``~/ping``; relative names,
+``plan_registration_mark``, ``plan_recognition``, ``check_catalogue`` and the health check ``~/ping``; relative names,
 so a namespace or remap moves them).
 
 Each service lives in its own module (``orientation_service`` ...) exposing
@@ -24,12 +24,14 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
-from orienter_nodes.nodes import orientation_service, recognition_service, registration_service
+from orienter_nodes.nodes import (
+    catalogue_service, orientation_service, recognition_service, registration_service)
 from orienter_nodes.nodes.common import declare_parameters, PART_LIMITS
 from orienter_nodes.nodes.executable import spin_node
 from orienter_nodes.nodes.qos import SERVICE_QOS
 
-SERVICE_MODULES = (orientation_service, registration_service, recognition_service)
+SERVICE_MODULES = (orientation_service, registration_service, recognition_service,
+                   catalogue_service)
 
 EXECUTOR_THREADS = len(SERVICE_MODULES) + 2
 """One executor thread per callback group: every service, the ping, and the node's default

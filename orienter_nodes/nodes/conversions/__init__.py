@@ -2,10 +2,13 @@
 
 Every message <-> core conversion of the nodes and the orchestrator lives in this package, once:
 ``shapes`` (outlines, parts, poses), ``sensors`` (the gripper's joint states, the camera's
-image and estimate), ``recognition`` (recognition requests, trees, results), ``hex`` (the
+image and estimate), ``recognition`` (recognition requests, trees, results), ``catalogue`` (the catalogue
+check's parts, verdicts and groups), ``hex`` (the
 swarm) and ``cell`` (the feeding cell's belt events, part reports and feed results).  Import from the package; the submodules are its layout.
 """
 
+from orienter_nodes.nodes.conversions.catalogue import (  # noqa: F401
+    catalogue_group_msgs, catalogue_parts_from_msgs, catalogue_verdict_msgs)
 from orienter_nodes.nodes.conversions.cell import (  # noqa: F401
     arrival_from_msg, belt_event_msg, feed_result, part_report_msg, pose_tuple)
 from orienter_nodes.nodes.conversions.hex import (  # noqa: F401

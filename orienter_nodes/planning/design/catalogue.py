@@ -321,7 +321,9 @@ def _verdict(check: PartCheck, twins, unseparated, alone: bool) -> Verdict:
     return Verdict(check.name, True, f'{best.length} {action}(s), {error}; {how}')
 
 
-def _executor(workers: int) -> Executor:
+def process_pool(workers: int) -> Executor:
+    """``workers`` worker processes for ``check_catalogue`` (started fresh: no threads or
+    sockets of the caller are inherited)."""
     return ProcessPoolExecutor(max_workers=workers,
                                mp_context=multiprocessing.get_context('spawn'))
 
@@ -335,7 +337,7 @@ def check_catalogue(parts: Sequence[CataloguePart], settings: CheckSettings = Ch
     parts = validate_parts(parts)
     own = None
     if executor is None and workers > 1 and len(parts) > CHUNK_PARTS:
-        executor = own = _executor(workers)
+        executor = own = process_pool(workers)
     try:
         if executor is None:
             recognition = recognition_summary(parts, settings)
