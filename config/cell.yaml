@@ -21,7 +21,7 @@ nodes:
   - name: planner
     module: orienter_nodes.nodes.planner_node
     params_file: config/planner.yaml
-    ready_services: [/plan_orientation, /plan_registration_mark]
+    ready_services: [/plan_orientation, /plan_registration_mark, /check_catalogue]
   - name: camera
     module: orienter_nodes.nodes.camera_node
     params_file: config/camera.yaml
@@ -92,7 +92,7 @@ nodes:
     ready_services: [/hex/check_admissible]
     ready_actions: [/hex/reconfigure]
 
-scenarios: [cell, orientation, gripper, registration, recognition, swarm]
+scenarios: [cell, orientation, catalogue, gripper, registration, recognition, swarm]
 
 # Scenario cell: one FeedParts goal per mode; it passes when every part got one report and the
 # delivered rate reaches min_delivered_rate (bench/cell.py measures it over more parts).
@@ -105,6 +105,15 @@ cell_feed:
 # push-grasp plan too.
 orientation:
   push_grasp: [pie, plate, triangle_345]
+
+# Scenario catalogue: /check_catalogue on the parts below plus the twin pairs E4 (a triangle and
+# the hexagon BDECGF with parameter e4_x, Rao 1993, Thm 5) and E5 (Thm 6, Fig. 2.5); the smallest
+# chamfer that separates each pair, verified by the recognition planner. Report in
+# out/catalogue/report.md.
+catalogue:
+  sensor_tolerance: 0.0001           # m, eps of the recognition plan
+  e4_x: 0.4                          # the hexagon's parameter x in (0, 1)
+  timeout: 120.0                     # s, for the check
 
 # Scenario gripper: each default part is placed (centroid at the gripper centre) at a random
 # orientation and the gripper executes its /plan_orientation plan through /gripper/execute_plan.

@@ -14,7 +14,8 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL
 from orienter_nodes.planning.design.catalogue import check_catalogue, CheckSettings
 from orienter_nodes.planning.design.catalogue_file import read_catalogue
-from orienter_nodes.planning.design.catalogue_report import report_markdown, verdict_table
+from orienter_nodes.planning.design.catalogue_report import (
+    report_markdown, verdict_rows, verdict_table)
 
 DEFAULT_OUTPUT = Path('out') / 'catalogue'
 DEFAULT_SENSOR_TOLERANCE = 1e-4
@@ -71,7 +72,7 @@ def write_report(result, folder, suggestions=(), failures=()) -> Path:
 
 def print_verdicts(result) -> None:
     """The verdict table and the catalogue's findings on standard output."""
-    print('\n'.join(verdict_table(result)))
+    print('\n'.join(verdict_table(verdict_rows(result))))
     for group in result.twins:
         print(f"indistinguishable (Theorem 4): {', '.join(group)}")
     for group, reason in result.unseparated:

@@ -17,6 +17,7 @@ import numpy as np
 SCENARIOS = {
     'cell': 'orienter_nodes.orchestrator.scenarios.cell',
     'orientation': 'orienter_nodes.orchestrator.scenarios.orientation',
+    'catalogue': 'orienter_nodes.orchestrator.scenarios.catalogue',
     'gripper': 'orienter_nodes.orchestrator.scenarios.gripper',
     'registration': 'orienter_nodes.orchestrator.scenarios.registration',
     'recognition': 'orienter_nodes.orchestrator.scenarios.recognition',

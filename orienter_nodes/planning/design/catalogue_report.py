@@ -31,19 +31,23 @@ def _mark(check: PartCheck) -> str:
             f'{m.separation * 1e3:.2f} mm over {m.poses} poses')
 
 
-def verdict_table(result: CatalogueCheck) -> list[str]:
-    """One line per part: name, feedable, plan lengths, reason (fixed-width, for a terminal)."""
-    width = max([len(c.name) for c in result.parts] + [4])
+def verdict_rows(result: CatalogueCheck) -> list[tuple[str, bool, int | None, int | None, str]]:
+    """(part, feedable, squeeze plan length, push-grasp plan length, reason) per part; a length
+    is None when there is no plan."""
+    return [(c.name, v.feedable, c.squeeze.length if c.squeeze.found else None,
+             c.push_grasp.length if c.push_grasp.found else None, v.reason)
+            for c, v in zip(result.parts, result.verdicts)]
+
+
+def verdict_table(rows) -> list[str]:
+    """The ``verdict_rows`` as fixed-width lines for a terminal."""
+    width = max([len(r[0]) for r in rows] + [4])
     lines = [f"{'part':<{width}}  feedable  squeeze  push  reason"]
-    for check, verdict in zip(result.parts, result.verdicts):
-        lines.append(f"{check.name:<{width}}  {'yes' if verdict.feedable else 'NO':<8}  "
-                     f'{_count(check.squeeze):>7}  {_count(check.push_grasp):>4}  '
-                     f'{verdict.reason}')
+    for name, feedable, squeeze, push, reason in rows:
+        lines.append(f"{name:<{width}}  {'yes' if feedable else 'NO':<8}  "
+                     f"{'-' if squeeze is None else squeeze:>7}  "
+                     f"{'-' if push is None else push:>4}  {reason}")
     return lines
-
-
-def _count(summary: PlanSummary) -> str:
-    return str(summary.length) if summary.found else '-'
 
 
 def groups_lines(result: CatalogueCheck) -> list[str]:
