@@ -33,3 +33,24 @@ def e4_pair(x: float = 0.4, triangle=E4_TRIANGLE) -> tuple[CataloguePart, Catalo
 def e5_pair(unit: float = E5_UNIT) -> tuple[CataloguePart, CataloguePart]:
     """(P, Q) of Fig. 2.5 scaled by ``unit`` (m), named e5_p and e5_q."""
     return CataloguePart('e5_p', E5_P * unit), CataloguePart('e5_q', E5_Q * unit)
+
+
+def random_catalogue(n_parts: int, rng: np.random.Generator) -> list[CataloguePart]:
+    """A catalogue of ``n_parts`` cell-sized parts: random convex polygons of 3 to 12 vertices
+    and 10 to 30 mm (Valtr), one pie slice (arcs) in every 25 and one E4 or E5 pair in every
+    50, so that every kind of finding occurs."""
+    from orienter_nodes.geometry import gp_shapes, shapes
+    parts: list[CataloguePart] = []
+    while len(parts) < n_parts:
+        k = len(parts)
+        if k % 50 == 49 and len(parts) + 2 <= n_parts:
+            pair = e4_pair(float(rng.uniform(0.1, 0.9))) if k % 100 == 49 else e5_pair()
+            parts += [CataloguePart(f'{p.name}_{k + i}', p.points) for i, p in enumerate(pair)]
+        elif k % 25 == 24:
+            pie = gp_shapes.pie(float(rng.uniform(0.02, 0.04)), float(rng.uniform(0.2, 0.5)))
+            parts.append(CataloguePart(f'pie_{k}', pie.vertices, tuple(pie.bulges)))
+        else:
+            radius = float(rng.uniform(0.01, 0.03))
+            outline = shapes.random_convex_polygon(int(rng.integers(3, 13)), rng, radius)
+            parts.append(CataloguePart(f'part_{k}', outline))
+    return parts

@@ -116,12 +116,16 @@ def true_twin_groups(names: Sequence[str], hulls: Sequence[np.ndarray],
             i = root[i]
         return i
 
-    key = [round(d.perimeter, 6) for d in data]       # bucket: equal perimeter is necessary
+    perimeter = np.array([d.perimeter for d in data])
+    order = np.argsort(perimeter, kind='stable')     # equal perimeter is necessary: only the
+    ranked = perimeter[order]                         # parts within tolerance are compared
     for i in range(len(names)):
         budget.check()
-        for j in range(i + 1, len(names)):
-            if abs(data[i].perimeter - data[j].perimeter) > (
-                    1e-6 * max(1.0, key[i]) + 2.0 * length_tol * len(hulls[i])):
+        tol = 1e-6 * max(1.0, round(float(perimeter[i]), 6)) + 2.0 * length_tol * len(hulls[i])
+        lo = np.searchsorted(ranked, perimeter[i] - tol, side='left')
+        near = order[lo:np.searchsorted(ranked, perimeter[i] + tol, side='right')]
+        for j in np.sort(near[near > i]).tolist():
+            if abs(perimeter[i] - perimeter[j]) > tol:
                 continue
             r = diameter_rotation(data[i], data[j])
             if r is not None:
