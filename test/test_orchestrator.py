@@ -380,7 +380,7 @@ def test_the_server_watch_reads_the_pid_of_a_local_fast_dds_endpoint():
 def test_a_client_that_finds_no_server_says_where_it_looked(ros_node):
     client = ros_node.create_client(Trigger, '/no_such_service')
     with pytest.raises(CallTimeout, match=rf"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']} "
-                                          r'\(discovery range LOCALHOST\).*Set ROS_DOMAIN_ID'):
+                                          r'\(discovery range LOCALHOST\).*export ROS_DOMAIN_ID'):
         call_service(ros_node, client, Trigger.Request(), timeout=0.5)
     ros_node.destroy_client(client)
 

@@ -12,6 +12,8 @@ import os
 import sys
 import time
 
+from orienter_nodes.nodes.discovery import domain_hint
+
 STABLE_GRAPH_S = 1.0   # list verbs: the graph must stop growing for this long
 
 
@@ -41,18 +43,10 @@ def is_hidden(name: str) -> bool:
     return any(token.startswith('_') for token in name.split('/'))
 
 
-def domain_hint() -> str:
-    """Which domain this client looked on, and how to look on the cell's."""
-    domain = os.environ.get('ROS_DOMAIN_ID', '0')
-    scope = os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE', 'SUBNET (rmw default)')
-    return (f'searched ROS_DOMAIN_ID={domain} (discovery range {scope}); if the cell runs on '
-            'another domain, export ROS_DOMAIN_ID=<the id orienter_cell printed> and retry')
-
-
 def not_found(what: str) -> int:
     """Print ``error: <what>`` and the domain hint to stderr; the exit status of a miss."""
     from orienter_nodes.cli import EXIT_TIMEOUT
-    print(f'error: {what}\n{domain_hint()}', file=sys.stderr)
+    print(f'error: {what}\n{domain_hint(os.environ.get("ROS_DOMAIN_ID", "0"))}', file=sys.stderr)
     return EXIT_TIMEOUT
 
 
@@ -142,7 +136,7 @@ def list_graph(kind: str, args) -> int:
     for name, types in entries:
         print(f"{name} [{', '.join(types)}]" if getattr(args, 'show_types', False) else name)
     if not entries:
-        print(domain_hint(), file=sys.stderr)
+        print(domain_hint(os.environ.get("ROS_DOMAIN_ID", "0")), file=sys.stderr)
     return 0
 
 
@@ -246,5 +240,5 @@ def find_by_type(kind: str, args) -> int:
     names = [name for name, types in entries if wanted in types]
     print(len(names)) if args.count else print(*names, sep='\n')
     if not entries:
-        print(domain_hint(), file=sys.stderr)
+        print(domain_hint(os.environ.get("ROS_DOMAIN_ID", "0")), file=sys.stderr)
     return 0

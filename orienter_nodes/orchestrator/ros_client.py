@@ -16,12 +16,12 @@ busy machine.
 
 from __future__ import annotations
 
-import os
 import time
 import weakref
 
 import rclpy
 
+from orienter_nodes.nodes.discovery import domain_hint
 from orienter_nodes.nodes.qos import ACTION_QOS, SERVICE_QOS
 from orienter_nodes.orchestrator.server_watch import ServerWatch, UNKNOWN_NODE
 
@@ -46,14 +46,6 @@ class ServerGone(CallTimeout):
 def service_client(node, srv_type, name: str):
     """A client of service ``name`` with ``SERVICE_QOS`` (no response lost under load)."""
     return node.create_client(srv_type, name, qos_profile=SERVICE_QOS)
-
-
-def where(node) -> str:
-    """' on ROS_DOMAIN_ID=N (...)': where a client looked, and how to look elsewhere."""
-    domain = node.context.get_domain_id()
-    scope = os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') or 'SUBNET'
-    return (f' on ROS_DOMAIN_ID={domain} (discovery range {scope}); is the cell running on '
-            'this domain? Set ROS_DOMAIN_ID (or --domain-id) to the domain it printed')
 
 
 def action_client(node, action_type, name: str, **kwargs):
@@ -151,7 +143,8 @@ def call_service(node, client, request, timeout: float = 10.0):
     server dies; either way the request is forgotten, so a late answer is dropped.
     """
     if not client.wait_for_service(timeout_sec=timeout):
-        raise CallTimeout(f"service '{client.srv_name}' is not available{where(node)}")
+        raise CallTimeout(f"service '{client.srv_name}' is not available; "
+                          f"{domain_hint(node.context.get_domain_id())}")
     watch = client_watch(node, client, lambda: ServerWatch.for_service(node, client))
     future = client.call_async(request)
     try:
@@ -174,7 +167,8 @@ def run_action(node, client, goal, timeout: float = 60.0, on_feedback=None):
     """
     name = client._action_name
     if not client.wait_for_server(timeout_sec=timeout):
-        raise CallTimeout(f"action server '{name}' is not available{where(node)}")
+        raise CallTimeout(f"action server '{name}' is not available; "
+                          f"{domain_hint(node.context.get_domain_id())}")
     watch = client_watch(node, client, lambda: ServerWatch.for_action(node, client, name))
     send = client.send_goal_async(goal, feedback_callback=on_feedback)
     if not wait_for_future(node, send, timeout, watch):
