@@ -10,6 +10,7 @@ from orienter_interfaces.msg import CatalogueVerdict, IndistinguishableGroup
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.conversions.shapes import part_geometry
 from orienter_nodes.planning.design.catalogue import CatalogueCheck, CataloguePart
+from orienter_nodes.planning.recognition.twins import CONSTANT_REASON
 
 
 def catalogue_parts_from_msgs(parts: Sequence, max_parts: int, max_points: int,
@@ -48,9 +49,11 @@ def catalogue_verdict_msgs(result: CatalogueCheck) -> list[CatalogueVerdict]:
 
 
 def catalogue_group_msgs(result: CatalogueCheck) -> list[IndistinguishableGroup]:
-    """The Theorem 4 groups (exact) and the groups not separated at the tolerance."""
+    """The Theorem 4 groups and those of one constant width each (exact), then the groups not
+    separated at the tolerance."""
     exact = [IndistinguishableGroup(parts=list(g), exact=True,
                                     reason='identical diameter functions (Theorem 4)')
              for g in result.twins]
-    return exact + [IndistinguishableGroup(parts=list(g), reason=reason, exact=False)
+    return exact + [IndistinguishableGroup(parts=list(g), reason=reason,
+                                           exact=reason == CONSTANT_REASON)
                     for g, reason in result.unseparated]

@@ -43,6 +43,7 @@ from orienter_nodes.planning.design.orientation_classes import (
 from orienter_nodes.planning.part_plan import PUSH_GRASP, SQUEEZE, plan_part
 from orienter_nodes.planning.recognition import plan_recognition
 from orienter_nodes.planning.recognition.budget import PlanningBudget
+from orienter_nodes.planning.recognition.twins import CONSTANT_REASON
 from orienter_nodes.planning.registration import place_registration_mark
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.planning.step_ramp import squeeze_function
@@ -154,7 +155,7 @@ class CatalogueCheck:
     parts: list[PartCheck]
     verdicts: list[Verdict]
     twins: list[tuple[str, ...]]          # Theorem 4: one diameter function, exact
-    unseparated: list[tuple[tuple[str, ...], str]]  # no plan at this tolerance separates them
+    unseparated: list[tuple[tuple[str, ...], str]]  # other groups no plan separates, and why
     pseudo_twins: list[tuple[str, str]]
     recognition_depth: int
     recognition_note: str
@@ -289,8 +290,8 @@ def recognition_summary(parts: Sequence[CataloguePart], settings: CheckSettings
                                 budget=PlanningBudget(settings.recognition_budget))
     except InputError as exc:
         return RecognitionSummary(0, [], [], [], note + f'no recognition plan: {exc}')
-    twins = [tuple(g.parts) for g in plan.groups if g.exact]
-    unseparated = [(tuple(g.parts), g.reason) for g in plan.groups if not g.exact]
+    twins = [tuple(g.parts) for g in plan.groups if g.exact and g.reason != CONSTANT_REASON]
+    unseparated = [(tuple(g.parts), g.reason) for g in plan.groups if tuple(g.parts) not in twins]
     pseudo = sorted({tuple(sorted((pair.part_a, pair.part_b))) for pair in plan.pseudo_twins})
     return RecognitionSummary(plan.depth, twins, unseparated, pseudo,
                               note + f'{plan.n_stable} stable orientations, '
@@ -309,8 +310,7 @@ def _verdict(check: PartCheck, twins, unseparated, alone: bool) -> Verdict:
     for group, reason in unseparated:
         if check.name in group:
             others = ', '.join(n for n in group if n != check.name)
-            return Verdict(check.name, False, f'not told apart from {others} at this sensor '
-                           f'tolerance ({reason})')
+            return Verdict(check.name, False, f'not told apart from {others}: {reason}')
     best = check.squeeze if check.squeeze.found else check.push_grasp
     action = 'squeeze' if best is check.squeeze else 'push-grasp'
     error = ('any angle error' if math.isinf(best.max_angle_error) else

@@ -57,7 +57,7 @@ def groups_lines(result: CatalogueCheck) -> list[str]:
         lines.append(f"* **indistinguishable (Theorem 4)**: {', '.join(group)}: one diameter "
                      'function, no grasp sequence of any length tells them apart')
     for group, reason in result.unseparated[:MAX_LISTED]:
-        lines.append(f"* not separated at this sensor tolerance: {', '.join(group)} ({reason})")
+        lines.append(f"* not separated: {', '.join(group)} ({reason})")
     if not result.twins and not result.unseparated:
         lines.append('* every part is told apart from every other')
     extra = len(result.twins) + len(result.unseparated) - 2 * MAX_LISTED
