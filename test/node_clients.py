@@ -132,13 +132,14 @@ class Supervised:
 
 
 def planner_services(ros_node, start):
-    """``planner(service, request)``: one of the planner node's three services, answered by a
+    """``planner(service, request)``: one of the planner node's plan services, answered by a
     supervised planner process."""
-    from orienter_interfaces.srv import PlanOrientation, PlanRecognition, PlanRegistrationMark
+    from orienter_interfaces.srv import (
+        CheckCatalogue, PlanOrientation, PlanRecognition, PlanRegistrationMark)
     nodes = Supervised(ros_node, start, PLANNER)
     clients = {name: service_client(ros_node, kind, f'/{name}') for name, kind in (
         ('plan_orientation', PlanOrientation), ('plan_recognition', PlanRecognition),
-        ('plan_registration_mark', PlanRegistrationMark))}
+        ('plan_registration_mark', PlanRegistrationMark), ('check_catalogue', CheckCatalogue))}
     return lambda service, request: nodes.call(clients[service], request)
 
 

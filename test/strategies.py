@@ -31,7 +31,7 @@ import numpy as np
 from orienter_interfaces.action import ExecutePlan, Reconfigure, RecognizePart
 from orienter_interfaces.msg import HexCell, PartShape
 from orienter_interfaces.srv import (
-    CapturePose, CheckAdmissible, GraspTwoAxis, PlacePart, PlanOrientation, PlanRecognition,
+    CapturePose, CheckAdmissible, CheckCatalogue, GraspTwoAxis, PlacePart, PlanOrientation, PlanRecognition,
     PlanRegistrationMark, SetRegistrationMark)
 
 TWO_PI = 2 * math.pi
@@ -334,6 +334,33 @@ def plan_recognition_requests(draw):
         parts=draw(recognition_parts()),
         sensor_tolerance=draw(sensor_tolerances()),
         planner=draw(enum('suboptimal', 'optimal')))
+
+
+@st.composite
+def check_catalogue_requests(draw):
+    """A catalogue check: the recognition request's parts (hostile ones, none, duplicates, 51
+    copies of one part), tolerances in and out of range."""
+    return CheckCatalogue.Request(
+        parts=draw(recognition_parts()),
+        sensor_tolerance=draw(sensor_tolerances()),
+        angular_tolerance=draw(reals(0.0, 0.1, near=(-0.1, 0.5, 1.0, 1e-12))))
+
+
+def check_catalogue_answer(request, response) -> None:
+    """A CheckCatalogue answer: one verdict per part in order, numbers finite (an angle error
+    may be inf: any), marks within the parts' reach, groups of the request's parts."""
+    names = [p.name for p in request.parts]
+    assert [v.part for v in response.verdicts] == names
+    for v in response.verdicts:
+        assert v.reason
+        assert all_finite(v.grasp_quality, v.mark_position.x, v.mark_position.y,
+                          v.mark_separation), v
+        assert 0 <= v.grasp_quality <= math.pi and v.mark_separation >= 0
+        for error in (v.squeeze_max_angle_error, v.push_grasp_max_angle_error):
+            assert error >= 0 and not math.isnan(error)
+    for group in response.indistinguishable:
+        assert len(group.parts) >= 2 and set(group.parts) <= set(names)
+    assert response.report.startswith('# ') and response.message
 
 
 def sensor_tolerances():

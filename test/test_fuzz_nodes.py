@@ -38,7 +38,8 @@ pytestmark = pytest.mark.ros
 FUZZ_EXAMPLES = int(os.environ.get('ORIENTER_FUZZ_EXAMPLES', '300'))
 #: Share of the budget of each fuzz test (they add up to 1).
 SHARES = {
-    'plan_orientation': 0.12, 'plan_recognition': 0.08, 'plan_registration_mark': 0.10,
+    'plan_orientation': 0.10, 'plan_recognition': 0.08, 'plan_registration_mark': 0.08,
+    'check_catalogue': 0.04,
     'camera': 0.10, 'place_part': 0.12, 'execute_plan': 0.10, 'grasp_two_axis': 0.08,
     'recognize_part': 0.08, 'check_admissible': 0.12, 'reconfigure': 0.10,
 }
@@ -105,6 +106,23 @@ def test_plan_recognition_answers_or_refuses_every_request(planner, request):
     assert answer.success, answer.message
     fuzz.check_recognition_plan(good, answer)
     assert not answer.groups
+
+
+@budget('check_catalogue')
+@given(request=fuzz.check_catalogue_requests())
+def test_check_catalogue_answers_or_refuses_every_request(planner, request):
+    from orienter_interfaces.srv import CheckCatalogue
+    response = planner('check_catalogue', request)
+    if response.success:
+        fuzz.check_catalogue_answer(request, response)
+    else:
+        fuzz.assert_clean_refusal(response.message, request)
+    good = CheckCatalogue.Request(parts=[fuzz.part_shape('square', fuzz.SQUARE),
+                                         fuzz.part_shape('rect', fuzz.RECT)])
+    answer = planner('check_catalogue', good)
+    assert answer.success, answer.message
+    fuzz.check_catalogue_answer(good, answer)
+    assert all(v.feedable for v in answer.verdicts)
 
 
 @budget('plan_registration_mark')
