@@ -45,7 +45,8 @@ def main() -> int:
         start = time.perf_counter()
         result = check_catalogue(parts, CheckSettings(), workers=args.workers)
         seconds = time.perf_counter() - start
-        growth = '' if previous is None else f'{seconds / previous[1]:.2f} for x{n / previous[0]:.1f}'
+        growth = ('' if previous is None
+                  else f'{seconds / previous[1]:.2f} for x{n / previous[0]:.1f}')
         previous = (n, seconds)
         limit = ACCEPT_S * n / ACCEPT_PARTS
         rows.append(f'| {n} | {args.workers} | {seconds:.2f} | {1e3 * seconds / n:.1f} | '

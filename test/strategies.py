@@ -31,8 +31,8 @@ import numpy as np
 from orienter_interfaces.action import ExecutePlan, Reconfigure, RecognizePart
 from orienter_interfaces.msg import HexCell, PartShape
 from orienter_interfaces.srv import (
-    CapturePose, CheckAdmissible, CheckCatalogue, GraspTwoAxis, PlacePart, PlanOrientation, PlanRecognition,
-    PlanRegistrationMark, SetRegistrationMark)
+    CapturePose, CheckAdmissible, CheckCatalogue, GraspTwoAxis, PlacePart, PlanOrientation,
+    PlanRecognition, PlanRegistrationMark, SetRegistrationMark)
 
 TWO_PI = 2 * math.pi
 

@@ -1,6 +1,8 @@
 """Design for recognizability: the smallest chamfer that lets the jaw-width sensor tell two
-parts apart (Rao 1993, Sec. 3.6.4 states the principle: change the part so that its sensor
-function differs; the method here is this project's, ``docs/design_for_recognizability.md``).
+parts apart.  Rao 1993, Sec. 3.6.4 ("Design for recognizability") states the principle for the
+registration mark only: shape the part for what the sensor must see.  The method here, which
+changes the part's outline so that its diameter function differs, is this project's
+(``docs/design_for_recognizability.md``).
 
 Two parts are never separated when they have one diameter function (Theorem 4), and not at a
 sensor tolerance eps when every grasp sequence reads widths within eps on both.  Cutting a
@@ -12,14 +14,14 @@ planner's to say: a candidate is accepted only when ``plan_recognition`` of the 
 at eps ends every branch on a single part.
 
 The search (``suggest_chamfer``): every hull vertex of either part is a candidate; the legs
-grow geometrically from eps up to ``MAX_LEG_FRACTION`` of the shorter adjacent edge; the
-first leg at which some vertex works is refined by bisection between it and the last leg that
-failed there, and the smallest refined leg wins (ties: the shallower, then the smaller
-recognition plan).  No leg is shorter than eps: a smaller cut
-gives the part a resting face narrower than the sensor resolves, whose plan relies on landing
-on that face (its basin shrinks with the cut), which no designer should build on.  The result is the smallest chamfer on that
-search, verified; a separation that is not monotone in the leg could hide a smaller one
-between grid points.
+grow geometrically from eps up to ``MAX_LEG_FRACTION`` of the shorter adjacent edge; the first
+leg at which some vertex works is refined by bisection between it and the last leg that failed
+there, and the smallest refined leg wins (ties: the shallower, then the smaller recognition
+plan). No leg is shorter than eps: a smaller cut gives the part a resting face narrower than
+the sensor resolves, whose plan relies on landing on that face (its basin shrinks with the
+cut), which no designer should build on. The result is the smallest chamfer on that search,
+verified; a separation that is not monotone in the leg could hide a smaller one between grid
+points.
 """
 
 from __future__ import annotations
