@@ -500,7 +500,8 @@ def check_admissible_requests(draw):
 
 
 def heuristics():
-    return enum('prefer_se', 'prefer_ne', 'balance', 'straight')
+    return enum('prefer_se', 'prefer_ne', 'balance', 'straight', 'lookahead_balance',
+                'lookahead_shortest', 'lookahead_longest')
 
 
 @st.composite

@@ -24,7 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from orienter_nodes.swarm.canonical import C10, C11, validate_goal
-from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC, ChoiceContext, get_heuristic
+from orienter_nodes.swarm.heuristics import (DEFAULT_HEURISTIC, LOOKAHEAD_BASE, ChoiceContext,
+                                             Heuristic, get_heuristic)
 from orienter_nodes.swarm.lattice import N, NE, S, SE, Cell, direction_between
 
 #: Offsets of the IsAdmissible labels from the tail u of a candidate vertical edge (Fig. 10).
@@ -197,51 +198,98 @@ def _unmarked_refusal(graph: SubstrateGraph) -> Refusal:
     return Refusal('unmarked', C11, detail)
 
 
+class _PathWalk:
+    """Find Path's state (Fig. 11) after some steps: the marks left after the remove sets applied
+    so far, the path, the north-minus-south balance of the columns it has left and the y extent
+    of its run in the current column.  ``copy`` lets a look-ahead heuristic finish the path from
+    a choice without disturbing the walk that asked."""
+
+    def __init__(self, graph: SubstrateGraph, onpath: dict[Cell, bool], path: list[Cell],
+                 balance: int, run: tuple[int, int]):
+        self.graph, self.onpath, self.path = graph, onpath, path
+        self.balance, self.run = balance, run
+
+    def copy(self) -> '_PathWalk':
+        """An independent walk in the same state."""
+        return _PathWalk(self.graph, dict(self.onpath), list(self.path), self.balance, self.run)
+
+    def east_options(self) -> list[Cell]:
+        """The marked NE/SE neighbours the tail has directed edges to (Find Path line 2)."""
+        x, y = cell = self.path[-1]
+        return [h for h in ((x + 1, y) if d == NE else (x + 1, y - 1)
+                            for d in self.graph.edges.get(cell, ()) if d in (NE, SE))
+                if self.onpath.get(h)]
+
+    def step_east(self, nxt: Cell) -> None:
+        """Append the east neighbour ``nxt`` (lines 3-4); the tail's column is left behind."""
+        top, bottom = self.graph.columns[self.path[-1][0]]
+        self.balance += (top - self.run[0]) - (self.run[1] - bottom)
+        self.run = (nxt[1], nxt[1])
+        self.path.append(nxt)
+
+    def step_vertical(self) -> Refusal | None:
+        """Follow the tail's N or S edge (lines 5-9), or say why the walk is stuck."""
+        graph, cell = self.graph, self.path[-1]
+        x, y = cell
+        vertical = [h for h in ((x, y + 1) if d == N else (x, y - 1)
+                                for d in graph.edges.get(cell, ()) if d in (N, S))
+                    if self.onpath.get(h)]
+        if not vertical:
+            return Refusal('stuck', cell, f'Find Path reached {cell} and no marked neighbour '
+                           'is reachable along a directed edge')
+        nxt = vertical[0]
+        if cell in graph.remove:                                       # lines 8-9, Lemma 2
+            self.onpath[graph.remove[cell]] = False
+        self.run = (max(self.run[0], nxt[1]), min(self.run[1], nxt[1]))
+        self.path.append(nxt)
+        return None
+
+    def finish(self, choose: Heuristic) -> Refusal | None:
+        """Walk on until the path enters C_m (the loop of line 1), choosing NE/SE by ``choose``."""
+        m = self.graph.last_column
+        while self.path[-1][0] < m:
+            east = self.east_options()
+            if not east:
+                refusal = self.step_vertical()
+                if refusal is not None:
+                    return refusal
+                continue
+            nxt = east[0]
+            if len(east) == 2:
+                nxt = choose(east[0], east[1], ChoiceContext(
+                    self.graph.columns, self.path, self._balance_at_east_step(),
+                    self._completion))
+            self.step_east(nxt)
+        return None
+
+    def _balance_at_east_step(self) -> int:
+        top, bottom = self.graph.columns[self.path[-1][0]]
+        return self.balance + (top - self.run[0]) - (self.run[1] - bottom)
+
+    def _completion(self, option: Cell) -> tuple[Cell, ...] | None:
+        """The path Find Path returns if it takes ``option`` now and LOOKAHEAD_BASE after."""
+        walk = self.copy()
+        walk.step_east(option)
+        if walk.finish(get_heuristic(LOOKAHEAD_BASE)) is not None:
+            return None
+        return tuple(walk.path)
+
+
 def find_path(graph: SubstrateGraph, heuristic: str = DEFAULT_HEURISTIC) -> Admissibility:
     """Algorithm Find Path (Sec. V-B, Fig. 11) on a graph built by ``direct_edges``."""
     choose = get_heuristic(heuristic)
     if not graph.onpath.get(C10):
         return Admissibility(False, refusal=_unmarked_refusal(graph))
     onpath = dict(graph.onpath)
-    columns = graph.columns
-    m = graph.last_column
-    path = [C10, C11]
     if C10 in graph.remove:
         onpath[graph.remove[C10]] = False
-    balance = 0
-    cell = C11
     # The path only moves N, S or east, so its cells in the current column are its tail: their
     # y extent is kept as it grows instead of being read off the whole path at every east step.
-    run_top, run_bottom = C10[1], C11[1]
-    while cell[0] < m:
-        x, y = cell
-        edges = graph.edges.get(cell, ())
-        east = [(x + 1, y) if d == NE else (x + 1, y - 1) for d in edges if d in (NE, SE)]
-        east = [h for h in east if onpath.get(h)]
-        if east:
-            top, bottom = columns[x]
-            balance += (top - run_top) - (run_bottom - bottom)
-            if len(east) == 2:
-                nxt = choose(east[0], east[1], ChoiceContext(columns, path, balance))
-            else:
-                nxt = east[0]
-        else:
-            vertical = [(x, y + 1) if d == N else (x, y - 1) for d in edges if d in (N, S)]
-            vertical = [h for h in vertical if onpath.get(h)]
-            if not vertical:
-                return Admissibility(False, refusal=Refusal(
-                    'stuck', cell, f'Find Path reached {cell} and no marked neighbour is '
-                    'reachable along a directed edge'))
-            nxt = vertical[0]
-            if cell in graph.remove:                                   # lines 8-9, Lemma 2
-                onpath[graph.remove[cell]] = False
-        if nxt[0] == x:
-            run_top, run_bottom = max(run_top, nxt[1]), min(run_bottom, nxt[1])
-        else:
-            run_top = run_bottom = nxt[1]
-        path.append(nxt)
-        cell = nxt
-    return Admissibility(True, path=tuple(path))
+    walk = _PathWalk(graph, onpath, [C10, C11], 0, (C10[1], C11[1]))
+    refusal = walk.finish(choose)
+    if refusal is not None:
+        return Admissibility(False, refusal=refusal)
+    return Admissibility(True, path=tuple(walk.path))
 
 
 def check_admissible(goal, n: int | None = None,

@@ -1,0 +1,69 @@
+"""The look-ahead substrate-path heuristics (the NE/SE choice of Find Path, Walter-Welch-Amato
+Sec. V-B): valid paths, the bound each one guarantees against its base heuristic, and clean
+reconfigurations."""
+
+import random
+
+import pytest
+
+from orienter_nodes.swarm.admissibility import (check_admissible, definition3_violation,
+                                                 goal_columns)
+from orienter_nodes.swarm.controller import goal_ordering
+from orienter_nodes.swarm.fast_engine import simulate_fast
+from orienter_nodes.swarm.goals import band_goal
+from orienter_nodes.swarm.heuristics import (HEURISTICS, LOOKAHEAD_BASE, get_heuristic,
+                                             heuristic_names, list_sizes)
+
+from support import admissible_random_goals
+
+LOOKAHEAD = ('lookahead_balance', 'lookahead_shortest', 'lookahead_longest')
+
+
+def _goals(seed, count, sizes):
+    rng = random.Random(seed)
+    goals = list(admissible_random_goals(rng, count, sizes))
+    goals += [band_goal(n, rng) for n in (30, 90, 250)]
+    return goals
+
+
+def test_lookahead_heuristics_are_registered_and_listed():
+    for name in LOOKAHEAD:
+        assert HEURISTICS[name] is get_heuristic(name)
+        assert name in heuristic_names()
+
+
+def test_list_sizes_match_the_goal_ordering():
+    for goal in _goals(4, 100, (3, 60)):
+        for name in HEURISTICS:
+            path = check_admissible(goal, len(goal), name).path
+            ordering = goal_ordering(goal, name)
+            assert list_sizes(path, goal_columns(goal)) == (len(ordering.north),
+                                                            len(ordering.south))
+
+
+def test_lookahead_paths_are_admissible_and_never_worse_than_their_base():
+    """Each choice compares the two finished paths, one of which is the base heuristic's finish
+    from there, so the criterion never gets worse than the base heuristic's path."""
+    differ = 0
+    for goal in _goals(11, 300, (5, 70)):
+        n = len(goal)
+        columns = goal_columns(goal)
+        paths = {name: check_admissible(goal, n, name).path
+                 for name in LOOKAHEAD + (LOOKAHEAD_BASE,)}
+        for name, path in paths.items():
+            assert path and definition3_violation(path, goal, n) is None, (sorted(goal), name)
+        base = paths[LOOKAHEAD_BASE]
+        imbalance = {k: abs(a - b) for k, (a, b) in
+                     ((k, list_sizes(p, columns)) for k, p in paths.items())}
+        assert imbalance['lookahead_balance'] <= imbalance[LOOKAHEAD_BASE]
+        assert len(paths['lookahead_shortest']) <= len(base) <= len(paths['lookahead_longest'])
+        differ += len(set(paths.values())) > 1
+    assert differ > 30        # the look-ahead really chooses differently on many goals
+
+
+@pytest.mark.parametrize('name', LOOKAHEAD)
+def test_runs_with_lookahead_heuristics_complete_without_violations(name):
+    for goal in _goals(23, 40, (5, 80)):
+        result = simulate_fast(goal, name, record=True)
+        assert result.complete and result.violations == 0 and not result.stalled, result.outcome
+        assert set(result.frames[-1]) == set(goal)
