@@ -30,8 +30,9 @@ fuzz: setup  ## hostile-input fuzzing of every node over DDS, FUZZ_EXAMPLES (500
 	ORIENTER_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest -m ros test/test_fuzz_nodes.py
 
 # The benchmark scripts; bench/dds_latency.py (run by plan_orientation.py),
-# bench/message_floor_server.py (a node it starts) and bench/load_clients.py (the client
-# processes of service_load.py) are parts of them, not benchmarks of their own.
+# bench/message_floor_server.py (a node it starts), bench/load_clients.py (the client
+# processes of service_load.py) and bench/paired_test.py (the Wilcoxon signed-rank test of
+# swarm_heuristics.py) are parts of them, not benchmarks of their own.
 BENCHES := plan_orientation service_load gripper_sim recognition registration swarm swarm_heuristics curved_plans cell curved_gripper
 
 bench: setup  ## run the benchmarks; tables go to bench/results/

@@ -14,7 +14,7 @@ from orienter_nodes.swarm.goals import band_goal
 from orienter_nodes.swarm.heuristics import (HEURISTICS, LOOKAHEAD_BASE, get_heuristic,
                                              heuristic_names, list_sizes)
 
-from support import admissible_random_goals
+from support import admissible_random_goals, bench_module
 
 LOOKAHEAD = ('lookahead_balance', 'lookahead_shortest', 'lookahead_longest')
 
@@ -67,3 +67,26 @@ def test_runs_with_lookahead_heuristics_complete_without_violations(name):
         result = simulate_fast(goal, name, record=True)
         assert result.complete and result.violations == 0 and not result.stalled, result.outcome
         assert set(result.frames[-1]) == set(goal)
+
+
+@pytest.mark.slow
+def test_the_study_is_paired_deterministic_and_simulates_each_distinct_path_once():
+    bench = bench_module('swarm_heuristics')
+    inline = bench.study([9, 16], 30, 3, 100_000, workers=1, log=lambda text: None)
+    pooled = bench.study([9, 16], 30, 3, 100_000, workers=2, log=lambda text: None)
+    assert [(r.size, r.drawn) for r in inline] == [(r.size, r.drawn) for r in pooled]
+    for a, b in zip(inline, pooled):
+        assert len(a.goals) == 30
+        assert [(g.goal, g.rounds, g.moves) for g in a.goals] == \
+            [(g.goal, g.rounds, g.moves) for g in b.goals]
+        for runs in a.goals[:10]:
+            assert check_admissible(runs.goal, len(runs.goal)).admissible
+            for name in HEURISTICS:
+                result = simulate_fast(runs.goal, name)
+                assert (runs.rounds[name], runs.moves[name]) == (result.rounds, result.moves)
+                assert runs.clean[name]
+        best = bench.winner(a)
+        assert a.values('rounds', best).mean() == min(a.values('rounds', h).mean()
+                                                      for h in HEURISTICS)
+    text = bench.summary(inline)
+    assert f'**{bench.winner(inline[1])}** wins' in text
