@@ -2,12 +2,14 @@
 
 Runs the real orchestrator on a cell with only ``hex_world`` in ``nodes:``; the scenario starts
 the module host processes itself. Asserts the PASS verdict, zero violations, the ASCII frames and
-the contact-sheet PNG.
+the contact-sheet PNG and the animated GIF (one frame per round).
 """
 
+import re
 import subprocess
 import sys
 
+from PIL import Image
 import pytest
 
 from conftest import REPO_ROOT, TEST_DOMAIN_ID
@@ -41,4 +43,8 @@ def test_swarm_scenario_reaches_default_goal(tmp_path):
     assert 'round    5:' in out and 'round 0:' in out
     assert 'replayed moves match the final cells' in out
     assert (tmp_path / 'swarm_rounds.png').stat().st_size > 10_000
+    assert 'animation: ' in out and 'one frame per round' in out
+    rounds = int(re.search(r'totals: rounds (\d+)', out).group(1))
+    with Image.open(tmp_path / 'swarm.gif') as gif:
+        assert gif.n_frames == rounds + 1
     assert 'stopped 1 node process(es) cleanly' in out

@@ -91,7 +91,7 @@ def sheet_rounds(count: int, max_panels: int = MAX_PANELS) -> tuple[list[int], i
     return picks + [count - 1], step
 
 
-def _ordinal(n: int) -> str:
+def ordinal(n: int) -> str:
     """2nd, 3rd, 4th, 11th, 21st ..."""
     suffix = 'th' if 10 <= n % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th')
     return f'{n}{suffix}'
@@ -122,7 +122,7 @@ def contact_sheet_figure(frames: Sequence[Sequence[Cell]], goal: Iterable[Cell],
         ax.set_title(f'round {k}', fontsize=8)
     rounds = len(frames) - 1
     shown = (f'all {len(frames)} frames shown (start and rounds 1-{rounds})' if step == 1 else
-             f'{len(picks)} of {len(frames)} frames shown: every {_ordinal(step)} round and the last; '
+             f'{len(picks)} of {len(frames)} frames shown: every {ordinal(step)} round and the last; '
              'the rounds between are skipped')
     fig.suptitle(f"{title or 'hex swarm reconfiguration'}: {len(frames[0])} modules, "
                  f'{rounds} rounds; {shown}', fontsize=11)

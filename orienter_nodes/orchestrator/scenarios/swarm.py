@@ -7,7 +7,8 @@
 3. ``/hex/reconfigure`` runs the reconfiguration; progress is logged every ``log_every`` rounds
    from the action feedback;
 4. every round is rebuilt from the chain and the result's move log: ASCII frames of a few rounds go
-   into the report, a contact sheet of all rounds (PNG) into the output directory.
+   into the report, a contact sheet of all rounds (PNG) and an animation with the round number
+   and the moves so far (``swarm.gif``) into the output directory.
 
 Passes when the goal is reached with 0 violations and the final cells equal the goal.
 Settings: ``config/swarm.yaml`` (``swarm:`` section), overridden by cell.yaml's ``swarm:``
@@ -28,6 +29,7 @@ from orienter_nodes.orchestrator.ros_client import (
     action_client, call_service, CallTimeout, run_action, service_client)
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
 from orienter_nodes.orchestrator.supervisor import NodeSpec
+from orienter_nodes.swarm.animation import swarm_animation
 from orienter_nodes.swarm.canonical import chain_cells
 from orienter_nodes.swarm.goals import band_goal, default_goal
 from orienter_nodes.swarm.render import ascii_frame, contact_sheet, moved_cells
@@ -170,9 +172,11 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         lines.append(f'round {r}:')
         lines.extend('  ' + row for row in ascii_frame(frames[r], goal, moved).splitlines())
     if ctx.plots:
-        sheet = contact_sheet(frames, goal, ctx.out_dir / 'swarm_rounds.png',
-                              title=f'hex swarm reconfiguration, heuristic {heuristic}')
+        title = f'hex swarm reconfiguration, heuristic {heuristic}'
+        sheet = contact_sheet(frames, goal, ctx.out_dir / 'swarm_rounds.png', title=title)
         lines.append(f'contact sheet of the start and rounds 1-{result.rounds}: {sheet}')
+        movie = swarm_animation(frames, goal, ctx.out_dir / 'swarm.gif', title=title)
+        lines.append(f'animation: {movie.description()}')
     ok = (result.success and result.violations == 0 and set(final) == set(goal)
           and len(set(final)) == n and consistent)
     lines.append(f'totals: rounds {result.rounds}, moves {result.moves}, violations '
