@@ -43,6 +43,8 @@
   <!-- the tests read bags back with an independent reader: mcap and mcap-ros2-support -->
   <test_depend>python3-mcap-pip</test_depend>
   <test_depend>python3-mcap-ros2-support-pip</test_depend>
+  <!-- the tests open the swarm's animated GIF with Pillow (matplotlib's GIF writer uses it) -->
+  <test_depend>python3-pil</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

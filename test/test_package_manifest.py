@@ -27,6 +27,7 @@ ROSDEP_KEYS = {
     'mcap_ros2': 'python3-mcap-ros2-support-pip',
     'pytest': 'python3-pytest',
     'hypothesis': 'python3-hypothesis',
+    'PIL': 'python3-pil',
 }
 """Top-level import name -> rosdep key, for the Python libraries that are not ROS packages (a
 ROS package's import name is its package name, e.g. ``rclpy``, ``std_msgs``)."""
