@@ -7,7 +7,8 @@ Modules, bottom up:
 
 * ``lattice`` (Sec. IV-A) and ``rules`` (the movement rules of Sec. IV-B);
 * ``canonical``: the frame of Sec. V-A and goal validation in it; ``heuristics``: this project's
-  Find Path heuristics (the look-ahead ones included); ``admissibility`` (Sec. V-B); ``goals``: goal generators;
+  Find Path heuristics (the look-ahead ones included); ``admissibility`` (Sec. V-B);
+  ``goals``: goal generators;
 * ``controller``: one module's program (our reading of Sec. VI); ``world``: occupancy and the
   enforcement of Sec. IV-B; ``placement``: any placement onto the frame of Sec. V-A;
 * ``run``: one reconfiguration run (stepping, stopping rules, move log), driven by ``simulate``
