@@ -40,7 +40,8 @@ from paired_test import wilcoxon_signed_rank  # noqa: E402  (bench/ is the scrip
 from orienter_nodes.swarm.admissibility import direct_edges, find_path, goal_columns  # noqa: E402
 from orienter_nodes.swarm.fast_engine import simulate_fast  # noqa: E402
 from orienter_nodes.swarm.goals import random_goal  # noqa: E402
-from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC, HEURISTICS  # noqa: E402
+from orienter_nodes.swarm.heuristics import (DEFAULT_HEURISTIC, HEURISTICS,  # noqa: E402
+                                             heuristic_names)
 
 RESULTS = BENCH / 'results' / 'swarm_heuristics.md'
 SIZES = [10, 20, 40, 80, 160]
@@ -231,7 +232,8 @@ def report(results: list[SizeResult], args) -> str:
 
 def main() -> None:
     """Command-line entry point."""
-    parser = argparse.ArgumentParser(description=__doc__,
+    parser = argparse.ArgumentParser(description=__doc__, epilog='heuristics compared: '
+                                     + heuristic_names(),
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--sizes', type=int, nargs='+', default=SIZES,
                         help=f'goal sizes n (default: {" ".join(map(str, SIZES))})')
