@@ -222,8 +222,7 @@ class _PathWalk:
 
     def step_east(self, nxt: Cell) -> None:
         """Append the east neighbour ``nxt`` (lines 3-4); the tail's column is left behind."""
-        top, bottom = self.graph.columns[self.path[-1][0]]
-        self.balance += (top - self.run[0]) - (self.run[1] - bottom)
+        self.balance = self._balance_at_east_step()
         self.run = (nxt[1], nxt[1])
         self.path.append(nxt)
 
@@ -263,6 +262,8 @@ class _PathWalk:
         return None
 
     def _balance_at_east_step(self) -> int:
+        """The balance once the tail's column is left: its goal cells above the run count as
+        north, those below as south."""
         top, bottom = self.graph.columns[self.path[-1][0]]
         return self.balance + (top - self.run[0]) - (self.run[1] - bottom)
 
