@@ -115,8 +115,11 @@ class SizeResult:
 
 
 def study(sizes: list[int], goals: int, seed: int, max_tries: int, workers: int,
-          log=lambda text: print(text, file=sys.stderr, flush=True)) -> list[SizeResult]:
-    """Run the study; ``log`` gets a progress line per finished chunk."""
+          log=lambda text: print(text, file=sys.stderr, flush=True),
+          time_limit: float | None = None) -> list[SizeResult]:
+    """Run the study; ``log`` gets a progress line per finished chunk.  After ``time_limit``
+    seconds the chunks still running are abandoned and the finished ones are returned (each
+    chunk is an independent sample, so what is returned is still paired and unbiased)."""
     tasks = []
     for size in sizes:
         chunks = -(-goals // CHUNK)
@@ -131,6 +134,10 @@ def study(sizes: list[int], goals: int, seed: int, max_tries: int, workers: int,
             done = sum(len(r) for (s, _), (_, r) in parts.items() if s == size)
             log(f'[{time.perf_counter() - start:7.1f} s] n={size}: chunk {chunk} done, '
                 f'{done} goals so far ({len(parts)}/{len(tasks)} chunks)')
+            if time_limit is not None and time.perf_counter() - start > time_limit:
+                log(f'time limit of {time_limit:.0f} s reached: {len(tasks) - len(parts)} '
+                    'chunks abandoned')
+                break
     results = []
     for size in sizes:
         result = SizeResult(size)
@@ -193,7 +200,8 @@ def summary(results: list[SizeResult]) -> str:
     lines = []
     for result in results:
         if not result.goals:
-            lines.append(f'* n = {result.size}: no admissible goal in {result.drawn} draws.')
+            lines.append(f'* n = {result.size}: ' + (f'no admissible goal in {result.drawn} draws.'
+                                                     if result.drawn else 'not run.'))
             continue
         best = winner(result)
         means = {h: result.values('rounds', h).mean() for h in HEURISTICS}
@@ -263,7 +271,7 @@ def report(results: list[SizeResult], args) -> str:
     full = all(len(r.goals) >= GOALS for r in results) and \
         sorted(r.size for r in results) == SIZES
     scope = 'the full study' if full else f'a reduced study (the full one: {GOALS} goals for ' \
-        f'each n in {" ".join(map(str, SIZES))}; run without --goals/--sizes)'
+        f'each n in {" ".join(map(str, SIZES))}; run without --goals/--sizes/--time-limit)'
     return ('# Substrate-path heuristics (fast core engine)\n\n'
             f'Random admissible goals (`random_goal` + admissibility, rejection sampling), seed '
             f'{args.seed}; every heuristic runs on the same goals. This is {scope}: {ran}. '
@@ -287,6 +295,9 @@ def main() -> None:
     parser.add_argument('--seed', type=int, default=7, help='random seed (default 7)')
     parser.add_argument('--max-tries', type=int, default=MAX_TRIES,
                         help=f'random goals drawn per size at most (default {MAX_TRIES})')
+    parser.add_argument('--time-limit', type=float, default=None,
+                        help='seconds after which the chunks still running are abandoned and '
+                        'the finished ones reported (default: none, run everything)')
     parser.add_argument('--workers', type=int, default=2,
                         help='worker processes (default 2; 1 = this process)')
     parser.add_argument('--output', type=Path, default=RESULTS,
@@ -295,7 +306,8 @@ def main() -> None:
     if args.goals < 1 or args.workers < 1 or args.max_tries < 1 or min(args.sizes) < 2:
         parser.error('--goals, --workers and --max-tries must be at least 1, sizes at least 2')
     start = time.perf_counter()
-    results = study(args.sizes, args.goals, args.seed, args.max_tries, args.workers)
+    results = study(args.sizes, args.goals, args.seed, args.max_tries, args.workers,
+                    time_limit=args.time_limit)
     text = report(results, args)
     text += f'\nWall time {time.perf_counter() - start:.0f} s with {args.workers} workers.\n'
     print(text)
