@@ -17,6 +17,7 @@ from orienter_nodes.cell.feeder import (Execution, Feeder, FeedSettings, Plan, P
 from orienter_nodes.cell.plans import shape_key, split_plan
 from orienter_nodes.cell.flow import Reason
 from orienter_nodes.cell.totals import feed_totals
+from orienter_nodes.cell.verification import CameraReading, MarkPlan
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import rectangle, regular_polygon
 
@@ -34,6 +35,8 @@ class FakePorts:
         self.lock = threading.Lock()
         self.where = {}          # station -> part id now in it
         self.plans = 0
+        self.marks = 0
+        self.last_psi = {}       # part id -> its orientation after its last squeeze
 
     def draw(self):
         with self.lock:
@@ -62,7 +65,22 @@ class FakePorts:
         part_id = self.where[station]
         self.fault('execute', part_id, station)
         width = 0.02 * math.sqrt(2) if self.fault('width', part_id, station) is None else 0.5
+        self.last_psi[part_id] = angles[-1] + FINAL
         return Execution(tuple(width for _ in angles), (0.0, 0.0, angles[-1] + FINAL))
+
+    def plan_mark(self, name, outline, gripper_angle, axis_angle, station):
+        """Four poses a quarter turn apart (a square's two-axis grasp), one at the plan's."""
+        self.marks += 1
+        poses = np.array([(0.0, 0.0, gripper_angle + FINAL + k * math.pi / 2) for k in range(4)])
+        return MarkPlan((0.005, 0.0), poses, gripper_angle, axis_angle, 0.007)
+
+    def read_pose(self, part_id, station, mark):
+        """The camera names the known pose nearest the part's orientation (mod 2 pi)."""
+        self.fault('camera', part_id, station)
+        psi = self.last_psi[part_id]
+        gaps = np.abs(np.angle(np.exp(1j * (mark.poses[:, 2] - psi))))
+        k = int(np.argmin(gaps))
+        return CameraReading(k, tuple(mark.poses[k]), 1e-5, 0.007, (0.0, 0.0, psi))
 
 
 def run(ports, parts=12, **settings):
@@ -80,11 +98,15 @@ def test_a_perfect_cell_delivers_every_part_and_plans_each_type_once(mode):
     reports = run(ports, mode=mode)
     assert all(r.outcome == 'delivered' and r.verified for r in reports.values())
     assert ports.plans == 1
+    assert ports.marks == (0 if mode == POSE else 1), 'one mark per catalogue part type'
     r = reports[5]
     assert r.identity_source == ('hull_sensor' if mode == POSE else 'recognizer')
     stations = [0, 1, 2] if mode == POSE else [1, 2]
     assert sorted(set(r.plan_stations)) == stations and len(r.plan_stations) == 3
-    assert [s for s, _, _ in r.station_times] == ([] if mode == POSE else [0]) + stations
+    camera = [] if mode == POSE else [2]         # the two-axis grasp at the last station
+    assert [s for s, _, _ in r.station_times] == ([] if mode == POSE else [0]) + stations + \
+        camera
+    assert r.verification.startswith('ground truth' if mode == POSE else 'camera')
     assert all(0 <= t0 <= t1 for _, t0, t1 in r.station_times)
     assert set(r.stage_times) == {'sense' if mode == POSE else 'recognize', 'plan', 'execute',
                                   'verify'}
@@ -164,6 +186,45 @@ def test_a_wrong_final_pose_or_width_is_a_verification_mismatch():
     assert {i for i, r in reports.items() if r.reason == 'verification_mismatch'} == {1, 2}
     assert not reports[1].verified and 'width' in reports[1].message
     assert reports[0].verified and reports[3].verified
+
+
+def test_a_catalogue_part_the_camera_sees_elsewhere_is_a_verification_mismatch():
+    """The plan (of a part without symmetry) leaves part 1 a quarter turn off, so the camera
+    names another pose, and part 3 where the camera finds no mark: both are rejected, with the
+    camera's numbers."""
+    class Slipped(FakePorts):
+        def plan(self, outline):
+            return Plan(np.asarray(outline), (0.0, 1.0, 2.0), (FINAL,), 2 * math.pi,
+                        0.02 * math.sqrt(2))
+
+        def execute(self, station, angles):
+            done = super().execute(station, angles)
+            part_id = self.where[station]
+            if part_id == 1:
+                self.last_psi[1] += math.pi / 2
+            return done
+
+    def fault(stage, part_id, station):
+        if stage == 'camera' and part_id == 3:
+            raise StageFailure(Reason.VERIFICATION_MISMATCH, 'camera: no mark in the image')
+    reports = run(Slipped(fault), parts=5, mode=SHAPE_POSE)
+    assert {i for i, r in reports.items() if r.outcome == 'rejected'} == {1, 3}
+    assert reports[1].reason == reports[3].reason == 'verification_mismatch'
+    assert 'camera and registration mark' in reports[1].message and '90.000 deg' in \
+        reports[1].message
+    assert 'no mark' in reports[3].message
+    assert all(reports[i].verified and 'pose 0 of 4' in reports[i].verification
+               for i in (0, 2, 4))
+
+
+def test_a_plan_shorter_than_the_pipeline_is_carried_to_the_camera_station():
+    class Short(FakePorts):
+        def plan(self, outline):
+            self.plans += 1
+            return Plan(np.asarray(outline), (0.5,), (FINAL,), math.pi / 2, 0.02 * math.sqrt(2))
+    reports = run(Short(), parts=3, mode=SHAPE_POSE, stations=4)
+    assert all(r.outcome == 'delivered' for r in reports.values())
+    assert [s for s, _, _ in reports[1].station_times] == [0, 1, 3]
 
 
 @pytest.mark.parametrize('stage,reason', [('recognize', Reason.UNRECOGNIZED),

@@ -2,7 +2,8 @@
 
 The parts are the default set at random poses with the hull sensor's default pixel noise and
 the gripper's stated angle error; nearly every part must come out verified, and every part
-that does not must say why.
+that does not must say why.  A catalogue part is verified by the two-axis grasp, the camera and
+its registration mark; an unknown part by its ground-truth outline.
 """
 
 import pytest
@@ -34,8 +35,11 @@ def test_the_simulated_cell_delivers_nearly_every_part(mode, stations, parts):
     failures = [(r.true_name, r.reason, r.message) for r in reports if r.outcome != 'delivered']
     assert totals.delivered >= parts - 1, failures
     assert all(r.reason for r in reports if r.outcome == 'rejected')
-    assert feeder.cache.misses <= len(PARTS) + 2 and feeder.cache.hits >= 1
+    types = len(PARTS) * (1 if mode == POSE else 2)      # a plan, and a mark per catalogue part
+    assert feeder.cache.misses <= types + 2 and feeder.cache.hits >= 1
     for r in reports:
         if r.outcome == 'delivered':
             assert r.verified and set(r.plan_stations) <= set(range(stations))
             assert r.identity == ('' if mode == POSE else r.true_name)
+            assert r.verification.startswith('ground truth' if mode == POSE else
+                                             'camera and registration mark')

@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 
-from orienter_nodes.cell.verification import check_final_pose, outline_distance, centred
+from orienter_nodes.cell.verification import (check_camera_pose, check_final_pose, centred,
+                                              outline_distance)
 from orienter_nodes.geometry.shapes import l_shape, rectangle, regular_polygon
 
 
@@ -34,3 +35,18 @@ def test_the_outline_distance_is_a_metric_on_centred_hulls():
     assert outline_distance(a, a) == 0.0
     assert abs(outline_distance(a, b) - 0.001) < 1e-12
     assert outline_distance(a, b) == outline_distance(b, a)
+
+
+def test_the_camera_check_accepts_exactly_the_predicted_orientations_mod_the_period():
+    rng = np.random.default_rng(11)
+    for period in (2 * math.pi, math.pi, math.pi / 2, math.pi / 5):
+        for _ in range(20):
+            last, phi = rng.uniform(-10, 10), rng.uniform(0, 2 * math.pi)
+            k = int(rng.integers(-3, 4))
+            seen = np.float32(last + phi + k * period + 2 * math.pi * rng.integers(-2, 3))
+            check = check_camera_pose(float(seen), last, [phi], period, 1e-4)
+            assert check.verified and check.distance <= 1e-4, check
+            assert 0.0 <= check.orientation < 2 * math.pi
+            off = check_camera_pose(float(seen) + 0.4 * period, last, [phi], period, 1e-4)
+            assert not off.verified
+            assert abs(off.distance - 0.4 * period) < 1e-4

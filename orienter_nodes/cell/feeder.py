@@ -14,10 +14,19 @@ station holds one part at a time, and a part takes the next station before it le
 current one, so while one part is squeezed at station k the next is at station k - 1: one part
 per station cycle, whatever the plan length.  A part whose station fails (dies, or does not
 answer in time) is fed into that station again once it is back and gets the whole plan there
-(``refeeds`` times at most); then it is rejected with the reason.  Verification compares the
-final outline with the plan's prediction (``verification.check_final_pose``, on the belt's
-ground-truth pose, which the report says) and the last measured jaw width with the plan's
-final width.
+(``refeeds`` times at most); then it is rejected with the reason.
+
+Verification, at the last station, compares the last measured jaw width with the plan's final
+width and the part's orientation with the plan's prediction:
+
+* a catalogue part (SHAPE+POSE) by what the cell sees (Rao 1993, Sec. 3.6): the last station's
+  gripper grasps it once with two axes at the plan's last gripper angle, which leaves it in one
+  of k known poses (App. B); the camera reads the registration mark and names the pose
+  (``CameraReading``); ``verification.check_camera_pose`` compares its orientation with the
+  plan's.  The mark is placed once per part type (``MarkPlan``, cached like the plans).
+* an unknown part (POSE) has no mark: its final outline is compared with the plan's prediction
+  on the belt's ground-truth pose (``verification.check_final_pose``).
+The report's ``verification`` says which, with the numbers.
 
 The ROS-free ``CellPorts`` does the work of each stage; the node implements it with ROS calls,
 the tests with fakes that fail on purpose.  Whatever a port raises, the part ends in exactly one
@@ -38,7 +47,8 @@ import numpy as np
 from orienter_nodes.cell.belt import Arrival, SENSING_SPOT
 from orienter_nodes.cell.flow import PartFlow, Reason, Stage, TIMED_STAGES
 from orienter_nodes.cell.plans import PlanCache, shape_key, split_plan
-from orienter_nodes.cell.verification import check_final_pose
+from orienter_nodes.cell.verification import (CameraReading, check_camera_pose,
+                                              check_final_pose, MarkPlan)
 from orienter_nodes.errors import InputError
 
 POSE = 'pose'
@@ -85,6 +95,9 @@ class CellPorts(Protocol):
     def plan(self, outline: np.ndarray) -> Plan: ...
     def transfer(self, part_id: int, from_station: int, to_station: int, pose) -> tuple: ...
     def execute(self, station: int, gripper_angles: list[float]) -> Execution: ...
+    def plan_mark(self, name: str, outline: np.ndarray, gripper_angle: float,
+                  axis_angle: float, station: int) -> MarkPlan: ...
+    def read_pose(self, part_id: int, station: int, mark: MarkPlan) -> CameraReading: ...
 
 
 @dataclass(frozen=True)
@@ -101,6 +114,8 @@ class FeedSettings:
     shape_quantum: float = 0.0005          # m, edge lengths of one cached shape
     max_in_flight: int = 0                 # parts in the cell at once; 0 = stations + 1
     refeeds: int = 1                       # times a part a station failed is fed again
+    orientation_tolerance: float = 0.01    # rad, camera's pose vs the plan's (catalogue parts)
+    axis_angle: float = math.pi / 2        # rad, the verifying grasp's second pair vs its first
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -112,7 +127,7 @@ class FeedSettings:
         if self.mode == SHAPE_POSE and not self.catalogue:
             raise InputError('SHAPE+POSE mode needs a catalogue of known parts')
         for name in ('pose_tolerance', 'width_tolerance', 'part_timeout', 'station_timeout',
-                     'shape_quantum'):
+                     'shape_quantum', 'orientation_tolerance'):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise InputError(f'{name} must be positive; got {value!r}')
@@ -248,7 +263,10 @@ class Feeder:
                 raise StageFailure(Reason.TIMEOUT, f'still executing after {flow.elapsed:.1f} s '
                                    f'(part_timeout {s.part_timeout:g} s)')
         self._enter(flow, Stage.VERIFY, cancel)
-        self._verify(arrival, plan, widths, rec)
+        if s.mode == SHAPE_POSE:
+            self._verify_by_camera(arrival, plan, widths, rec)
+        else:
+            self._verify(arrival, plan, widths, rec)
         self._move(arrival, OUTPUT, rec)
         flow.deliver('; '.join([rec.verification] + rec.notes))
 
@@ -302,12 +320,43 @@ class Feeder:
         check = check_final_pose(arrival.outline, rec.pose[2], plan.outline,
                                  plan.gripper_angles[-1], plan.final_orientations, plan.period,
                                  s.pose_tolerance)
-        width_error = abs(widths[-1] - plan.final_width) if widths else math.inf
-        rec.verification = (f'ground-truth outline {check.distance * 1000:.3f} mm from the '
-                            f'planned pose (<= {s.pose_tolerance * 1000:g} mm), last width '
-                            f'{width_error * 1000:.3f} mm from the plan\'s '
-                            f'(<= {s.width_tolerance * 1000:g} mm)')
-        rec.verified = check.verified and width_error <= s.width_tolerance
+        rec.verification = (f'ground truth (no mark on an unknown part): outline '
+                            f'{check.distance * 1000:.3f} mm from the planned pose '
+                            f'(<= {s.pose_tolerance * 1000:g} mm), '
+                            + self._width_note(plan, widths))
+        self._conclude(rec, check.verified, plan, widths)
+
+    def _verify_by_camera(self, arrival: Arrival, plan: Plan, widths: list[float],
+                          rec: '_Record') -> None:
+        """Two-axis grasp at the last station, camera, registration mark (Rao 1993, Sec. 3.6)."""
+        s, station = self.settings, self.settings.stations - 1
+        self._move(arrival, station, rec)          # a short plan may end before the camera
+        beta = plan.gripper_angles[-1]
+        mark = self.cache.get(('mark', rec.identity), lambda: self.ports.plan_mark(
+            rec.identity, plan.outline, beta, s.axis_angle, station))
+        start = self.clock()
+        reading = self.ports.read_pose(arrival.part_id, station, mark)
+        rec.station_times.append((station, start - self.t0, self.clock() - self.t0))
+        rec.pose = reading.true_pose
+        check = check_camera_pose(reading.pose[2], beta, plan.final_orientations, plan.period,
+                                  s.orientation_tolerance)
+        rec.verification = (
+            f'camera and registration mark: pose {reading.index} of {len(mark.poses)} at '
+            f'{math.degrees(reading.pose[2]):.2f} deg (mark residual '
+            f'{reading.residual * 1000:.3f} mm, margin {reading.margin * 1000:.3f} mm), '
+            f'{math.degrees(check.distance):.3f} deg from the plan\'s '
+            f'{math.degrees(check.orientation):.2f} deg '
+            f'(<= {math.degrees(s.orientation_tolerance):.2f} deg), '
+            + self._width_note(plan, widths))
+        self._conclude(rec, check.verified, plan, widths)
+
+    def _width_note(self, plan: Plan, widths: list[float]) -> str:
+        return (f'last width {_width_error(plan, widths) * 1000:.3f} mm from the plan\'s '
+                f'(<= {self.settings.width_tolerance * 1000:g} mm)')
+
+    def _conclude(self, rec: '_Record', pose_ok: bool, plan: Plan, widths: list[float]) -> None:
+        """Verified when the pose and the last jaw width agree with the plan; else a mismatch."""
+        rec.verified = pose_ok and _width_error(plan, widths) <= self.settings.width_tolerance
         if not rec.verified:
             raise StageFailure(Reason.VERIFICATION_MISMATCH, rec.verification)
 
@@ -322,6 +371,11 @@ class Feeder:
                          if st in flow.stage_times},
             station_times=rec.station_times, outcome=flow.stage.value,
             reason=flow.reason.value if flow.reason else '', message=flow.message)
+
+
+def _width_error(plan: Plan, widths: list[float]) -> float:
+    """The last measured jaw width's distance (m) from the plan's final width."""
+    return abs(widths[-1] - plan.final_width) if widths else math.inf
 
 
 @dataclass

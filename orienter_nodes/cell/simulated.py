@@ -5,8 +5,11 @@ The belt (``belt.Belt``), the hull sensor (``hull_sensing.HullSensor``), the ori
 station (``sim.GripperSim``) stand in for the nodes, so the feeder's flow, its accounting and
 its delivered rate can be tested and benchmarked without a ROS graph.  Recognition walks a
 recognition tree of the catalogue on station 0's simulated gripper, one squeeze per grasp, as
-the recognizer node does (Rao 1993, Sec. 2.2.4).  ``sim_time`` adds up each station's simulated
-seconds, for throughput in simulated time.
+the recognizer node does (Rao 1993, Sec. 2.2.4).  A catalogue part is verified as the camera
+node does it (Rao 1993, Sec. 3.6): the mark is placed for the two-axis grasp's poses
+(``planning.two_axis``, ``planning.registration``), the station's simulated gripper grasps the
+part once, and the mark is found in a rendered frame (``vision``).  ``sim_time`` adds up each
+station's simulated seconds, for throughput in simulated time.
 """
 
 from __future__ import annotations
@@ -17,11 +20,19 @@ from orienter_nodes.cell.belt import Arrival, Belt, BeltLayout, handover
 from orienter_nodes.cell.feeder import Execution, Plan, StageFailure
 from orienter_nodes.cell.flow import Reason
 from orienter_nodes.cell.hull_sensing import HullSensor
+from orienter_nodes.cell.verification import CameraReading, MarkPlan
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap_float
 from orienter_nodes.planning.fast_plan import plan_outline
 from orienter_nodes.planning.recognition import OnlineRecognizer, plan_recognition
+from orienter_nodes.planning.registration import place_registration_mark
+from orienter_nodes.planning.two_axis import two_axis_poses
 from orienter_nodes.sim import GripperConfig, GripperSim
+from orienter_nodes.vision.pose_id import identify_from_image
+from orienter_nodes.vision.render import CameraModel, render_part, RenderSettings
+
+MARK_CAMERA = RenderSettings(mark_radius=0.0015, noise_sigma=3.0, blur_sigma=1.0)
+"""The verifying camera's frames (``config/cell_camera.yaml``)."""
 
 
 class SimulatedPorts:
@@ -31,7 +42,9 @@ class SimulatedPorts:
                  gripper: GripperConfig = GripperConfig(), angular_tolerance: float = 0.03,
                  length_tolerance: float = 2e-4, symmetry_tolerance: float = 0.01,
                  catalogue: dict | None = None, sensor_tolerance: float = 1e-4,
-                 angle_error: float | None = None, seed: int = 0) -> None:
+                 angle_error: float | None = None, seed: int = 0,
+                 camera: RenderSettings = MARK_CAMERA, sensor_accuracy: float = 0.001,
+                 max_residual: float = 0.001) -> None:
         self.belt = belt
         self.sensor = sensor
         self.layout: BeltLayout = belt.layout
@@ -47,6 +60,9 @@ class SimulatedPorts:
         self.recognition = plan_recognition(catalogue, tolerance=sensor_tolerance) \
             if catalogue else None
         self.gripper_angle = 0.0
+        self.camera = camera
+        self.sensor_accuracy = sensor_accuracy
+        self.max_residual = max_residual
 
     def draw(self) -> Arrival:
         arrival = self.belt.draw()
@@ -107,3 +123,39 @@ class SimulatedPorts:
         """The gripper's angle error: uniform within +-``angle_error`` (default: its stated
         ``angular_accuracy``)."""
         return self.rng.uniform(-self.angle_error, self.angle_error, count)
+
+    def plan_mark(self, name: str, outline, gripper_angle: float, axis_angle: float,
+                  station: int) -> MarkPlan:
+        try:
+            grasp = two_axis_poses(outline, gripper_angle, axis_angle,
+                                   centre=self.layout.centre(station),
+                                   length_tol=self.length_tolerance)
+            placed = place_registration_mark(outline, grasp.pose_array(),
+                                             sensor_accuracy=self.sensor_accuracy,
+                                             inset=self.camera.mark_radius)
+        except InputError as exc:
+            raise StageFailure(Reason.VERIFICATION_MISMATCH,
+                               f"no registration mark for '{name}': {exc}") from None
+        return MarkPlan(placed.point, grasp.pose_array(), float(gripper_angle),
+                        float(axis_angle), float(placed.min_separation))
+
+    def read_pose(self, part_id: int, station: int, mark: MarkPlan) -> CameraReading:
+        gripper = self.grippers[station]
+        beta = mark.gripper_angle + float(self.angle_noise(1)[0])
+        done = gripper.grasp_two_axis(wrap_float(beta), mark.axis_angle)
+        self.sim_time[station] += done.sim_time
+        if not done.settled:
+            raise StageFailure(Reason.STATION_FAILURE, done.summary(
+                gripper.config.max_squeeze_time))
+        truth = (done.pose.x, done.pose.y, done.pose.psi)
+        camera = CameraModel(640, 480, 0.1, self.layout.centre(station))
+        try:
+            image = render_part(self.parts[part_id].outline, truth, mark.mark, camera=camera,
+                                settings=self.camera, rng=self.rng)
+            _, ident = identify_from_image(image, camera, mark.poses, mark.mark,
+                                           self.camera.mark_threshold,
+                                           max_residual=self.max_residual,
+                                           blur_sigma=self.camera.blur_sigma)
+        except InputError as exc:
+            raise StageFailure(Reason.VERIFICATION_MISMATCH, f'camera: {exc}') from None
+        return CameraReading(ident.index, ident.pose, ident.distance, ident.margin, truth)
