@@ -65,6 +65,13 @@ nodes:
     ros_args: ['-r', '__ns:=/station_0']
     ready_actions: [/station_0/recognize_part]
     restart: *cell_restart
+  - name: cell_camera      # verifies catalogue parts at station_1 (SHAPE+POSE mode)
+    module: orienter_nodes.nodes.camera_node
+    params_file: config/cell_camera.yaml
+    ros_args: ['-r', '__ns:=/cell', '-r', '/gripper/part_shape:=/station_1/gripper/part_shape',
+               '-r', '/gripper/part_pose:=/station_1/gripper/part_pose']
+    ready_services: [/cell/camera/set_mark, /cell/camera/capture]
+    restart: *cell_restart
   - name: belt
     module: orienter_nodes.nodes.belt_node
     params_file: config/belt.yaml

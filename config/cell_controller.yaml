@@ -3,7 +3,10 @@
 #                                plan over the stations (Rao 1993, Sec. 3.1, Fig. 3.2);
 #   /shape_pose/cell_controller  SHAPE+POSE: parts of a known catalogue; station 0's
 #                                instrumented gripper recognizes the part (Rao 1993, Ch. 2), the
-#                                other stations orient it.
+#                                other stations orient it, the last one grasps it with two axes
+#                                and the camera over it reads the mark (Rao 1993, Sec. 3.6).
+# angular_tolerance is the least a plan absorbs: the controller raises it to every station's
+# angular_accuracy parameter (config/station.yaml), the gripper's real angle error.
 # Both use the one belt, hull sensor, planner and stations; run one feed at a time.
 cell_controller:
   ros__parameters:
@@ -38,8 +41,16 @@ cell_controller:
     transfer_service: /belt/transfer
     hulls_topic: /hull_sensor/hulls
     angular_tolerance: 0.03
-    pose_tolerance: 0.001
     width_tolerance: 0.001
+    # Verification (Rao 1993, Sec. 3.6): a two-axis grasp at station 1, then the camera over it
+    # reads the part type's registration mark (placed once per type for that grasp).
+    registration_service: /cell/plan_registration_mark
+    camera_set_mark_service: /cell/camera/set_mark
+    camera_capture_service: /cell/camera/capture
+    axis_angle: 1.5707963267948966   # rad, second pair vs the first
+    mark_radius: 0.0015              # m, config/cell_camera.yaml's mark_radius
+    mark_sensor_accuracy: 0.001      # m, the camera's accuracy the mark is placed for
+    orientation_tolerance: 0.01      # rad, camera's pose vs the plan's
     part_timeout: 120.0
     station_timeout: 60.0
     refeeds: 1

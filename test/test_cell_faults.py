@@ -15,8 +15,8 @@ from conftest import REPO_ROOT
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
-NODES = ('cell_planner', 'station_0', 'station_1', 'station_0_recognizer', 'belt',
-         'cell_controller_shape_pose')
+NODES = ('cell_planner', 'station_0', 'station_1', 'station_0_recognizer', 'cell_camera',
+         'belt', 'cell_controller_shape_pose')
 KILLS = {10: 'station_1', 25: 'station_0_recognizer', 40: 'cell_planner'}
 PARTS = 50
 

@@ -2,7 +2,8 @@
 
 A small POSE run (10 unknown parts, 2 stations) and a small SHAPE+POSE run: every part fed
 gets exactly one report on /cell/part_reports, the action's totals agree with the reports, and
-nearly every part is delivered verified.  Goals the controller cannot run are rejected.
+nearly every part is delivered verified: a catalogue part by the camera over station 1, an
+unknown one by the belt's ground truth.  Goals the controller cannot run are rejected.
 """
 
 import threading
@@ -15,8 +16,8 @@ from conftest import REPO_ROOT
 
 pytestmark = pytest.mark.ros
 
-CELL_NODES = ('cell_planner', 'station_0', 'station_1', 'station_0_recognizer', 'belt',
-              'hull_sensor', 'cell_controller', 'cell_controller_shape_pose')
+CELL_NODES = ('cell_planner', 'station_0', 'station_1', 'station_0_recognizer', 'cell_camera',
+              'belt', 'hull_sensor', 'cell_controller', 'cell_controller_shape_pose')
 
 
 @pytest.fixture(scope='module')
@@ -83,8 +84,11 @@ def test_every_arrival_gets_exactly_one_report_and_nearly_all_are_delivered(
         assert set(r.stage_names) >= {'plan', 'execute', 'verify'}
         if action == '/cell/feed':
             assert r.identity == '' and r.identity_source == 'hull_sensor'
+            assert r.verification.startswith('ground truth')
         else:
             assert r.identity == r.true_part and r.identity_source == 'recognizer'
+            assert r.verification.startswith('camera and registration mark'), r.verification
+            assert r.station_ids[-1] == 1      # the two-axis grasp under the camera
     assert set(result.stage_names) >= {'plan', 'execute', 'verify'}
     assert all(p99 >= p50 >= 0 for p50, p99 in zip(result.stage_p50, result.stage_p99))
 

@@ -5,7 +5,9 @@ with the totals and stage latencies) and topic ``cell/part_reports`` (``PartRepo
 ``qos.PART_REPORTS``).  Each part goes through the ROS-free state machine of
 ``orienter_nodes.cell`` (Rao 1993, Fig. 3.2): sense its hull (``mode: pose``) or recognize it at
 the first station (``mode: shape_pose``, Rao 1993, Ch. 2), plan (cached per part type), execute
-station by station, verify; ``nodes.cell_ports`` makes each stage's ROS calls.  One goal at a
+station by station, verify (a catalogue part by a two-axis grasp, the camera and its
+registration mark, Rao 1993, Sec. 3.6; an unknown part by the belt's ground truth);
+``nodes.cell_ports`` makes each stage's ROS calls.  One goal at a
 time; a goal is cancelable (the parts in the cell finish or are rejected as canceled).
 """
 
@@ -42,12 +44,25 @@ PARAMS = (
     Param('transfer_service', 'belt/transfer', 'TransferPart service of the belt.'),
     Param('hulls_topic', 'hull_sensor/hulls', 'SensedHull topic of the hull sensor.'),
     Param('planner_service', 'plan_orientation', 'PlanOrientation service.'),
-    Param('angular_tolerance', 0.03, 'Gripper-angle error (rad) each plan step must absorb.',
-          0.0, 0.5),
+    Param('angular_tolerance', 0.03, 'Least gripper-angle error (rad) each plan step must '
+          "absorb; raised to every station's angular_accuracy.", 0.0, 0.5),
     Param('sensor_tolerance', 0.0001, 'Jaw-width tolerance (m) of recognition plans.',
           1e-7, 0.01),
     Param('recognition_planner', 'suboptimal', 'Recognition planner: suboptimal or optimal.'),
-    Param('pose_tolerance', 0.001, 'Outline distance (m) of a verified final pose.', 1e-6, 0.1),
+    Param('pose_tolerance', 0.001, 'Outline distance (m) of a verified final pose (POSE).',
+          1e-6, 0.1),
+    Param('orientation_tolerance', 0.01, "Camera's pose vs the plan's (rad; SHAPE+POSE).",
+          1e-6, 1.0),
+    Param('axis_angle', 1.5707963267948966, 'Second pair of the verifying two-axis grasp vs '
+          'its first (rad).', 0.01, 3.13),
+    Param('registration_service', 'plan_registration_mark', 'PlanRegistrationMark service.'),
+    Param('camera_set_mark_service', 'camera/set_mark', 'SetRegistrationMark service of the '
+          'camera over the last station.'),
+    Param('camera_capture_service', 'camera/capture', 'CapturePose service of that camera.'),
+    Param('mark_radius', 0.0015, 'Printed mark radius (m): the camera\'s mark_radius.',
+          1e-5, 0.05),
+    Param('mark_sensor_accuracy', 0.001, 'Camera accuracy (m) the mark is placed for.',
+          0.0, 0.05),
     Param('width_tolerance', 0.001, 'Last jaw width vs the plan\'s final width (m).', 1e-6, 0.1),
     Param('shape_quantum', 0.0005, 'Edge lengths (m) of one cached POSE-mode shape.', 1e-6, 0.1),
     Param('part_timeout', 120.0, 'Seconds from arrival to verification.', 0.1, 3600.0),
@@ -75,7 +90,8 @@ class CellControllerNode(Node):
             mode=p['mode'], stations=len(p['stations']), catalogue=catalogue,
             pose_tolerance=p['pose_tolerance'], width_tolerance=p['width_tolerance'],
             part_timeout=p['part_timeout'], station_timeout=p['station_timeout'],
-            shape_quantum=p['shape_quantum'], refeeds=p['refeeds'])
+            shape_quantum=p['shape_quantum'], refeeds=p['refeeds'],
+            orientation_tolerance=p['orientation_tolerance'], axis_angle=p['axis_angle'])
         group = ReentrantCallbackGroup()
         self.feeder = Feeder(RosPorts(self, p, catalogue, group), self.settings)
         self.busy = threading.Lock()

@@ -1,8 +1,10 @@
 """The cell controller's ``CellPorts`` over ROS: each stage of ``cell.feeder`` as a ROS call.
 
 ``draw`` -> ``belt/next_part``; ``sense`` waits for the part's ``hull_sensor/hulls`` reading;
-``recognize`` -> ``<station 0>/recognize_part``; ``plan`` -> ``plan_orientation``; ``transfer``
--> ``belt/transfer``; ``execute`` -> ``<station>/gripper/execute_plan``.  Every call is bounded
+``recognize`` -> ``<station 0>/recognize_part``; ``plan`` -> ``plan_orientation`` with an
+``angular_tolerance`` that covers every station's ``angular_accuracy``; ``transfer`` ->
+``belt/transfer``; ``execute`` -> ``<station>/gripper/execute_plan``; ``plan_mark`` and
+``read_pose`` (the camera's verification) in ``nodes.cell_camera_ports``.  Every call is bounded
 by a timeout and every failure becomes a ``StageFailure`` with its reason; the calls run in the
 feeder's worker threads and wait on futures that the node's executor threads complete.
 """
@@ -21,6 +23,7 @@ from rclpy.action import ActionClient
 from orienter_nodes.cell.feeder import Execution, Plan, StageFailure
 from orienter_nodes.cell.flow import Reason
 from orienter_nodes.nodes import qos
+from orienter_nodes.nodes.cell_camera_ports import CameraPorts
 from orienter_nodes.nodes.common import wait_future
 from orienter_nodes.nodes.conversions import (arrival_from_msg, part_msg, polygon_to_array,
                                               pose2d_msg, pose_tuple)
@@ -29,21 +32,20 @@ MAX_PENDING_HULLS = 1000
 """Hull readings kept for parts the controller has not asked about yet (oldest dropped)."""
 
 
-class RosPorts:
-    """Clients of the belt, hull sensor, planner, recognizer and station grippers."""
+class RosPorts(CameraPorts):
+    """Clients of the belt, hull sensor, planner, recognizer, station grippers and camera."""
 
     def __init__(self, node, params: dict, catalogue: dict, group) -> None:
-        self.node, self.p, self.catalogue = node, params, catalogue
-        def client(srv_type, name: str):
-            return node.create_client(srv_type, name, qos_profile=qos.SERVICE_QOS,
-                                      callback_group=group)
+        self.node, self.p, self.catalogue, self.group = node, params, catalogue, group
 
         def action(action_type, name: str):
             return ActionClient(node, action_type, name, callback_group=group, **qos.ACTION_QOS)
 
+        client = self.client
         self.next_part = client(NextPart, params['next_part_service'])
         self.transfer_client = client(TransferPart, params['transfer_service'])
         self.planner = client(PlanOrientation, params['planner_service'])
+        self._camera_clients()
         self.grippers = [action(ExecutePlan, f'{ns}/gripper/execute_plan')
                          for ns in params['stations']]
         self.recognizer = action(RecognizePart, f"{params['stations'][0]}/recognize_part")
@@ -51,6 +53,11 @@ class RosPorts:
         self.hulls_changed = threading.Condition()
         node.create_subscription(SensedHull, params['hulls_topic'], self._on_hull,
                                  qos.SENSED_HULLS, callback_group=group)
+
+    def client(self, srv_type, name: str):
+        """A service client of the controller's node, on the ports' callback group."""
+        return self.node.create_client(srv_type, name, qos_profile=qos.SERVICE_QOS,
+                                       callback_group=self.group)
 
     def _on_hull(self, msg: SensedHull) -> None:
         with self.hulls_changed:
@@ -108,9 +115,14 @@ class RosPorts:
             raise StageFailure(Reason.INDISTINGUISHABLE, result.message)
         return result.part, pose_tuple(result.final_pose)
 
+    def angular_tolerance(self) -> float:
+        """The controller's ``angular_tolerance``, raised to every station's angle error."""
+        return max([self.p['angular_tolerance']] + [
+            self.station_parameter(k, 'angular_accuracy') for k in range(len(self.grippers))])
+
     def plan(self, outline):
         answer = self._call(self.planner, PlanOrientation.Request(
-            part=part_msg('part', outline), angular_tolerance=self.p['angular_tolerance']),
+            part=part_msg('part', outline), angular_tolerance=self.angular_tolerance()),
             'planning', Reason.UNPLANNABLE)
         if not answer.success:
             raise StageFailure(Reason.UNPLANNABLE, answer.message)
