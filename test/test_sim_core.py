@@ -42,6 +42,27 @@ def test_same_seed_same_run_and_noise_is_seeded():
     assert all(abs(w - s.true_width) < 6e-4 for w, s in zip(a.widths, a.squeezes))
 
 
+def test_the_angle_error_turns_each_squeeze_within_its_bound_and_is_seeded():
+    """A rectangle squeezed at beta ends flush with the jaws that really closed: at
+    beta + e (mod pi) with |e| <= angle_error, seeded, and exactly at beta without the error."""
+    bound = math.radians(2.0)
+    rng = np.random.default_rng(3)
+    errors = []
+    for seed in range(6):
+        beta = float(rng.uniform(0, 2 * math.pi))
+        for error in (0.0, bound):
+            sim = GripperSim(GripperConfig(angle_error=error, seed=seed))
+            sim.place_part(RECT, (0.0, 0.0, beta + 0.3))
+            squeeze = sim.execute_plan([beta]).squeezes[0]
+            off = math.remainder(squeeze.pose.psi - beta, math.pi)
+            assert abs(off) <= error + 2e-3, (seed, error, off)
+            errors.append(off) if error else None
+    assert max(map(abs, errors)) > 0.1 * bound                 # the error is there
+    assert len(set(round(e, 6) for e in errors)) == len(errors)
+    with pytest.raises(InputError, match='>= 0'):
+        GripperConfig().replace(angle_error=-0.1)
+
+
 def test_rest_is_reached_and_the_width_is_read_from_the_jaw_bodies():
     sim = GripperSim()
     result = _relative(sim, RECT, 0.5)

@@ -9,10 +9,16 @@ the recognizer node does (Rao 1993, Sec. 2.2.4).  A catalogue part is verified a
 node does it (Rao 1993, Sec. 3.6): the mark is placed for the two-axis grasp's poses
 (``planning.two_axis``, ``planning.registration``), the station's simulated gripper grasps the
 part once, and the mark is found in a rendered frame (``vision``).  ``sim_time`` adds up each
-station's simulated seconds, for throughput in simulated time.
+station's simulated seconds, for throughput in simulated time.  Every station's gripper turns
+its jaws with the gripper's real angle error (``GripperConfig.angle_error``; by default its
+stated ``angular_accuracy``), recognition's grasps and the verifying grasp included.  With
+``real_time`` each station's work takes as long on the wall clock as in simulated time.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
+import time
 
 import numpy as np
 
@@ -44,25 +50,27 @@ class SimulatedPorts:
                  catalogue: dict | None = None, sensor_tolerance: float = 1e-4,
                  angle_error: float | None = None, seed: int = 0,
                  camera: RenderSettings = MARK_CAMERA, sensor_accuracy: float = 0.001,
-                 max_residual: float = 0.001) -> None:
+                 max_residual: float = 0.001, real_time: bool = False) -> None:
         self.belt = belt
         self.sensor = sensor
         self.layout: BeltLayout = belt.layout
-        self.grippers = [GripperSim(gripper, centre=self.layout.centre(k))
-                         for k in range(stations)]
+        self.angle_error = gripper.angular_accuracy if angle_error is None else angle_error
+        self.grippers = [GripperSim(replace(gripper, angle_error=self.angle_error,
+                                            seed=gripper.seed + k),
+                                    centre=self.layout.centre(k)) for k in range(stations)]
         self.parts: dict[int, Arrival] = {}
         self.angular_tolerance = angular_tolerance
         self.length_tolerance = length_tolerance
         self.symmetry_tolerance = symmetry_tolerance
         self.rng = np.random.default_rng(seed)
         self.sim_time = [0.0] * stations
-        self.angle_error = gripper.angular_accuracy if angle_error is None else angle_error
         self.recognition = plan_recognition(catalogue, tolerance=sensor_tolerance) \
             if catalogue else None
         self.gripper_angle = 0.0
         self.camera = camera
         self.sensor_accuracy = sensor_accuracy
         self.max_residual = max_residual
+        self.real_time = real_time
 
     def draw(self) -> Arrival:
         arrival = self.belt.draw()
@@ -81,7 +89,7 @@ class SimulatedPorts:
         run = OnlineRecognizer(self.recognition.tree)
         while not run.finished:
             self.gripper_angle = wrap_float(self.gripper_angle + run.next_rotation)
-            done = self.execute(station, [self.gripper_angle], noisy=False)
+            done = self.execute(station, [self.gripper_angle])
             try:
                 run.observe(done.widths[0])
             except InputError as exc:
@@ -108,21 +116,23 @@ class SimulatedPorts:
         placed = self.grippers[to_station].place_part(self.parts[part_id].outline, pose)
         return (placed.x, placed.y, placed.psi)
 
-    def execute(self, station: int, gripper_angles, noisy: bool = True) -> Execution:
-        gripper = self.grippers[station]
-        noise = self.angle_noise(len(gripper_angles)) if noisy else np.zeros(len(gripper_angles))
-        done = gripper.execute_plan([a + e for a, e in zip(gripper_angles, noise)])
-        self.sim_time[station] += done.sim_time
+    def execute(self, station: int, gripper_angles) -> Execution:
+        gripper, start = self.grippers[station], time.monotonic()
+        done = gripper.execute_plan(list(gripper_angles))
+        self._spend(station, done.sim_time, start)
         if not done.settled:
             raise StageFailure(Reason.STATION_FAILURE, done.summary(
                 gripper.config.max_squeeze_time))
         pose = done.final_pose
         return Execution(tuple(done.widths), (pose.x, pose.y, pose.psi))
 
-    def angle_noise(self, count: int) -> np.ndarray:
-        """The gripper's angle error: uniform within +-``angle_error`` (default: its stated
-        ``angular_accuracy``)."""
-        return self.rng.uniform(-self.angle_error, self.angle_error, count)
+
+    def _spend(self, station: int, sim_seconds: float, start: float) -> None:
+        """Book a station's simulated seconds; in real time, wait until the wall clock since
+        ``start`` has caught up with them (the cell at physical speed, for watching)."""
+        self.sim_time[station] += sim_seconds
+        if self.real_time:
+            time.sleep(max(0.0, sim_seconds - (time.monotonic() - start)))
 
     def plan_mark(self, name: str, outline, gripper_angle: float, axis_angle: float,
                   station: int) -> MarkPlan:
@@ -140,10 +150,9 @@ class SimulatedPorts:
                         float(axis_angle), float(placed.min_separation))
 
     def read_pose(self, part_id: int, station: int, mark: MarkPlan) -> CameraReading:
-        gripper = self.grippers[station]
-        beta = mark.gripper_angle + float(self.angle_noise(1)[0])
-        done = gripper.grasp_two_axis(wrap_float(beta), mark.axis_angle)
-        self.sim_time[station] += done.sim_time
+        gripper, start = self.grippers[station], time.monotonic()
+        done = gripper.grasp_two_axis(mark.gripper_angle, mark.axis_angle)
+        self._spend(station, done.sim_time, start)
         if not done.settled:
             raise StageFailure(Reason.STATION_FAILURE, done.summary(
                 gripper.config.max_squeeze_time))

@@ -65,6 +65,9 @@ DESCRIPTIONS = {
     'angular_accuracy': "The gripper's real angle error, rad: a plan's step margins must cover "
                         'it (a squeeze that starts this close to an unstable equilibrium still '
                         'ends as predicted).',
+    'angle_error': 'Largest error of a commanded gripper angle, rad: each squeeze and two-axis '
+                   'grasp turns the jaws to beta + e, e uniform in +-angle_error (seeded; 0 = '
+                   'exact).',
     'min_part_size': 'Smallest part diameter accepted, m.',
     'max_part_size': 'Largest part diameter accepted, m.',
     'min_part_width': 'Thinnest part accepted (smallest jaw width), m.',
@@ -155,6 +158,7 @@ class GripperConfig:
     # Sensing and accuracy.
     sensor_noise: float = 0.0               # m, standard deviation of the jaw-width reading
     angular_accuracy: float = ANGULAR_ACCURACY      # rad, see ANGULAR_ACCURACY
+    angle_error: float = 0.0                # rad, the real error: uniform in +-angle_error
 
     # Input bounds.
     min_part_size: float = 1e-3             # m, smallest accepted part diameter
@@ -191,7 +195,8 @@ class GripperConfig:
                              'rad (5 degrees): it must stay below the smallest distance between '
                              'a stable and an unstable orientation of the parts (Rao 1993, '
                              'App. A.1)')
-        for name in ('contact_friction', 'sensor_noise', 'squeeze_force_per_mass'):
+        for name in ('contact_friction', 'sensor_noise', 'squeeze_force_per_mass',
+                     'angle_error'):
             if getattr(self, name) < 0:
                 raise InputError(f'gripper parameter {name} must be >= 0, '
                                  f'got {getattr(self, name)!r}')

@@ -298,6 +298,13 @@ class GripperSim:
                         f'{opening * 1000:.4g} mm); the simulation failed')
         return ''
 
+    def _actual_angle(self, beta: float) -> float:
+        """Where the jaws really turn for a commanded angle ``beta``: off by a seeded error
+        uniform in +-``angle_error`` (the gripper's real angle error) when configured."""
+        if self.config.angle_error > 0:
+            beta += float(self._rng.uniform(-self.config.angle_error, self.config.angle_error))
+        return beta
+
     def _read(self, width: float) -> float:
         """The sensor's reading of a true width: plus seeded Gaussian noise if configured."""
         if self.config.sensor_noise > 0:
@@ -386,6 +393,7 @@ class GripperSim:
 
     def _two_axis_steps(self, beta: float, alpha: float) -> Iterator[SimEvent]:
         t0, n0 = self.time, self.steps
+        beta = self._actual_angle(beta)
         first = yield from self._squeeze_steps(beta, 0)
         jaws = self.jaws
         jaws.lock()
@@ -697,7 +705,7 @@ class GripperSim:
         squeezes = []
         act = self._push_grasp_steps if action == PUSH_GRASP else self._squeeze_steps
         for index, beta in enumerate(angles):
-            squeezes.append((yield from act(beta, index)))
+            squeezes.append((yield from act(self._actual_angle(beta), index)))
             yield from self._release_steps(index)
         return PlanExecution(squeezes=tuple(squeezes), final_pose=self.part_pose(),
                              sim_time=self.time - t0, steps=self.steps - n0)
