@@ -17,7 +17,8 @@ the cell's own, not DDS's; the ROS cell adds the message round trips that ``make
   wall clock), with a live progress line per part.
 
 Writes the tables to bench/results/cell.md and the simulated-time throughput against stations
-to out/cell_throughput.png (``--plot``).
+to out/cell_throughput_stations.png (``--plot``; ``make demo`` writes out/cell_throughput.png,
+the parts the ROS cell delivered over time).
 """
 
 from __future__ import annotations
@@ -151,7 +152,7 @@ def main(argv=None) -> int:
     ap.add_argument('--watch', action='store_true', help='run at physical speed with a '
                     'progress line (the first --stations value; no tables)')
     ap.add_argument('--out', type=pathlib.Path, default=ROOT / 'bench' / 'results')
-    ap.add_argument('--plot', type=pathlib.Path, default=ROOT / 'out' / 'cell_throughput.png',
+    ap.add_argument('--plot', type=pathlib.Path, default=ROOT / 'out' / 'cell_throughput_stations.png',
                     help="the throughput plot ('' for none)")
     args = ap.parse_args(argv)
     parts = load_parts(ROOT / 'config' / 'cell.yaml')

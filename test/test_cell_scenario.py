@@ -16,5 +16,11 @@ def test_the_table_gives_totals_reasons_latencies_and_flags_double_reports():
     assert '    rejected timeout: 1' in lines
     assert any(line.split()[:3] == ['sense', '0.050', '0.200'] for line in lines)
     assert not any('more than once' in line for line in lines)
+    checked = {0: [SimpleNamespace(verified=True, verification='camera and registration mark: '
+                                   'pose 1 of 4')],
+               1: [SimpleNamespace(verified=False, verification='camera and registration mark')],
+               2: [SimpleNamespace(verified=True, verification='ground truth (no mark): 0.1 mm')]}
+    assert '    verified by camera and registration mark: 1, ground truth (no mark): 1' in \
+        summary_lines('pose', result, checked)
     twice = {**once, 2: [object(), object()]}
     assert summary_lines('pose', result, twice)[-1] == '    parts reported more than once: [2]'

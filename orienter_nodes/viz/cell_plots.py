@@ -1,4 +1,5 @@
-"""Plots of feeding runs: the Gantt chart of the stations, and throughput against stations.
+"""Plots of feeding runs: the Gantt chart of the stations, parts delivered over time, and
+throughput against stations.
 
 One panel per run (mode), one row per station; each visit is a bar from its start to its end
 (s since the run started), labelled with the part id and coloured by the part's outcome, so the
@@ -52,6 +53,31 @@ def plot_throughput(series: dict, path) -> Path:
             ax.plot(xs, ys, 'o-', label=label)
     ax.set_xlabel('stations')
     ax.set_ylabel('delivered parts per minute')
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    if any(series.values()):
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def plot_delivered(series: dict, path) -> Path:
+    """Write a PNG of the parts delivered so far against time, one line per run:
+    {label: [finish time of each delivered part (s since the run started)]}; the legend gives
+    each run's mean rate (parts per minute of wall clock)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig = Figure(figsize=(6, 4))
+    ax = fig.subplots()
+    for label, times in series.items():
+        times = sorted(times)
+        if times:
+            rate = 60.0 * len(times) / times[-1] if times[-1] > 0 else 0.0
+            ax.step([0.0] + times, range(len(times) + 1), where='post',
+                    label=f'{label}: {rate:.1f} parts/min')
+    ax.set_xlabel('time since the run started (s, wall clock)')
+    ax.set_ylabel('parts delivered')
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     if any(series.values()):

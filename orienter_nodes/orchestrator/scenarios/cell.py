@@ -6,10 +6,14 @@ mode's controller (``/cell/feed``: POSE, unknown parts whose hull is sensed;
 live progress line from the feedback, and prints the parts fed, delivered and rejected (with
 the reasons), the throughput and the stage latencies (p50, p99).  It passes when every part fed
 got exactly one report and the delivered rate reaches the mode's ``min_delivered_rate``.  The
-stations' visits go to ``out/cell_timeline.png``, a Gantt chart with one panel per mode.
+stations' visits go to ``out/cell_timeline.png``, a Gantt chart with one panel per mode, and
+the parts delivered over time to ``out/cell_throughput.png`` (bench/cell.py draws throughput
+against the number of stations).
 """
 
 from __future__ import annotations
+
+from collections import Counter
 
 from orienter_nodes.orchestrator.ros_client import action_client, run_action
 from orienter_nodes.orchestrator.scenarios import ScenarioContext, ScenarioResult
@@ -51,6 +55,11 @@ def summary_lines(name: str, result, reports: dict) -> list[str]:
              f'(wall clock, {result.wall_time:.1f} s)']
     for reason, count in zip(result.reject_reasons, result.reject_counts):
         lines.append(f'    rejected {reason}: {count}')
+    ways = Counter(r.verification.split(':')[0] for got in reports.values() for r in got[:1]
+                   if getattr(r, 'verified', False))
+    if ways:
+        lines.append('    verified by ' + ', '.join(f'{way}: {n}' for way, n in sorted(
+            ways.items())))
     lines.append(f"    {'stage':<10} {'p50 (s)':>8} {'p99 (s)':>8}")
     for stage, p50, p99 in zip(result.stage_names, result.stage_p50, result.stage_p99):
         lines.append(f'    {stage:<10} {p50:8.3f} {p99:8.3f}')
@@ -62,7 +71,7 @@ def summary_lines(name: str, result, reports: dict) -> list[str]:
 
 def run(ctx: ScenarioContext) -> ScenarioResult:
     modes = (ctx.config.sections.get('cell_feed') or {}).get('modes') or DEFAULT_MODES
-    lines, ok, summary, runs = [], True, [], {}
+    lines, ok, summary, runs, delivered = [], True, [], {}, {}
     for mode in modes:
         result, reports = feed(ctx, mode)
         if result is None:
@@ -77,9 +86,14 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         runs[f"{mode['name']} mode"] = [
             (r.part_id, s, t0, t1, r.outcome) for got in reports.values() for r in got[:1]
             for s, t0, t1 in zip(r.station_ids, r.station_starts, r.station_ends)]
+        delivered[f"{mode['name']} mode"] = [
+            max(r.station_ends) for got in reports.values() for r in got[:1]
+            if r.outcome == 'delivered' and len(r.station_ends)]
     if ctx.plots and runs:
-        from orienter_nodes.viz.cell_plots import plot_timeline
+        from orienter_nodes.viz.cell_plots import plot_delivered, plot_timeline
         lines.append(f"  timeline: {plot_timeline(runs, ctx.out_dir / 'cell_timeline.png')}")
+        lines.append('  throughput: '
+                     f"{plot_delivered(delivered, ctx.out_dir / 'cell_throughput.png')}")
     return ScenarioResult('cell', ok, lines, ', '.join(summary) + ('' if ok else
                                                                    ' (below the required rate '
                                                                    'or not one report each)'))
