@@ -43,44 +43,42 @@ def plot_timeline(runs: dict, path) -> Path:
 
 def plot_throughput(series: dict, path) -> Path:
     """Write a PNG of parts per minute against stations: {label: [(stations, rate), ...]}."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig = Figure(figsize=(6, 4))
-    ax = fig.subplots()
-    for label, points in series.items():
-        if points:
-            xs, ys = zip(*points)
-            ax.plot(xs, ys, 'o-', label=label)
-    ax.set_xlabel('stations')
-    ax.set_ylabel('delivered parts per minute')
-    ax.set_ylim(bottom=0)
-    ax.grid(alpha=0.3)
-    if any(series.values()):
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
+    def draw(ax):
+        for label, points in series.items():
+            if points:
+                xs, ys = zip(*points)
+                ax.plot(xs, ys, 'o-', label=label)
+    return _line_plot(draw, 'stations', 'delivered parts per minute', any(series.values()),
+                      path)
 
 
 def plot_delivered(series: dict, path) -> Path:
     """Write a PNG of the parts delivered so far against time, one line per run:
     {label: [finish time of each delivered part (s since the run started)]}; the legend gives
     each run's mean rate (parts per minute of wall clock)."""
+    def draw(ax):
+        for label, times in series.items():
+            times = sorted(times)
+            if times:
+                rate = 60.0 * len(times) / times[-1] if times[-1] > 0 else 0.0
+                ax.step([0.0] + times, range(len(times) + 1), where='post',
+                        label=f'{label}: {rate:.1f} parts/min')
+    return _line_plot(draw, 'time since the run started (s, wall clock)', 'parts delivered',
+                      any(series.values()), path)
+
+
+def _line_plot(draw, xlabel: str, ylabel: str, legend: bool, path) -> Path:
+    """One 6 x 4 in axes drawn by ``draw(ax)``, y from 0, grid, legend if any line: a PNG."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig = Figure(figsize=(6, 4))
     ax = fig.subplots()
-    for label, times in series.items():
-        times = sorted(times)
-        if times:
-            rate = 60.0 * len(times) / times[-1] if times[-1] > 0 else 0.0
-            ax.step([0.0] + times, range(len(times) + 1), where='post',
-                    label=f'{label}: {rate:.1f} parts/min')
-    ax.set_xlabel('time since the run started (s, wall clock)')
-    ax.set_ylabel('parts delivered')
+    draw(ax)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
-    if any(series.values()):
+    if legend:
         ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
