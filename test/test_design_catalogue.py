@@ -122,6 +122,18 @@ def test_e4_and_e5_are_exact_groups_among_random_parts(seed):
     assert text.count('indistinguishable (Theorem 4)') == 2 and 'e4_hexagon' in text
 
 
+def test_no_recognition_plan_means_not_feedable_with_the_reason():
+    parts = [CataloguePart(f'r{i}', shapes.random_convex_polygon(6, np.random.default_rng(i),
+                                                                  0.02)) for i in range(5)]
+    result = check_catalogue(parts, CheckSettings(recognition_budget=1e-9), workers=1)
+    assert result.recognition_depth == 0
+    for check, verdict in zip(result.parts, result.verdicts):
+        assert check.squeeze.found and not verdict.feedable
+        assert 'no recognition plan' in verdict.reason
+    assert check_catalogue(parts[:1], CheckSettings(recognition_budget=1e-9),
+                           workers=1).verdicts[0].feedable         # alone: nothing to recognize
+
+
 def test_worker_processes_give_the_same_check():
     parts = random_catalogue(2 * CHUNK_PARTS + 5, np.random.default_rng(3))
     alone = check_catalogue(parts, workers=1)

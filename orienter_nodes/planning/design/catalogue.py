@@ -264,6 +264,7 @@ class RecognitionSummary:
     unseparated: list[tuple[tuple[str, ...], str]]
     pseudo_twins: list[tuple[str, str]]
     note: str
+    failure: str = ''                     # why there is no plan (a budget, a refused part)
 
 
 def recognition_summary(parts: Sequence[CataloguePart], settings: CheckSettings
@@ -289,7 +290,7 @@ def recognition_summary(parts: Sequence[CataloguePart], settings: CheckSettings
                                 min_width=settings.min_width,
                                 budget=PlanningBudget(settings.recognition_budget))
     except InputError as exc:
-        return RecognitionSummary(0, [], [], [], note + f'no recognition plan: {exc}')
+        return RecognitionSummary(0, [], [], [], note + f'no recognition plan: {exc}', str(exc))
     twins = [tuple(g.parts) for g in plan.groups if g.exact and g.reason != CONSTANT_REASON]
     unseparated = [(tuple(g.parts), g.reason) for g in plan.groups if tuple(g.parts) not in twins]
     pseudo = sorted({tuple(sorted((pair.part_a, pair.part_b))) for pair in plan.pseudo_twins})
@@ -298,7 +299,8 @@ def recognition_summary(parts: Sequence[CataloguePart], settings: CheckSettings
                               f'{len(plan.tree.nodes)} tree nodes')
 
 
-def _verdict(check: PartCheck, twins, unseparated, alone: bool) -> Verdict:
+def _verdict(check: PartCheck, recognition: RecognitionSummary, alone: bool) -> Verdict:
+    twins, unseparated = recognition.twins, recognition.unseparated
     oriented = [s for s in (check.squeeze, check.push_grasp) if s.found]
     if not oriented:
         return Verdict(check.name, False, f'no orienting plan: {check.squeeze.reason}')
@@ -318,6 +320,9 @@ def _verdict(check: PartCheck, twins, unseparated, alone: bool) -> Verdict:
     how = 'needs no recognition (alone)' if alone else 'recognized'
     if check.curved and not alone:
         how = 'not in the recognition plan (arcs)'
+    elif recognition.failure and not alone:
+        return Verdict(check.name, False, f'{best.length} {action}(s), {error}; but no '
+                       f'recognition plan for the catalogue: {recognition.failure}')
     return Verdict(check.name, True, f'{best.length} {action}(s), {error}; {how}')
 
 
@@ -352,7 +357,7 @@ def check_catalogue(parts: Sequence[CataloguePart], settings: CheckSettings = Ch
         if own is not None:
             own.shutdown(cancel_futures=True)
     alone = len(parts) == 1
-    verdicts = [_verdict(c, recognition.twins, recognition.unseparated, alone) for c in checks]
+    verdicts = [_verdict(c, recognition, alone) for c in checks]
     return CatalogueCheck(checks, verdicts, recognition.twins, recognition.unseparated,
                           recognition.pseudo_twins, recognition.depth, recognition.note,
                           settings, time.perf_counter() - start,
