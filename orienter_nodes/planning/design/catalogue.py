@@ -26,6 +26,9 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import os
+import signal
+import threading
 import time
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
@@ -326,11 +329,29 @@ def _verdict(check: PartCheck, recognition: RecognitionSummary, alone: bool) -> 
     return Verdict(check.name, True, f'{best.length} {action}(s), {error}; {how}')
 
 
+ORPHAN_POLL = 1.0
+"""s between a worker's looks at whether the process that started it is still there."""
+
+
+def _worker_start(parent: int) -> None:
+    """In each worker: a Ctrl-C of the caller's process group is the caller's to handle, and a
+    worker whose caller is gone (killed, crashed) exits instead of waiting forever."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(ORPHAN_POLL)
+        os._exit(0)
+
+    threading.Thread(target=watch, name='orphan-watch', daemon=True).start()
+
+
 def process_pool(workers: int) -> Executor:
     """``workers`` worker processes for ``check_catalogue`` (started fresh: no threads or
     sockets of the caller are inherited)."""
     return ProcessPoolExecutor(max_workers=workers,
-                               mp_context=multiprocessing.get_context('spawn'))
+                               mp_context=multiprocessing.get_context('spawn'),
+                               initializer=_worker_start, initargs=(os.getpid(),))
 
 
 def check_catalogue(parts: Sequence[CataloguePart], settings: CheckSettings = CheckSettings(),
