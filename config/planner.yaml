@@ -37,4 +37,5 @@ planner:
     catalogue_max_sensor_tolerance: 0.01     # m, largest sensor_tolerance a request may give
     catalogue_max_angular_tolerance: 0.5     # rad, largest angular_tolerance a request may give
     catalogue_recognition_budget: 30.0       # s the catalogue's recognition plan may take
+    catalogue_mark_radius: 0.002             # m, printed mark kept inside the part (camera.yaml)
     catalogue_workers: 2                     # worker processes for a large catalogue

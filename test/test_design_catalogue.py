@@ -27,7 +27,9 @@ from orienter_nodes.planning.design.catalogue_report import report_markdown
 from orienter_nodes.planning.design.orientation_classes import grasp_qualities, polygon_runs
 from orienter_nodes.planning.design.recognizability import chamfered, suggest_chamfer
 from orienter_nodes.planning.design.twin_examples import e4_pair, e5_pair, random_catalogue
+from orienter_nodes.planning.mark_placement import points_in_polygon
 from orienter_nodes.planning.part_plan import plan_part
+from orienter_nodes.planning.registration import boundary_distance
 from orienter_nodes.planning.recognition import plan_recognition
 from support import REPO_ROOT, run_cli
 
@@ -80,6 +82,10 @@ def test_one_squeeze_parts_absorb_any_error_and_marks_separate_poses():
     assert square.stable_orientations == 1 and square.period == pytest.approx(math.pi / 2)
     # the mark's images over the 4 poses of the two-axis grasp are apart by the separation
     assert square.mark.poses == 4 and square.mark.separation > 0.0
+    # the printed mark (radius 2 mm) lies inside the part, on an inset polygon
+    corner = np.asarray(square.mark.position)
+    assert boundary_distance(corner[None], shapes.regular_polygon(4, 0.02))[0] >= 0.002 - 1e-9
+    assert points_in_polygon(corner[None], shapes.regular_polygon(4, 0.02))[0]
     l_shape = check_part(CataloguePart('l', np.array(
         [(0, 0), (0.04, 0), (0.04, 0.01), (0.01, 0.01), (0.01, 0.03), (0, 0.03)])))
     assert l_shape.squeeze.length == 3

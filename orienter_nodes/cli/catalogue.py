@@ -38,6 +38,9 @@ def add_arguments(parser) -> None:
     parser.add_argument('--length-tolerance', type=float, default=DEFAULT_LENGTH_TOL,
                         help=f'm: outline precision (default {DEFAULT_LENGTH_TOL:g}, the '
                              "planner's)")
+    parser.add_argument('--mark-radius', type=float, default=CheckSettings.mark_radius,
+                        help='m: printed registration mark, kept inside the part (default '
+                             f"{CheckSettings.mark_radius:g}, the camera's)")
     parser.add_argument('--workers', type=int, default=2,
                         help='worker processes planning the parts (default 2; 1: this process)')
 
@@ -54,7 +57,7 @@ def run_check(args):
     if args.workers < 1:
         raise InputError(f'--workers must be at least 1; got {args.workers}')
     settings = CheckSettings(sensor_tolerance=sensor, angular_tolerance=angular,
-                             length_tol=args.length_tolerance)
+                             length_tol=args.length_tolerance, mark_radius=args.mark_radius)
     return parts, check_catalogue(parts, settings, workers=args.workers)
 
 

@@ -47,6 +47,9 @@ PARAMS = (
     Param(PREFIX + 'recognition_budget', 30.0,
           'Seconds the recognition plan of one catalogue may take; then the check answers '
           'without one and says why.', 0.01, 3600.0),
+    Param(PREFIX + 'mark_radius', 0.002,
+          "Radius (m) of the printed registration mark, kept inside the part (the camera's "
+          'mark_radius).', 0.0, 0.05),
     Param(PREFIX + 'workers', 2,
           'Worker processes that plan the parts of a large catalogue (1: in the service '
           'thread).', 1, 64),
@@ -83,6 +86,7 @@ class _CatalogueHandler(ServiceHandler):
             sensor_tolerance=sensor or p[PREFIX + 'sensor_tolerance'],
             angular_tolerance=angular, length_tol=p['length_tolerance'],
             coordinate_rtol=FLOAT32_RTOL, min_width=p['min_part_width'],
+            mark_radius=p[PREFIX + 'mark_radius'],
             recognition_budget=p[PREFIX + 'recognition_budget'])
         workers = p[PREFIX + 'workers']
         if self.pool is None and workers > 1 and len(parts) > CHUNK_PARTS:

@@ -9,8 +9,9 @@ Per part (``check_part``):
   on Gamma o p, Secs. 3.2-3.4, ``part_plan.plan_part``) and the largest gripper-angle error each
   absorbs: the smallest step margin of Eq. 3.1 (the first squeeze acts on an unknown
   orientation, so a plan of one squeeze absorbs any error);
-* the registration mark for a two-axis grasp (App. B, Sec. 3.6, Eqs. 3.2-3.3) and the smallest
-  distance between its images over the grasp's final poses.
+* the registration mark for a two-axis grasp (App. B, Sec. 3.6, Eqs. 3.2-3.3), its centre kept
+  the printed mark's radius inside the outline, and the smallest distance between its images
+  over the grasp's final poses.
 
 For the catalogue (``check_catalogue``): one recognition plan over its polygons (Ch. 2,
 ``plan_recognition``) at the sensor tolerance, with its depth, the exact groups of parts with one
@@ -86,6 +87,7 @@ class CheckSettings:
     coordinate_rtol: float = 0.0          # FLOAT32_RTOL for outlines that came as float32
     min_width: float = 0.0
     sensor_accuracy: float = 0.0          # m: the camera's accuracy for the mark
+    mark_radius: float = 0.002            # m: the printed mark, kept inside the part (camera.yaml)
     gripper_angle: float = 0.0            # rad: the two-axis grasp (App. B)
     axis_angle: float = math.pi / 2
     max_poses: int = 16                   # poses a mark is placed for (O(k^6) candidates)
@@ -93,7 +95,7 @@ class CheckSettings:
 
     def __post_init__(self):
         for name in ('sensor_tolerance', 'angular_tolerance', 'length_tol', 'symmetry_tol',
-                     'coordinate_rtol', 'min_width', 'sensor_accuracy'):
+                     'coordinate_rtol', 'min_width', 'sensor_accuracy', 'mark_radius'):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise InputError(f'{name} must be a finite number >= 0; got {value!r}')
@@ -208,6 +210,7 @@ def mark_summary(part: CataloguePart, settings: CheckSettings) -> MarkSummary:
         placed = place_registration_mark(part.points, poses,
                                          sensor_accuracy=settings.sensor_accuracy,
                                          max_poses=settings.max_poses,
+                                         inset=settings.mark_radius,
                                          min_width=settings.min_width)
     except InputError as exc:
         return MarkSummary(reason=str(exc))

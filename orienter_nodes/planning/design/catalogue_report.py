@@ -27,8 +27,8 @@ def _mark(check: PartCheck) -> str:
     m = check.mark
     if m.reason:
         return f'— ({m.poses} pose(s))' if m.poses else '—'
-    return (f'({m.position[0] * 1e3:.2f}, {m.position[1] * 1e3:.2f}) mm, '
-            f'{m.separation * 1e3:.2f} mm over {m.poses} poses')
+    x, y = (round(v * 1e3, 2) + 0.0 for v in m.position)         # no '-0.00'
+    return f'({x:.2f}, {y:.2f}) mm, {m.separation * 1e3:.2f} mm over {m.poses} poses'
 
 
 def verdict_rows(result: CatalogueCheck) -> list[tuple[str, bool, int | None, int | None, str]]:
@@ -77,7 +77,8 @@ def report_markdown(result: CatalogueCheck, *, title: str = 'Catalogue check',
            f'Sensor tolerance {s.sensor_tolerance * 1e3:g} mm, angular tolerance '
            f'{math.degrees(s.angular_tolerance):g}°, outline precision {s.length_tol * 1e3:g} '
            f'mm; two-axis grasp at {math.degrees(s.gripper_angle):g}° / '
-           f'{math.degrees(s.axis_angle):g}°.', '',
+           f'{math.degrees(s.axis_angle):g}°, printed mark radius {s.mark_radius * 1e3:g} mm.',
+           '',
            '## The catalogue (Rao 1993, Ch. 2; Theorem 4)', '',
            f'* recognition plan depth: **{result.recognition_depth}** grasps in the worst case '
            f'({result.recognition_note})']
