@@ -90,7 +90,8 @@ class CheckSettings:
     mark_radius: float = 0.002            # m: the printed mark, kept inside the part (camera.yaml)
     gripper_angle: float = 0.0            # rad: the two-axis grasp (App. B)
     axis_angle: float = math.pi / 2
-    max_poses: int = 16                   # poses a mark is placed for (O(k^6) candidates)
+    max_poses: int = 12                   # poses a mark is placed for: O(k^6) candidates, 0.1 s
+                                          # at 12, 0.4 s at 14 (/plan_registration_mark: 16)
     recognition_budget: float = math.inf  # s
 
     def __post_init__(self):
