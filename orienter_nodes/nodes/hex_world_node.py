@@ -32,8 +32,9 @@ from orienter_nodes.swarm.placed_goal import GoalRefused, prepare_goal
 from orienter_nodes.swarm.gathering import GatheredRun, HANDSHAKE_DONE
 from orienter_nodes.swarm.run import ReconfigurationRun
 
-#: Period (s) of the timer that enforces the timeouts while a round is gathered.
-WATCHDOG_PERIOD = 0.02
+#: Period (s) of the timer that enforces the timeouts while a round is gathered (a round closes
+#: when its last intent arrives, not on this timer; each wake-up costs the executor a wait).
+WATCHDOG_PERIOD = 0.1
 
 
 class HexWorldNode(Node):
