@@ -22,6 +22,7 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>orienter_interfaces</exec_depend>
   <!-- Python libraries, by rosdep key (test/test_package_manifest.py maps imports to keys) -->
   <exec_depend>python3-numpy</exec_depend>
@@ -34,6 +35,8 @@
   <exec_depend>python3-ezdxf-pip</exec_depend>
   <!-- rosbags (rosbag2 bags in MCAP storage, orienter_nodes/recording) likewise -->
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <!-- foxglove-sdk (the live view's Foxglove WebSocket server, viz/foxglove_view.py) likewise -->
+  <exec_depend>python3-foxglove-sdk-pip</exec_depend>
 
   <!-- the tests read action goal states (action_msgs/GoalStatus) -->
   <test_depend>action_msgs</test_depend>
@@ -43,6 +46,8 @@
   <!-- the tests read bags back with an independent reader: mcap and mcap-ros2-support -->
   <test_depend>python3-mcap-pip</test_depend>
   <test_depend>python3-mcap-ros2-support-pip</test_depend>
+  <!-- the Foxglove stream's test connects with a plain WebSocket client -->
+  <test_depend>python3-websockets</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

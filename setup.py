@@ -41,6 +41,7 @@ setup(
             'gripper = orienter_nodes.nodes.gripper_node:main',
             'belt = orienter_nodes.nodes.belt_node:main',
             'hull_sensor = orienter_nodes.nodes.hull_sensor_node:main',
+            'cell_view = orienter_nodes.nodes.cell_view_node:main',
             'cell_controller = orienter_nodes.nodes.cell_controller_node:main',
         ],
     },

@@ -86,6 +86,12 @@ nodes:
     ros_args: ['-r', '__ns:=/shape_pose']
     ready_actions: [/shape_pose/cell/feed]
     restart: *cell_restart
+  # The scene for RViz and Foxglove: /cell/markers (MarkerArray, frame cell), /cell/transforms;
+  # orienter_cell --foxglove [PORT] makes it serve a Foxglove WebSocket too.
+  - name: cell_view
+    module: orienter_nodes.nodes.cell_view_node
+    params_file: config/cell_view.yaml
+    ready_topics: [/cell/markers]
   - name: hex_world        # the swarm's world; module hosts are started by scenario swarm
     module: orienter_nodes.nodes.hex_world_node
     params_file: config/hex_world.yaml

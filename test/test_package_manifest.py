@@ -25,6 +25,8 @@ ROSDEP_KEYS = {
     'rosbags': 'python3-rosbags-pip',
     'mcap': 'python3-mcap-pip',
     'mcap_ros2': 'python3-mcap-ros2-support-pip',
+    'foxglove': 'python3-foxglove-sdk-pip',
+    'websockets': 'python3-websockets',
     'pytest': 'python3-pytest',
     'hypothesis': 'python3-hypothesis',
 }

@@ -26,6 +26,13 @@ def transform_points(poses: np.ndarray, point: Sequence[float]) -> np.ndarray:
     return np.stack([poses[:, 0] + c * px - s * py, poses[:, 1] + s * px + c * py], axis=1)
 
 
+def posed_outline(outline: np.ndarray, pose: Sequence[float]) -> np.ndarray:
+    """A part-frame outline (n, 2) at pose (x, y, psi): R(psi) v + (x, y) for every point v."""
+    pts = np.asarray(outline, dtype=float)
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return pts @ np.array([[c, s], [-s, c]]) + (float(pose[0]), float(pose[1]))
+
+
 def centred_pose(outline: np.ndarray, psi: float) -> tuple[float, float, float]:
     """Pose (x, y, psi) that puts the outline's vertex centroid at the origin after rotation."""
     c = np.mean(np.asarray(outline, dtype=float), axis=0)

@@ -94,13 +94,13 @@ class GripperNode(Node):
         """Timer: publish the jaw width (a held rest reading first), joint states, part pose."""
         width, pose = self.live.sample()
         self.width_pub.publish(Float64(data=float(width)))
-        self.joint_pub.publish(joint_state_msg(width, self.get_clock().now().to_msg()))
+        now = self.get_clock().now().to_msg()
+        self.joint_pub.publish(joint_state_msg(width, now, self.live.gripper_angle()))
         if pose is not None:
             self.pose_pub.publish(pose2d_msg(pose))
 
     def _pose_changed(self) -> Pose2D:
-        """Publish the part's current pose at once (after a place, plan or grasp)."""
-        msg = pose2d_msg(self.live.part_pose())
+        msg = pose2d_msg(self.live.part_pose())     # at once, after a place, plan or grasp
         self.pose_pub.publish(msg)
         return msg
 

@@ -98,3 +98,10 @@ SENSED_HULLS = reliable(100)
 
 PART_REPORTS = reliable(100)
 """``cell/part_reports``: one report per part; no report may be dropped."""
+
+SCENE = reliable(1, latched=True)
+"""``cell/markers`` (visualization_msgs/MarkerArray): the whole scene each time, so the latest
+is all a viewer needs, and one that subscribes late gets it at once."""
+
+SCENE_TRANSFORMS = reliable(50)
+"""``cell/transforms`` (geometry_msgs/TransformStamped): one message per frame per scene."""

@@ -9,6 +9,7 @@ after the scenarios so that other software can call its services, until Ctrl-C.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import pathlib
 import signal
@@ -25,6 +26,12 @@ from orienter_nodes.orchestrator.health import CellHealth
 from orienter_nodes.orchestrator.supervisor import Cell, ChildDied, wait_until_ready
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+VIEW_NODE = 'cell_view'
+"""The node of cell.yaml that draws the scene (and serves Foxglove with ``--foxglove``)."""
+
+FOXGLOVE_PORT = 8765
+"""Foxglove's usual WebSocket port, the default of ``--foxglove``."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -53,9 +60,28 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--record', nargs='?', const='', default=None, metavar='DIR',
                         help='record every topic to a rosbag2 bag (MCAP) in DIR (default: '
                         'OUTPUT_DIR/bag_<date>_<time>); orienter bag info/play read it')
+    parser.add_argument('--foxglove', nargs='?', type=int, const=FOXGLOVE_PORT, default=None,
+                        metavar='PORT',
+                        help='stream the scene and key topics to Foxglove: the cell_view node '
+                        f'serves a Foxglove WebSocket on ws://localhost:PORT (default '
+                        f'{FOXGLOVE_PORT}; in Foxglove: Open connection -> that address)')
     parser.add_argument('--keep-running', action='store_true',
                         help='keep the cell up after the scenarios until Ctrl-C')
     return parser
+
+
+def with_foxglove(specs, port: int | None, viewer: str = VIEW_NODE):
+    """The node specs with the ``viewer`` node serving Foxglove on ``port`` (unchanged for
+    None); InputError when the viewer node is not among them or the port is out of range."""
+    if port is None:
+        return list(specs)
+    if not 0 < port < 65536:
+        raise InputError(f'--foxglove: port {port} is not in 1..65535')
+    if viewer not in {s.name for s in specs}:
+        raise InputError(f"--foxglove needs the node '{viewer}' (it serves the stream); it is "
+                         'not among the nodes started')
+    return [dataclasses.replace(s, ros_args=(*s.ros_args, '-p', f'foxglove_port:={port}'))
+            if s.name == viewer else s for s in specs]
 
 
 def selected_nodes(specs, wanted: str | None):
@@ -118,7 +144,7 @@ def main(argv=None) -> int:
         cfg = cell_config.load(args.config)
         names = [] if args.scenario == ['none'] else args.scenario or cfg.scenarios
         modules = [scenario_registry.load(n) for n in names]
-        nodes = selected_nodes(cfg.nodes, args.nodes)
+        nodes = with_foxglove(selected_nodes(cfg.nodes, args.nodes), args.foxglove)
         domain_id = cell_domain(args.domain_id, cfg.domain_id)
     except (InputError, KeyError) as exc:
         print(f'orienter_cell: {exc}', file=sys.stderr)

@@ -54,6 +54,7 @@ class LiveGripper:
         self._width = sim.jaw_width()          # latest reading
         self._held: float | None = None        # rest reading not yet sampled
         self._pose: PartPose | None = None     # latest part pose, None = no part
+        self._angle = sim.gripper_angle()      # latest gripper angle beta, rad
 
     # Observer side ----------------------------------------------------------------------------
 
@@ -63,6 +64,10 @@ class LiveGripper:
             width = self._width if self._held is None else self._held
             self._held = None
         return width, self._pose
+
+    def gripper_angle(self) -> float:
+        """The gripper angle beta (rad) as last cached by the running job."""
+        return self._angle
 
     # Job side ---------------------------------------------------------------------------------
 
@@ -87,7 +92,7 @@ class LiveGripper:
 
     def part_pose(self) -> PartPose:
         """The part's current pose (cached for the observer too)."""
-        self._pose = self.sim.part_pose()
+        self._pose, self._angle = self.sim.part_pose(), self.sim.gripper_angle()
         return self._pose
 
     def drive(self, run: SimRun, on_rest: Callable[[RestEvent], None] | None = None,
@@ -109,7 +114,7 @@ class LiveGripper:
             self._width, steps = state.jaw_width, steps + 1
             if steps % CACHE_STEPS:
                 return
-            self._pose = self.sim.part_pose()
+            self._pose, self._angle = self.sim.part_pose(), self.sim.gripper_angle()
             self.check()
             if cancel is not None and cancel():
                 raise Stopped()

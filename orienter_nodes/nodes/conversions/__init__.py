@@ -3,7 +3,8 @@
 Every message <-> core conversion of the nodes and the orchestrator lives in this package, once:
 ``shapes`` (outlines, parts, poses), ``sensors`` (the gripper's joint states, the camera's
 image and estimate), ``recognition`` (recognition requests, trees, results), ``hex`` (the
-swarm) and ``cell`` (the feeding cell's belt events, part reports and feed results).  Import from the package; the submodules are its layout.
+swarm), ``cell`` (the feeding cell's belt events, part reports and feed results) and ``scene``
+(the viewer's markers and transforms).  Import from the package; the submodules are its layout.
 """
 
 from orienter_nodes.nodes.conversions.cell import (  # noqa: F401
@@ -14,6 +15,9 @@ from orienter_nodes.nodes.conversions.hex import (  # noqa: F401
 from orienter_nodes.nodes.conversions.recognition import (  # noqa: F401
     fill_recognition_result, FLOAT32_WIDTH_RTOL, groups_to_msgs, outline_width_resolution, parts_from_msgs,
     recognition_arguments, recognition_plan_from_msgs, recognition_plan_summary, tree_to_msgs)
+from orienter_nodes.nodes.conversions.scene import (  # noqa: F401
+    gripper_joints, lattice_centre, marker_array, marker_msg, quaternion_yaw, transform_msgs,
+    yaw_quaternion)
 from orienter_nodes.nodes.conversions.sensors import (  # noqa: F401
     image_msg, joint_state_msg, JOINT_NAMES, pose2d_msg, pose_estimate_msg)
 from orienter_nodes.nodes.conversions.shapes import (  # noqa: F401

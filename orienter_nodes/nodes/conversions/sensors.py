@@ -10,9 +10,9 @@ from orienter_interfaces.msg import PoseEstimate
 from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Header
 
-#: The gripper's two prismatic jaw joints, each at half the jaw width ("Simulated gripper" in
-#: the README).
-JOINT_NAMES = ('left_jaw_joint', 'right_jaw_joint')
+#: The gripper's joints ("Simulated gripper" in the README): two prismatic jaw joints, each at
+#: half the jaw width (m), and the revolute joint that turns the gripper to its angle beta (rad).
+JOINT_NAMES = ('left_jaw_joint', 'right_jaw_joint', 'gripper_rotation_joint')
 
 
 def pose2d_msg(pose) -> Pose2D:
@@ -20,10 +20,12 @@ def pose2d_msg(pose) -> Pose2D:
     return Pose2D(x=float(pose[0]), y=float(pose[1]), theta=float(pose[2]))
 
 
-def joint_state_msg(width: float, stamp) -> JointState:
-    """``sensor_msgs/JointState`` of the two jaw joints at ``width`` (m) apart."""
+def joint_state_msg(width: float, stamp, gripper_angle: float = 0.0) -> JointState:
+    """``sensor_msgs/JointState`` of the two jaw joints at ``width`` (m) apart and the gripper
+    turned to ``gripper_angle`` (rad)."""
     half = float(width) / 2
-    return JointState(header=Header(stamp=stamp), name=list(JOINT_NAMES), position=[half, half])
+    return JointState(header=Header(stamp=stamp), name=list(JOINT_NAMES),
+                      position=[half, half, float(gripper_angle)])
 
 
 def image_msg(image: np.ndarray, stamp, frame_id: str) -> Image:
