@@ -179,12 +179,12 @@ def test_topic_echo_field_no_arr_csv_qos_and_silence(placed):
     field = run_cli('topic', 'echo', '/gripper/joint_states', '--once', '--field', 'position')
     assert field.returncode == 0, field.stderr
     position = yaml.safe_load(field.stdout.split('---')[0])
-    assert isinstance(position, list) and len(position) == 3 and 'array(' not in field.stdout
+    assert isinstance(position, list) and len(position) == 5 and 'array(' not in field.stdout
     jaws = float(run_cli('topic', 'echo', '/jaw_width', '--once', '--field', 'data')
                  .stdout.split('\n')[0])
     assert sum(position[:2]) == pytest.approx(jaws, abs=0.01)     # each jaw at half the width
     no_arr = run_cli('topic', 'echo', '/gripper/joint_states', '--once', '--no-arr').stdout
-    assert "position: '<sequence type: double, length: 3>'\n" in no_arr
+    assert "position: '<sequence type: double, length: 5>'\n" in no_arr
     csv = run_cli('topic', 'echo', '/gripper/part_pose', '--once', '--csv',
                   '--qos-reliability', 'best_effort', '--qos-depth', '1').stdout.split('\n')[0]
     assert len(csv.split(',')) == 3 and all(math.isfinite(float(v)) for v in csv.split(','))

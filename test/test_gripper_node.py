@@ -360,12 +360,13 @@ def test_a_real_time_squeeze_shows_the_jaws_closing_and_joint_states_follow(ros_
     assert len(set(closing)) >= 10, during
     # The rest sample published at the end of the squeeze is the reading the result reports.
     assert np.min(np.abs(np.asarray(during) - closed)) < 1e-12
-    # joint_states: two prismatic jaw joints, each at half of a published width, and the
-    # gripper's revolute joint at its angle.
+    # joint_states: two prismatic jaw joints, each at half of a published width, then the
+    # gripper's rotation and the jaw pair's offset.
     assert len(joints) >= 0.9 * len(widths) > 20
     published = np.asarray(widths)
     for msg in joints:
-        assert list(msg.name) == ['left_jaw_joint', 'right_jaw_joint', 'gripper_rotation_joint']
+        assert list(msg.name) == ['left_jaw_joint', 'right_jaw_joint', 'gripper_rotation_joint',
+                                  'gripper_x_joint', 'gripper_y_joint']
         assert msg.position[0] == msg.position[1]
         assert np.min(np.abs(published - 2 * msg.position[0])) < 1e-12
     cell_alive(rt)

@@ -20,9 +20,9 @@ from orienter_nodes.vision.pose_id import PoseIdentification
 
 
 def test_jaw_joint_states_put_each_jaw_at_half_the_width():
-    msg = joint_state_msg(0.0123, stamp=None, gripper_angle=0.7)
+    msg = joint_state_msg(0.0123, stamp=None, jaw_frame=(0.7, 0.001, -0.002))
     assert list(msg.name) == list(JOINT_NAMES)
-    assert list(msg.position) == [pytest.approx(0.00615)] * 2 + [0.7]
+    assert list(msg.position) == [pytest.approx(0.00615)] * 2 + [0.7, 0.001, -0.002]
 
 
 def test_pose2d_and_the_camera_frame_round_trip():

@@ -113,7 +113,7 @@ class CellViewNode(Node):
             reading = gripper_joints(msg)
             if reading is not None:
                 with self.lock:
-                    view.width, view.angle = reading
+                    view.width, view.angle, view.offset = reading
 
         def shape(msg):
             try:

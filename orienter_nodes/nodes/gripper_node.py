@@ -95,7 +95,7 @@ class GripperNode(Node):
         width, pose = self.live.sample()
         self.width_pub.publish(Float64(data=float(width)))
         now = self.get_clock().now().to_msg()
-        self.joint_pub.publish(joint_state_msg(width, now, self.live.gripper_angle()))
+        self.joint_pub.publish(joint_state_msg(width, now, self.live.jaw_frame()))
         if pose is not None:
             self.pose_pub.publish(pose2d_msg(pose))
 

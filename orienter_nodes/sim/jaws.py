@@ -107,6 +107,12 @@ class JawPair:
         low, high = self.low.position, self.high.position
         return (high.x - low.x) * self._axis.x + (high.y - low.y) * self._axis.y
 
+    def centre(self) -> tuple[float, float]:
+        """World point midway between the two jaw faces (the pair floats along its axis, and a
+        push-grasp moves the gripper, so this is not always the gripper's home centre)."""
+        low, high = self.low.position, self.high.position
+        return (float(low.x + high.x) / 2, float(low.y + high.y) / 2)
+
     def closing_rate(self) -> float:
         """Rate at which the width shrinks, m/s (positive while closing)."""
         return -(self.high.velocity - self.low.velocity).dot(self.axis())

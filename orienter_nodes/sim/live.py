@@ -54,7 +54,7 @@ class LiveGripper:
         self._width = sim.jaw_width()          # latest reading
         self._held: float | None = None        # rest reading not yet sampled
         self._pose: PartPose | None = None     # latest part pose, None = no part
-        self._angle = sim.gripper_angle()      # latest gripper angle beta, rad
+        self._frame = self._jaw_frame()        # latest (beta, jaw pair centre offset x, y)
 
     # Observer side ----------------------------------------------------------------------------
 
@@ -65,9 +65,14 @@ class LiveGripper:
             self._held = None
         return width, self._pose
 
-    def gripper_angle(self) -> float:
-        """The gripper angle beta (rad) as last cached by the running job."""
-        return self._angle
+    def jaw_frame(self) -> tuple[float, float, float]:
+        """(gripper angle beta rad, x, y m): the jaws' angle and the point midway between their
+        faces relative to the gripper's home centre, as last cached by the running job."""
+        return self._frame
+
+    def _jaw_frame(self) -> tuple[float, float, float]:
+        (x, y), (hx, hy) = self.sim.jaws.centre(), self.sim.home
+        return self.sim.gripper_angle, x - hx, y - hy
 
     # Job side ---------------------------------------------------------------------------------
 
@@ -86,13 +91,13 @@ class LiveGripper:
     def place_part(self, outline, pose, bulges=None) -> PartPose:
         """``GripperSim.place_part``, then cache the open jaws' width and the part pose."""
         placed = self.sim.place_part(outline, pose, bulges)
-        self._width = self.sim.jaws.width()
+        self._width, self._frame = self.sim.jaws.width(), self._jaw_frame()
         self._pose = placed
         return placed
 
     def part_pose(self) -> PartPose:
         """The part's current pose (cached for the observer too)."""
-        self._pose, self._angle = self.sim.part_pose(), self.sim.gripper_angle()
+        self._pose, self._frame = self.sim.part_pose(), self._jaw_frame()
         return self._pose
 
     def drive(self, run: SimRun, on_rest: Callable[[RestEvent], None] | None = None,
@@ -114,7 +119,7 @@ class LiveGripper:
             self._width, steps = state.jaw_width, steps + 1
             if steps % CACHE_STEPS:
                 return
-            self._pose, self._angle = self.sim.part_pose(), self.sim.gripper_angle()
+            self._pose, self._frame = self.sim.part_pose(), self._jaw_frame()
             self.check()
             if cancel is not None and cancel():
                 raise Stopped()
@@ -151,7 +156,7 @@ class LiveGripper:
         if not self.stopping.is_set():
             with contextlib.suppress(Stopped):
                 self.drive(self.sim.start_release())
-        self._width = self.sim.jaws.width()
+        self._width, self._frame = self.sim.jaws.width(), self._jaw_frame()
 
     def stopped(self) -> str:
         """After a job raised ``Stopped``: why, for its result; a cancel also opens the jaws."""

@@ -1,7 +1,8 @@
 """The cell's scene streamed live to Foxglove, with no ROS on the viewer's side.
 
-``FoxgloveStream`` runs a Foxglove WebSocket server (foxglove-sdk, subprotocol
-``foxglove.websocket.v1``) and logs on it the scene of ``viz.scene`` as a
+``FoxgloveStream`` runs a Foxglove WebSocket server (foxglove-sdk; its subprotocol
+``foxglove.sdk.v1`` is the successor of ``foxglove.websocket.v1``, with the same operations and
+message frames, and the Foxglove app speaks it) and logs on it the scene of ``viz.scene`` as a
 ``foxglove.SceneUpdate`` (topic ``/cell/scene``), its frames as ``foxglove.FrameTransforms``
 (``/cell/transforms``) and any key topic as JSON.  In Foxglove: Open connection ->
 Foxglove WebSocket -> ``ws://localhost:PORT``, then a 3D panel with display frame ``cell``.

@@ -118,6 +118,7 @@ class GripperView:
     jaw_thickness: float = 0.005           # m
     width: float | None = None             # m, None until the first joint state
     angle: float = 0.0                     # rad, beta
+    offset: tuple[float, float] = (0.0, 0.0)   # m, jaw pair's centre from ``centre``
     outline: np.ndarray | None = None      # (n, 2) part frame, m
     pose: tuple[float, float, float] | None = None   # part pose (x, y, psi), cell frame
 
@@ -165,11 +166,16 @@ def _closed(points: np.ndarray, z: float = 0.0) -> tuple[Point, ...]:
     return tuple(pts + pts[:1])
 
 
+def pair_centre(view: GripperView) -> tuple[float, float]:
+    """The point midway between the jaw faces, cell frame."""
+    return view.centre[0] + view.offset[0], view.centre[1] + view.offset[1]
+
+
 def jaw_centres(view: GripperView) -> tuple[tuple[float, float], tuple[float, float]]:
     """Centres of the lower and upper jaw (cell frame): each jaw's face is ``width / 2`` from
-    the gripper centre along the gripper y axis (docs/conventions.md), the jaw behind it."""
+    the pair's centre along the gripper y axis (docs/conventions.md), the jaw behind it."""
     offset = (view.width or 0.0) / 2 + view.jaw_thickness / 2
-    cx, cy = view.centre
+    cx, cy = pair_centre(view)
     (lx, ly), (ux, uy) = _rotate(view.angle, 0.0, -offset), _rotate(view.angle, 0.0, offset)
     return (cx + lx, cy + ly), (cx + ux, cy + uy)
 
@@ -186,7 +192,7 @@ def gripper_items(view: GripperView, ident: int) -> list[SceneItem]:
         items.append(SceneItem('jaws', 2 * ident + k, CUBE, JAW, position=(*centre, 0.0),
                                yaw=view.angle,
                                size=(view.jaw_length, view.jaw_thickness, JAW_HEIGHT)))
-    cx, cy = view.centre
+    cx, cy = pair_centre(view)
     lx, ly = _rotate(view.angle, view.jaw_length / 2 + 0.01, 0.0)
     items.append(SceneItem('jaw_width', ident, TEXT, LABEL, position=(cx + lx, cy + ly, 0.0),
                            size=(0.0, 0.0, TEXT_HEIGHT),
@@ -292,7 +298,7 @@ def build_scene(grippers: Sequence[GripperView], camera: CameraView | None = Non
     scene = Scene()
     for ident, view in enumerate(grippers):
         scene.items += gripper_items(view, ident)
-        scene.frames.append(FramePose(CELL_FRAME, view.name, *view.centre, view.angle))
+        scene.frames.append(FramePose(CELL_FRAME, view.name, *pair_centre(view), view.angle))
         if view.pose is not None:
             scene.frames.append(FramePose(CELL_FRAME, f'{view.name}/part', *view.pose))
     if camera is not None:

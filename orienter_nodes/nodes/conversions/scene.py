@@ -61,14 +61,15 @@ def transform_msgs(scene: sc.Scene, stamp) -> list[TransformStamped]:
     return out
 
 
-def gripper_joints(msg) -> tuple[float, float] | None:
-    """(jaw width m, gripper angle rad) from a gripper's ``JointState``, None when it lacks the
-    jaw joints; a gripper that reports no rotation joint is at angle 0."""
+def gripper_joints(msg) -> tuple[float, float, tuple[float, float]] | None:
+    """(jaw width m, gripper angle rad, jaw pair offset (x, y) m) from a gripper's
+    ``JointState``; None when it lacks the jaw joints; a joint it does not report is at 0."""
     position = dict(zip(msg.name, msg.position))
-    left, right, rotation = JOINT_NAMES
+    left, right, rotation, x, y = JOINT_NAMES
     if left not in position or right not in position:
         return None
-    return position[left] + position[right], position.get(rotation, 0.0)
+    return (position[left] + position[right], position.get(rotation, 0.0),
+            (position.get(x, 0.0), position.get(y, 0.0)))
 
 
 def lattice_centre(cell, radius: float) -> tuple[float, float]:

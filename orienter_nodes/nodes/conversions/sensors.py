@@ -11,8 +11,11 @@ from sensor_msgs.msg import Image, JointState
 from std_msgs.msg import Header
 
 #: The gripper's joints ("Simulated gripper" in the README): two prismatic jaw joints, each at
-#: half the jaw width (m), and the revolute joint that turns the gripper to its angle beta (rad).
-JOINT_NAMES = ('left_jaw_joint', 'right_jaw_joint', 'gripper_rotation_joint')
+#: half the jaw width (m); the revolute joint that turns the gripper to its angle beta (rad);
+#: two prismatic joints, the point midway between the jaw faces relative to the gripper's home
+#: centre along world x and y (m: the pair floats along its axis, a push-grasp moves it).
+JOINT_NAMES = ('left_jaw_joint', 'right_jaw_joint', 'gripper_rotation_joint', 'gripper_x_joint',
+               'gripper_y_joint')
 
 
 def pose2d_msg(pose) -> Pose2D:
@@ -20,12 +23,12 @@ def pose2d_msg(pose) -> Pose2D:
     return Pose2D(x=float(pose[0]), y=float(pose[1]), theta=float(pose[2]))
 
 
-def joint_state_msg(width: float, stamp, gripper_angle: float = 0.0) -> JointState:
-    """``sensor_msgs/JointState`` of the two jaw joints at ``width`` (m) apart and the gripper
-    turned to ``gripper_angle`` (rad)."""
+def joint_state_msg(width: float, stamp, jaw_frame=(0.0, 0.0, 0.0)) -> JointState:
+    """``sensor_msgs/JointState`` of the jaws ``width`` (m) apart in the jaw frame
+    (beta rad, x m, y m) of ``LiveGripper.jaw_frame``."""
     half = float(width) / 2
     return JointState(header=Header(stamp=stamp), name=list(JOINT_NAMES),
-                      position=[half, half, float(gripper_angle)])
+                      position=[half, half, *(float(v) for v in jaw_frame)])
 
 
 def image_msg(image: np.ndarray, stamp, frame_id: str) -> Image:
