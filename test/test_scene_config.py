@@ -1,0 +1,66 @@
+"""The cell_view's geometry agrees with the nodes it draws, and ``orienter_cell --foxglove``
+hands the port to the cell_view node (no ROS graph: the configuration and the node specs)."""
+
+import pytest
+import yaml
+
+from orienter_nodes.errors import InputError
+from orienter_nodes.orchestrator import config as cell_config
+from orienter_nodes.orchestrator.main import build_parser, FOXGLOVE_PORT, with_foxglove
+from orienter_nodes.sim.config import GripperConfig
+from support import REPO_ROOT
+
+
+def params(name: str, node: str) -> dict:
+    """A node's parameters in a params file (its name, or a wildcard for it, as the key)."""
+    data = yaml.safe_load((REPO_ROOT / 'config' / name).read_text())
+    key = node if node in data else next(k for k in data if k.endswith(f'/{node}'))
+    return data[key]['ros__parameters']
+
+
+def ros_arg(spec, name: str, default: float) -> float:
+    """The value of ``-p name:=value`` among a node spec's ROS arguments."""
+    for arg in spec.ros_args:
+        if arg.startswith(f'{name}:='):
+            return float(arg.split(':=')[1])
+    return default
+
+
+def test_the_view_draws_the_grippers_camera_and_belt_where_the_cell_has_them():
+    view = params('cell_view.yaml', 'cell_view')
+    camera = params('camera.yaml', 'camera')
+    belt = params('belt.yaml', 'belt')
+    cfg = cell_config.load(str(REPO_ROOT / 'config' / 'cell.yaml'))
+    grippers = {('/' + spec.ros_args[spec.ros_args.index('-r') + 1].split(':=')[1].strip('/')
+                 if '-r' in spec.ros_args else '') + '/gripper': spec
+                for spec in cfg.nodes if spec.module.endswith('gripper_node')}
+    assert sorted(view['grippers']) == sorted(grippers)
+    for name, x, y in zip(view['grippers'], view['gripper_centres_x'], view['gripper_centres_y']):
+        spec = grippers[name]
+        file_params = params(spec.params_file.split('/')[-1], 'gripper')
+        assert x == ros_arg(spec, 'centre_x', file_params.get('centre_x', 0.0))
+        assert y == ros_arg(spec, 'centre_y', file_params.get('centre_y', 0.0))
+    assert (view['jaw_length'], view['jaw_thickness']) == (GripperConfig().jaw_length,
+                                                           GripperConfig().jaw_thickness)
+    assert (view['camera_centre_x'], view['camera_centre_y'], view['camera_field_of_view']) == \
+        (camera['centre_x'], camera['centre_y'], camera['field_of_view'])
+    assert view['camera_aspect'] == pytest.approx(camera['height'] / camera['width'])
+    assert view['belt_stations'] == belt['stations']
+    assert view['station_pitch'] == belt['station_pitch']
+    assert 'cell_view' in {spec.name for spec in cfg.nodes}
+
+
+def test_foxglove_gives_the_port_to_the_view_node_only():
+    cfg = cell_config.load(str(REPO_ROOT / 'config' / 'cell.yaml'))
+    assert build_parser().parse_args(['--foxglove']).foxglove == FOXGLOVE_PORT
+    assert build_parser().parse_args(['--foxglove', '9100']).foxglove == 9100
+    assert build_parser().parse_args([]).foxglove is None
+    specs = with_foxglove(cfg.nodes, 9100)
+    changed = [s for s, old in zip(specs, cfg.nodes) if s != old]
+    assert [s.name for s in changed] == ['cell_view']
+    assert changed[0].ros_args[-2:] == ('-p', 'foxglove_port:=9100')
+    assert with_foxglove(cfg.nodes, None) == list(cfg.nodes)
+    with pytest.raises(InputError, match="needs the node 'cell_view'"):
+        with_foxglove([s for s in cfg.nodes if s.name != 'cell_view'], 9100)
+    with pytest.raises(InputError, match='not in 1..65535'):
+        with_foxglove(cfg.nodes, 70000)
