@@ -47,7 +47,8 @@ def test_default_config_parses_and_names_every_default_part():
         'square', 'regular_pentagon', 'regular_hexagon', 'random_12gon'}
     assert len(cfg.parts['random_12gon']) == 12
     assert {n.name for n in cfg.nodes} >= {'planner', 'gripper', 'camera', 'hex_world', 'belt',
-                                           'hull_sensor', 'cell_controller', 'station_0'}
+                                           'hull_sensor', 'cell_controller', 'station_0',
+                                           'cell_view'}
     assert cfg.scenarios[0] == 'cell'
 
 
@@ -243,6 +244,7 @@ time.sleep(60)
     ('orienter_nodes.nodes.belt_node', ('arrival_rate', 'mix_weights')),
     ('orienter_nodes.nodes.hull_sensor_node', ('pixel_noise',)),
     ('orienter_nodes.nodes.cell_controller_node', ('mode', 'part_timeout')),
+    ('orienter_nodes.nodes.cell_view_node', ('foxglove_port', 'gripper_centres_x')),
 ])
 def test_every_node_executable_has_help_and_refuses_unknown_arguments(module, listed):
     helped = subprocess.run([sys.executable, '-m', module, '--help'], capture_output=True,
