@@ -82,6 +82,36 @@ def test_plot_draws_the_plan_of_a_users_part_file(tmp_path):
     assert whole.returncode == 0 and f'{plan.length} squeeze(s) at {angles}' in whole.stdout
 
 
+def test_plot_reads_a_dxf_drawing_in_its_units(tmp_path):
+    import ezdxf
+    from orienter_nodes.planning.orient import plan_orientation
+    from orienter_nodes.planning.squeeze import SqueezeFunction
+    doc = ezdxf.new()
+    doc.header['$INSUNITS'] = 4                                   # millimetres
+    corners = [(0, 0), (50, 0), (50, 12), (14, 12), (14, 30), (0, 30)]
+    doc.modelspace().add_lwpolyline(corners, close=True)
+    doc.saveas(tmp_path / 'bracket.dxf')
+    result = run_cli('plot', str(tmp_path / 'bracket.dxf'), '-o', str(tmp_path / 'd.png'))
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / 'd.png').read_bytes()[:4] == b'\x89PNG'
+    plan = plan_orientation(SqueezeFunction.from_outline([(x / 1000, y / 1000)
+                                                          for x, y in corners]))
+    assert f"part 'bracket': 5-vertex hull, {plan.length} squeeze(s)" in result.stdout
+    assert f'final width {plan.final_width * 1000:.3f} mm' in result.stdout
+    doc = ezdxf.new()                                             # a slot with round ends
+    doc.header['$INSUNITS'] = 0                                   # and no units
+    doc.modelspace().add_lwpolyline([(0, 0, 0, 0, 0), (40, 0, 0, 0, 1), (40, 20, 0, 0, 0),
+                                     (0, 20, 0, 0, 1)], format='xyseb', close=True)
+    doc.saveas(tmp_path / 'slot.dxf')
+    unitless = run_cli('plot', str(tmp_path / 'slot.dxf'), '-o', str(tmp_path / 's.png'))
+    assert unitless.returncode == 3 and '--units' in unitless.stderr, unitless.stderr
+    curved = run_cli('plot', str(tmp_path / 'slot.dxf'), '--units', 'mm', '-o',
+                     str(tmp_path / 's.png'))
+    assert curved.returncode == 0, curved.stderr
+    assert "part 'slot':" in curved.stdout and 'push-grasp' in curved.stdout
+    assert (tmp_path / 's.png').read_bytes()[:4] == b'\x89PNG'
+
+
 @pytest.mark.parametrize('text, reason', [
     ('name: rod\noutline: {points: [{x: 0.0, y: 0.0}, {x: 0.01, y: 0.0}]}', 'at least 3'),
     ('name: q\noutline: {pts: []}', "no field 'outline.pts'"),

@@ -1,8 +1,11 @@
-"""``orienter plot PART.yaml``: the orienting plan of your own part, as the cell's plots show it.
+"""``orienter plot PART.yaml|PART.dxf``: the orienting plan of your own part, as the cell's plots
+show it.
 
 The file holds one part in the ``PartShape`` syntax that ``orienter service call`` takes for
 ``/plan_orientation`` (``{name: bracket, outline: {points: [{x: 0.0, y: 0.0}, ...]}}``, metres,
-part frame; the whole request ``{part: {...}}`` is read too).  The plan is made in this process
+part frame; the whole request ``{part: {...}}`` is read too), or is a DXF drawing with one closed
+contour, read as ``orienter part import`` reads it (``--units`` for a drawing without units; the
+part is named after the file).  The plan is made in this process
 with the planner's defaults (Algorithm A, Rao 1993, Sec. 3.1.1; the length tolerance of
 ``config/planner.yaml``), no ROS graph needed, and drawn by ``viz.orientation_plots``: d and
 Gamma with the plan's squeezes, the outline at the final orientation between the jaws.  A part
@@ -20,6 +23,7 @@ import sys
 from orienter_nodes.cli import EXIT_BAD_INPUT
 from orienter_nodes.cli.message_yaml import FieldError, set_message_fields, values_from_yaml
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.cad_outline import read_dxf_outline, UNIT_NAMES
 from orienter_nodes.geometry.hull import convex_hull
 from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL
 from orienter_nodes.geometry.gp_part import GPPart
@@ -30,7 +34,7 @@ from orienter_nodes.planning.push_grasp import plan_push_grasp, push_grasp_funct
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.planning.step_ramp import squeeze_function
 
-HELP = 'plot the orienting plan of your own part (a PartShape YAML file)'
+HELP = 'plot the orienting plan of your own part (a PartShape YAML file or a DXF drawing)'
 DESCRIPTION = __doc__.split('\n\n')[1]
 
 #: The planner's ``symmetry_tolerance`` (rad, ``config/planner.yaml``).
@@ -40,7 +44,10 @@ MAX_POINTS = 100_000
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument('part_file', help="YAML file with one PartShape ('-': standard input)")
+    parser.add_argument('part_file', help="YAML file with one PartShape ('-': standard input), "
+                        'or a DXF drawing (.dxf) with one closed contour')
+    parser.add_argument('--units', choices=sorted(UNIT_NAMES), default=None,
+                        help='units of a DXF drawing whose header gives none ($INSUNITS 0)')
     parser.add_argument('-o', '--output', default=None,
                         help='PNG to write (default out/orientation_<name>.png)')
     parser.add_argument('--length-tolerance', type=float, default=DEFAULT_LENGTH_TOL,
@@ -64,15 +71,27 @@ def read_part(text: str):
     return part
 
 
-def main(args) -> int:
+def read_geometry(args) -> tuple[str, object, object] | None:
+    """(name, outline, bulges) of the part file (a DXF drawing or a PartShape YAML); None when
+    the file cannot be read (the reason is on stderr); InputError for a bad part."""
+    if Path(args.part_file).suffix.lower() == '.dxf':
+        outline, bulges, _ = read_dxf_outline(args.part_file, args.units)
+        return Path(args.part_file).stem, outline, bulges
     text = sys.stdin.read() if args.part_file == '-' else _read(args.part_file)
     if text is None:
-        return EXIT_BAD_INPUT
+        return None
     part = read_part(text)
     name = part.name or ('part' if args.part_file == '-' else Path(args.part_file).stem)
-    path = args.output or Path('out') / f'orientation_{name}.png'
+    return (name, *part_geometry(part, f"outline of part '{name}'", MAX_POINTS))
+
+
+def main(args) -> int:
     try:
-        outline, bulges = part_geometry(part, f"outline of part '{name}'", MAX_POINTS)
+        read = read_geometry(args)
+        if read is None:
+            return EXIT_BAD_INPUT
+        name, outline, bulges = read
+        path = args.output or Path('out') / f'orientation_{name}.png'
         if any(b != 0.0 for b in bulges):
             return _plot_curved(GPPart.from_bulges(outline, bulges), name, path, args)
         squeeze = SqueezeFunction(convex_hull(outline), symmetry_tol=SYMMETRY_TOL,
