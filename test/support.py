@@ -262,3 +262,21 @@ def run_cli(*args, timeout=90, stdin=None, env=None):
     return subprocess.run([sys.executable, '-m', 'orienter_nodes.cli.main', *args],
                           capture_output=True, text=True, timeout=timeout,
                           env={**os.environ, **(env or {})}, input=stdin)
+
+
+def read_mcap(bag_dir):
+    """({topic: [message, ...]}, {topic: count in the summary}) of a bag's one ``.mcap`` file,
+    read with the ``mcap`` library and decoded by ``mcap-ros2-support`` from the definitions
+    embedded in the file (no code shared with the writer, rosbags, or with rclpy)."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    (path,) = pathlib.Path(bag_dir).glob('*.mcap')
+    decoded = {}
+    with open(path, 'rb') as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        summary = reader.get_summary()
+        counts = {summary.channels[c].topic: n
+                  for c, n in summary.statistics.channel_message_counts.items()}
+        for _, channel, _, msg in reader.iter_decoded_messages():
+            decoded.setdefault(channel.topic, []).append(msg)
+    return decoded, counts

@@ -28,7 +28,7 @@ from orienter_nodes.nodes.conversions import part_msg
 from orienter_nodes.orchestrator.ros_client import (action_client, call_service, run_action,
                                                   service_client)
 from orienter_nodes.orchestrator.supervisor import NodeSpec
-from support import planner_cell_file, REPO_ROOT
+from support import planner_cell_file, read_mcap, REPO_ROOT
 
 pytestmark = pytest.mark.ros
 
@@ -82,16 +82,8 @@ def subscribe(node, topics):
 
 def read_bag(bag_dir):
     """{topic: [content, ...]} of every message, decoded by mcap, and the summary's counts."""
-    (path,) = bag_dir.glob('*.mcap')
-    decoded = {}
-    with open(path, 'rb') as f:
-        reader = make_reader(f, decoder_factories=[DecoderFactory()])
-        summary = reader.get_summary()
-        counts = {summary.channels[c].topic: n
-                  for c, n in summary.statistics.channel_message_counts.items()}
-        for _, channel, _, msg in reader.iter_decoded_messages():
-            decoded.setdefault(channel.topic, []).append(content(channel.topic, msg))
-    return decoded, counts
+    decoded, counts = read_mcap(bag_dir)
+    return {t: [content(t, m) for m in msgs] for t, msgs in decoded.items()}, counts
 
 
 def contiguous_in(part, whole):
