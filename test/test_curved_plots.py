@@ -55,6 +55,24 @@ def test_both_plans_are_drawn_and_keyed():
     assert 'push-grasp period 360.0°' in fig._suptitle.get_text()
 
 
+def test_the_outline_is_drawn_at_the_final_orientation_between_the_jaws():
+    """The pie, drawn beside the panels at the squeeze plan's final orientation, touches both
+    jaws, which are the plan's final width apart (mm)."""
+    from matplotlib.patches import Polygon
+    fn, d = squeeze_function(PIE)
+    plan = plan_step_ramp(fn, diameter=d)
+    fig = curved_plan_figure('pie', d, fn, plan, outline=PIE.sample())
+    (panel,) = [ax for ax in fig.axes if ax.get_xlabel() == 'along the jaws, x (mm)']
+    drawn = [p for p in panel.patches if isinstance(p, Polygon)][0].get_xy()
+    half = plan.final_width * 1000 / 2
+    assert drawn[:, 1].max() == pytest.approx(half, abs=1e-3)
+    assert drawn[:, 1].min() == pytest.approx(-half, abs=1e-3)
+    assert sorted(line.get_ydata()[0] for line in panel.lines) == [
+        pytest.approx(-half, abs=1e-3), pytest.approx(half, abs=1e-3)]
+    assert f'φ = {math.degrees(plan.final_orientations[0]):.1f}°' in panel.get_title()
+    assert fig.axes[-1].get_legend() is not None                # the key stays the last axes
+
+
 def test_plot_writes_png(tmp_path):
     fn, d = squeeze_function(PIE)
     path = plot_curved_plans(tmp_path / 'pie.png', 'pie', d, fn)

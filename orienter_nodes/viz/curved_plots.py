@@ -7,7 +7,9 @@ radius, is constant there).  Panels, sharing the orientation axis phi:
 * **d(phi)**, the jaw width (mm), the flat regions of d shaded;
 * **Gamma(phi)** (squeeze, Sec. 3.3) with its ramps shaded and the squeeze plan drawn as in
   ``orientation_plots`` (a band per action under the phi axis, a bar at its image);
-* **(Gamma o p)(phi)** (push-grasp, Sec. 3.4, Fact 3) the same way, when given.
+* **(Gamma o p)(phi)** (push-grasp, Sec. 3.4, Fact 3) the same way, when given;
+* beside them, the **outline** at the final orientation between the closed jaws, as in
+  ``orientation_plots``, and the key.
 
 ``curved_plan_figure`` builds the ``matplotlib.figure.Figure`` (no pyplot);
 ``plot_curved_plans`` writes it as a PNG.
@@ -22,18 +24,19 @@ from matplotlib.patches import Patch
 import numpy as np
 
 from orienter_nodes.geometry.angles import TWO_PI
-from orienter_nodes.viz.orientation_plots import (draw_plan, MM, PHI_LABEL, PLAN_ROW,
-                                                  WIDTH_LABEL, within_turn)
+from orienter_nodes.viz.orientation_plots import (draw_outline, draw_plan, MM, PHI_LABEL,
+                                                  PLAN_ROW, WIDTH_LABEL, within_turn)
 
 _SAMPLES = 2000
 RAMP_COLOUR = '#f3e3b5'
 
 
 def curved_plan_figure(name: str, diameter, squeeze, squeeze_plan=None, push_grasp=None,
-                       push_plan=None) -> Figure:
+                       push_plan=None, outline=None) -> Figure:
     """The figure of the module docstring: ``diameter`` (callable d, m), ``squeeze`` (Gamma) and
     ``push_grasp`` (Gamma o p or None) are ``StepRampFunction``s, the plans ``OrientationPlan``s
-    or None."""
+    or None; ``outline`` ((n, 2), m, part frame, arcs sampled) is drawn at the squeeze plan's
+    final orientation (the push-grasp plan's without one) beside the panels."""
     rows = 3 if push_grasp is not None else 2
     fig = Figure(figsize=(13.5, 4.0 * rows))
     grid = fig.add_gridspec(rows, 2, width_ratios=[2.3, 1.1])
@@ -44,7 +47,12 @@ def curved_plan_figure(name: str, diameter, squeeze, squeeze_plan=None, push_gra
     if push_grasp is not None:
         ax_p = fig.add_subplot(grid[2, 0], sharex=ax_d)
         handles += _draw_transfer(ax_p, push_grasp, push_plan, 'push-grasp', '(Γ∘p)(φ)')
-    ax_key = fig.add_subplot(grid[:, 1])
+    final = next((plan for plan in (squeeze_plan, push_plan) if plan is not None), None)
+    if outline is not None and final is not None:
+        draw_outline(fig.add_subplot(grid[0, 1]), outline, final.final_orientations[0])
+        ax_key = fig.add_subplot(grid[1:, 1])
+    else:
+        ax_key = fig.add_subplot(grid[:, 1])
     ax_key.axis('off')
     ax_key.legend(handles=handles, loc='center left', fontsize=8, frameon=False,
                   title='key', title_fontsize=9, alignment='left')

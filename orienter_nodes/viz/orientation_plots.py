@@ -49,7 +49,9 @@ def orientation_figure(squeeze, plan=None, name: str = '', outline=None) -> Figu
     ax_key = fig.add_subplot(grid[1, 1])
     handles = _draw_diameter(ax_d, squeeze, plan)
     handles += _draw_squeeze(ax_g, squeeze, plan)
-    _draw_outline(ax_part, squeeze, plan, outline)
+    phi = plan.final_orientations[0] if plan is not None else float(
+        squeeze.stable_orientations[0])
+    draw_outline(ax_part, squeeze.hull if outline is None else outline, phi)
     ax_key.axis('off')
     ax_key.legend(handles=handles, loc='center left', fontsize=8, frameon=False,
                   title='key', title_fontsize=9, alignment='left')
@@ -164,18 +166,19 @@ def within_turn(lo: float, hi: float) -> list[tuple[float, float]]:
     return pieces
 
 
-def _draw_outline(ax, squeeze, plan, outline) -> None:
-    points = np.asarray(squeeze.hull if outline is None else outline, dtype=float)
-    phi = plan.final_orientations[0] if plan is not None else float(
-        squeeze.stable_orientations[0])
+def draw_outline(ax, outline, phi: float) -> None:
+    """The outline ((n, 2), m, part frame; for arcs a polygon through them) at the relative
+    orientation ``phi`` between the closed jaws, in the gripper frame (mm), with the width they
+    read: its extent across the jaws (the convex hull's, since the hull's corners are points of
+    the outline)."""
+    points = np.asarray(outline, dtype=float)
     c, s = math.cos(phi), math.sin(phi)
     turned = points @ np.array([[c, s], [-s, c]])              # R(phi) v, row vectors
-    hull = np.asarray(squeeze.hull, dtype=float) @ np.array([[c, s], [-s, c]])
-    low, high = hull[:, 1].min(), hull[:, 1].max()
-    centre = np.array([(hull[:, 0].min() + hull[:, 0].max()) / 2, (low + high) / 2])
-    turned, hull = (turned - centre) * MM, (hull - centre) * MM
+    low, high = turned[:, 1].min(), turned[:, 1].max()
+    centre = np.array([(turned[:, 0].min() + turned[:, 0].max()) / 2, (low + high) / 2])
+    turned = (turned - centre) * MM
     half = (high - low) / 2 * MM
-    reach = max(np.abs(hull[:, 0]).max(), half) * 1.35
+    reach = max(np.abs(turned[:, 0]).max(), half) * 1.35
     ax.add_patch(Polygon(turned, closed=True, facecolor='#cfe0f3', edgecolor='tab:blue', lw=1.2))
     for y in (-half, half):
         ax.plot([-reach, reach], [y, y], color='0.25', lw=4, solid_capstyle='butt')

@@ -118,7 +118,8 @@ def _plot_curved(part: GPPart, name: str, path: Path, args) -> int:
              plan_push_grasp(part, angle_tolerance=args.angular_tolerance,
                              length_tol=args.length_tolerance, symmetry_tol=SYMMETRY_TOL)]
     from orienter_nodes.viz.curved_plots import plot_curved_plans
-    path = plot_curved_plans(path, name, diameter, fn, plans[0], push, plans[1])
+    path = plot_curved_plans(path, name, diameter, fn, plans[0], push, plans[1],
+                             outline=part.sample())
     for action, plan in zip(('squeeze', 'push-grasp'), plans):
         angles = ', '.join(f'{math.degrees(b):.1f}' for b in plan.gripper_angles) or 'none'
         print(f"part '{name}': {len(plan.gripper_angles)} {action}(s) at {angles} deg, period "

@@ -119,4 +119,5 @@ def _plot_curved(ctx: ScenarioContext, plans: dict) -> None:
         push = push_grasp_function(part) if (name, 'push_grasp') in plans else None
         plot_curved_plans(ctx.out_dir / f'orientation_{name}.png', name, diameter, fn,
                           plan_step_ramp(fn, diameter=diameter) if fn.has_steps else None,
-                          push, plan_push_grasp(part) if push is not None else None)
+                          push, plan_push_grasp(part) if push is not None else None,
+                          outline=part.sample())
