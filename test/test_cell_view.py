@@ -5,11 +5,16 @@ report them, and its Foxglove WebSocket streams the same scene to a plain WebSoc
 import asyncio
 import json
 import math
+import os
 import random
+import signal
 import socket
 import struct
+import subprocess
+import sys
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Pose2D, TransformStamped
 from orienter_interfaces.action import ExecutePlan
 from orienter_interfaces.msg import BeltEvent
@@ -44,6 +49,11 @@ def free_port() -> int:
     with socket.socket() as s:
         s.bind(('127.0.0.1', 0))
         return s.getsockname()[1]
+
+
+def listening(port: int) -> bool:
+    with socket.socket() as s:
+        return s.connect_ex(('127.0.0.1', port)) == 0
 
 
 PORT = free_port()
@@ -169,6 +179,19 @@ def test_markers_show_the_part_jaws_and_angle_the_gripper_reports(cell):
     span = points(field).max(axis=0) - points(field).min(axis=0)
     assert span == pytest.approx([camera['field_of_view'],
                                   camera['field_of_view'] * camera['height'] / camera['width']])
+
+
+def test_the_view_reports_its_marker_rate_on_diagnostics(cell):
+    node, _ = cell
+    seen = {}
+    sub = node.create_subscription(DiagnosticArray, '/diagnostics',
+                                   lambda m: seen.update({s.name: s for s in m.status}),
+                                   qos.DIAGNOSTICS)
+    spin_until(node, lambda: '/cell_view' in seen, what='/cell_view on /diagnostics')
+    node.destroy_subscription(sub)
+    values = {kv.key: kv.value for kv in seen['/cell_view'].values}
+    assert values['/cell/markers target (Hz)'] == '5'
+    assert float(values['/cell/markers rate (Hz)']) > 0
 
 
 def test_transforms_give_the_gripper_and_part_frames(cell):
@@ -297,3 +320,32 @@ def test_foxglove_streams_the_scene_and_the_gripper_state(cell):
     assert state['part_pose'][:2] == pytest.approx([result.final_pose.x, result.final_pose.y],
                                                    abs=1e-9)
     assert b'gripper/part' in received['/cell/transforms'][-1]
+
+
+def test_orienter_cell_foxglove_starts_the_stream(tmp_path):
+    """``orienter_cell --foxglove PORT`` (last in this module: its cell_view joins the graph)."""
+    port = free_port()
+    proc = subprocess.Popen(
+        [sys.executable, '-m', 'orienter_nodes.orchestrator.main', '--nodes', 'cell_view',
+         '--scenario', 'none', '--keep-running', '--no-plots', '--foxglove', str(port),
+         '--output-dir', str(tmp_path / 'out'), '--domain-id', os.environ['ROS_DOMAIN_ID']],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ),
+        cwd=REPO_ROOT)
+    try:
+        lines = []
+        while not any('cell running' in line for line in lines):
+            lines.append(proc.stdout.readline())
+            assert lines[-1], ''.join(lines)
+        # Readiness is /cell/markers, which the module's cell_view publishes too: wait for the
+        # new node's server itself.
+        deadline = time.monotonic() + 60.0
+        while not listening(port):
+            assert time.monotonic() < deadline and proc.poll() is None, 'no Foxglove server'
+            time.sleep(0.2)
+        received, _ = asyncio.run(_foxglove_messages(port, {'/cell/scene'}, 1, 60.0))
+        for entity in (b'camera_field', b'belt', b'stations'):
+            assert entity in received['/cell/scene'][0]
+    finally:
+        proc.send_signal(signal.SIGINT)
+        out = proc.communicate(timeout=60)[0]
+    assert 'stopped 1 node process(es) cleanly' in out, out

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.shapes import rectangle, regular_polygon
 from orienter_nodes.sim import GripperConfig, GripperSim, LiveGripper
 from orienter_nodes.swarm.lattice import cartesian, neighbours
@@ -85,6 +86,15 @@ def test_outline_and_jaws_are_where_the_simulation_has_them(seed):
 def test_a_gripper_before_its_first_reading_draws_no_jaws():
     scene = sc.build_scene([sc.GripperView('station_0/gripper', (0.2, 0.0))])
     assert scene.items == [] and [f.child for f in scene.frames] == ['station_0/gripper']
+
+
+def test_gripper_views_need_one_centre_per_gripper():
+    views = sc.gripper_views(['/gripper', '/station_0/gripper'], [0.0, 0.2], [0.0, 0.0], 0.2,
+                             0.005)
+    assert [(v.name, v.centre) for v in views] == [('gripper', (0.0, 0.0)),
+                                                   ('station_0/gripper', (0.2, 0.0))]
+    with pytest.raises(InputError, match='one centre per gripper'):
+        sc.gripper_views(['/gripper'], [0.0, 0.2], [0.0], 0.2, 0.005)
 
 
 def test_camera_field_mark_belt_and_stations():

@@ -26,6 +26,7 @@ from orienter_nodes.cell.belt import in_line
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, Param
+from orienter_nodes.nodes.diagnostics import health_of
 from orienter_nodes.nodes.conversions import (
     arrival_from_msg, drawn_outline, gripper_joints, lattice_centre, marker_array, pose_tuple,
     transform_msgs)
@@ -66,14 +67,9 @@ class CellViewNode(Node):
         super().__init__('cell_view', **kwargs)
         self.params = p = declare_parameters(self, PARAMS)
         names = list(p['grippers'])
-        if not len(names) == len(p['gripper_centres_x']) == len(p['gripper_centres_y']):
-            raise InputError('grippers, gripper_centres_x and gripper_centres_y must have one '
-                             'entry per gripper')
         self.lock = threading.Lock()
-        self.grippers = [sc.GripperView(name.strip('/'), (x, y), p['jaw_length'],
-                                        p['jaw_thickness'])
-                         for name, x, y in zip(names, p['gripper_centres_x'],
-                                               p['gripper_centres_y'])]
+        self.grippers = sc.gripper_views(names, p['gripper_centres_x'], p['gripper_centres_y'],
+                                         p['jaw_length'], p['jaw_thickness'])
         self.camera = sc.CameraView((p['camera_centre_x'], p['camera_centre_y']),
                                     (p['camera_field_of_view'],
                                      p['camera_field_of_view'] * p['camera_aspect']))
@@ -93,7 +89,8 @@ class CellViewNode(Node):
         self.create_subscription(SwarmAssignment, 'hex/assignment', self._on_assignment,
                                  qos.SWARM_ASSIGNMENT)
         self.create_subscription(SwarmRound, 'hex/round', self._on_round, qos.SWARM_TICK)
-        self.markers = self.create_publisher(MarkerArray, 'cell/markers', qos.SCENE)
+        self.markers = health_of(self).watch(p['publish_rate'], self.create_publisher(
+            MarkerArray, 'cell/markers', qos.SCENE))        # /diagnostics: rate vs target
         self.transforms = self.create_publisher(TransformStamped, 'cell/transforms',
                                                 qos.SCENE_TRANSFORMS)
         self.foxglove = FoxgloveStream(p['foxglove_host'], p['foxglove_port']) \

@@ -22,6 +22,7 @@ from typing import Sequence
 
 import numpy as np
 
+from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.transforms import posed_outline
 
 CELL_FRAME = 'cell'
@@ -203,6 +204,17 @@ def gripper_items(view: GripperView, ident: int) -> list[SceneItem]:
                            size=(0.002, 0.004, 0.006),
                            text=f'beta {math.degrees(view.angle):.2f} deg'))
     return items
+
+
+def gripper_views(namespaces: Sequence[str], xs: Sequence[float], ys: Sequence[float],
+                  jaw_length: float, jaw_thickness: float) -> list[GripperView]:
+    """One view per gripper namespace (``/station_0/gripper`` -> frame ``station_0/gripper``)
+    centred at (xs[k], ys[k]); InputError unless the three lists have one entry per gripper."""
+    if not len(namespaces) == len(xs) == len(ys):
+        raise InputError(f'{len(namespaces)} gripper(s) but {len(xs)} x and {len(ys)} y '
+                         'centre(s): give one centre per gripper')
+    return [GripperView(ns.strip('/'), (float(x), float(y)), jaw_length, jaw_thickness)
+            for ns, x, y in zip(namespaces, xs, ys)]
 
 
 def camera_items(view: CameraView) -> list[SceneItem]:
