@@ -320,6 +320,10 @@ def test_foxglove_streams_the_scene_and_the_gripper_state(cell):
     assert state['part_pose'][:2] == pytest.approx([result.final_pose.x, result.final_pose.y],
                                                    abs=1e-9)
     assert b'gripper/part' in received['/cell/transforms'][-1]
+    # The swarm's progress (the run of the lattice test) is a key topic too.
+    progress, _ = asyncio.run(_foxglove_messages(PORT, {'/hex/progress'}, 1, 60.0))
+    swarm = json.loads(progress['/hex/progress'][-1])
+    assert swarm['goal_cells'] == len(GOAL) and f'{len(GOAL)} modules' in swarm['text']
 
 
 def test_orienter_cell_foxglove_starts_the_stream(tmp_path):

@@ -160,3 +160,11 @@ def test_the_foxglove_update_has_one_entity_per_namespace_and_deletes_the_rest()
     assert set(sc.gripper_states([live_view(sim)])['/gripper/state']) == {
         'jaw_width_m', 'gripper_angle_rad', 'part_pose'}
     json.dumps(sc.gripper_states([live_view(sim)]))    # plain values: JSON for the stream
+    lattice = sc.LatticeView((0.0, 0.0), 0.01, {0: (0.0, 0.0), 1: (0.015, 0.0)}, [(0.0, 0.0)],
+                             'swarm run 1: 2 modules, round 3')
+    belt = sc.BeltView((0.0, 0.0), [], last_report='part 4 (square): delivered')
+    topics = sc.key_topics([live_view(sim)], belt, lattice)
+    assert topics['/hex/progress'] == {'text': 'swarm run 1: 2 modules, round 3', 'modules': 2,
+                                       'goal_cells': 1}
+    assert topics['/cell/last_report'] == {'text': 'part 4 (square): delivered'}
+    assert set(sc.key_topics([sc.GripperView('g', (0.0, 0.0))])) == set()

@@ -184,8 +184,8 @@ class CellViewNode(Node):
             self.transforms.publish(msg)
         if self.foxglove is not None:
             self.foxglove.send_scene(scene, stamp.nanoseconds)
-            for topic, state in sc.gripper_states(self.grippers).items():
-                self.foxglove.send(topic, state)
+            for topic, values in sc.key_topics(self.grippers, self.belt, self.lattice).items():
+                self.foxglove.send(topic, values)
 
 
 def main(args=None) -> int:

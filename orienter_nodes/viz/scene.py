@@ -304,6 +304,20 @@ def gripper_states(grippers: Sequence[GripperView]) -> dict[str, dict]:
         for view in grippers if view.width is not None}
 
 
+def key_topics(grippers: Sequence[GripperView], belt: BeltView | None = None,
+               lattice: LatticeView | None = None) -> dict[str, dict]:
+    """What a live view shows beside the scene, as plain values by topic: each gripper's state
+    (``gripper_states``), the last part report (``/cell/last_report``) and the swarm's progress
+    (``/hex/progress``: the caption and the modules drawn)."""
+    topics = gripper_states(grippers)
+    if belt is not None and belt.last_report:
+        topics['/cell/last_report'] = {'text': belt.last_report}
+    if lattice is not None and lattice.caption:
+        topics['/hex/progress'] = {'text': lattice.caption, 'modules': len(lattice.modules),
+                                   'goal_cells': len(lattice.goal)}
+    return topics
+
+
 def build_scene(grippers: Sequence[GripperView], camera: CameraView | None = None,
                 belt: BeltView | None = None, lattice: LatticeView | None = None) -> Scene:
     """The scene of the whole cell: every item in ``CELL_FRAME`` and the frames beside it."""
