@@ -7,22 +7,54 @@ import pytest
 from geometry_msgs.msg import Point
 from orienter_interfaces.action import RecognizePart
 from orienter_interfaces.srv import CheckAdmissible
+from visualization_msgs.msg import Marker
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes.common import settle_goal
 from orienter_nodes.nodes.conversions import (
-    check_failure, fill_recognition_result, image_msg, joint_state_msg, JOINT_NAMES, pose2d_msg,
-    pose_estimate_msg)
+    check_failure, fill_recognition_result, gripper_joints, image_msg, joint_state_msg,
+    JOINT_NAMES, marker_array, pose2d_msg, pose_estimate_msg, quaternion_yaw, transform_msgs)
 from orienter_nodes.planning.recognition import confirm_reading, Identification
 from orienter_nodes.planning.recognition.tree import Candidate
 from orienter_nodes.vision.blob import Blob
 from orienter_nodes.vision.pose_id import PoseIdentification
+from orienter_nodes.viz import scene as sc
 
 
 def test_jaw_joint_states_put_each_jaw_at_half_the_width():
     msg = joint_state_msg(0.0123, stamp=None, jaw_frame=(0.7, 0.001, -0.002))
     assert list(msg.name) == list(JOINT_NAMES)
     assert list(msg.position) == [pytest.approx(0.00615)] * 2 + [0.7, 0.001, -0.002]
+
+
+def test_a_gripper_view_reads_width_angle_and_offset_from_the_joint_states():
+    msg = joint_state_msg(0.02, stamp=None, jaw_frame=(0.7, 0.001, -0.002))
+    assert gripper_joints(msg) == (pytest.approx(0.02), 0.7, (0.001, -0.002))
+    msg.position = [0.01, 0.01, float('nan'), 0.0, 0.0]
+    assert gripper_joints(msg) is None
+    msg.name, msg.position = ['left_jaw_joint', 'right_jaw_joint'], [0.01, 0.015]
+    assert gripper_joints(msg) == (pytest.approx(0.025), 0.0, (0.0, 0.0))     # an older gripper
+    msg.name = ['elbow']
+    assert gripper_joints(msg) is None
+
+
+def test_markers_carry_the_scene_in_the_cell_frame():
+    view = sc.GripperView('gripper', (0.1, 0.0), width=0.02, angle=2.5,
+                          outline=np.array([(0.0, 0.0), (0.02, 0.0), (0.0, 0.02)]),
+                          pose=(0.1, 0.0, 1.0))
+    scene = sc.build_scene([view])
+    msg = marker_array(scene, None)
+    assert msg.markers[0].action == Marker.DELETEALL
+    assert [(m.ns, m.id) for m in msg.markers[1:]] == [(i.namespace, i.ident) for i in scene.items]
+    assert {m.header.frame_id for m in msg.markers} == {'cell'}
+    jaws = [m for m in msg.markers if m.ns == 'jaws']
+    assert [m.type for m in jaws] == [Marker.CUBE] * 2
+    assert quaternion_yaw(jaws[0].pose.orientation) == pytest.approx(2.5)
+    outline = next(m for m in msg.markers if m.ns == 'part')
+    assert outline.type == Marker.LINE_STRIP and len(outline.points) == 4
+    frames = {t.child_frame_id: t for t in transform_msgs(scene, None)}
+    assert quaternion_yaw(frames['gripper'].transform.rotation) == pytest.approx(2.5)
+    assert frames['gripper/part'].transform.translation.x == 0.1
 
 
 def test_pose2d_and_the_camera_frame_round_trip():

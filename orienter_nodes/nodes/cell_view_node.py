@@ -158,7 +158,7 @@ class CellViewNode(Node):
         with self.lock:
             self.run = msg.run
             self.lattice.modules = {}
-            self.lattice.goal = [lattice_centre(c, radius) for c in msg.goal]
+            self.lattice.goal = [lattice_centre(c, radius) for c in msg.goal[:n]]   # bounded
             self.lattice.caption = f'swarm run {msg.run}: {msg.n} modules, {msg.heuristic}'
         self.module_subs = [self.create_subscription(
             ModuleSensing, f'hex/module_{k}/sensing',

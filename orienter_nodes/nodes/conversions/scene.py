@@ -63,10 +63,12 @@ def transform_msgs(scene: sc.Scene, stamp) -> list[TransformStamped]:
 
 def gripper_joints(msg) -> tuple[float, float, tuple[float, float]] | None:
     """(jaw width m, gripper angle rad, jaw pair offset (x, y) m) from a gripper's
-    ``JointState``; None when it lacks the jaw joints; a joint it does not report is at 0."""
+    ``JointState``; None when it lacks the jaw joints or a position is not finite; a joint it
+    does not report is at 0."""
     position = dict(zip(msg.name, msg.position))
     left, right, rotation, x, y = JOINT_NAMES
-    if left not in position or right not in position:
+    if left not in position or right not in position or not all(
+            math.isfinite(position.get(j, 0.0)) for j in JOINT_NAMES):
         return None
     return (position[left] + position[right], position.get(rotation, 0.0),
             (position.get(x, 0.0), position.get(y, 0.0)))
