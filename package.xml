@@ -48,6 +48,8 @@
   <test_depend>python3-mcap-ros2-support-pip</test_depend>
   <!-- the Foxglove stream's test connects with a plain WebSocket client -->
   <test_depend>python3-websockets</test_depend>
+  <!-- the tests open the swarm's animated GIF with Pillow (matplotlib's GIF writer uses it) -->
+  <test_depend>python3-pil</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -29,6 +29,7 @@ ROSDEP_KEYS = {
     'websockets': 'python3-websockets',
     'pytest': 'python3-pytest',
     'hypothesis': 'python3-hypothesis',
+    'PIL': 'python3-pil',
 }
 """Top-level import name -> rosdep key, for the Python libraries that are not ROS packages (a
 ROS package's import name is its package name, e.g. ``rclpy``, ``std_msgs``)."""
