@@ -71,8 +71,10 @@ def test_the_demo_passes_and_writes_every_plot(demo):
 def test_every_recorded_message_decodes_and_the_counts_agree(demo):
     _, _, bag_dir = demo
     decoded, counts, listed = read_all(bag_dir)
-    assert {t: len(m) for t, m in decoded.items()} == counts == \
-        {t: n for t, n in listed.items() if n}
+    # (a topic discovered but silent, e.g. a camera that saw no part, has a channel and 0)
+    assert {t: len(m) for t, m in decoded.items()} == {t: n for t, n in counts.items() if n} \
+        == {t: n for t, n in listed.items() if n}
+    assert set(counts) == set(listed)
     for topic in ('/cell/markers', '/cell/transforms', '/diagnostics', '/jaw_width',
                   '/belt/arrivals', '/hex/round', '/camera/mark', '/rosout', *FEED):
         assert decoded.get(topic), f'{topic} was not recorded'
