@@ -27,7 +27,9 @@ from orienter_nodes.planning.design.catalogue_report import report_markdown
 from orienter_nodes.planning.design.orientation_classes import grasp_qualities, polygon_runs
 from orienter_nodes.planning.design.recognizability import chamfered, suggest_chamfer
 from orienter_nodes.planning.design.twin_examples import e4_pair, e5_pair, random_catalogue
+from orienter_nodes.planning.mark_placement import points_in_polygon
 from orienter_nodes.planning.part_plan import plan_part
+from orienter_nodes.planning.registration import boundary_distance
 from orienter_nodes.planning.recognition import plan_recognition
 from support import REPO_ROOT, run_cli
 
@@ -80,6 +82,10 @@ def test_one_squeeze_parts_absorb_any_error_and_marks_separate_poses():
     assert square.stable_orientations == 1 and square.period == pytest.approx(math.pi / 2)
     # the mark's images over the 4 poses of the two-axis grasp are apart by the separation
     assert square.mark.poses == 4 and square.mark.separation > 0.0
+    # the printed mark (radius 2 mm) lies inside the part, on an inset polygon
+    corner = np.asarray(square.mark.position)
+    assert boundary_distance(corner[None], shapes.regular_polygon(4, 0.02))[0] >= 0.002 - 1e-9
+    assert points_in_polygon(corner[None], shapes.regular_polygon(4, 0.02))[0]
     l_shape = check_part(CataloguePart('l', np.array(
         [(0, 0), (0.04, 0), (0.04, 0.01), (0.01, 0.01), (0.01, 0.03), (0, 0.03)])))
     assert l_shape.squeeze.length == 3
@@ -120,6 +126,18 @@ def test_e4_and_e5_are_exact_groups_among_random_parts(seed):
         assert not verdicts[p.name].feedable and 'Theorem 4' in verdicts[p.name].reason
     text = report_markdown(result)
     assert text.count('indistinguishable (Theorem 4)') == 2 and 'e4_hexagon' in text
+
+
+def test_no_recognition_plan_means_not_feedable_with_the_reason():
+    parts = [CataloguePart(f'r{i}', shapes.random_convex_polygon(6, np.random.default_rng(i),
+                                                                  0.02)) for i in range(5)]
+    result = check_catalogue(parts, CheckSettings(recognition_budget=1e-9), workers=1)
+    assert result.recognition_depth == 0
+    for check, verdict in zip(result.parts, result.verdicts):
+        assert check.squeeze.found and not verdict.feedable
+        assert 'no recognition plan' in verdict.reason
+    assert check_catalogue(parts[:1], CheckSettings(recognition_budget=1e-9),
+                           workers=1).verdicts[0].feedable         # alone: nothing to recognize
 
 
 def test_worker_processes_give_the_same_check():

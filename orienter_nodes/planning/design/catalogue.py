@@ -9,8 +9,9 @@ Per part (``check_part``):
   on Gamma o p, Secs. 3.2-3.4, ``part_plan.plan_part``) and the largest gripper-angle error each
   absorbs: the smallest step margin of Eq. 3.1 (the first squeeze acts on an unknown
   orientation, so a plan of one squeeze absorbs any error);
-* the registration mark for a two-axis grasp (App. B, Sec. 3.6, Eqs. 3.2-3.3) and the smallest
-  distance between its images over the grasp's final poses.
+* the registration mark for a two-axis grasp (App. B, Sec. 3.6, Eqs. 3.2-3.3), its centre kept
+  the printed mark's radius inside the outline, and the smallest distance between its images
+  over the grasp's final poses.
 
 For the catalogue (``check_catalogue``): one recognition plan over its polygons (Ch. 2,
 ``plan_recognition``) at the sensor tolerance, with its depth, the exact groups of parts with one
@@ -26,6 +27,9 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import os
+import signal
+import threading
 import time
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
@@ -83,14 +87,16 @@ class CheckSettings:
     coordinate_rtol: float = 0.0          # FLOAT32_RTOL for outlines that came as float32
     min_width: float = 0.0
     sensor_accuracy: float = 0.0          # m: the camera's accuracy for the mark
+    mark_radius: float = 0.002            # m: the printed mark, kept inside the part (camera.yaml)
     gripper_angle: float = 0.0            # rad: the two-axis grasp (App. B)
     axis_angle: float = math.pi / 2
-    max_poses: int = 16                   # poses a mark is placed for (O(k^6) candidates)
+    max_poses: int = 12                   # poses a mark is placed for: O(k^6) candidates, 0.1 s
+                                          # at 12, 0.4 s at 14 (/plan_registration_mark: 16)
     recognition_budget: float = math.inf  # s
 
     def __post_init__(self):
         for name in ('sensor_tolerance', 'angular_tolerance', 'length_tol', 'symmetry_tol',
-                     'coordinate_rtol', 'min_width', 'sensor_accuracy'):
+                     'coordinate_rtol', 'min_width', 'sensor_accuracy', 'mark_radius'):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise InputError(f'{name} must be a finite number >= 0; got {value!r}')
@@ -205,6 +211,7 @@ def mark_summary(part: CataloguePart, settings: CheckSettings) -> MarkSummary:
         placed = place_registration_mark(part.points, poses,
                                          sensor_accuracy=settings.sensor_accuracy,
                                          max_poses=settings.max_poses,
+                                         inset=settings.mark_radius,
                                          min_width=settings.min_width)
     except InputError as exc:
         return MarkSummary(reason=str(exc))
@@ -264,6 +271,7 @@ class RecognitionSummary:
     unseparated: list[tuple[tuple[str, ...], str]]
     pseudo_twins: list[tuple[str, str]]
     note: str
+    failure: str = ''                     # why there is no plan (a budget, a refused part)
 
 
 def recognition_summary(parts: Sequence[CataloguePart], settings: CheckSettings
@@ -289,7 +297,7 @@ def recognition_summary(parts: Sequence[CataloguePart], settings: CheckSettings
                                 min_width=settings.min_width,
                                 budget=PlanningBudget(settings.recognition_budget))
     except InputError as exc:
-        return RecognitionSummary(0, [], [], [], note + f'no recognition plan: {exc}')
+        return RecognitionSummary(0, [], [], [], note + f'no recognition plan: {exc}', str(exc))
     twins = [tuple(g.parts) for g in plan.groups if g.exact and g.reason != CONSTANT_REASON]
     unseparated = [(tuple(g.parts), g.reason) for g in plan.groups if tuple(g.parts) not in twins]
     pseudo = sorted({tuple(sorted((pair.part_a, pair.part_b))) for pair in plan.pseudo_twins})
@@ -298,7 +306,8 @@ def recognition_summary(parts: Sequence[CataloguePart], settings: CheckSettings
                               f'{len(plan.tree.nodes)} tree nodes')
 
 
-def _verdict(check: PartCheck, twins, unseparated, alone: bool) -> Verdict:
+def _verdict(check: PartCheck, recognition: RecognitionSummary, alone: bool) -> Verdict:
+    twins, unseparated = recognition.twins, recognition.unseparated
     oriented = [s for s in (check.squeeze, check.push_grasp) if s.found]
     if not oriented:
         return Verdict(check.name, False, f'no orienting plan: {check.squeeze.reason}')
@@ -318,14 +327,35 @@ def _verdict(check: PartCheck, twins, unseparated, alone: bool) -> Verdict:
     how = 'needs no recognition (alone)' if alone else 'recognized'
     if check.curved and not alone:
         how = 'not in the recognition plan (arcs)'
+    elif recognition.failure and not alone:
+        return Verdict(check.name, False, f'{best.length} {action}(s), {error}; but no '
+                       f'recognition plan for the catalogue: {recognition.failure}')
     return Verdict(check.name, True, f'{best.length} {action}(s), {error}; {how}')
+
+
+ORPHAN_POLL = 1.0
+"""s between a worker's looks at whether the process that started it is still there."""
+
+
+def _worker_start(parent: int) -> None:
+    """In each worker: a Ctrl-C of the caller's process group is the caller's to handle, and a
+    worker whose caller is gone (killed, crashed) exits instead of waiting forever."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(ORPHAN_POLL)
+        os._exit(0)
+
+    threading.Thread(target=watch, name='orphan-watch', daemon=True).start()
 
 
 def process_pool(workers: int) -> Executor:
     """``workers`` worker processes for ``check_catalogue`` (started fresh: no threads or
     sockets of the caller are inherited)."""
     return ProcessPoolExecutor(max_workers=workers,
-                               mp_context=multiprocessing.get_context('spawn'))
+                               mp_context=multiprocessing.get_context('spawn'),
+                               initializer=_worker_start, initargs=(os.getpid(),))
 
 
 def check_catalogue(parts: Sequence[CataloguePart], settings: CheckSettings = CheckSettings(),
@@ -352,7 +382,7 @@ def check_catalogue(parts: Sequence[CataloguePart], settings: CheckSettings = Ch
         if own is not None:
             own.shutdown(cancel_futures=True)
     alone = len(parts) == 1
-    verdicts = [_verdict(c, recognition.twins, recognition.unseparated, alone) for c in checks]
+    verdicts = [_verdict(c, recognition, alone) for c in checks]
     return CatalogueCheck(checks, verdicts, recognition.twins, recognition.unseparated,
                           recognition.pseudo_twins, recognition.depth, recognition.note,
                           settings, time.perf_counter() - start,
