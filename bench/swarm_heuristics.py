@@ -10,7 +10,7 @@ violations); it compares every heuristic with the default ``prefer_se`` and with
 winner (lowest mean rounds) by the paired Wilcoxon signed-rank test over the same goals.
 
 The defaults are the full study: 1,000 goals for each n in 10 20 40 80 160.  Admissible goals
-get rare as n grows (about 1 random goal in 1,300 at n = 160), so sampling dominates; goals are
+get rare as n grows (about 1 random goal in 970 at n = 160), so sampling dominates; goals are
 drawn and run in chunks on ``--workers`` processes, each chunk seeded by (seed, n, chunk) so the
 result does not depend on the number of workers, and a size's draws stop at ``--max-tries``.
 ``--goals``/``--sizes`` run a smaller study; the results file says what was run.
@@ -49,7 +49,7 @@ GOALS = 1000
 CHUNK = 25
 """Goals per work unit."""
 MAX_TRIES = 3_000_000
-"""Random goals drawn per size at most (about 1.3 million give 1,000 admissible ones at n = 160)."""
+"""Random goals drawn per size at most (about 970,000 gave 1,000 admissible ones at n = 160)."""
 SIGNIFICANCE = 0.05
 
 
@@ -249,7 +249,8 @@ def conclusion(results: list[SizeResult]) -> str:
         lines.append(f'* {overall} against the default {DEFAULT_HEURISTIC}, mean rounds: '
                      + ', '.join(gains) + f'. Significantly fewer (p < {threshold:.3g}, '
                      f'Bonferroni over {len(HEURISTICS) - 1} comparisons) at '
-                     f'{_sizes_text(significant)}; not at {_sizes_text(not_significant)}.')
+                     f'{_sizes_text(significant)}'
+                     + (f'; not at {_sizes_text(not_significant)}.' if not_significant else '.'))
     losers = {r.size: max(HEURISTICS, key=lambda h: r.values('rounds', h).mean())
               for r in results}
     lines.append('* Most mean rounds: ' + '; '.join(

@@ -10,7 +10,8 @@ every module stores the same goal ordering), so heuristics are chosen by name (a
 string) and depend only on the goal and the path built so far:
 
 * ``prefer_ne``: always NE.
-* ``prefer_se``: always SE (the default: among the best in the heuristic study).
+* ``prefer_se``: always SE (the default: no look-ahead, so Find Path stays O(n); in the
+  heuristic study ``lookahead_balance`` needs 0.1 % (n = 10) to 2.3 % (n = 160) fewer rounds).
 * ``balance``: keep the north and south goal lists balanced, which lengthens the parallel
   (1,0)-bidirectional phase (Sec. VI-B).  It picks the option minimising
   |B + north(h) - south(h)|, where B is (north - south) goal cells of the columns the path has
