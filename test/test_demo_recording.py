@@ -66,6 +66,7 @@ def test_the_demo_passes_and_writes_every_plot(demo):
     written = {p.name for p in out.glob('*.png')}
     assert expected <= written, sorted(expected - written)
     assert all((out / name).read_bytes()[:4] == b'\x89PNG' for name in expected)
+    assert (out / 'swarm.gif').read_bytes()[:6] == b'GIF89a'
 
 
 def test_every_recorded_message_decodes_and_the_counts_agree(demo):
