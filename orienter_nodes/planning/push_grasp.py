@@ -10,12 +10,20 @@ diameter (Fact 3): the push-grasp function is Gamma o p.  The radius has period 
 part is rotationally symmetric, convex and homogeneous, so a push-grasp plan by Algorithm A'
 (which needs no fixed points inside the steps) leaves one orientation over 2 pi where a squeeze
 plan leaves two 180 deg apart.
+
+The push must be long enough to bring a stable edge flush on the pushing jaw before the jaws
+close (Rao 1993, Sec. 3.4, the assumption that replaces the pure squeeze); ``push_distance``
+bounds it from the disc about the centre of mass that covers the part (after Peshkin 1986,
+``geometry.push_distance``).
 """
+
+
 
 from orienter_nodes.geometry.angles import TWO_PI
 from orienter_nodes.geometry.gp_diameter import radius_function
 from orienter_nodes.geometry.gp_hull import gp_convex_hull
 from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.push_distance import ALIGNMENT, CLEARANCE, hull_push_distance
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.planning.algorithm_a_prime import plan_step_ramp
 from orienter_nodes.planning.orient import OrientationPlan
@@ -46,6 +54,15 @@ def plan_push_grasp(part: GPPart, centre_of_mass=None, *, method: str = 'auto',
     fn, diameter = _push_grasp(part, centre_of_mass, length_tol, symmetry_tol)
     return plan_step_ramp(fn, diameter=diameter, method=method,
                           angle_tolerance=angle_tolerance)
+
+
+def push_distance(part: GPPart, centre_of_mass=None, *, clearance: float = CLEARANCE,
+                  alignment: float = ALIGNMENT, length_tol: float = 0.0) -> float:
+    """The pushing distance (m, jaw in contact with the part) after which ``part`` lies within
+    ``alignment`` of a stable orientation of the push (a minimum of its radius function), from
+    any start at least ``clearance`` from a maximum (Rao 1993, Sec. 3.4, after Peshkin 1986)."""
+    com = part.centre_of_mass() if centre_of_mass is None else centre_of_mass
+    return hull_push_distance(gp_convex_hull(part), com, clearance, alignment, length_tol)
 
 
 def _push_grasp(part, centre_of_mass, length_tol, symmetry_tol):

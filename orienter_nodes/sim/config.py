@@ -47,6 +47,8 @@ DESCRIPTIONS = {
     'two_axis_iterations': 'Two-axis gripper: solver iterations while a pair is braked.',
     'push_speed': 'Push-grasp (Rao 1993, Sec. 3.4): speed at which the braked pair moves along '
                   'its axis so that the lower jaw pushes the part, m/s.',
+    'max_push_distance': 'Push-grasp: the farthest the table lets a push carry the part, m; a '
+                         'longer push distance is refused.',
     'areal_density': 'Areal density of the part (uniform), kg/m^2.',
     'drag_time': 'Table drag (quasi-static sliding): a force f moves the part at '
                  'f * drag_time / m, s.',
@@ -120,8 +122,10 @@ class GripperConfig:
                                             # wedged part needs them to stay out of the jaws)
 
     # Push-grasp (Rao 1993, Sec. 3.4; GripperSim._push_grasp_steps): the open pair is braked
-    # and moves along its +y axis at ``push_speed`` until the part rests flush on the lower jaw.
-    push_speed: float = 0.01                # m/s
+    # and the gripper moves along its +y axis at ``push_speed``: the lower jaw pushes the part the
+    # push distance (by default the part's bound, geometry.push_distance), then the jaws close.
+    push_speed: float = 0.05                # m/s (the table is quasi-static: speed-free)
+    max_push_distance: float = 1.0          # m, the table's extent along a push
 
     # Part and table.
     areal_density: float = 10.0             # kg/m^2, uniform (4 mm aluminium plate is ~10.8)
@@ -167,7 +171,7 @@ class GripperConfig:
         positive = ('time_step', 'collision_slop', 'overlap_time', 'squeeze_force',
                     'closing_speed', 'jaw_mass', 'jaw_length', 'jaw_thickness', 'open_margin',
                     'areal_density', 'drag_time', 'jaw_drag_time',
-                    'centring_speed', 'push_speed',
+                    'centring_speed', 'push_speed', 'max_push_distance',
                     'rest_window', 'rest_width', 'rest_angle', 'rest_distance',
                     'max_squeeze_time',
                     'max_release_time',

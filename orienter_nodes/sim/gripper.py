@@ -14,8 +14,8 @@ squeeze comes to rest, so a node can publish the jaw width while a squeeze runs,
 (``pacing.RealTimePacer``) or as fast as possible.  ``squeeze``, ``release`` and
 ``execute_plan`` run to the end.  ``start_two_axis``/``grasp_two_axis`` add a second jaw pair
 for one two-axis grasp (Rao 1993, App. B).  A plan of push-grasps (Rao 1993, Sec. 3.4;
-``start_plan(..., action='push_grasp')``) pushes the part with the lower jaw until it rests
-flush on it, then squeezes (``_push_grasp_steps``).
+``start_plan(..., action='push_grasp')``) pushes the part with the lower jaw far enough to
+bring a stable edge flush on it, then squeezes (``_push_grasp_steps``).
 """
 
 from __future__ import annotations
@@ -29,11 +29,14 @@ import pymunk
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import check_angle, wrap
+from orienter_nodes.geometry.gp_hull import gp_convex_hull
+from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.push_distance import hull_push_distance
 from orienter_nodes.geometry.transforms import check_axis_angle, MIN_AXIS_SINE
 from orienter_nodes.sim.config import GripperConfig
 from orienter_nodes.sim.jaws import Drive, JawPair
 from orienter_nodes.sim.part import (PartPose, build_part_body, check_angle, check_pose,
-                                     part_outline, squeeze_force)
+                                     exact_outline, part_outline, squeeze_force)
 
 
 CENTRE_TOL = 1e-9
@@ -198,7 +201,7 @@ MAX_PLAN_LENGTH = 1000
 """Default bound on the gripper angles of one plan (``check_plan``)."""
 SQUEEZE, PUSH_GRASP = 'squeeze', 'push_grasp'
 """Action kinds of a plan step (the planner's and ExecutePlan's names): a squeeze, or Rao's
-push-grasp (Rao 1993, Sec. 3.4), which the simulated gripper does not offer yet."""
+push-grasp (Rao 1993, Sec. 3.4)."""
 
 
 class GripperSim:
@@ -234,6 +237,8 @@ class GripperSim:
         self._part: pymunk.Body | None = None
         self._part_shape: pymunk.Poly | None = None
         self._part_size = 0.0                   # m, diameter of the part's hull
+        self._outline: GPPart | None = None     # the part as placed (arcs exact)
+        self._push_bound: float | None = None   # m, own_push_distance once computed
         self._closed = False
         self.time = 0.0
         self.steps = 0
@@ -263,6 +268,8 @@ class GripperSim:
         if self._part is not None:
             self.space.remove(self._part, self._part_shape)
         self._part, self._part_shape, self._part_size = body, shape, size
+        self._outline = exact_outline(outline, hull, bulges)
+        self._push_bound = None
         self.space.add(body, shape)
         self.jaws.set_force(squeeze_force(mass, self.config))
         self._open_gripper_at(self.frame.angle)
@@ -336,20 +343,52 @@ class GripperSim:
         return self.start_release().run(on_step)
 
     def start_plan(self, gripper_angles: Sequence[float], max_length: int = MAX_PLAN_LENGTH,
-                   action: str = SQUEEZE) -> SimRun:
+                   action: str = SQUEEZE, push_distance: float = 0.0) -> SimRun:
         """Validate a plan (its ``action`` kind, then ``check_plan``) and return the run that
-        squeezes (or push-grasps) and releases at each angle."""
+        squeezes (or push-grasps) and releases at each angle.  ``push_distance`` (m): how far
+        each push-grasp pushes the part once the jaw touches it; 0 = the part's own bound
+        (``own_push_distance``)."""
         check_action(action)
         angles = check_plan(gripper_angles, max_length)
         self._require_part()
-        return SimRun(self._plan_steps(angles, action))
+        distance = self._checked_push_distance(push_distance) if action == PUSH_GRASP else 0.0
+        return SimRun(self._plan_steps(angles, action, distance))
 
     def execute_plan(self, gripper_angles: Sequence[float],
                      on_step: Callable[[SimState], None] | None = None,
-                     max_length: int = MAX_PLAN_LENGTH, action: str = SQUEEZE) -> PlanExecution:
+                     max_length: int = MAX_PLAN_LENGTH, action: str = SQUEEZE,
+                     push_distance: float = 0.0) -> PlanExecution:
         """Squeeze (or push-grasp) and release at each gripper angle in order; return widths and
         final pose."""
-        return self.start_plan(gripper_angles, max_length, action).run(on_step)
+        return self.start_plan(gripper_angles, max_length, action, push_distance).run(on_step)
+
+    def own_push_distance(self) -> float:
+        """The push distance (m) that brings the placed part within ``geometry.push_distance``'s
+        alignment of a stable edge from any start clear of the radius function's maxima (Rao
+        1993, Sec. 3.4, after Peshkin 1986), from the exact outline (arcs, not their chords)."""
+        self._require_part()
+        if self._push_bound is None:
+            self._push_bound = hull_push_distance(gp_convex_hull(self._outline),
+                                                  tuple(self._part.center_of_gravity))
+        return self._push_bound
+
+    def _checked_push_distance(self, distance: float) -> float:
+        """``distance`` (0: ``own_push_distance``) if finite, >= 0 and within the table."""
+        try:
+            distance = float(distance)
+        except (TypeError, ValueError):
+            raise InputError(f'push_distance is a distance in metres, got {distance!r}') from None
+        if not math.isfinite(distance) or distance < 0.0:
+            raise InputError(f'push_distance must be finite and >= 0 m (0: the gripper\'s own '
+                             f'bound for the part), got {distance!r}')
+        what = 'push_distance'
+        if distance == 0.0:
+            distance, what = self.own_push_distance(), "the part's push-distance bound"
+        if distance > self.config.max_push_distance:
+            raise InputError(f'{what} of {distance:.4g} m is beyond the table: a push may carry '
+                             f'the part at most {self.config.max_push_distance:g} m (parameter '
+                             'max_push_distance)')
+        return distance
 
     def start_two_axis(self, gripper_angle: float, axis_angle: float | None = None) -> SimRun:
         """Return the run of one two-axis grasp (Rao 1993, App. B); ``axis_angle`` defaults to the
@@ -566,19 +605,20 @@ class GripperSim:
         yield RestEvent(self.time, result.width, step_index, settled)
         return result
 
-    def _push_grasp_steps(self, beta: float, step_index: int) -> Iterator[SimEvent]:
+    def _push_grasp_steps(self, beta: float, step_index: int,
+                          distance: float) -> Iterator[SimEvent]:
         """One push-grasp at beta (Rao 1993, Sec. 3.4): push, then squeeze.
 
         The open gripper first moves over the part (its centre onto the part's centre of mass, a
         free-space move of the arm), so repeated pushes never carry the part out of reach.  The
-        pair is braked and moves along its +y axis at ``push_speed``: the lower jaw pushes the
-        part, which turns (frictionless jaw, quasi-static table) until its centre of mass lies
-        on the normal at the contact, a minimum of the radius function (Fact 2); the push ends
-        when the part is at rest relative to the jaw (the window test of
-        ``_single_squeeze_steps`` on its angle, the lower jaw pressing), at most
-        ``max_squeeze_time``.  The jaws at that separation never touch the part from above:
-        each is a clearance radius from the centre of mass.  Then the pair floats and closes
-        as in a squeeze (Fact 3), so the part ends at beta + (Gamma o p)(psi - beta).
+        pair is braked and the gripper moves along its +y axis at ``push_speed``: the lower jaw
+        reaches the part and pushes it ``distance`` further; the part turns (frictionless jaw,
+        quasi-static table) towards a stable orientation of the push, where its centre of mass
+        lies on the normal at the contact, a minimum of the radius function (Fact 2), which
+        ``distance`` is long enough to reach (``own_push_distance``).  The jaws at that
+        separation never touch the part from above: each is a clearance radius from the centre
+        of mass.  Then the gripper stops, the pair floats and closes as in a squeeze (Fact 3),
+        so the part ends at beta + (Gamma o p)(psi - beta).
         """
         if self._closed:
             yield from self._release_steps(step_index)
@@ -588,8 +628,12 @@ class GripperSim:
         t0, n0 = self.time, self.steps
         jaws = self.jaws
         jaws.lock()
-        jaws.push(self.config.push_speed)
-        pushed = yield from self._push_until_rest(jaws, step_index)
+        speed = self.config.push_speed
+        jaws.push(speed)
+        axis = jaws.axis()
+        self.frame.velocity = (axis.x * speed, axis.y * speed)
+        pushed = yield from self._push_steps(jaws, step_index, distance)
+        self.frame.velocity = (0.0, 0.0)
         jaws.push(0.0)
         jaws.float_free()
         jaws.command(Drive.CLOSE)
@@ -602,26 +646,25 @@ class GripperSim:
         yield RestEvent(self.time, result.width, step_index, result.settled)
         return result
 
-    def _push_until_rest(self, pair: JawPair, step_index: int) -> Iterator[SimState]:
-        """Step the pushing ``pair`` until the part rests on its lower jaw; True if it did."""
+    def _push_steps(self, pair: JawPair, step_index: int, distance: float
+                    ) -> Iterator[SimState]:
+        """Step the pushing ``pair`` until its lower jaw touches the part (within the open gap,
+        at most twice the clearance half-gap of travel), then ``distance`` further; True if it
+        touched."""
         cfg = self.config
-        window = cfg.rest_steps
-        body = self._part
-        previous = None
-        total = 0.0
-        for n in range(1, int(math.ceil(cfg.max_squeeze_time / cfg.time_step)) + 1):
+        travel = cfg.push_speed * cfg.time_step
+        approach = int(math.ceil(2 * self._clearance_half_gap() / travel))
+        for _ in range(approach):
             self._step()
-            total += body.angle
             yield SimState(self.time, 'push', self.jaw_width(), step_index)
-            if n % window:
-                continue
-            current = (total / window, pair.touches(body))
-            total = 0.0
-            if (previous is not None and previous[1] and current[1]
-                    and abs(current[0] - previous[0]) < cfg.rest_angle):
-                return True
-            previous = current
-        return False
+            if pair.touches(self._part):
+                break
+        else:
+            return False
+        for _ in range(int(math.ceil(distance / travel))):
+            self._step()
+            yield SimState(self.time, 'push', self.jaw_width(), step_index)
+        return True
 
     def _press_until_rest(self, pair: JawPair, step_index: int) -> Iterator[SimState]:
         """Step until ``pair`` presses the part at rest (see ``_single_squeeze_steps``).
@@ -692,12 +735,14 @@ class GripperSim:
         return ReleaseResult(width=self.jaws.width(), sim_time=self.time - t0,
                              steps=self.steps - n0, settled=settled)
 
-    def _plan_steps(self, angles: list[float], action: str = SQUEEZE) -> Iterator[SimEvent]:
+    def _plan_steps(self, angles: list[float], action: str = SQUEEZE,
+                    push_distance: float = 0.0) -> Iterator[SimEvent]:
         t0, n0 = self.time, self.steps
         squeezes = []
-        act = self._push_grasp_steps if action == PUSH_GRASP else self._squeeze_steps
         for index, beta in enumerate(angles):
-            squeezes.append((yield from act(beta, index)))
+            squeezes.append((yield from (self._push_grasp_steps(beta, index, push_distance)
+                                         if action == PUSH_GRASP
+                                         else self._squeeze_steps(beta, index))))
             yield from self._release_steps(index)
         return PlanExecution(squeezes=tuple(squeezes), final_pose=self.part_pose(),
                              sim_time=self.time - t0, steps=self.steps - n0)

@@ -69,10 +69,7 @@ def part_outline(outline, config: GripperConfig,
     ``GPPart.from_bulges`` refuses, more than ``max_vertices`` points, and parts outside the
     size bounds.
     """
-    for attribute in ('outline', 'points', 'vertices'):
-        if hasattr(outline, attribute) and not isinstance(outline, np.ndarray):
-            outline = getattr(outline, attribute)
-            break
+    outline = _points_of(outline)
     limit = config.max_vertices
     if bulges is not None and np.any(np.asarray(bulges, dtype=np.float64) != 0.0):
         outline = arc_chain(outline, bulges, config.max_vertices)
@@ -139,6 +136,23 @@ def build_part_body(points: np.ndarray, hull: np.ndarray, size: float, pose: Par
     shape.friction = 1.0        # the jaws carry the coefficient (pymunk multiplies the two)
     shape.elasticity = 0.0
     return PartBody(body, shape, mass)
+
+
+def exact_outline(outline, hull: np.ndarray, bulges=None) -> GPPart:
+    """The part as the planner sees it: its outline with exact arcs, or for a polygon its hull
+    (``outline``, ``hull`` and ``bulges`` as ``part_outline`` took and returned them)."""
+    if bulges is not None and np.any(np.asarray(bulges, dtype=np.float64) != 0.0):
+        return GPPart.from_bulges(_points_of(outline), bulges)
+    return GPPart(np.asarray(hull, dtype=np.float64), np.zeros(len(hull)))
+
+
+def _points_of(outline):
+    """The points of an outline, or of an object with an ``outline``, ``points`` or
+    ``vertices`` attribute holding them (a ``PartShape``)."""
+    for attribute in ('outline', 'points', 'vertices'):
+        if hasattr(outline, attribute) and not isinstance(outline, np.ndarray):
+            return getattr(outline, attribute)
+    return outline
 
 
 def table_drag(body: pymunk.Body, gravity, damping: float, dt: float) -> None:
