@@ -173,7 +173,7 @@ class GripperNode(Node):
     def _run_plan(self, goal_handle, result) -> tuple[bool, str]:
         goal = goal_handle.request
         run = self.sim.start_plan(list(goal.gripper_angles), self.params['max_plan_length'],
-                                  goal.action or ExecutePlan.Goal.ACTION_SQUEEZE)
+                                  goal.action or goal.ACTION_SQUEEZE, goal.push_distance)
 
         def send(state) -> None:
             goal_handle.publish_feedback(ExecutePlan.Feedback(

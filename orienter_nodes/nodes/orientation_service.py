@@ -130,6 +130,7 @@ class _OrientationHandler(ServiceHandler):
         response.plan_length = len(plan.gripper_angles)
         response.step_margins = array('d', plan.margins)
         response.hull_vertices = hull_vertices
+        response.push_distance = plan.push_distance
         if not plan.gripper_angles:
             response.message = (f"part '{request.part.name}' has constant width "
                                 f'{plan.final_width:.6g} m: always oriented, no {action} needed')

@@ -61,6 +61,8 @@ class OrientationPlan:
     * ``intervals``: Phi_1, ..., Phi_N of Algorithm A as (start, end) in rad, relative to the
       gripper of that stage (``intervals[::-1]`` is aligned with ``gripper_angles``).
     * ``images``: Gamma(Phi_j) as (first fixed point, last fixed point), same order as intervals.
+    * ``push_distance``: for a push-grasp plan, how far (m) each push must carry the part once
+      the jaw touches it (Rao 1993, Sec. 3.4; ``push_grasp.push_distance``); 0 for squeezes.
     """
 
     gripper_angles: tuple[float, ...]
@@ -71,6 +73,7 @@ class OrientationPlan:
     intervals: tuple[tuple[float, float], ...]
     images: tuple[tuple[float, float], ...]
     angle_tolerance: float = 0.0
+    push_distance: float = 0.0
 
     @property
     def length(self) -> int:

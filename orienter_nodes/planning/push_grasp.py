@@ -17,7 +17,7 @@ bounds it from the disc about the centre of mass that covers the part (after Pes
 ``geometry.push_distance``).
 """
 
-
+from dataclasses import replace
 
 from orienter_nodes.geometry.angles import TWO_PI
 from orienter_nodes.geometry.gp_diameter import radius_function
@@ -50,10 +50,12 @@ def plan_push_grasp(part: GPPart, centre_of_mass=None, *, method: str = 'auto',
                     symmetry_tol: float = ANGLE_TOL) -> OrientationPlan:
     """The shortest push-grasp plan (Algorithm A' on Gamma o p): push angles in execution order,
     final orientation(s) relative to the last one, period of Gamma o p (2 pi for an asymmetric
-    part), final jaw width."""
+    part), final jaw width, and the ``push_distance`` each push needs."""
     fn, diameter = _push_grasp(part, centre_of_mass, length_tol, symmetry_tol)
-    return plan_step_ramp(fn, diameter=diameter, method=method,
+    plan = plan_step_ramp(fn, diameter=diameter, method=method,
                           angle_tolerance=angle_tolerance)
+    return replace(plan, push_distance=push_distance(part, centre_of_mass,
+                                                     length_tol=length_tol))
 
 
 def push_distance(part: GPPart, centre_of_mass=None, *, clearance: float = CLEARANCE,
