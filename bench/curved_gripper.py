@@ -9,8 +9,10 @@ Sections (the cell's gripper parameters, ``config/gripper.yaml``; arcs as chords
   a boundary), executed from random initial orientations whose first action starts at least
   ``--clearance`` from every boundary between two pieces of its transfer function (Rao 1993,
   Secs. 3.3-3.4: an unstable equilibrium, or a step meeting a ramp); the rate that end within
-  1 degree of the plan's final orientation, and the worst error.  A random part for which no
-  plan absorbs the accuracy is replaced by another (counted).  Parts: the pie (Rao 1993,
+  1 degree of the plan's final orientation, and the worst error.  A push-grasp pushes the
+  plan's ``push_distance`` (Rao 1993, Sec. 3.4, after Peshkin 1986).  A random part for which
+  no plan absorbs the accuracy, or whose push distance is beyond the table, is replaced by
+  another (counted).  Parts: the pie (Rao 1993,
   Figs. 3.6, 3.19), the filleted plate of ``config/cell.yaml`` and random GP-parts (convex
   polygons with arcs, ``gp_shapes.rounded_polygon``, one per trial);
 * ``near boundaries``: single actions that start exactly a given angle from a piece boundary
@@ -64,7 +66,8 @@ def angular_error(a: float, b: float) -> float:
 def run_plan(sim, part, action, rng, clearance):
     """(error (rad), actions, margin (rad)) of one plan from a random start at least
     ``clearance`` from a boundary, the margin being the smallest of the later steps (infinite
-    for a one-step plan); None when no plan absorbs the gripper's angular accuracy."""
+    for a one-step plan); None when no plan absorbs the gripper's angular accuracy or its push
+    is longer than the table."""
     v = part.vertices
     try:
         plan, _ = plan_part(v[:, 0].tolist(), v[:, 1].tolist(), part.bulges.tolist(),
@@ -79,7 +82,11 @@ def run_plan(sim, part, action, rng, clearance):
         if boundary_distance(fn, float(wrap(psi - beta))) >= clearance:
             break
     sim.place_part(v, (0.0, 0.0, psi), part.bulges)
-    run = sim.execute_plan(list(plan.gripper_angles), action=action)
+    try:            # a push longer than the table (max_push_distance) is refused
+        run = sim.execute_plan(list(plan.gripper_angles), action=action,
+                               push_distance=plan.push_distance)
+    except InputError:
+        return None
     got = float(wrap(run.final_pose.psi - plan.gripper_angles[-1]))
     return (min(angular_error(got, f) for f in plan.final_orientations),
             len(plan.gripper_angles), min(plan.margins[1:], default=math.inf))
@@ -145,8 +152,8 @@ def near_boundaries(config, trials: int, seed: int) -> str:
     for distance in DISTANCES_DEG:
         cells = []
         for action in ACTIONS:
-            good = 0
-            for _ in range(trials):
+            good = done = 0
+            while done < trials:
                 while True:
                     part = gp_shapes.rounded_polygon(6, rng, 0.015)
                     fn = transfer(part, action)
@@ -156,7 +163,11 @@ def near_boundaries(config, trials: int, seed: int) -> str:
                         break
                 beta = rng.uniform(0.0, 2 * math.pi)
                 sim.place_part(part.vertices, (0.0, 0.0, beta + phi), part.bulges)
-                run = sim.execute_plan([beta], action=action)
+                try:
+                    run = sim.execute_plan([beta], action=action)
+                except InputError:          # a push beyond the table: another part
+                    continue
+                done += 1
                 got = float(wrap(run.final_pose.psi - beta))
                 good += angular_error(got, float(fn(wrap(phi)))) < AGREEMENT
             cells.append(f'{good / trials:.1%}')

@@ -58,13 +58,16 @@ def _plan(ros_node, part, action):
 @pytest.mark.parametrize('action, finals', [('squeeze', 2), ('push_grasp', 2)])
 def test_cad_plate_is_planned_and_executed_to_the_prediction(ros_node, cell, plate, action,
                                                              finals):
-    """The plate is symmetric, convex and homogeneous: its push-grasp period stays pi."""
+    """The plate is symmetric, convex and homogeneous: its push-grasp period stays pi.  The
+    gripper pushes the plan's push distance."""
     from geometry_msgs.msg import Pose2D
     from orienter_interfaces.action import ExecutePlan
     from orienter_interfaces.srv import PlacePart
     plan = _plan(ros_node, plate, action)
     assert plan.success, plan.message
     assert len(plan.final_orientations) == finals and plan.plan_length >= 1
+    # Rao 1993, Sec. 3.4: a push-grasp plan says how far to push; a squeeze plan pushes nothing.
+    assert (plan.push_distance > 0.0) == (action == 'push_grasp'), plan.push_distance
     place = service_client(ros_node, PlacePart, '/gripper/place_part')
     execute = action_client(ros_node, ExecutePlan, '/gripper/execute_plan')
     for psi in STARTS:
@@ -72,7 +75,8 @@ def test_cad_plate_is_planned_and_executed_to_the_prediction(ros_node, cell, pla
             part=plate, pose=Pose2D(x=0.0, y=0.0, theta=psi)), timeout=20.0)
         assert placed.success, placed.message
         accepted, result = run_action(ros_node, execute, ExecutePlan.Goal(
-            gripper_angles=list(plan.gripper_angles), action=action), timeout=120.0)
+            gripper_angles=list(plan.gripper_angles), action=action,
+            push_distance=plan.push_distance), timeout=120.0)
         assert accepted and result.success, result.message
         got = wrap(result.final_pose.theta - plan.gripper_angles[-1])
         error = min(abs(wrap(got - f + math.pi) - math.pi) for f in plan.final_orientations)
