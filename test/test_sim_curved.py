@@ -60,8 +60,9 @@ def test_simulated_rest_orientation_is_the_predicted_one(name, action):
 @pytest.mark.slow
 @pytest.mark.parametrize('action', sorted(FUNCTIONS))
 @pytest.mark.parametrize('name', ['pie', 'rounded_hexagon'])
-def test_agreement_over_500_starts(name, action):
-    errors = _agreement(PARTS[name], action, 500, seed=7)
+def test_agreement_over_many_starts(name, action):
+    """A seeded 150 starts per part and action (bench/curved_gripper.py runs 500 plans)."""
+    errors = _agreement(PARTS[name], action, 150, seed=7)
     share = float(np.mean(errors < AGREEMENT))
     print(f'{name} {action}: {share:.1%} within 1 deg, worst {math.degrees(errors.max()):.3f} deg')
     assert share >= 0.99

@@ -5,7 +5,8 @@ hull (Rao 1993, Sec. 1.4, assumptions 1-2).  An outline with circular arcs (a GP
 bulges in the DXF convention) becomes a chain of chords, each spanning ``ARC_STEP`` at most:
 where the jaws rest on an arc (a ramp of the transfer function, Rao 1993, Sec. 3.3) the chain
 turns the part to the nearest chord, at most ARC_STEP / 2 away, far below the gripper's angular
-accuracy, and where they rest on a segment the chain is exact.  Mass, centre of mass and moment of inertia come
+accuracy, and where they rest on a segment the chain is exact; ``ARC_STEP`` says why it is so
+fine.  Mass, centre of mass and moment of inertia come
 from the outline itself when it is a simple polygon (uniform areal density), so a non-convex part
 has its true inertia; a point set that is not a simple polygon gets the inertia of its hull.
 """
@@ -26,8 +27,12 @@ from orienter_nodes.geometry.shapes import self_intersects
 from orienter_nodes.geometry.tolerances import AREA_RTOL
 from orienter_nodes.sim.config import GripperConfig
 
-ARC_STEP = math.radians(0.25)
-"""rad: the largest angle an arc's chord spans in the collision shape."""
+ARC_STEP = math.radians(0.05)
+"""rad: the largest angle an arc's chord spans in the collision shape.  Each chord's normal is a
+kink of the chain's diameter function, where its slope jumps by the chord's length: where d is
+nearly flat (two arcs almost concentric) a coarse chain holds the part at a kink short of the
+true minimum (0.25 deg chords stopped random rounded hexagons up to 3 deg short in one squeeze
+of 300); at 0.05 deg such stops stay within 0.7 deg.  A full circle is 7200 chords."""
 MAX_CHAIN_POINTS = 8192
 """Largest outline, arcs as chords included, a part becomes (bounds the collision shape)."""
 

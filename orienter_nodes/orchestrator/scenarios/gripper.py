@@ -115,7 +115,8 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         if not placed.success:
             lines.append(f'{name:<20} place_part refused: {placed.message}')
             continue
-        goal = ExecutePlan.Goal(gripper_angles=list(plan.gripper_angles), action=kind)
+        goal = ExecutePlan.Goal(gripper_angles=list(plan.gripper_angles), action=kind,
+                                push_distance=plan.push_distance)
         accepted, result = run_action(ctx.node, action, goal, timeout=float(cfg['timeout']))
         if not accepted or not result.success:
             why = 'goal rejected' if not accepted else result.message
