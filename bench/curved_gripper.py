@@ -16,7 +16,11 @@ Sections (the cell's gripper parameters, ``config/gripper.yaml``; arcs as chords
   Figs. 3.6, 3.19), the filleted plate of ``config/cell.yaml`` and random GP-parts (convex
   polygons with arcs, ``gp_shapes.rounded_polygon``, one per trial);
 * ``near boundaries``: single actions that start exactly a given angle from a piece boundary
-  (random part, action side and boundary): the rate that end as predicted, against that angle.
+  (random part, action side and boundary): the rate that end as predicted, against that angle;
+* ``hidden boundaries``: single push-grasps from starts at least ``--clearance`` from every
+  boundary of Gamma o p, binned by how close the push leaves the part to an unstable
+  equilibrium of d (a boundary of Gamma), or how close the squeeze's minimum lies to one (a
+  shallow minimum): Gamma o p hides both inside one action.
 
 Writes the tables to ``bench/results/curved_gripper.md``.
 """
@@ -34,7 +38,7 @@ from orienter_nodes.errors import InputError  # noqa: E402
 from orienter_nodes.geometry import gp_shapes  # noqa: E402
 from orienter_nodes.geometry.angles import wrap  # noqa: E402
 from orienter_nodes.planning.part_plan import plan_part  # noqa: E402
-from orienter_nodes.planning.push_grasp import push_grasp_function  # noqa: E402
+from orienter_nodes.planning.push_grasp import push_function, push_grasp_function  # noqa: E402
 from orienter_nodes.planning.step_ramp import squeeze_function  # noqa: E402
 from orienter_nodes.sim import GripperConfig, GripperSim  # noqa: E402
 
@@ -44,6 +48,7 @@ AGREEMENT = math.radians(1.0)
 SYMMETRY_TOL = 1e-5            # rad, the planner's symmetry_tolerance (config/planner.yaml)
 DISTANCES_DEG = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0)
 MARGIN_EDGES_DEG = (0.0, 1.0, 1.5, 2.0, 3.0, 5.0, 10.0, math.inf)
+HIDDEN_EDGES_DEG = (0.0, 0.1, 0.25, 0.5, 1.0, 2.0, math.inf)
 ACTIONS = ('squeeze', 'push_grasp')
 
 
@@ -176,11 +181,56 @@ def near_boundaries(config, trials: int, seed: int) -> str:
     return '\n'.join(rows) + '\n'
 
 
+def hidden_boundaries(config, trials: int, seed: int, clearance: float) -> str:
+    rng = np.random.default_rng(seed + 2)
+    sim = GripperSim(config)
+    hidden, errors = [], []
+    while len(errors) < trials:
+        part = gp_shapes.rounded_polygon(6, rng, 0.015)
+        fn = transfer(part, 'push_grasp')
+        push, squeeze = push_function(part, symmetry_tol=SYMMETRY_TOL), transfer(part, 'squeeze')
+        while True:
+            phi = rng.uniform(0.0, 2 * math.pi)
+            if boundary_distance(fn, phi) >= clearance:
+                break
+        beta = rng.uniform(0.0, 2 * math.pi)
+        sim.place_part(part.vertices, (0.0, 0.0, beta + phi), part.bulges)
+        try:
+            run = sim.execute_plan([beta], action='push_grasp')
+        except InputError:                  # a push beyond the table: another part
+            continue
+        pushed = float(push(phi))
+        hidden.append(min(boundary_distance(squeeze, pushed),
+                          boundary_distance(squeeze, float(squeeze(pushed)))))
+        got = float(wrap(run.final_pose.psi - beta))
+        errors.append(angular_error(got, float(fn(phi))))
+    hidden, errors = np.array(hidden), np.array(errors)
+    rows = ['## Push-grasps near a hidden boundary', '',
+            f'{trials} single push-grasps of random 6-gons with arcs from starts at least '
+            f'{math.degrees(clearance):g} deg from a boundary of Gamma o p, by the distance of '
+            'the pushed orientation p(phi), or of the squeeze\'s minimum Gamma(p(phi)), to the '
+            'nearest boundary of Gamma (an unstable equilibrium of d), whichever is smaller.', '',
+            '| hidden distance (deg) | actions | within 1 deg |', '|---|---|---|']
+    edges = np.radians(HIDDEN_EDGES_DEG)
+    for low, high in zip(edges, edges[1:]):
+        chosen = (hidden >= low) & (hidden < high)
+        if chosen.any():
+            rows.append(f'| {math.degrees(low):g}-{math.degrees(high):g} | {chosen.sum()} | '
+                        f'{np.mean(errors[chosen] < AGREEMENT):.1%} |')
+    rows.append(f'| all | {trials} | {np.mean(errors < AGREEMENT):.1%} |')
+    print('\n'.join(rows[-len(edges):]), flush=True)
+    return '\n'.join(rows) + '\n'
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--trials', type=int, default=500, help='plans per row (default 500)')
     parser.add_argument('--near-trials', type=int, default=100,
                         help='actions per cell of the near-boundary table (default 100)')
+    parser.add_argument('--hidden-trials', type=int, default=1000,
+                        help='single push-grasps of the hidden-boundary table (default 1000)')
+    parser.add_argument('--sections', default='plans,near,hidden',
+                        help='comma-separated sections to run: plans, near, hidden (default all)')
     parser.add_argument('--clearance-deg', type=float, default=1.0,
                         help='starts at least this far from a boundary (default 1 deg, the '
                              "gripper's angular_accuracy)")
@@ -190,12 +240,21 @@ def main() -> int:
     parser.add_argument('--output', type=Path, default=RESULTS,
                         help=f'Markdown file to write (default {RESULTS})')
     args = parser.parse_args()
-    if min(args.trials, args.near_trials) < 1:
-        parser.error('--trials and --near-trials must be at least 1')
+    if min(args.trials, args.near_trials, args.hidden_trials) < 1:
+        parser.error('--trials, --near-trials and --hidden-trials must be at least 1')
+    sections = set(args.sections.split(','))
+    if not sections <= {'plans', 'near', 'hidden'}:
+        parser.error('--sections takes plans, near and hidden')
     config = GripperConfig.from_params_file(args.params_file)
-    report = '\n'.join(['# Curved parts in the simulated gripper (bench/curved_gripper.py)', '',
-                        plans(config, args.trials, args.seed, math.radians(args.clearance_deg)),
-                        near_boundaries(config, args.near_trials, args.seed)])
+    clearance = math.radians(args.clearance_deg)
+    parts = ['# Curved parts in the simulated gripper (bench/curved_gripper.py)', '']
+    if 'plans' in sections:
+        parts.append(plans(config, args.trials, args.seed, clearance))
+    if 'near' in sections:
+        parts.append(near_boundaries(config, args.near_trials, args.seed))
+    if 'hidden' in sections:
+        parts.append(hidden_boundaries(config, args.hidden_trials, args.seed, clearance))
+    report = '\n'.join(parts)
     args.output.write_text(report)
     print(f'wrote {args.output}')
     return 0
