@@ -68,10 +68,16 @@ def test_agreement_over_many_starts(name, action):
     assert share >= 0.99
 
 
-def test_arcs_become_chords_no_longer_than_the_step():
-    from orienter_nodes.sim.part import ARC_STEP, arc_chain
-    part = gp_shapes.disc(0.02)
+@pytest.mark.parametrize('radius', [0.002, 0.02, 0.4])
+def test_arcs_become_chords_no_longer_than_the_step(radius):
+    """Chords span at most ARC_STEP, are at most CHORD_LENGTH long unless that would take
+    chords finer than FINE_ARC_STEP, and lie on the circle."""
+    from orienter_nodes.sim.part import ARC_STEP, arc_chain, CHORD_LENGTH, FINE_ARC_STEP
+    part = gp_shapes.disc(radius)
     chain = arc_chain(part.vertices, part.bulges, 512)
     chords = np.hypot(*np.diff(np.vstack([chain, chain[:1]]), axis=0).T)
-    assert np.max(chords) <= 2 * 0.02 * math.sin(ARC_STEP / 2) * (1 + 1e-9)
-    assert np.allclose(np.hypot(chain[:, 0], chain[:, 1]), 0.02)
+    longest = 2 * radius * math.sin(0.5 * min(ARC_STEP, max(FINE_ARC_STEP,
+                                                             CHORD_LENGTH / radius)))
+    assert np.max(chords) <= longest * (1 + 1e-9)
+    assert np.max(chords) <= max(CHORD_LENGTH, 2 * radius * math.sin(FINE_ARC_STEP / 2)) * 1.001
+    assert np.allclose(np.hypot(chain[:, 0], chain[:, 1]), radius)

@@ -5,8 +5,8 @@ hull (Rao 1993, Sec. 1.4, assumptions 1-2).  An outline with circular arcs (a GP
 bulges in the DXF convention) becomes a chain of chords, each spanning ``ARC_STEP`` at most:
 where the jaws rest on an arc (a ramp of the transfer function, Rao 1993, Sec. 3.3) the chain
 turns the part to the nearest chord, at most ARC_STEP / 2 away, far below the gripper's angular
-accuracy, and where they rest on a segment the chain is exact; ``ARC_STEP`` says why it is so
-fine.  Mass, centre of mass and moment of inertia come
+accuracy, and where they rest on a segment the chain is exact; ``CHORD_LENGTH`` says why large
+arcs get finer chords.  Mass, centre of mass and moment of inertia come
 from the outline itself when it is a simple polygon (uniform areal density), so a non-convex part
 has its true inertia; a point set that is not a simple polygon gets the inertia of its hull.
 """
@@ -27,12 +27,17 @@ from orienter_nodes.geometry.shapes import self_intersects
 from orienter_nodes.geometry.tolerances import AREA_RTOL
 from orienter_nodes.sim.config import GripperConfig
 
-ARC_STEP = math.radians(0.05)
-"""rad: the largest angle an arc's chord spans in the collision shape.  Each chord's normal is a
-kink of the chain's diameter function, where its slope jumps by the chord's length: where d is
-nearly flat (two arcs almost concentric) a coarse chain holds the part at a kink short of the
-true minimum (0.25 deg chords stopped random rounded hexagons up to 3 deg short in one squeeze
-of 300); at 0.05 deg such stops stay within 0.7 deg.  A full circle is 7200 chords."""
+ARC_STEP = math.radians(0.25)
+"""rad: the largest angle an arc's chord spans in the collision shape."""
+FINE_ARC_STEP = math.radians(0.05)
+"""rad: the smallest angle a chord spans (a large arc is not cut finer than this)."""
+CHORD_LENGTH = 2e-5
+"""m: the longest chord, between those two angles.  Each chord's normal is a kink of the chain's
+diameter function, where its slope jumps by the chord's length: where d is nearly flat (two arcs
+almost concentric) a long chord holds the part at its kink short of the true minimum (0.25 deg
+chords on 20 mm arcs stopped random rounded hexagons up to 3 deg short in 1 squeeze of 300;
+20 um chords keep them within 0.7 deg), while small fillets keep the cheap 0.25 deg chords (the
+collision test's cost grows with the chords)."""
 MAX_CHAIN_POINTS = 8192
 """Largest outline, arcs as chords included, a part becomes (bounds the collision shape)."""
 
@@ -95,15 +100,27 @@ def part_outline(outline, config: GripperConfig,
 
 def arc_chain(outline, bulges, max_vertices: int) -> np.ndarray:
     """The outline of a GP-part (points and bulges, at most ``max_vertices`` points) with every
-    arc replaced by chords of at most ``ARC_STEP``; refuses more than ``MAX_CHAIN_POINTS``."""
+    arc replaced by chords spanning CHORD_LENGTH / radius, within [FINE_ARC_STEP, ARC_STEP];
+    refuses more than ``MAX_CHAIN_POINTS``."""
     part = GPPart.from_bulges(outline, bulges, max_features=max_vertices)
-    turns = float(np.sum(4.0 * np.abs(np.arctan(part.bulges)))) / (2 * math.pi)
-    per_turn = int(math.ceil(2 * math.pi / ARC_STEP))
-    if len(part.vertices) + turns * per_turn > MAX_CHAIN_POINTS:
-        raise InputError(f'the arcs of the part turn through {turns:.3g} full circles; the '
-                         f'simulated gripper takes outlines of at most {MAX_CHAIN_POINTS} points '
-                         f'with arcs as chords of {math.degrees(ARC_STEP):g} deg')
-    return part.sample(points_per_turn=per_turn)
+    arcs = dict(part.arcs())
+    out = []
+    for i, vertex in enumerate(part.vertices):
+        out.append(vertex)
+        if i not in arcs:
+            continue
+        arc = arcs[i]
+        step = min(ARC_STEP, max(FINE_ARC_STEP, CHORD_LENGTH / arc.radius))
+        k = max(2, int(math.ceil(abs(arc.sweep) / step)))
+        if len(out) + k > MAX_CHAIN_POINTS:
+            raise InputError(f'the arcs of the part need more than {MAX_CHAIN_POINTS} chords '
+                             f'of {math.degrees(FINE_ARC_STEP):g}-{math.degrees(ARC_STEP):g} '
+                             'deg (at most CHORD_LENGTH long); the simulated gripper takes no '
+                             'more')
+        t = arc.start_angle + arc.sweep * np.arange(1, k) / k
+        out.extend(np.stack([arc.centre[0] + arc.radius * np.cos(t),
+                             arc.centre[1] + arc.radius * np.sin(t)], axis=1))
+    return np.array(out)
 
 
 class PartBody(NamedTuple):
