@@ -109,7 +109,13 @@ def by_margin(name: str, action: str, errors, margins) -> list[str]:
     return rows
 
 
-def plans(config, trials: int, seed: int, clearance: float) -> str:
+RANDOM_PARTS = 'random GP-parts (6-gons with arcs, 25-35 mm)'
+PART_KEYS = {'pie': 'pie (40 deg, r 40 mm)', 'plate': 'filleted plate 50 x 30 mm',
+             'random': RANDOM_PARTS}
+
+
+def plans(config, trials: int, seed: int, clearance: float,
+          parts=tuple(PART_KEYS.values()), actions=ACTIONS) -> str:
     rng = np.random.default_rng(seed)
     fixed = {'pie (40 deg, r 40 mm)': gp_shapes.pie(0.04, math.radians(20.0)),
              'filleted plate 50 x 30 mm': gp_shapes.filleted_rectangle(0.05, 0.03, 0.005)}
@@ -124,8 +130,8 @@ def plans(config, trials: int, seed: int, clearance: float) -> str:
                    'step lies inside the next step\'s interval; a one-step plan has none).', '',
                    '| part | action | margin (deg) | plans | within 1 deg |', '|---|---|---|---|---|']
     sim = GripperSim(config)
-    for name in list(fixed) + ['random GP-parts (6-gons with arcs, 25-35 mm)']:
-        for action in ACTIONS:
+    for name in parts:
+        for action in actions:
             errors, lengths, margins, replaced = [], [], [], 0
             while len(errors) < trials:
                 part = fixed.get(name) or gp_shapes.rounded_polygon(
@@ -231,6 +237,11 @@ def main() -> int:
                         help='single push-grasps of the hidden-boundary table (default 1000)')
     parser.add_argument('--sections', default='plans,near,hidden',
                         help='comma-separated sections to run: plans, near, hidden (default all)')
+    parser.add_argument('--parts', default='pie,plate,random',
+                        help='comma-separated parts of the plans table: pie, plate, random '
+                             '(default all)')
+    parser.add_argument('--actions', default=','.join(ACTIONS),
+                        help='comma-separated actions of the plans table (default both)')
     parser.add_argument('--clearance-deg', type=float, default=1.0,
                         help='starts at least this far from a boundary (default 1 deg, the '
                              "gripper's angular_accuracy)")
@@ -248,8 +259,13 @@ def main() -> int:
     config = GripperConfig.from_params_file(args.params_file)
     clearance = math.radians(args.clearance_deg)
     parts = ['# Curved parts in the simulated gripper (bench/curved_gripper.py)', '']
+    chosen = args.parts.split(',')
+    actions = args.actions.split(',')
+    if not set(chosen) <= set(PART_KEYS) or not set(actions) <= set(ACTIONS):
+        parser.error(f'--parts takes {", ".join(PART_KEYS)}; --actions {", ".join(ACTIONS)}')
     if 'plans' in sections:
-        parts.append(plans(config, args.trials, args.seed, clearance))
+        parts.append(plans(config, args.trials, args.seed, clearance,
+                           [PART_KEYS[k] for k in chosen], actions))
     if 'near' in sections:
         parts.append(near_boundaries(config, args.near_trials, args.seed))
     if 'hidden' in sections:
