@@ -5,7 +5,8 @@ hull (Rao 1993, Sec. 1.4, assumptions 1-2).  An outline with circular arcs (a GP
 bulges in the DXF convention) becomes a chain of chords, each spanning ``ARC_STEP`` at most:
 where the jaws rest on an arc (a ramp of the transfer function, Rao 1993, Sec. 3.3) the chain
 turns the part to the nearest chord, at most ARC_STEP / 2 away, far below the gripper's angular
-accuracy, and where they rest on a segment the chain is exact.  Mass, centre of mass and moment of inertia come
+accuracy, and where they rest on a segment the chain is exact; ``CHORD_LENGTH`` says why large
+arcs get finer chords.  Mass, centre of mass and moment of inertia come
 from the outline itself when it is a simple polygon (uniform areal density), so a non-convex part
 has its true inertia; a point set that is not a simple polygon gets the inertia of its hull.
 """
@@ -28,6 +29,15 @@ from orienter_nodes.sim.config import GripperConfig
 
 ARC_STEP = math.radians(0.25)
 """rad: the largest angle an arc's chord spans in the collision shape."""
+FINE_ARC_STEP = math.radians(0.05)
+"""rad: the smallest angle a chord spans (a large arc is not cut finer than this)."""
+CHORD_LENGTH = 2e-5
+"""m: the longest chord, between those two angles.  Each chord's normal is a kink of the chain's
+diameter function, where its slope jumps by the chord's length: where d is nearly flat (two arcs
+almost concentric) a long chord holds the part at its kink short of the true minimum (0.25 deg
+chords on 20 mm arcs stopped random rounded hexagons up to 3 deg short in 1 squeeze of 300;
+20 um chords keep them within 0.7 deg), while small fillets keep the cheap 0.25 deg chords (the
+collision test's cost grows with the chords)."""
 MAX_CHAIN_POINTS = 8192
 """Largest outline, arcs as chords included, a part becomes (bounds the collision shape)."""
 
@@ -69,10 +79,7 @@ def part_outline(outline, config: GripperConfig,
     ``GPPart.from_bulges`` refuses, more than ``max_vertices`` points, and parts outside the
     size bounds.
     """
-    for attribute in ('outline', 'points', 'vertices'):
-        if hasattr(outline, attribute) and not isinstance(outline, np.ndarray):
-            outline = getattr(outline, attribute)
-            break
+    outline = _points_of(outline)
     limit = config.max_vertices
     if bulges is not None and np.any(np.asarray(bulges, dtype=np.float64) != 0.0):
         outline = arc_chain(outline, bulges, config.max_vertices)
@@ -93,15 +100,27 @@ def part_outline(outline, config: GripperConfig,
 
 def arc_chain(outline, bulges, max_vertices: int) -> np.ndarray:
     """The outline of a GP-part (points and bulges, at most ``max_vertices`` points) with every
-    arc replaced by chords of at most ``ARC_STEP``; refuses more than ``MAX_CHAIN_POINTS``."""
+    arc replaced by chords spanning CHORD_LENGTH / radius, within [FINE_ARC_STEP, ARC_STEP];
+    refuses more than ``MAX_CHAIN_POINTS``."""
     part = GPPart.from_bulges(outline, bulges, max_features=max_vertices)
-    turns = float(np.sum(4.0 * np.abs(np.arctan(part.bulges)))) / (2 * math.pi)
-    per_turn = int(math.ceil(2 * math.pi / ARC_STEP))
-    if len(part.vertices) + turns * per_turn > MAX_CHAIN_POINTS:
-        raise InputError(f'the arcs of the part turn through {turns:.3g} full circles; the '
-                         f'simulated gripper takes outlines of at most {MAX_CHAIN_POINTS} points '
-                         f'with arcs as chords of {math.degrees(ARC_STEP):g} deg')
-    return part.sample(points_per_turn=per_turn)
+    arcs = dict(part.arcs())
+    out = []
+    for i, vertex in enumerate(part.vertices):
+        out.append(vertex)
+        if i not in arcs:
+            continue
+        arc = arcs[i]
+        step = min(ARC_STEP, max(FINE_ARC_STEP, CHORD_LENGTH / arc.radius))
+        k = max(2, int(math.ceil(abs(arc.sweep) / step)))
+        if len(out) + k > MAX_CHAIN_POINTS:
+            raise InputError(f'the arcs of the part need more than {MAX_CHAIN_POINTS} chords '
+                             f'of {math.degrees(FINE_ARC_STEP):g}-{math.degrees(ARC_STEP):g} '
+                             'deg (at most CHORD_LENGTH long); the simulated gripper takes no '
+                             'more')
+        t = arc.start_angle + arc.sweep * np.arange(1, k) / k
+        out.extend(np.stack([arc.centre[0] + arc.radius * np.cos(t),
+                             arc.centre[1] + arc.radius * np.sin(t)], axis=1))
+    return np.array(out)
 
 
 class PartBody(NamedTuple):
@@ -139,6 +158,23 @@ def build_part_body(points: np.ndarray, hull: np.ndarray, size: float, pose: Par
     shape.friction = 1.0        # the jaws carry the coefficient (pymunk multiplies the two)
     shape.elasticity = 0.0
     return PartBody(body, shape, mass)
+
+
+def exact_outline(outline, hull: np.ndarray, bulges=None) -> GPPart:
+    """The part as the planner sees it: its outline with exact arcs, or for a polygon its hull
+    (``outline``, ``hull`` and ``bulges`` as ``part_outline`` took and returned them)."""
+    if bulges is not None and np.any(np.asarray(bulges, dtype=np.float64) != 0.0):
+        return GPPart.from_bulges(_points_of(outline), bulges)
+    return GPPart(np.asarray(hull, dtype=np.float64), np.zeros(len(hull)))
+
+
+def _points_of(outline):
+    """The points of an outline, or of an object with an ``outline``, ``points`` or
+    ``vertices`` attribute holding them (a ``PartShape``)."""
+    for attribute in ('outline', 'points', 'vertices'):
+        if hasattr(outline, attribute) and not isinstance(outline, np.ndarray):
+            return getattr(outline, attribute)
+    return outline
 
 
 def table_drag(body: pymunk.Body, gravity, damping: float, dt: float) -> None:
