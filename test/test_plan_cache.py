@@ -51,8 +51,9 @@ def test_many_large_outlines_stay_within_the_byte_bound_and_a_hit_is_the_same_pl
     assert planner.plan_cache.cache_info().currsize < 32       # the bound dropped some
     again = planner._plan(xs, ys, [], 'squeeze', coordinates, 0.0)
     assert again is plan and planner.plan_cache.cache_info().hits == 1
-    assert again == plan_outline(xs, ys, length_tol=DEFAULT_LENGTH_TOL,
-                                 symmetry_tol=1e-5, coordinate_rtol=2.0 ** -24)
+    assert (again[0].plan, again[1]) == plan_outline(xs, ys, length_tol=DEFAULT_LENGTH_TOL,
+                                                     symmetry_tol=1e-5,
+                                                     coordinate_rtol=2.0 ** -24)
 
 
 def test_a_cached_plan_keeps_no_outline_alive():

@@ -9,10 +9,12 @@ import pytest
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry import gp_shapes
 from orienter_nodes.geometry.angles import wrap
+from orienter_nodes.geometry.gp_part import GPPart
 from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.fast_plan import plan_outline
 from orienter_nodes.planning.orient import apply_plan
-from orienter_nodes.planning.part_plan import plan_part
+from orienter_nodes.planning.friction import plan_with_friction, theorem_19_bounds
+from orienter_nodes.planning.part_plan import plan_part, plan_part_with_friction
 from orienter_nodes.planning.push_grasp import push_grasp_function
 from orienter_nodes.planning.step_ramp import squeeze_function
 
@@ -113,3 +115,64 @@ def test_a_vanishing_bulge_is_a_straight_edge(action):
                         action=action)
     assert got.gripper_angles == pytest.approx(want.gripper_angles, abs=1e-12)
     assert got.final_orientations == pytest.approx(want.final_orientations, abs=1e-12)
+
+
+@pytest.mark.parametrize('model', ['deterministic', 'non_deterministic'])
+def test_without_friction_the_friction_entry_point_is_todays_plan(model):
+    rng = np.random.default_rng(21)
+    parts = [GPPart.from_bulges(random_convex_polygon(6, rng, 0.03))] + list(ASYMMETRIC.values())
+    for part in parts:
+        for action in ('squeeze', 'push_grasp'):
+            got, features = plan_part_with_friction(*_args(part), friction=0.0,
+                                                    friction_model=model, action=action)
+            assert (got.plan, features) == plan_part(*_args(part), action=action)
+            assert got.case == 'guaranteed' and got.alpha == 0.0
+
+
+@pytest.mark.parametrize('seed', range(6))
+def test_a_polygon_under_friction_is_planned_from_its_hull_whatever_the_points(seed):
+    """Interior points and the order of the points change nothing: the plan is
+    ``plan_with_friction`` on the hull's squeeze function, as the frictionless plan is the
+    hull's."""
+    rng = np.random.default_rng(seed)
+    hull = random_convex_polygon(int(rng.integers(3, 9)), rng, 0.03)
+    inner = 0.3 * rng.uniform(-0.01, 0.01, (5, 2))
+    cloud = rng.permutation(np.concatenate((hull, inner)))
+    fn, diameter = squeeze_function(GPPart.from_bulges(hull))
+    mu = 0.05 + 0.05 * seed
+    for model in ('deterministic', 'non_deterministic'):
+        try:
+            want = plan_with_friction(fn, mu, model=model, diameter=diameter)
+        except InputError as refusal:
+            with pytest.raises(InputError, match='c1 = .* c2 = '):
+                plan_part_with_friction(cloud[:, 0].tolist(), cloud[:, 1].tolist(), [],
+                                        friction=mu, friction_model=model)
+            assert 'c2' in str(refusal)
+            continue
+        got, vertices = plan_part_with_friction(cloud[:, 0].tolist(), cloud[:, 1].tolist(), [],
+                                                friction=mu, friction_model=model)
+        assert vertices == len(hull)
+        assert got.case == want.case and got.bounds == want.bounds
+        assert np.allclose(got.plan.gripper_angles, want.plan.gripper_angles, atol=1e-12)
+
+
+def test_a_curved_part_under_friction_uses_its_step_ramp_function():
+    part = ASYMMETRIC['pie']
+    fn, diameter = squeeze_function(part)
+    mu = 0.5 * math.tan(max(theorem_19_bounds(fn).c1, 0.0)) or 0.01
+    got, _ = plan_part_with_friction(*_args(part), friction=mu)
+    want = plan_with_friction(fn, mu, diameter=diameter)
+    assert got.case == want.case and got.plan == want.plan
+
+
+@pytest.mark.parametrize('kwargs, reason', [
+    ({'friction': 0.1, 'action': 'push_grasp'}, 'frictionless jaws only'),
+    ({'friction': -1.0}, 'friction coefficient must be in'),
+    ({'friction': float('nan')}, 'friction coefficient must be in'),
+    ({'friction': 0.1, 'friction_model': 'sticky'}, 'unknown friction model'),
+    ({'friction': 0.1, 'action': 'throw'}, 'unknown action'),
+])
+def test_friction_requests_the_core_cannot_plan_are_refused(kwargs, reason):
+    v = random_convex_polygon(5, np.random.default_rng(2), 0.03)
+    with pytest.raises(InputError, match=reason):
+        plan_part_with_friction(v[:, 0].tolist(), v[:, 1].tolist(), [], **kwargs)

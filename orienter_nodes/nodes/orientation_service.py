@@ -11,7 +11,14 @@ The outline arrives as float32 (``geometry_msgs/Point32``) and is planned within
 where needed to cover that rounding (docs/conventions.md, 'Tolerances'), so a part gets the same
 plan at any pose.  Parts thinner than ``min_part_width`` and points beyond ``max_coordinate``
 (the other part limits) are refused.  Plans are kept for parts asked for again
-(``plan_cache``, bounded by ``plan_cache_size`` entries and ``plan_cache_bytes``).
+(``plan_cache``, bounded by ``plan_cache_size`` entries and ``plan_cache_bytes``), keyed also
+by the friction coefficient and model.
+
+Jaw friction (``friction_coefficient`` mu, ``friction_model``; Rao 1993, Sec. 3.5) goes to
+``planning.part_plan.plan_part_with_friction``; mu = 0 is the frictionless plan, exactly as
+without these fields.  The response names the case (guaranteed, deterministic model only, or
+no guaranteed plan: refused above c2) with atan mu and Theorem 19's c1 and c2, and its message
+says what to expect of the plan.
 """
 
 from __future__ import annotations
@@ -27,10 +34,12 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
     check_finite, check_part_outline, fail, guarded, Param, ServiceHandler)
-from orienter_nodes.nodes.conversions import part_bulges, polygon_coordinates
+from orienter_nodes.nodes.conversions import fill_friction, part_bulges, polygon_coordinates
 from orienter_nodes.nodes.plan_cache import digest, PlanCache
 from orienter_nodes.nodes.qos import SERVICE_QOS
-from orienter_nodes.planning.part_plan import ACTIONS, plan_part
+from orienter_nodes.planning.friction import (MAX_FRICTION, MODELS, NON_DETERMINISTIC,
+                                              NoGuaranteedPlan)
+from orienter_nodes.planning.part_plan import ACTIONS, plan_part_with_friction
 
 PARAMS = (
     Param('max_outline_points', 100_000,
@@ -88,20 +97,22 @@ class _OrientationHandler(ServiceHandler):
                                     self.params['plan_cache_bytes'])
 
     def _plan(self, xs: list, ys: list, bulges: list, action: str, coordinates: np.ndarray,
-              tol: float):
-        """(plan, hull features) of the outline ``xs``, ``ys`` with ``bulges`` for ``action``
-        (``coordinates``: the outline as an array), from the cache when the same request was
-        planned before; a refusal raises and is not stored."""
-        key = digest(coordinates, tol, ACTIONS.index(action), *bulges)
+              tol: float, mu: float = 0.0, model: str = NON_DETERMINISTIC):
+        """(``FrictionPlan``, hull features) of the outline ``xs``, ``ys`` with ``bulges`` for
+        ``action`` at friction ``mu`` under ``model`` (``coordinates``: the outline as an
+        array), from the cache when the same request was planned before; a refusal raises and
+        is not stored."""
+        key = digest(coordinates, tol, ACTIONS.index(action), mu,
+                     MODELS.index(model) if mu else 0, *bulges)
         answer = self.plan_cache.get(key)
         if answer is None:
-            answer = plan_part(xs, ys, bulges, action=action, angle_tolerance=tol,
-                                  symmetry_tol=self.params['symmetry_tolerance'],
-                                  length_tol=self.params['length_tolerance'],
-                                  coordinate_rtol=FLOAT32_RTOL,
-                                  max_points=self.params['max_outline_points'],
-                                  max_vertices=self.params['max_hull_vertices'],
-                                  min_width=self.params['min_part_width'])
+            answer = plan_part_with_friction(
+                xs, ys, bulges, friction=mu, friction_model=model, action=action,
+                angle_tolerance=tol, symmetry_tol=self.params['symmetry_tolerance'],
+                length_tol=self.params['length_tolerance'], coordinate_rtol=FLOAT32_RTOL,
+                max_points=self.params['max_outline_points'],
+                max_vertices=self.params['max_hull_vertices'],
+                min_width=self.params['min_part_width'])
             self.plan_cache.put(key, answer)
         return answer
 
@@ -111,6 +122,12 @@ class _OrientationHandler(ServiceHandler):
         if action not in ACTIONS:
             raise InputError(f"unknown action '{action}'; supported: "
                              + ', '.join(repr(a) for a in ACTIONS))
+        model = request.friction_model or NON_DETERMINISTIC
+        if model not in MODELS:
+            raise InputError(f"unknown friction_model '{model}'; supported: "
+                             + ', '.join(repr(m) for m in MODELS))
+        mu = check_finite(request.friction_coefficient, 'friction_coefficient', 0.0,
+                          MAX_FRICTION)
         tol = check_finite(request.angular_tolerance, 'angular_tolerance',
                            0.0, self.params['max_angular_tolerance'])
         what = f"outline of part '{request.part.name}'"
@@ -119,7 +136,15 @@ class _OrientationHandler(ServiceHandler):
         coordinates = np.array((xs, ys), dtype=np.float64)
         check_part_outline(coordinates.T, what, self.params)
         bulges = part_bulges(request.part, len(xs))
-        plan, hull_vertices = self._plan(xs, ys, bulges, action, coordinates, tol)
+        try:
+            friction, hull_vertices = self._plan(xs, ys, bulges, action, coordinates, tol, mu,
+                                                 model)
+        except NoGuaranteedPlan as refusal:
+            fill_friction(response, PlanOrientation.Request.CASE_NO_GUARANTEED_PLAN,
+                          refusal.alpha, refusal.bounds)
+            raise
+        plan = friction.plan
+        fill_friction(response, friction.case, friction.alpha, friction.bounds)
         # The plan's fields are already Python floats (OrientationPlan); array('d') is what the
         # message stores, so the setters take it as it is.
         response.success = True
@@ -137,6 +162,8 @@ class _OrientationHandler(ServiceHandler):
             response.message = (
                 f"part '{request.part.name}': {response.plan_length} {action}(s), period "
                 f'{math.degrees(plan.period):.2f} deg, final width {plan.final_width:.6g} m')
+        if mu:
+            response.message += f'; {friction.message}'
         self.get_logger().debug(response.message)   # per request: debug; refusals: warning
         self.served += 1
         every = self.params['log_summary_every']

@@ -75,9 +75,24 @@ def reference_plan(points, *, angle_tolerance: float = 0.0, symmetry_tol: float 
                    max_points: int = MAX_POINTS, max_vertices: int = MAX_VERTICES,
                    min_width: float = 0.0) -> tuple[OrientationPlan, int]:
     """``plan_outline`` by the Python pipeline alone, for any outline ``convex_hull`` reads."""
+    squeeze, vertices = reference_squeeze(points, symmetry_tol=symmetry_tol,
+                                          length_tol=length_tol,
+                                          coordinate_rtol=coordinate_rtol,
+                                          max_points=max_points, max_vertices=max_vertices,
+                                          min_width=min_width)
+    return plan_orientation(squeeze, angle_tolerance=angle_tolerance), vertices
+
+
+def reference_squeeze(points, *, symmetry_tol: float = ANGLE_TOL, length_tol: float = 0.0,
+                      coordinate_rtol: float = 0.0, max_points: int = MAX_POINTS,
+                      max_vertices: int = MAX_VERTICES, min_width: float = 0.0
+                      ) -> tuple[SqueezeFunction, int]:
+    """(the squeeze function, the number of hull vertices) of any outline ``convex_hull`` reads,
+    with the checks and tolerances of ``plan_outline``: what a plan other than Algorithm A's
+    (under friction, say) starts from."""
     check_length_tol(length_tol)
     hull = convex_hull(points, max_points=max_points, max_vertices=max_vertices,
                        min_width=min_width)
     squeeze = SqueezeFunction(hull, symmetry_tol=symmetry_tol,
                               length_tol=outline_length_tol(points, length_tol, coordinate_rtol))
-    return plan_orientation(squeeze, angle_tolerance=angle_tolerance), len(hull)
+    return squeeze, len(hull)

@@ -101,6 +101,19 @@ class FrictionBounds:
                 f'c2 = {math.degrees(self.c2):.4g} deg (mu {_mu_text(self.c2)})')
 
 
+BOUNDS_NOT_COMPUTED = FrictionBounds(0.0, 0.0)
+"""The bounds of a frictionless plan, which does not compute them (its cost stays today's)."""
+
+
+class NoGuaranteedPlan(InputError):
+    """alpha > c_2: no plan of either model moves the part (Theorem 19 (2)).  ``alpha`` (rad)
+    and ``bounds`` say by how much, for an answer that reports them."""
+
+    def __init__(self, message: str, alpha: float, bounds: FrictionBounds):
+        super().__init__(message)
+        self.alpha, self.bounds = alpha, bounds
+
+
 @dataclass(frozen=True)
 class FrictionPlan:
     """A plan under friction and what it promises.
@@ -234,9 +247,10 @@ def plan_with_friction(fn: StepRampFunction, mu, *, model: str = NON_DETERMINIST
 
     At mu = 0 the plan is exactly ``plan_step_ramp(fn)``.  For alpha < c_1 under the
     non-deterministic model it is the guaranteed plan (Theorem 19 (1)).  Otherwise it is
-    Algorithm A' on the deterministic Gamma_f, and its case is ``DETERMINISTIC_ONLY``.  Raises ``InputError`` naming c_1 and c_2 when alpha > c_2 (no guaranteed
-    plan, Theorem 19 (2)).  It also raises when the model is unknown or nothing absorbs the
-    tolerance.
+    Algorithm A' on the deterministic Gamma_f, and its case is ``DETERMINISTIC_ONLY``.
+    Raises ``NoGuaranteedPlan`` (an ``InputError``) naming c_1 and c_2 when alpha > c_2 (no
+    guaranteed plan, Theorem 19 (2)), and ``InputError`` when the model is unknown or nothing
+    absorbs the tolerance.
     """
     if model not in MODELS:
         raise InputError(f"unknown friction model {model!r}; use one of "
@@ -252,20 +266,26 @@ def plan_with_friction(fn: StepRampFunction, mu, *, model: str = NON_DETERMINIST
         plan = plan_step_ramp(fn, diameter=diameter, angle_tolerance=angle_tolerance)
         return FrictionPlan(plan, GUARANTEED, model, alpha, bounds, 'frictionless plan')
     if alpha > bounds.c2:
-        raise InputError(f'no plan is guaranteed at {mu_text}: it exceeds c2, so the part may '
-                         f'wedge at every orientation (Rao 1993, Thm 19); {bounds.describe()}')
+        raise NoGuaranteedPlan(
+            f'no plan is guaranteed at {mu_text}: it exceeds c2, so the part may wedge at '
+            f'every orientation and no squeeze is sure to turn it (Rao 1993, Thm 19); below c1 '
+            f'a plan is guaranteed; {bounds.describe()}', alpha, bounds)
     if alpha < bounds.c1 and model == NON_DETERMINISTIC:
         plan = _guaranteed_plan(fn, mu, diameter, angle_tolerance)
         return FrictionPlan(plan, GUARANTEED, model, alpha, bounds,
-                            f'guaranteed at {mu_text}: below c1 no fixed point is disturbed; '
-                            f'{bounds.describe()}')
+                            f'guaranteed at {mu_text}: the part ends in the predicted '
+                            f'orientation whether it wedges or turns (below c1 no fixed point '
+                            f'is disturbed, Rao 1993, Thm 19); {bounds.describe()}')
     plan = plan_step_ramp(deterministic_function(fn, mu), diameter=diameter,
                           angle_tolerance=angle_tolerance)
     why = ('a guaranteed plan exists under the non-deterministic model' if alpha < bounds.c1
            else 'between c1 and c2 no plan is guaranteed')
     return FrictionPlan(plan, DETERMINISTIC_ONLY, model, alpha, bounds,
-                        f'holds under the deterministic friction model only at {mu_text} '
-                        f'({why}); {bounds.describe()}')
+                        f'holds under the deterministic friction model only at {mu_text}: '
+                        f'the part ends in the predicted orientation if it always wedges '
+                        f'within the friction angle of a step end and never elsewhere; real '
+                        f'contact may leave it in another orientation ({why}); '
+                        f'{bounds.describe()}')
 
 
 def _guaranteed_plan(fn, mu, diameter, angle_tolerance) -> OrientationPlan:

@@ -3,7 +3,9 @@
 Every message <-> core conversion of the nodes and the orchestrator lives in this package, once:
 ``shapes`` (outlines, parts, poses), ``sensors`` (the gripper's joint states, the camera's
 image and estimate), ``recognition`` (recognition requests, trees, results), ``hex`` (the
-swarm) and ``cell`` (the feeding cell's belt events, part reports and feed results).  Import from the package; the submodules are its layout.
+swarm), ``cell`` (the feeding cell's belt events, part reports and feed results) and
+``plans`` (the friction fields of an orientation plan).  Import from the package; the submodules
+are its layout.
 """
 
 from orienter_nodes.nodes.conversions.cell import (  # noqa: F401
@@ -11,6 +13,7 @@ from orienter_nodes.nodes.conversions.cell import (  # noqa: F401
 from orienter_nodes.nodes.conversions.hex import (  # noqa: F401
     cells_from_msg, cells_to_msg, check_failure, check_response, intent_to_msg,
     move_from_intent, reconfigure_feedback, reconfigure_result, sensing_msg)
+from orienter_nodes.nodes.conversions.plans import fill_friction  # noqa: F401
 from orienter_nodes.nodes.conversions.recognition import (  # noqa: F401
     fill_recognition_result, FLOAT32_WIDTH_RTOL, groups_to_msgs, outline_width_resolution, parts_from_msgs,
     recognition_arguments, recognition_plan_from_msgs, recognition_plan_summary, tree_to_msgs)
