@@ -109,13 +109,14 @@ orientation:
 # Scenario gripper: each default part is placed (centroid at the gripper centre) at a random
 # orientation and the gripper executes its /plan_orientation plan through /gripper/execute_plan.
 # The plans are asked with angular_tolerance = max(the gripper node's angular_accuracy parameter,
-# angular_tolerance below), so every step margin covers the gripper's real angle error.
+# angular_tolerance below), so every step margin covers the gripper's real angle error, and with
+# friction_coefficient = its contact_friction (Rao 1993, Sec. 3.5).
 gripper:
   push_grasp: [pie, triangle_345]    # parts that also get a push-grasp plan (Rao 1993, Sec. 3.4)
   orientation_tolerance: 0.017453292519943295   # rad (1 deg), final vs predicted, mod period
   width_rtol: 0.005                  # measured final width vs the plan's final_width
   timeout: 120.0                     # s, per plan
-  gripper_node: /gripper             # the node whose angular_accuracy the plans must cover
+  gripper_node: /gripper             # whose angular_accuracy and contact_friction the plans cover
   angular_tolerance: 0.0             # rad, least tolerance planned with (0: the gripper's)
 
 # Scenario registration: one two-axis grasp (needs the gripper's /gripper/grasp_two_axis), then

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.hull import convex_hull
 from orienter_nodes.geometry.shapes import random_convex_polygon, regular_polygon
 from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL, FLOAT32_RTOL
 from orienter_nodes.nodes.conversions import part_msg
@@ -21,6 +22,7 @@ from orienter_nodes.planning.friction import (deterministic_function, friction_a
 from orienter_nodes.planning.orient import apply_plan
 from orienter_nodes.planning.part_plan import plan_part, plan_part_with_friction
 from orienter_nodes.planning.step_ramp import squeeze_function
+from orienter_nodes.planning.wedging import wedging_orientations
 
 pytestmark = pytest.mark.ros
 
@@ -110,7 +112,8 @@ def test_between_c1_and_c2_the_plan_holds_under_the_deterministic_model_only(pla
     assert response.friction_case == 'deterministic_only' == _core(outline, friction=mu).case
     assert 'deterministic friction model only' in response.message
     assert 'another orientation' in response.message
-    gf = deterministic_function(gamma, mu)
+    gf = deterministic_function(gamma, mu, wedging_orientations(convex_hull(np.array((xs, ys)).T),
+                                                            math.atan(mu)))
     starts = np.linspace(0.0, 2 * math.pi, 1440, endpoint=False)
     finals = apply_plan(gf, list(response.gripper_angles), starts) - response.gripper_angles[-1]
     off = np.mod(finals - response.final_orientations[0], response.period)

@@ -17,6 +17,7 @@ from orienter_nodes.planning.friction import plan_with_friction, theorem_19_boun
 from orienter_nodes.planning.part_plan import plan_part, plan_part_with_friction
 from orienter_nodes.planning.push_grasp import push_grasp_function
 from orienter_nodes.planning.step_ramp import squeeze_function
+from orienter_nodes.planning.wedging import wedging_orientations
 
 STARTS = 2000
 SYMMETRY_TOL = 1e-5      # rad, the planner's symmetry_tolerance (config/planner.yaml)
@@ -132,17 +133,18 @@ def test_without_friction_the_friction_entry_point_is_todays_plan(model):
 @pytest.mark.parametrize('seed', range(6))
 def test_a_polygon_under_friction_is_planned_from_its_hull_whatever_the_points(seed):
     """Interior points and the order of the points change nothing: the plan is
-    ``plan_with_friction`` on the hull's squeeze function, as the frictionless plan is the
-    hull's."""
+    ``plan_with_friction`` on the hull's squeeze function and the hull's contact-chord friction
+    orientations, as the frictionless plan is the hull's."""
     rng = np.random.default_rng(seed)
     hull = random_convex_polygon(int(rng.integers(3, 9)), rng, 0.03)
     inner = 0.3 * rng.uniform(-0.01, 0.01, (5, 2))
     cloud = rng.permutation(np.concatenate((hull, inner)))
     fn, diameter = squeeze_function(GPPart.from_bulges(hull))
     mu = 0.05 + 0.05 * seed
+    zones = wedging_orientations(hull, math.atan(mu))
     for model in ('deterministic', 'non_deterministic'):
         try:
-            want = plan_with_friction(fn, mu, model=model, diameter=diameter)
+            want = plan_with_friction(fn, mu, model=model, diameter=diameter, zones=zones)
         except InputError as refusal:
             with pytest.raises(InputError, match='c1 = .* c2 = '):
                 plan_part_with_friction(cloud[:, 0].tolist(), cloud[:, 1].tolist(), [],

@@ -1,7 +1,10 @@
 """The cell controller's ``CellPorts`` over ROS: each stage of ``cell.feeder`` as a ROS call.
 
 ``draw`` -> ``belt/next_part``; ``sense`` waits for the part's ``hull_sensor/hulls`` reading;
-``recognize`` -> ``<station 0>/recognize_part``; ``plan`` -> ``plan_orientation``; ``transfer``
+``recognize`` -> ``<station 0>/recognize_part``; ``plan`` -> ``plan_orientation`` (for the
+largest ``contact_friction`` of the station grippers, read once from their parameter services:
+a plan split over the stations must hold at each, and under Rao 1993, Sec. 3.5's
+non-deterministic model a plan for more friction holds for less); ``transfer``
 -> ``belt/transfer``; ``execute`` -> ``<station>/gripper/execute_plan``.  Every call is bounded
 by a timeout and every failure becomes a ``StageFailure`` with its reason; the calls run in the
 feeder's worker threads and wait on futures that the node's executor threads complete.
@@ -16,7 +19,9 @@ import threading
 from orienter_interfaces.action import ExecutePlan, RecognizePart
 from orienter_interfaces.msg import SensedHull
 from orienter_interfaces.srv import NextPart, PlanOrientation, TransferPart
+from rcl_interfaces.srv import GetParameters
 from rclpy.action import ActionClient
+from rclpy.parameter import parameter_value_to_python
 
 from orienter_nodes.cell.feeder import Execution, Plan, StageFailure
 from orienter_nodes.cell.flow import Reason
@@ -46,6 +51,9 @@ class RosPorts:
         self.planner = client(PlanOrientation, params['planner_service'])
         self.grippers = [action(ExecutePlan, f'{ns}/gripper/execute_plan')
                          for ns in params['stations']]
+        self.gripper_parameters = [client(GetParameters, f'{ns}/gripper/get_parameters')
+                                   for ns in params['stations']]
+        self.friction = None                    # the stations' contact_friction, once read
         self.recognizer = action(RecognizePart, f"{params['stations'][0]}/recognize_part")
         self.hulls: OrderedDict[int, SensedHull] = OrderedDict()
         self.hulls_changed = threading.Condition()
@@ -108,10 +116,26 @@ class RosPorts:
             raise StageFailure(Reason.INDISTINGUISHABLE, result.message)
         return result.part, pose_tuple(result.final_pose)
 
+    def _station_friction(self) -> float:
+        """The largest ``contact_friction`` of the station grippers (read on first use)."""
+        if self.friction is None:
+            values = []
+            for client in self.gripper_parameters:
+                answer = self._call(client, GetParameters.Request(names=['contact_friction']),
+                                    'reading contact_friction', Reason.STATION_FAILURE)
+                value = (parameter_value_to_python(answer.values[0])
+                         if len(answer.values) == 1 else None)
+                if isinstance(value, bool) or not isinstance(value, (int, float)):
+                    raise StageFailure(Reason.STATION_FAILURE, f'{client.srv_name} gave no '
+                                       f'contact_friction (got {value!r})')
+                values.append(float(value))
+            self.friction = max(values, default=0.0)
+        return self.friction
+
     def plan(self, outline):
         answer = self._call(self.planner, PlanOrientation.Request(
-            part=part_msg('part', outline), angular_tolerance=self.p['angular_tolerance']),
-            'planning', Reason.UNPLANNABLE)
+            part=part_msg('part', outline), angular_tolerance=self.p['angular_tolerance'],
+            friction_coefficient=self._station_friction()), 'planning', Reason.UNPLANNABLE)
         if not answer.success:
             raise StageFailure(Reason.UNPLANNABLE, answer.message)
         return Plan(outline, tuple(answer.gripper_angles), tuple(answer.final_orientations),

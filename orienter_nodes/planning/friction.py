@@ -166,11 +166,17 @@ def friction_orientations(fn: StepRampFunction, mu) -> np.ndarray:
     return out[np.argsort(out[:, 0])]
 
 
-def in_friction_orientation(fn: StepRampFunction, mu, x) -> np.ndarray:
-    """True where x (rad, relative to the gripper) is within alpha of an end of ``fn``."""
+def in_friction_orientation(fn: StepRampFunction, mu, x, zones=None) -> np.ndarray:
+    """True where x (rad, relative to the gripper) is a friction orientation: within alpha of
+    an end of ``fn`` or, when ``zones`` is given (intervals as ``friction_orientations``
+    returns them, e.g. ``wedging.wedging_orientations``), inside one of them."""
     alpha = friction_angle(mu)
-    ends = _piece_ends(fn)
     x = np.asarray(x, dtype=np.float64)
+    if zones is not None:
+        lo, hi = _lifted_zones(zones)
+        inside = (lo <= x[..., None] % TWO_PI) & (x[..., None] % TWO_PI <= hi)
+        return inside.any(axis=-1)
+    ends = _piece_ends(fn)
     if len(ends) == 0 or alpha == 0.0:
         return np.zeros(x.shape, dtype=bool)
     offset = np.mod(x[..., None] - ends, TWO_PI)
@@ -189,11 +195,15 @@ def theorem_19_bounds(fn: StepRampFunction) -> FrictionBounds:
                           c2=float(np.max(c - b) / 2.0))
 
 
-def deterministic_function(fn: StepRampFunction, mu) -> StepRampFunction:
+def deterministic_function(fn: StepRampFunction, mu, zones=None) -> StepRampFunction:
     """Gamma_f under the deterministic model: the part wedges within alpha of every end.
-    ``fn`` itself for mu = 0."""
+    ``fn`` itself for mu = 0.  With ``zones`` (the friction orientations found otherwise, e.g.
+    by the contact-chord condition) the part wedges inside them, and a part turning towards
+    its fixed point stops where it enters one."""
     alpha = friction_angle(mu)
-    return fn if alpha == 0.0 else _trimmed(fn, alpha, alpha)
+    if alpha == 0.0:
+        return fn
+    return _trimmed(fn, alpha, alpha) if zones is None else _wedged(fn, zones)
 
 
 def adversarial_bounds(fn: StepRampFunction, mu) -> tuple[StepRampFunction, StepRampFunction]:
@@ -213,23 +223,22 @@ def adversarial_bounds(fn: StepRampFunction, mu) -> tuple[StepRampFunction, Step
 
 
 def guaranteed_stages(fn: StepRampFunction, mu, *, angle_tolerance: float = 0.0,
-                      max_stages: int = MAX_STAGES) -> list[Stage] | None:
+                      max_stages: int = MAX_STAGES, zones=None) -> list[Stage] | None:
     """Stages Phi_1..Phi_N (``Stage`` tuples, lifted) that orient the part whatever the
     friction does under the non-deterministic model, for alpha < c_1.  The result is None when
-    the tolerance blocks every plan.  Phi_1 is the widest stretch of a step outside the friction
-    orientations.  Each later Phi is the widest interval whose guaranteed image is narrower
-    than the last (Theorem 19 (1), the box method on Gamma_1 and Gamma_2)."""
+    the tolerance blocks every plan, or when ``zones`` (friction orientations found otherwise)
+    hold every fixed point.  Phi_1 is the widest stretch of a step from which the part reaches
+    its fixed point without meeting a friction orientation.  Each later Phi is the widest
+    interval whose guaranteed image is narrower than the last (Theorem 19 (1), the box method on
+    Gamma_1 and Gamma_2)."""
     tol = checked_angle_tolerance(angle_tolerance)
     adversarial_bounds(fn, mu)                  # refuses alpha >= c_1
-    alpha = friction_angle(mu)
     need = max(2.0 * tol, STRICT_SLACK)
-    step = np.flatnonzero(~fn.ramp)
-    widths = fn.ends[step] - fn.starts[step] - 2.0 * alpha
-    k = int(step[np.argmax(widths >= widths.max() - ANGLE_TOL)])
-    value = float(fn.values[k])
-    stages = [(float(fn.starts[k]) + alpha, float(fn.ends[k]) - alpha, value, value)]
+    outcomes = _Outcomes(fn, friction_orientations(fn, mu) if zones is None else zones)
+    stages = outcomes.first_stages()
+    if not stages:
+        return None
     width = stages[0][1] - stages[0][0]
-    outcomes = _Outcomes(fn, alpha)
     while width < fn.period - ANGLE_TOL:
         if width < need or len(stages) >= max_stages:
             return None
@@ -242,12 +251,16 @@ def guaranteed_stages(fn: StepRampFunction, mu, *, angle_tolerance: float = 0.0,
 
 
 def plan_with_friction(fn: StepRampFunction, mu, *, model: str = NON_DETERMINISTIC,
-                       diameter=None, angle_tolerance: float = 0.0) -> FrictionPlan:
+                       diameter=None, angle_tolerance: float = 0.0,
+                       zones=None) -> FrictionPlan:
     """The plan for ``fn`` at friction ``mu`` under ``model``, with the case it falls in.
 
     At mu = 0 the plan is exactly ``plan_step_ramp(fn)``.  For alpha < c_1 under the
     non-deterministic model it is the guaranteed plan (Theorem 19 (1)).  Otherwise it is
     Algorithm A' on the deterministic Gamma_f, and its case is ``DETERMINISTIC_ONLY``.
+    ``zones`` replaces the friction orientations of Sec. 3.5.1 (within alpha of the ends of
+    ``fn``) with others, e.g. a polygon's ``wedging.wedging_orientations``; where they hold a
+    fixed point, no plan is guaranteed and the answer is ``DETERMINISTIC_ONLY``.
     Raises ``NoGuaranteedPlan`` (an ``InputError``) naming c_1 and c_2 when alpha > c_2 (no
     guaranteed plan, Theorem 19 (2)), and ``InputError`` when the model is unknown or nothing
     absorbs the tolerance.
@@ -256,46 +269,44 @@ def plan_with_friction(fn: StepRampFunction, mu, *, model: str = NON_DETERMINIST
         raise InputError(f"unknown friction model {model!r}; use one of "
                          + ', '.join(repr(m) for m in MODELS))
     alpha = friction_angle(mu)
+    tol = checked_angle_tolerance(angle_tolerance)
     if not fn.has_steps:
-        plan = plan_step_ramp(fn, diameter=diameter, angle_tolerance=angle_tolerance)
+        plan = plan_step_ramp(fn, diameter=diameter, angle_tolerance=tol)
         return FrictionPlan(plan, GUARANTEED, model, alpha, FrictionBounds(math.inf, math.inf),
                             'constant width: always oriented, with or without friction')
     bounds = theorem_19_bounds(fn)
     mu_text = f'mu = {math.tan(alpha):.4g} (friction angle {math.degrees(alpha):.4g} deg)'
     if alpha == 0.0:
-        plan = plan_step_ramp(fn, diameter=diameter, angle_tolerance=angle_tolerance)
+        plan = plan_step_ramp(fn, diameter=diameter, angle_tolerance=tol)
         return FrictionPlan(plan, GUARANTEED, model, alpha, bounds, 'frictionless plan')
     if alpha > bounds.c2:
         raise NoGuaranteedPlan(
             f'no plan is guaranteed at {mu_text}: it exceeds c2, so the part may wedge at '
             f'every orientation and no squeeze is sure to turn it (Rao 1993, Thm 19); below c1 '
             f'a plan is guaranteed; {bounds.describe()}', alpha, bounds)
+    why = 'between c1 and c2 no plan is guaranteed'
     if alpha < bounds.c1 and model == NON_DETERMINISTIC:
-        plan = _guaranteed_plan(fn, mu, diameter, angle_tolerance)
-        return FrictionPlan(plan, GUARANTEED, model, alpha, bounds,
-                            f'guaranteed at {mu_text}: the part ends in the predicted '
-                            f'orientation whether it wedges or turns (below c1 no fixed point '
-                            f'is disturbed, Rao 1993, Thm 19); {bounds.describe()}')
-    plan = plan_step_ramp(deterministic_function(fn, mu), diameter=diameter,
-                          angle_tolerance=angle_tolerance)
-    why = ('a guaranteed plan exists under the non-deterministic model' if alpha < bounds.c1
-           else 'between c1 and c2 no plan is guaranteed')
+        stages = guaranteed_stages(fn, mu, angle_tolerance=tol, zones=zones)
+        if stages is not None:
+            return FrictionPlan(plan_from_stages(stages, fn.period, diameter, tol), GUARANTEED,
+                                model, alpha, bounds,
+                                f'guaranteed at {mu_text}: the part ends in the predicted '
+                                f'orientation whether it wedges or turns (below c1 no fixed '
+                                f'point is disturbed, Rao 1993, Thm 19); {bounds.describe()}')
+        if zones is None:
+            raise InputError(f'no guaranteed plan under friction absorbs an angle tolerance of '
+                             f'{tol:.6g} rad ({math.degrees(tol):.4g} deg) for this part')
+        why = ('the contacts can wedge the part before it reaches a stable orientation, so no '
+               'plan is guaranteed')
+    elif alpha < bounds.c1:
+        why = 'a guaranteed plan exists under the non-deterministic model'
+    plan = plan_step_ramp(deterministic_function(fn, mu, zones), diameter=diameter,
+                          angle_tolerance=tol)
     return FrictionPlan(plan, DETERMINISTIC_ONLY, model, alpha, bounds,
                         f'holds under the deterministic friction model only at {mu_text}: '
-                        f'the part ends in the predicted orientation if it always wedges '
-                        f'within the friction angle of a step end and never elsewhere; real '
-                        f'contact may leave it in another orientation ({why}); '
-                        f'{bounds.describe()}')
-
-
-def _guaranteed_plan(fn, mu, diameter, angle_tolerance) -> OrientationPlan:
-    """The ``OrientationPlan`` of ``guaranteed_stages`` (Eq. 3.1, as for Algorithm A')."""
-    tol = checked_angle_tolerance(angle_tolerance)
-    stages = guaranteed_stages(fn, mu, angle_tolerance=tol)
-    if stages is None:
-        raise InputError(f'no guaranteed plan under friction absorbs an angle tolerance of '
-                         f'{tol:.6g} rad ({math.degrees(tol):.4g} deg) for this part')
-    return plan_from_stages(stages, fn.period, diameter, tol)
+                        f'the part ends in the predicted orientation if it wedges exactly in '
+                        f'the friction orientations and nowhere else; real contact may leave '
+                        f'it in another orientation ({why}); {bounds.describe()}')
 
 
 def _piece_ends(fn: StepRampFunction) -> np.ndarray:
@@ -328,26 +339,77 @@ def _trimmed(fn: StepRampFunction, left: float, right: float) -> StepRampFunctio
                                               np.array(values)))
 
 
+def _lifted_zones(zones, turns=(0,)) -> tuple[np.ndarray, np.ndarray]:
+    """(lows, highs) of the intervals ``zones`` ((k, 2), rad) lifted over ``turns``."""
+    zones = np.asarray(zones, dtype=np.float64).reshape(-1, 2)
+    shift = TWO_PI * np.asarray(turns, dtype=np.float64)[:, None]
+    return (zones[None, :, 0] + shift).ravel(), (zones[None, :, 1] + shift).ravel()
+
+
+def _wedged(fn: StepRampFunction, zones) -> StepRampFunction:
+    """Gamma_f when the part wedges exactly in ``zones``: ramp inside them; outside, the
+    part turns towards its step's value and stops where it first enters one on its way."""
+    zone_lo, zone_hi = _lifted_zones(zones, _TURNS)
+    cuts = np.unique(np.concatenate((fn.starts, zone_lo % TWO_PI, zone_hi % TWO_PI)))
+    ends = np.append(cuts[1:], cuts[0] + TWO_PI)
+    keep = ends - cuts > ANGLE_TOL
+    cuts, ends = cuts[keep], ends[keep]
+    mids = 0.5 * (cuts + ends)
+    inside = ((zone_lo[None, :] <= mids[:, None]) & (mids[:, None] <= zone_hi[None, :])).any(1)
+    target = fn.lifted(mids)
+    ramp = inside | (target == mids) | fn.ramp[np.searchsorted(fn.starts, mids) - 1]
+    values = np.full(len(cuts), np.nan)
+    for k in np.flatnonzero(~ramp):
+        z, a = mids[k], float(target[k])
+        if a > z:
+            met = zone_lo[(zone_lo > z) & (zone_lo <= a)]
+            values[k] = met.min() if len(met) else a
+        else:
+            met = zone_hi[(zone_hi < z) & (zone_hi >= a)]
+            values[k] = met.max() if len(met) else a
+    return StepRampFunction(*_rotated_to_zero(cuts, ramp, values))
+
+
 class _Outcomes:
     """Where a squeeze can leave the part, as arcs on the circle of one period T.
 
-    A part that starts at z in step [b, c) with value a ends at a.  If z lies within alpha of
-    b or c, it may also stay wedged at z (the two outcomes of Rao 1993, Sec. 3.5.3, footnote
-    18).  On a ramp it stays where it is.  The image of Phi = [x, y) is the shortest arc of the T-circle
-    that holds all of these outcomes.  This is T minus the widest gap between them.  It is never
-    wider than [Gamma_2(x), Gamma_1(y-)] and can be narrower, when Phi reaches past a copy of
-    its own fixed point.
+    A part that starts at z in step [b, c) with value a ends at a, or stays wedged at z if z is
+    a friction orientation (the two outcomes of Rao 1993, Sec. 3.5.3, footnote 18), or stops
+    where it enters friction orientations on its way from z to a (it wedges there; with the
+    orientations of Sec. 3.5.1 and alpha < c_1 no part meets any on its way).  On a ramp it
+    stays where it is.  The image of Phi = [x, y) is the shortest arc of the T-circle that holds
+    all of these outcomes.  This is T minus the widest gap between them.  It is never wider
+    than [Gamma_2(x), Gamma_1(y-)] and can be narrower, when Phi reaches past a copy of its own
+    fixed point.
     """
 
-    def __init__(self, fn: StepRampFunction, alpha: float):
-        self.period, self.alpha = fn.period, alpha
+    def __init__(self, fn: StepRampFunction, zones):
+        self.period = fn.period
         shift = (TWO_PI * _TURNS[:, None])
         self.starts = (fn.starts[None, :] + shift).ravel()
         self.ends = (fn.ends[None, :] + shift).ravel()
         self.ramp = np.tile(fn.ramp, len(_TURNS))
         self.values = (fn.values[None, :] + shift).ravel()
-        self.bounds = np.unique(np.concatenate((fn.starts, fn.starts + alpha,
-                                                fn.ends - alpha)) % TWO_PI)
+        self.zone_lo, self.zone_hi = _lifted_zones(zones, _TURNS)
+        self.bounds = np.unique(np.concatenate((fn.starts, self.zone_lo, self.zone_hi))
+                                % TWO_PI)
+
+    def first_stages(self) -> list[Stage]:
+        """[the widest interval of a step from which the part reaches the step's fixed point
+        without meeting a friction orientation] (the earliest of equally wide ones), or []
+        when friction orientations hold every fixed point."""
+        best = None
+        for b, c, is_ramp, a in zip(self.starts, self.ends, self.ramp, self.values):
+            if is_ramp or not 0.0 <= b < TWO_PI:
+                continue
+            held = (self.zone_lo <= a) & (a <= self.zone_hi)
+            if np.any(held):
+                continue
+            left = max(b, float(np.max(self.zone_hi[self.zone_hi < a], initial=-np.inf)))
+            right = min(c, float(np.min(self.zone_lo[self.zone_lo > a], initial=np.inf)))
+            if right > left and (best is None or right - left > best[1] - best[0] + ANGLE_TOL):
+                best = (float(left), float(right), float(a), float(a))
+        return [] if best is None else [best]
 
     def image(self, x: float, y: float) -> tuple[float, float]:
         """The image arc (lifted start, lifted end) of [x, y), y - x <= T."""
@@ -356,13 +418,19 @@ class _Outcomes:
         if not np.any(on):
             return x, x
         lo, hi, ramp, v = lo[on], hi[on], self.ramp[on], self.values[on]
-        b, c = self.starts[on], self.ends[on]
-        head_end = np.minimum(hi, b + self.alpha)       # wedged near the step's start
-        tail_start = np.maximum(lo, c - self.alpha)     # wedged near its end
-        head, tail = ~ramp & (lo < head_end), ~ramp & (tail_start < hi)
-        arcs_lo = np.concatenate((np.where(ramp, lo, v), lo[head], tail_start[tail]))
-        arcs_hi = np.concatenate((np.where(ramp, hi, v), head_end[head], hi[tail]))
-        return _shortest_arc(arcs_lo, arcs_hi, self.period)
+        arcs_lo, arcs_hi = [np.where(ramp, lo, v)], [np.where(ramp, hi, v)]
+        step = ~ramp
+        if np.any(step) and len(self.zone_lo):
+            lo, hi, v = lo[step, None], hi[step, None], v[step, None]
+            zl, zh = self.zone_lo[None, :], self.zone_hi[None, :]
+            w_lo, w_hi = np.maximum(lo, zl), np.minimum(hi, zh)
+            wedged = w_lo < w_hi                        # stays where it starts
+            enters_up = (lo < zl) & (zl <= v)           # turning up, it enters at zl
+            enters_down = (v <= zh) & (zh < hi)         # turning down, at zh
+            zl, zh = np.broadcast_to(zl, wedged.shape), np.broadcast_to(zh, wedged.shape)
+            arcs_lo += [w_lo[wedged], zl[enters_up], zh[enters_down]]
+            arcs_hi += [w_hi[wedged], zl[enters_up], zh[enters_down]]
+        return _shortest_arc(np.concatenate(arcs_lo), np.concatenate(arcs_hi), self.period)
 
     def widest(self, reach: float) -> Stage:
         """The widest interval (at most T) from a candidate end whose image is at most

@@ -31,6 +31,7 @@ from orienter_nodes.planning.friction import (BOUNDS_NOT_COMPUTED, friction_angl
 from orienter_nodes.planning.orient import OrientationPlan
 from orienter_nodes.planning.push_grasp import plan_push_grasp
 from orienter_nodes.planning.step_ramp import squeeze_function, StepRampFunction
+from orienter_nodes.planning.wedging import wedging_orientations
 
 SQUEEZE = 'squeeze'
 PUSH_GRASP = 'push_grasp'
@@ -100,6 +101,9 @@ def plan_part_with_friction(xs, ys, bulges=(), *, friction: float = 0.0,
     not computed (``BOUNDS_NOT_COMPUTED``: today's path, at today's cost).  Otherwise the
     squeeze function of the part (any point set for a polygon, as ``plan_part`` reads it) is
     planned by ``friction.plan_with_friction``; above c_2 that raises ``NoGuaranteedPlan``.
+    A polygon wedges where its contact chord lies in the friction cones
+    (``wedging.wedging_orientations``: the orientations of Rao 1993, Sec. 3.5.1 and those the
+    text's rule misses); a curved part within alpha of the ends of Gamma's steps and ramps.
     Push-grasp plans under friction are refused: Sec. 3.5 models the squeeze only, and a push
     slides the part along the pushing jaw, which friction changes in a way the model does not
     cover.
@@ -122,15 +126,16 @@ def plan_part_with_friction(xs, ys, bulges=(), *, friction: float = 0.0,
         raise InputError(f'push-grasp plans are made for frictionless jaws only, not for '
                          f'friction coefficient {float(friction):g}: the friction model (Rao '
                          f'1993, Sec. 3.5) covers the squeeze; ask for a squeeze plan')
-    fn, diameter, features = _friction_squeeze(xs, ys, bulges, **kwargs)
+    fn, diameter, features, hull = _friction_squeeze(xs, ys, bulges, **kwargs)
+    zones = None if hull is None else wedging_orientations(hull, alpha)
     return (plan_with_friction(fn, friction, model=friction_model, diameter=diameter,
-                               angle_tolerance=angle_tolerance), features)
+                               angle_tolerance=angle_tolerance, zones=zones), features)
 
 
 def _friction_squeeze(xs, ys, bulges, *, angle_tolerance, symmetry_tol, length_tol,
                       coordinate_rtol, max_points, max_vertices, min_width):
-    """(Gamma as a step-ramp function, d, hull features) of the outline, checked as
-    ``plan_part`` checks it."""
+    """(Gamma as a step-ramp function, d, hull features, the hull of a polygon or None) of
+    the outline, checked as ``plan_part`` checks it."""
     curved = len(bulges) > 0 and any(b != 0.0 for b in bulges)
     if not curved:
         if len(xs) != len(ys):
@@ -143,13 +148,13 @@ def _friction_squeeze(xs, ys, bulges, *, angle_tolerance, symmetry_tol, length_t
             points, symmetry_tol=symmetry_tol, length_tol=length_tol,
             coordinate_rtol=coordinate_rtol, max_points=max_points,
             max_vertices=max_vertices, min_width=min_width)
-        return StepRampFunction.from_squeeze(squeeze), squeeze.diameter, vertices
+        return StepRampFunction.from_squeeze(squeeze), squeeze.diameter, vertices, squeeze.hull
     part, features, length_tol = _checked_part(xs, ys, bulges, length_tol=length_tol,
                                                coordinate_rtol=coordinate_rtol,
                                                max_points=max_points, max_vertices=max_vertices)
     fn, diameter = squeeze_function(part, length_tol, symmetry_tol)
     _check_width(part, length_tol, min_width)
-    return fn, diameter, features
+    return fn, diameter, features, None
 
 
 def _checked_part(xs, ys, bulges, *, length_tol, coordinate_rtol, max_points, max_vertices

@@ -14,7 +14,9 @@ The plans are made for the gripper that executes them: the scenario reads that g
 ``angular_accuracy`` parameter (through its parameter service, node ``gripper_node``) and asks
 ``/plan_orientation`` for ``angular_tolerance`` = max(that, the section's ``angular_tolerance``),
 so every step margin covers the gripper's real angle error (a squeeze that starts closer than that
-to an unstable equilibrium may cross it).  A part no plan can give such margins is refused by the
+to an unstable equilibrium may cross it).  Squeeze plans are asked for that gripper's
+``contact_friction`` too (``friction_coefficient``, Rao 1993, Sec. 3.5); push-grasp plans are
+frictionless, the only ones the planner makes.  A part no plan can give such margins is refused by the
 planner with the largest tolerance that works, and fails.
 
 No exception is made for zero-torque stops: the cell's gripper (config/gripper.yaml,
@@ -55,6 +57,19 @@ def planning_tolerance(ctx: ScenarioContext, cfg: dict) -> tuple[float, float]:
     return max(float(accuracy), float(cfg['angular_tolerance'])), float(accuracy)
 
 
+def gripper_friction(ctx: ScenarioContext, cfg: dict) -> float:
+    """The Coulomb coefficient jaw/part of the gripper that executes the plans: its
+    ``contact_friction`` parameter, which every plan request carries as its
+    ``friction_coefficient`` (Rao 1993, Sec. 3.5).  Raises ``ParameterUnavailable`` or
+    ``CallTimeout`` when the gripper cannot be asked."""
+    mu = get_parameter(ctx.node, cfg['gripper_node'], 'contact_friction')
+    if (isinstance(mu, bool) or not isinstance(mu, (int, float)) or not math.isfinite(mu)
+            or mu < 0.0):
+        raise ParameterUnavailable(f"{cfg['gripper_node']} reported contact_friction "
+                                   f'{mu!r}, not a coefficient >= 0')
+    return float(mu)
+
+
 def orientation_check(final_psi: float, last_angle: float, predicted, period: float
                       ) -> tuple[float, float, float]:
     """(final phi, nearest predicted phi in [0, period), |difference|), rad.
@@ -93,11 +108,13 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     action = action_client(ctx.node, ExecutePlan, cfg['action'])
     try:
         tolerance, accuracy = planning_tolerance(ctx, cfg)
+        mu = gripper_friction(ctx, cfg)
     except (ParameterUnavailable, CallTimeout) as exc:
-        why = f"cannot read the gripper's angular accuracy: {exc}"
+        why = f"cannot read the gripper's angular accuracy and friction: {exc}"
         return ScenarioResult('gripper', False, [f'FAILED: {why}'], why)
     lines = [f'plans with angular_tolerance {math.degrees(tolerance):.3f}° (the angular_accuracy '
-             f"of {cfg['gripper_node']}: {math.degrees(accuracy):.3f}°)",
+             f"of {cfg['gripper_node']}: {math.degrees(accuracy):.3f}°) and friction "
+             f'coefficient {mu:g} (its contact_friction)',
              f"{'part':<20} {'start':>7} {'steps':>5} {'margin':>7} {'final':>8} "
              f"{'predicted':>9} {'period':>7}  {'widths (mm)':<28} {'predicted':>9}  check"]
     good = total = 0
@@ -105,7 +122,8 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         total += 1
         psi = float(rng.uniform(0.0, 2 * math.pi))
         plan = call_service(ctx.node, planner, PlanOrientation.Request(
-            part=msg, action=kind, angular_tolerance=tolerance), timeout=30.0)
+            part=msg, action=kind, angular_tolerance=tolerance,
+            friction_coefficient=mu if kind == 'squeeze' else 0.0), timeout=30.0)
         if not plan.success:
             lines.append(f'{name:<20} /plan_orientation refused: {plan.message}')
             continue
