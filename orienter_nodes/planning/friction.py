@@ -173,7 +173,7 @@ def in_friction_orientation(fn: StepRampFunction, mu, x, zones=None) -> np.ndarr
     alpha = friction_angle(mu)
     x = np.asarray(x, dtype=np.float64)
     if zones is not None:
-        lo, hi = _lifted_zones(zones)
+        lo, hi = _lifted_zones(zones, (-1, 0))         # an interval may reach past 2 pi
         inside = (lo <= x[..., None] % TWO_PI) & (x[..., None] % TWO_PI <= hi)
         return inside.any(axis=-1)
     ends = _piece_ends(fn)
