@@ -92,7 +92,7 @@ nodes:
     ready_services: [/hex/check_admissible]
     ready_actions: [/hex/reconfigure]
 
-scenarios: [cell, orientation, gripper, registration, recognition, swarm]
+scenarios: [cell, orientation, gripper, friction, registration, recognition, swarm]
 
 # Scenario cell: one FeedParts goal per mode; it passes when every part got one report and the
 # delivered rate reaches min_delivered_rate (bench/cell.py measures it over more parts).
@@ -118,6 +118,15 @@ gripper:
   timeout: 120.0                     # s, per plan
   gripper_node: /gripper             # whose angular_accuracy and contact_friction the plans cover
   angular_tolerance: 0.0             # rad, least tolerance planned with (0: the gripper's)
+
+# Scenario friction: one part planned at mu = 0 and at the gripper's contact_friction (Rao 1993,
+# Sec. 3.5), both plans run in a simulated gripper at that friction; out/friction_<part>.png.
+friction:
+  part: rectangle_2to1               # one of parts: above
+  gripper_node: /gripper             # whose contact_friction the plan is for
+  demo_friction: 0.24                # mu shown when that gripper is frictionless (Fig. 3.26)
+  trials: 20                         # simulated executions of each plan
+  params_file: config/gripper.yaml   # the simulated gripper's other parameters
 
 # Scenario registration: one two-axis grasp (needs the gripper's /gripper/grasp_two_axis), then
 # the camera reads the mark. Angles in rad, lengths in m.

@@ -55,3 +55,22 @@ def test_a_plan_for_the_grippers_friction_orients_the_part_in_the_gripper(ros_no
         final = (result.final_pose.theta - plan.gripper_angles[-1]) % (2 * math.pi)
         error = final_errors([final], plan.final_orientations, plan.period)[0]
         assert error < math.radians(1.0), (math.degrees(psi), math.degrees(final))
+
+
+def test_friction_scenario_plans_for_the_grippers_friction(ros_node, start_nodes, tmp_path):
+    import pathlib
+    from orienter_nodes.orchestrator import config as cell_config
+    from orienter_nodes.orchestrator.scenarios import load, ScenarioContext
+    root = pathlib.Path(__file__).resolve().parents[1]
+    cell = start_nodes(*NODES, timeout=60.0)
+    cfg = cell_config.load(root / 'config' / 'cell.yaml')
+    cfg.sections['friction'] = {**cfg.sections['friction'], 'trials': 6,
+                                'params_file': str(root / 'config' / 'gripper.yaml')}
+    ctx = ScenarioContext(node=ros_node, cell=cell, config=cfg, rng=np.random.default_rng(5),
+                          out_dir=tmp_path, log=lambda m: None, plots=True)
+    result = load('friction').run(ctx)
+    report = '\n'.join(result.lines)
+    assert result.ok, report
+    assert f'at mu = {MU:g}' in result.lines[0] and 'contact_friction of /gripper' in report
+    assert 'plan under friction' in report and '100% of 6 simulated trials' in report
+    assert (tmp_path / 'friction_rectangle_2to1.png').stat().st_size > 10_000

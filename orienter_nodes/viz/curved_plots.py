@@ -40,10 +40,10 @@ def curved_plan_figure(name: str, diameter, squeeze, squeeze_plan=None, push_gra
     ax_d = fig.add_subplot(grid[0, 0])
     handles = _draw_width(ax_d, diameter, squeeze)
     ax_g = fig.add_subplot(grid[1, 0], sharex=ax_d)
-    handles += _draw_transfer(ax_g, squeeze, squeeze_plan, 'squeeze', 'Γ(φ)')
+    handles += draw_transfer(ax_g, squeeze, squeeze_plan, 'squeeze', 'Γ(φ)')
     if push_grasp is not None:
         ax_p = fig.add_subplot(grid[2, 0], sharex=ax_d)
-        handles += _draw_transfer(ax_p, push_grasp, push_plan, 'push-grasp', '(Γ∘p)(φ)')
+        handles += draw_transfer(ax_p, push_grasp, push_plan, 'push-grasp', '(Γ∘p)(φ)')
     ax_key = fig.add_subplot(grid[:, 1])
     ax_key.axis('off')
     ax_key.legend(handles=handles, loc='center left', fontsize=8, frameon=False,
@@ -82,7 +82,7 @@ def _draw_width(ax, diameter, squeeze) -> list:
             Patch(color=RAMP_COLOUR, label='ramps: the action leaves the part where it is')]
 
 
-def _draw_transfer(ax, fn, plan, action: str, symbol: str) -> list:
+def draw_transfer(ax, fn, plan, action: str, symbol: str) -> list:
     phi = np.linspace(0.0, TWO_PI, _SAMPLES, endpoint=False)
     _shade_ramps(ax, fn)
     value = fn(phi)

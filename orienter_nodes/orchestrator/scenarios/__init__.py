@@ -21,6 +21,7 @@ SCENARIOS = {
     'registration': 'orienter_nodes.orchestrator.scenarios.registration',
     'recognition': 'orienter_nodes.orchestrator.scenarios.recognition',
     'swarm': 'orienter_nodes.orchestrator.scenarios.swarm',
+    'friction': 'orienter_nodes.orchestrator.scenarios.friction',
 }
 
 
@@ -52,6 +53,20 @@ def min_margin_text(margins) -> str:
     only margin is inf): how far the gripper's rotations may err and the plan still holds."""
     finite = [m for m in margins if math.isfinite(m)]
     return f'{math.degrees(min(finite)):.2f}°' if finite else 'any'
+
+
+def gripper_friction(ctx: ScenarioContext, gripper_node: str) -> float:
+    """The Coulomb coefficient jaw/part of the gripper node ``gripper_node``: its
+    ``contact_friction`` parameter, which plan requests carry as their ``friction_coefficient``
+    (Rao 1993, Sec. 3.5).  Raises ``ParameterUnavailable`` or ``CallTimeout`` when the gripper
+    cannot be asked."""
+    from orienter_nodes.orchestrator.ros_client import get_parameter, ParameterUnavailable
+    mu = get_parameter(ctx.node, gripper_node, 'contact_friction')
+    if (isinstance(mu, bool) or not isinstance(mu, (int, float)) or not math.isfinite(mu)
+            or mu < 0.0):
+        raise ParameterUnavailable(f'{gripper_node} reported contact_friction {mu!r}, not a '
+                                   'coefficient >= 0')
+    return float(mu)
 
 
 def load(name: str):

@@ -35,8 +35,8 @@ from orienter_nodes.nodes.conversions import part_msg
 from orienter_nodes.orchestrator.ros_client import (
     action_client, call_service, CallTimeout, get_parameter, ParameterUnavailable, run_action,
     service_client)
-from orienter_nodes.orchestrator.scenarios import (min_margin_text, ScenarioContext,
-                                                  ScenarioResult)
+from orienter_nodes.orchestrator.scenarios import (gripper_friction, min_margin_text,
+                                                  ScenarioContext, ScenarioResult)
 
 DESCRIPTION = ('each default part dropped at a random orientation is oriented by the simulated '
                'gripper executing its /plan_orientation plan')
@@ -55,19 +55,6 @@ def planning_tolerance(ctx: ScenarioContext, cfg: dict) -> tuple[float, float]:
         raise ParameterUnavailable(f"{cfg['gripper_node']} reported angular_accuracy "
                                    f'{accuracy!r}, not an angle (rad) >= 0')
     return max(float(accuracy), float(cfg['angular_tolerance'])), float(accuracy)
-
-
-def gripper_friction(ctx: ScenarioContext, cfg: dict) -> float:
-    """The Coulomb coefficient jaw/part of the gripper that executes the plans: its
-    ``contact_friction`` parameter, which every plan request carries as its
-    ``friction_coefficient`` (Rao 1993, Sec. 3.5).  Raises ``ParameterUnavailable`` or
-    ``CallTimeout`` when the gripper cannot be asked."""
-    mu = get_parameter(ctx.node, cfg['gripper_node'], 'contact_friction')
-    if (isinstance(mu, bool) or not isinstance(mu, (int, float)) or not math.isfinite(mu)
-            or mu < 0.0):
-        raise ParameterUnavailable(f"{cfg['gripper_node']} reported contact_friction "
-                                   f'{mu!r}, not a coefficient >= 0')
-    return float(mu)
 
 
 def orientation_check(final_psi: float, last_angle: float, predicted, period: float
@@ -108,7 +95,7 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     action = action_client(ctx.node, ExecutePlan, cfg['action'])
     try:
         tolerance, accuracy = planning_tolerance(ctx, cfg)
-        mu = gripper_friction(ctx, cfg)
+        mu = gripper_friction(ctx, cfg['gripper_node'])
     except (ParameterUnavailable, CallTimeout) as exc:
         why = f"cannot read the gripper's angular accuracy and friction: {exc}"
         return ScenarioResult('gripper', False, [f'FAILED: {why}'], why)
