@@ -4,7 +4,7 @@ Left: the squeeze function Gamma and the frictionless plan (Algorithm A).  Right
 Gamma with the friction orientations at the gripper's mu shaded and the plan under friction
 (guaranteed below c_1, Theorem 19; Algorithm A' on Gamma_f otherwise).  Each panel's title
 gives the plan's case and how often it reached its predicted orientation in the simulated
-gripper at that mu.  ``friction_figure`` builds the ``matplotlib.figure.Figure`` (no pyplot),
+gripper at that mu; the key names the squeezes of the plan under friction.  ``friction_figure`` builds the ``matplotlib.figure.Figure`` (no pyplot),
 ``plot_friction_plans`` writes it as a PNG.
 """
 
@@ -29,7 +29,7 @@ def friction_figure(name: str, squeeze, frictionless_plan, friction_plan, mu: fl
     fig = Figure(figsize=(15.0, 6.2))
     grid = fig.add_gridspec(1, 3, width_ratios=[1.0, 1.0, 0.55])
     left = fig.add_subplot(grid[0, 0])
-    handles = draw_transfer(left, squeeze, frictionless_plan, 'squeeze', 'Γ(φ)')
+    draw_transfer(left, squeeze, frictionless_plan, 'squeeze', 'Γ(φ)')
     left.set_title(f'frictionless plan: {len(frictionless_plan.gripper_angles)} squeezes, '
                    f'{rates[0]:.0%} oriented at μ = {mu:g}', fontsize=10)
     right = fig.add_subplot(grid[0, 1], sharey=left)
@@ -37,7 +37,7 @@ def friction_figure(name: str, squeeze, frictionless_plan, friction_plan, mu: fl
         for a, b in within_turn(lo, hi):
             right.axvspan(a, b, color=FRICTION_COLOUR, lw=0,
                           zorder=0)
-    draw_transfer(right, squeeze, friction_plan, 'squeeze', 'Γ(φ)')
+    handles = draw_transfer(right, squeeze, friction_plan, 'squeeze', 'Γ(φ)')
     right.set_title(f'plan at μ = {mu:g} ({case}): {len(friction_plan.gripper_angles)} '
                     f'squeezes, {rates[1]:.0%} oriented', fontsize=10)
     handles.append(Patch(color=FRICTION_COLOUR,
