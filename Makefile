@@ -32,7 +32,7 @@ fuzz: setup  ## hostile-input fuzzing of every node over DDS, FUZZ_EXAMPLES (500
 # The benchmark scripts; bench/dds_latency.py (run by plan_orientation.py),
 # bench/message_floor_server.py (a node it starts) and bench/load_clients.py (the client
 # processes of service_load.py) are parts of them, not benchmarks of their own.
-BENCHES := plan_orientation service_load gripper_sim recognition registration swarm swarm_heuristics curved_plans cell curved_gripper
+BENCHES := plan_orientation service_load gripper_sim recognition registration swarm swarm_heuristics curved_plans cell curved_gripper friction
 
 bench: setup  ## run the benchmarks; tables go to bench/results/
 	@for b in $(BENCHES); do echo "== bench/$$b.py"; $(PY) bench/$$b.py || exit 1; done
