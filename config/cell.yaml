@@ -21,7 +21,7 @@ nodes:
   - name: planner
     module: orienter_nodes.nodes.planner_node
     params_file: config/planner.yaml
-    ready_services: [/plan_orientation, /plan_registration_mark]
+    ready_services: [/plan_orientation, /plan_registration_mark, /check_catalogue]
   - name: camera
     module: orienter_nodes.nodes.camera_node
     params_file: config/camera.yaml
@@ -65,6 +65,13 @@ nodes:
     ros_args: ['-r', '__ns:=/station_0']
     ready_actions: [/station_0/recognize_part]
     restart: *cell_restart
+  - name: cell_camera      # verifies catalogue parts at station_1 (SHAPE+POSE mode)
+    module: orienter_nodes.nodes.camera_node
+    params_file: config/cell_camera.yaml
+    ros_args: ['-r', '__ns:=/cell', '-r', '/gripper/part_shape:=/station_1/gripper/part_shape',
+               '-r', '/gripper/part_pose:=/station_1/gripper/part_pose']
+    ready_services: [/cell/camera/set_mark, /cell/camera/capture]
+    restart: *cell_restart
   - name: belt
     module: orienter_nodes.nodes.belt_node
     params_file: config/belt.yaml
@@ -92,7 +99,7 @@ nodes:
     ready_services: [/hex/check_admissible]
     ready_actions: [/hex/reconfigure]
 
-scenarios: [cell, orientation, gripper, friction, registration, recognition, swarm]
+scenarios: [cell, orientation, catalogue, gripper, friction, registration, recognition, swarm]
 
 # Scenario cell: one FeedParts goal per mode; it passes when every part got one report and the
 # delivered rate reaches min_delivered_rate (bench/cell.py measures it over more parts).
@@ -105,6 +112,15 @@ cell_feed:
 # push-grasp plan too.
 orientation:
   push_grasp: [pie, plate, triangle_345]
+
+# Scenario catalogue: /check_catalogue on the parts below plus the twin pairs E4 (a triangle and
+# the hexagon BDECGF with parameter e4_x, Rao 1993, Thm 5) and E5 (Thm 6, Fig. 2.5); the smallest
+# chamfer that separates each pair, verified by the recognition planner. Report in
+# out/catalogue/report.md.
+catalogue:
+  sensor_tolerance: 0.0001           # m, eps of the recognition plan
+  e4_x: 0.4                          # the hexagon's parameter x in (0, 1)
+  timeout: 120.0                     # s, for the check
 
 # Scenario gripper: each default part is placed (centroid at the gripper centre) at a random
 # orientation and the gripper executes its /plan_orientation plan through /gripper/execute_plan.
