@@ -36,7 +36,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from orienter_nodes.errors import InputError  # noqa: E402
 from orienter_nodes.geometry.angles import TWO_PI, wrap_signed  # noqa: E402
 from orienter_nodes.geometry.gp_part import GPPart  # noqa: E402
-from orienter_nodes.geometry.hull import convex_hull, minimum_width  # noqa: E402
+from orienter_nodes.geometry.hull import convex_hull  # noqa: E402
+from orienter_nodes.geometry import shapes  # noqa: E402
 from orienter_nodes.geometry.shapes import random_convex_polygon  # noqa: E402
 from orienter_nodes.planning.algorithm_a_prime import plan_step_ramp  # noqa: E402
 from orienter_nodes.planning.friction import (DETERMINISTIC, deterministic_function,  # noqa: E402
@@ -56,6 +57,7 @@ AGREEMENT = math.radians(1.0)       # rad: a final orientation this close is the
 SYMMETRY_TOL = 1e-5                 # rad, the planner's symmetry_tolerance (config/planner.yaml)
 MIN_THICKNESS = 0.002               # m: thinner random parts are drawn again
 TIMING_SIZES = (4, 8, 16, 32, 64, 128, 256)
+SECTIONS = ('plans', 'model', 'cases', 'timing')
 
 
 @dataclasses.dataclass(frozen=True)
@@ -74,11 +76,7 @@ def simulator(config: GripperConfig, mu: float) -> GripperSim:
 
 def random_part(rng: np.random.Generator, config: GripperConfig) -> np.ndarray:
     """A random convex part, 2-5 cm across, 3-8 vertices, not a sliver."""
-    while True:
-        outline = random_convex_polygon(int(rng.integers(3, 9)), rng,
-                                        float(rng.uniform(0.01, 0.025)))
-        if minimum_width(outline) >= max(MIN_THICKNESS, config.min_part_width):
-            return outline
+    return shapes.random_part(rng, max(MIN_THICKNESS, config.min_part_width), max_vertices=8)
 
 
 def guaranteed_part(rng: np.random.Generator, config: GripperConfig, mu: float,
@@ -275,6 +273,8 @@ def main() -> int:
     parser.add_argument('--repeats', type=int, default=20,
                         help='plans timed per row of the timing table (default 20)')
     parser.add_argument('--seed', type=int, default=14, help='random seed (default 14)')
+    parser.add_argument('--sections', nargs='+', choices=SECTIONS, default=list(SECTIONS),
+                        help='the tables to make (default: all of ' + ', '.join(SECTIONS) + ')')
     parser.add_argument('--params-file', type=Path, default=PARAMS_FILE,
                         help=f'gripper parameters (ROS YAML, default {PARAMS_FILE})')
     parser.add_argument('--output', type=Path, default=RESULTS,
@@ -289,10 +289,14 @@ def main() -> int:
              f'Gripper: {args.params_file.name} (modified grasp delta '
              f'{math.degrees(config.modified_grasp_delta):g} deg, angular accuracy '
              f'{math.degrees(config.angular_accuracy):g} deg), contact_friction = mu.', '']
-    lines += plans_section(config, args.frictions, args.parts, args.trials, args.seed)
-    lines += model_section(config, args.frictions, args.squeezes, args.seed)
-    lines += bounds_note(config)
-    lines += timing_section(TIMING_SIZES, 0.1, args.repeats, args.seed)
+    if 'plans' in args.sections:
+        lines += plans_section(config, args.frictions, args.parts, args.trials, args.seed)
+    if 'model' in args.sections:
+        lines += model_section(config, args.frictions, args.squeezes, args.seed)
+    if 'cases' in args.sections:
+        lines += bounds_note(config)
+    if 'timing' in args.sections:
+        lines += timing_section(TIMING_SIZES, 0.1, args.repeats, args.seed)
     args.output.write_text('\n'.join(lines))
     print(f'wrote {args.output}')
     return 0

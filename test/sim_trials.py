@@ -15,8 +15,8 @@ from typing import Callable
 import numpy as np
 
 from orienter_nodes.geometry.angles import wrap_signed
-from orienter_nodes.geometry.hull import maximum_width, minimum_width
-from orienter_nodes.geometry.shapes import random_convex_polygon
+from orienter_nodes.geometry import shapes
+from orienter_nodes.geometry.hull import maximum_width
 from orienter_nodes.planning.squeeze import SqueezeFunction
 from orienter_nodes.sim.config import GripperConfig
 
@@ -28,11 +28,7 @@ MIN_BARRIER = 2e-6
 
 def random_part(rng: np.random.Generator, config: GripperConfig) -> np.ndarray:
     """A random convex part, 2-5 cm across, 3-12 vertices, not a sliver."""
-    while True:
-        outline = random_convex_polygon(int(rng.integers(3, 13)), rng,
-                                        float(rng.uniform(0.01, 0.025)))
-        if minimum_width(outline) >= max(MIN_THICKNESS, config.min_part_width):
-            return outline
+    return shapes.random_part(rng, max(MIN_THICKNESS, config.min_part_width))
 
 
 def nearly_round_part(rng: np.random.Generator, size: float, n: int = 10) -> np.ndarray:

@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.geometry.hull import minimum_width
 
 DEFAULT_PART_SIZE = 0.04
 """Characteristic size (m) of the default parts: their longest dimension is about this."""
@@ -143,3 +144,14 @@ def default_part_set(size: float = DEFAULT_PART_SIZE) -> dict[str, np.ndarray]:
         'random_12gon': random_convex_polygon(12, np.random.default_rng(RANDOM_12GON_SEED),
                                               half),
     }
+
+
+def random_part(rng: np.random.Generator, min_width: float, max_vertices: int = 12) -> np.ndarray:
+    """A random convex part for trials: 3 to ``max_vertices`` vertices, 2-5 cm across (the
+    farthest vertex 1-2.5 cm from the centroid), drawn again until its minimum width is at least
+    ``min_width`` (m; no slivers)."""
+    while True:
+        outline = random_convex_polygon(int(rng.integers(3, max_vertices + 1)), rng,
+                                        float(rng.uniform(0.01, 0.025)))
+        if minimum_width(outline) >= min_width:
+            return outline

@@ -22,7 +22,7 @@ from matplotlib.patches import Patch
 import numpy as np
 
 from orienter_nodes.geometry.angles import TWO_PI
-from orienter_nodes.viz.orientation_plots import (draw_plan, MM, PHI_LABEL, PLAN_ROW,
+from orienter_nodes.viz.orientation_plots import (draw_plan, MM, PHI_LABEL, PLAN_ROW, save_png,
                                                   WIDTH_LABEL, within_turn)
 
 _SAMPLES = 2000
@@ -57,10 +57,7 @@ def curved_plan_figure(name: str, diameter, squeeze, squeeze_plan=None, push_gra
 
 def plot_curved_plans(path, *args, **kwargs) -> Path:
     """Write ``curved_plan_figure(*args, **kwargs)`` as a PNG; the path written."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    curved_plan_figure(*args, **kwargs).savefig(path, dpi=100)
-    return path
+    return save_png(curved_plan_figure(*args, **kwargs), path)
 
 
 def _shade_ramps(ax, fn) -> None:

@@ -16,7 +16,7 @@ from matplotlib.patches import Patch
 import numpy as np
 
 from orienter_nodes.viz.curved_plots import draw_transfer
-from orienter_nodes.viz.orientation_plots import within_turn
+from orienter_nodes.viz.orientation_plots import save_png, within_turn
 
 FRICTION_COLOUR = '#f6c9c0'
 
@@ -54,7 +54,4 @@ def friction_figure(name: str, squeeze, frictionless_plan, friction_plan, mu: fl
 
 def plot_friction_plans(path, *args, **kwargs) -> Path:
     """Write ``friction_figure(*args, **kwargs)`` as a PNG; the path written."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    friction_figure(*args, **kwargs).savefig(path, dpi=100)
-    return path
+    return save_png(friction_figure(*args, **kwargs), path)

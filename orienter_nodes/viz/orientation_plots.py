@@ -64,9 +64,14 @@ def orientation_figure(squeeze, plan=None, name: str = '', outline=None) -> Figu
 
 def plot_diameter_and_squeeze(squeeze, path, plan=None, name: str = '', outline=None) -> Path:
     """Write ``orientation_figure(squeeze, plan, name, outline)`` as a PNG; the path written."""
+    return save_png(orientation_figure(squeeze, plan, name, outline), path)
+
+
+def save_png(fig, path, dpi: int = 100) -> Path:
+    """Write ``fig`` as a PNG at ``path`` (its folder made if needed); the path written."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    orientation_figure(squeeze, plan, name, outline).savefig(path, dpi=100)
+    fig.savefig(path, dpi=dpi)
     return path
 
 
