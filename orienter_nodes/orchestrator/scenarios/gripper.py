@@ -95,9 +95,13 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     action = action_client(ctx.node, ExecutePlan, cfg['action'])
     try:
         tolerance, accuracy = planning_tolerance(ctx, cfg)
+    except (ParameterUnavailable, CallTimeout) as exc:
+        why = f"cannot read the gripper's angular accuracy: {exc}"
+        return ScenarioResult('gripper', False, [f'FAILED: {why}'], why)
+    try:
         mu = gripper_friction(ctx, cfg['gripper_node'])
     except (ParameterUnavailable, CallTimeout) as exc:
-        why = f"cannot read the gripper's angular accuracy and friction: {exc}"
+        why = f"cannot read the gripper's friction coefficient: {exc}"
         return ScenarioResult('gripper', False, [f'FAILED: {why}'], why)
     lines = [f'plans with angular_tolerance {math.degrees(tolerance):.3f}° (the angular_accuracy '
              f"of {cfg['gripper_node']}: {math.degrees(accuracy):.3f}°) and friction "
