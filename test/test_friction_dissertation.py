@@ -31,6 +31,8 @@ LONG_RECTANGLE = np.array([[0.0, 0.0], [0.03, 0.0], [0.03, 0.01], [0.0, 0.01]])
 c2 = 90 deg, which no friction angle exceeds)."""
 HALF_DEGREE = math.radians(0.5)
 
+pytestmark = pytest.mark.slow       # the simulated gripper runs in most of them
+
 
 def _sim(mu):
     return GripperSim(GripperConfig(**{**CONFIG.__dict__, 'contact_friction': mu}))

@@ -38,6 +38,7 @@ def bench():
     return bench_module('friction')
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('mu', [0.1, 0.3])
 def test_guaranteed_plans_reach_the_predicted_orientation_and_frictionless_ones_do_not(
         bench, mu):
@@ -47,6 +48,7 @@ def test_guaranteed_plans_reach_the_predicted_orientation_and_frictionless_ones_
     assert got['frictionless'].mean() <= 0.9, got['frictionless']
 
 
+@pytest.mark.slow
 def test_the_septagon_wedges_past_an_unstable_flush_edge_as_the_chord_model_says():
     mu = 0.05
     fn = squeeze_function(GPPart.from_bulges(SEPTAGON))[0]
