@@ -209,32 +209,40 @@ def timing_section(sizes, mu, repeats, seed) -> list[str]:
     rng = np.random.default_rng(seed)
     rows = ['## Plan time with friction against without', '',
             f'Median of {repeats} plans of one random convex n-gon (radius 20 mm) per row, in '
-            f'process, at mu = {mu:g}.  "steps" is the number of steps of Gamma over 2 pi (the '
-            'table the planners search).  Frictionless: the service\'s path (compiled kernel) '
-            'and Algorithm A\' on the same step-ramp function; with friction: the whole '
-            'request (hull, Gamma, bounds, plan) under each model.', '',
-            '| vertices | steps | frictionless kernel (ms) | A\' (ms) | non-deterministic (ms) '
-            '| deterministic (ms) | non-det. / kernel | non-det. / A\' | case |',
-            '|---:|---:|---:|---:|---:|---:|---:|---:|---|']
+            'process.  "steps" is the number of steps of Gamma over 2 pi (the table the '
+            'planners search).  Frictionless: the service\'s path (compiled kernel) and '
+            'Algorithm A\' on the same step-ramp function.  With friction, the whole request '
+            f'(hull, Gamma, chord orientations, bounds, plan): at mu = {mu:g} under each model '
+            '(a random n-gon has a small c1, so this is the deterministic-only plan), and at '
+            'mu = tan(c1 / 2), where the plan is the guaranteed one (the box search against '
+            'friction as an adversary).', '',
+            '| vertices | steps | frictionless kernel (ms) | A\' (ms) | '
+            f'mu {mu:g} non-det. (ms) | mu {mu:g} det. (ms) | guaranteed (ms) | '
+            f'mu {mu:g} / kernel | guaranteed / kernel |',
+            '|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
     for n in sizes:
         outline = random_convex_polygon(n, rng, 0.02)
         xs, ys = outline[:, 0].tolist(), outline[:, 1].tolist()
         fn, d = squeeze_function(GPPart.from_bulges(outline))
+        mu_g = math.tan(0.5 * max(theorem_19_bounds(fn).c1, 1e-6))
 
-        def friction(model):
+        def friction(model, coefficient):
             try:
-                return plan_part_with_friction(xs, ys, friction=mu, friction_model=model)[0]
+                return plan_part_with_friction(xs, ys, friction=coefficient,
+                                               friction_model=model)[0]
             except InputError:
                 return None
         kernel = _median_seconds(lambda: plan_part_with_friction(xs, ys), repeats)
         a_prime = _median_seconds(lambda: plan_step_ramp(fn, diameter=d), repeats)
-        nondet = _median_seconds(lambda: friction(NON_DETERMINISTIC), repeats)
-        det = _median_seconds(lambda: friction(DETERMINISTIC), repeats)
-        answer = friction(NON_DETERMINISTIC)
-        case = answer.case if answer is not None else 'no_guaranteed_plan'
+        nondet = _median_seconds(lambda: friction(NON_DETERMINISTIC, mu), repeats)
+        det = _median_seconds(lambda: friction(DETERMINISTIC, mu), repeats)
+        guaranteed = _median_seconds(lambda: friction(NON_DETERMINISTIC, mu_g), repeats)
+        answer = friction(NON_DETERMINISTIC, mu_g)
+        mark = '' if answer is not None and answer.case == GUARANTEED else ' (not guaranteed)'
         rows.append(f'| {n} | {int(np.count_nonzero(~fn.ramp))} | {kernel * 1e3:.3f} | '
                     f'{a_prime * 1e3:.3f} | {nondet * 1e3:.3f} | {det * 1e3:.3f} | '
-                    f'{nondet / kernel:.1f} | {nondet / a_prime:.2f} | {case} |')
+                    f'{guaranteed * 1e3:.1f}{mark} | {nondet / kernel:.0f} | '
+                    f'{guaranteed / kernel:.0f} |')
         print(rows[-1], flush=True)
     return rows + ['']
 

@@ -83,8 +83,8 @@ MAX_FRICTION = 1e3
 _TURNS = np.arange(-1, 3)
 """Turns over which the pieces are lifted, so that any interval of one period is covered."""
 
-_BISECTIONS = 60
-"""Halvings of one period when an interval is grown: 2 pi / 2**60 is below 1e-17 rad."""
+_BISECTIONS = 40
+"""Halvings of one period when an interval is grown: 2 pi / 2**40 is 6e-12 rad, below ANGLE_TOL."""
 
 
 @dataclass(frozen=True)
