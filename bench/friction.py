@@ -166,10 +166,9 @@ def plans_section(config, frictions, parts, trials, seed) -> list[str]:
     for mu in frictions:
         rng = np.random.default_rng([seed, round(mu * 1000)])
         got = plan_trials(config, mu, parts, trials, rng)
-        rows.append(f'| {mu:g} | {math.degrees(friction_angle(mu)):.2f} | '
-                    f"{got['guaranteed'].mean():.1%} | {got['frictionless'].mean():.1%} | "
-                    f"{got['draws']} |")
-        print(rows[-1], flush=True)
+        _row(rows, f'{mu:g}', f'{math.degrees(friction_angle(mu)):.2f}',
+             f"{got['guaranteed'].mean():.1%}", f"{got['frictionless'].mean():.1%}",
+             got['draws'])
     return rows + ['']
 
 
@@ -188,12 +187,17 @@ def model_section(config, frictions, squeezes, seed) -> list[str]:
     for mu in frictions:
         rng = np.random.default_rng([seed, 7, round(mu * 1000)])
         c = squeeze_outcomes(config, mu, squeezes, rng)
-        rows.append(f"| {mu:g} | {c['rao_inside'].mean():.1%} | {c['chord_inside'].mean():.1%} "
-                    f"| {c['rao_right'].mean():.1%} | {c['chord_right'].mean():.1%} "
-                    f"| {c['turned'].mean():.1%} "
-                    f"| {(~c['rao_right'] & c['chord_right']).mean():.1%} |")
-        print(rows[-1], flush=True)
+        shares = [c[k].mean() for k in ('rao_inside', 'chord_inside', 'rao_right',
+                                         'chord_right', 'turned')]
+        shares.append((~c['rao_right'] & c['chord_right']).mean())
+        _row(rows, f'{mu:g}', *(f'{v:.1%}' for v in shares))
     return rows + ['']
+
+
+def _row(rows: list, *cells) -> None:
+    """Append one Markdown table row of ``cells`` to ``rows`` and print it (progress)."""
+    rows.append('| ' + ' | '.join(str(c) for c in cells) + ' |')
+    print(rows[-1], flush=True)
 
 
 def _median_seconds(call, repeats: int) -> float:
@@ -239,11 +243,10 @@ def timing_section(sizes, mu, repeats, seed) -> list[str]:
         guaranteed = _median_seconds(lambda: friction(NON_DETERMINISTIC, mu_g), repeats)
         answer = friction(NON_DETERMINISTIC, mu_g)
         mark = '' if answer is not None and answer.case == GUARANTEED else ' (not guaranteed)'
-        rows.append(f'| {n} | {int(np.count_nonzero(~fn.ramp))} | {kernel * 1e3:.3f} | '
-                    f'{a_prime * 1e3:.3f} | {nondet * 1e3:.3f} | {det * 1e3:.3f} | '
-                    f'{guaranteed * 1e3:.1f}{mark} | {nondet / kernel:.0f} | '
-                    f'{guaranteed / kernel:.0f} |')
-        print(rows[-1], flush=True)
+        _row(rows, n, int(np.count_nonzero(~fn.ramp)),
+             *(f'{t * 1e3:.3f}' for t in (kernel, a_prime, nondet, det)),
+             f'{guaranteed * 1e3:.1f}{mark}', f'{nondet / kernel:.0f}',
+             f'{guaranteed / kernel:.0f}')
     return rows + ['']
 
 
