@@ -33,7 +33,7 @@ fuzz: setup  ## hostile-input fuzzing of every node over DDS, FUZZ_EXAMPLES (500
 # bench/message_floor_server.py (a node it starts), bench/load_clients.py (the client
 # processes of service_load.py) and bench/paired_test.py (the Wilcoxon signed-rank test of
 # swarm_heuristics.py) are parts of them, not benchmarks of their own.
-BENCHES := plan_orientation service_load gripper_sim recognition registration swarm swarm_heuristics curved_plans cell curved_gripper catalogue
+BENCHES := plan_orientation service_load gripper_sim recognition registration swarm swarm_heuristics curved_plans cell curved_gripper catalogue friction
 
 bench: setup  ## run the benchmarks; tables go to bench/results/
 	@for b in $(BENCHES); do echo "== bench/$$b.py"; $(PY) bench/$$b.py || exit 1; done

@@ -2,7 +2,8 @@
 
 ``draw`` -> ``belt/next_part``; ``sense`` waits for the part's ``hull_sensor/hulls`` reading;
 ``recognize`` -> ``<station 0>/recognize_part``; ``plan`` -> ``plan_orientation`` with an
-``angular_tolerance`` that covers every station's ``angular_accuracy``; ``transfer`` ->
+``angular_tolerance`` that covers every station's ``angular_accuracy`` and the stations'
+largest ``contact_friction``; ``transfer`` ->
 ``belt/transfer``; ``execute`` -> ``<station>/gripper/execute_plan``; ``plan_mark`` and
 ``read_pose`` (the camera's verification) in ``nodes.cell_camera_ports``.  Every call is bounded
 by a timeout and every failure becomes a ``StageFailure`` with its reason; the calls run in the
@@ -120,10 +121,17 @@ class RosPorts(CameraPorts):
         return max([self.p['angular_tolerance']] + [
             self.station_parameter(k, 'angular_accuracy') for k in range(len(self.grippers))])
 
+    def friction(self) -> float:
+        """The largest ``contact_friction`` of the stations' grippers: a plan split over the
+        stations must hold at each, and under Rao 1993, Sec. 3.5's non-deterministic model a
+        plan for more friction holds for less."""
+        return max(self.station_parameter(k, 'contact_friction')
+                   for k in range(len(self.grippers)))
+
     def plan(self, outline):
         answer = self._call(self.planner, PlanOrientation.Request(
-            part=part_msg('part', outline), angular_tolerance=self.angular_tolerance()),
-            'planning', Reason.UNPLANNABLE)
+            part=part_msg('part', outline), angular_tolerance=self.angular_tolerance(),
+            friction_coefficient=self.friction()), 'planning', Reason.UNPLANNABLE)
         if not answer.success:
             raise StageFailure(Reason.UNPLANNABLE, answer.message)
         return Plan(outline, tuple(answer.gripper_angles), tuple(answer.final_orientations),

@@ -14,7 +14,9 @@ The plans are made for the gripper that executes them: the scenario reads that g
 ``angular_accuracy`` parameter (through its parameter service, node ``gripper_node``) and asks
 ``/plan_orientation`` for ``angular_tolerance`` = max(that, the section's ``angular_tolerance``),
 so every step margin covers the gripper's real angle error (a squeeze that starts closer than that
-to an unstable equilibrium may cross it).  A part no plan can give such margins is refused by the
+to an unstable equilibrium may cross it).  Squeeze plans are asked for that gripper's
+``contact_friction`` too (``friction_coefficient``, Rao 1993, Sec. 3.5); push-grasp plans are
+frictionless, the only ones the planner makes.  A part no plan can give such margins is refused by the
 planner with the largest tolerance that works, and fails.
 
 No exception is made for zero-torque stops: the cell's gripper (config/gripper.yaml,
@@ -33,8 +35,8 @@ from orienter_nodes.nodes.conversions import part_msg
 from orienter_nodes.orchestrator.ros_client import (
     action_client, call_service, CallTimeout, get_parameter, ParameterUnavailable, run_action,
     service_client)
-from orienter_nodes.orchestrator.scenarios import (min_margin_text, ScenarioContext,
-                                                  ScenarioResult)
+from orienter_nodes.orchestrator.scenarios import (gripper_friction, min_margin_text,
+                                                  ScenarioContext, ScenarioResult)
 
 DESCRIPTION = ('each default part dropped at a random orientation is oriented by the simulated '
                'gripper executing its /plan_orientation plan')
@@ -96,8 +98,14 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     except (ParameterUnavailable, CallTimeout) as exc:
         why = f"cannot read the gripper's angular accuracy: {exc}"
         return ScenarioResult('gripper', False, [f'FAILED: {why}'], why)
+    try:
+        mu = gripper_friction(ctx, cfg['gripper_node'])
+    except (ParameterUnavailable, CallTimeout) as exc:
+        why = f"cannot read the gripper's friction coefficient: {exc}"
+        return ScenarioResult('gripper', False, [f'FAILED: {why}'], why)
     lines = [f'plans with angular_tolerance {math.degrees(tolerance):.3f}° (the angular_accuracy '
-             f"of {cfg['gripper_node']}: {math.degrees(accuracy):.3f}°)",
+             f"of {cfg['gripper_node']}: {math.degrees(accuracy):.3f}°) and friction "
+             f'coefficient {mu:g} (its contact_friction)',
              f"{'part':<20} {'start':>7} {'steps':>5} {'margin':>7} {'final':>8} "
              f"{'predicted':>9} {'period':>7}  {'widths (mm)':<28} {'predicted':>9}  check"]
     good = total = 0
@@ -105,7 +113,8 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
         total += 1
         psi = float(rng.uniform(0.0, 2 * math.pi))
         plan = call_service(ctx.node, planner, PlanOrientation.Request(
-            part=msg, action=kind, angular_tolerance=tolerance), timeout=30.0)
+            part=msg, action=kind, angular_tolerance=tolerance,
+            friction_coefficient=mu if kind == 'squeeze' else 0.0), timeout=30.0)
         if not plan.success:
             lines.append(f'{name:<20} /plan_orientation refused: {plan.message}')
             continue
