@@ -69,6 +69,16 @@ def place_centred(gripper, name: str, psi: float):
 
 
 # ================================================================================== planner
+def answer_or_clean_refusal(planner, service: str, request, check) -> None:
+    """Call the planner's ``service``: a success must pass ``check(request, response)``, a
+    refusal must be a clean one (a reason a person understands, nothing leaked)."""
+    response = planner(service, request)
+    if response.success:
+        check(request, response)
+    else:
+        fuzz.assert_clean_refusal(response.message, request)
+
+
 def assert_planner_serves(planner) -> None:
     """A good plan_orientation request: the 20 mm square needs one squeeze (period pi / 2)."""
     from orienter_interfaces.srv import PlanOrientation
@@ -82,11 +92,7 @@ def assert_planner_serves(planner) -> None:
 @budget('plan_orientation')
 @given(request=fuzz.plan_orientation_requests())
 def test_plan_orientation_answers_or_refuses_every_request(planner, request):
-    response = planner('plan_orientation', request)
-    if response.success:
-        fuzz.check_orientation_plan(request, response)
-    else:
-        fuzz.assert_clean_refusal(response.message, request)
+    answer_or_clean_refusal(planner, 'plan_orientation', request, fuzz.check_orientation_plan)
     assert_planner_serves(planner)
 
 
@@ -94,11 +100,7 @@ def test_plan_orientation_answers_or_refuses_every_request(planner, request):
 @given(request=fuzz.plan_recognition_requests())
 def test_plan_recognition_answers_or_refuses_every_request(planner, request):
     from orienter_interfaces.srv import PlanRecognition
-    response = planner('plan_recognition', request)
-    if response.success:
-        fuzz.check_recognition_plan(request, response)
-    else:
-        fuzz.assert_clean_refusal(response.message, request)
+    answer_or_clean_refusal(planner, 'plan_recognition', request, fuzz.check_recognition_plan)
     good = PlanRecognition.Request(parts=[fuzz.part_shape('square', fuzz.SQUARE),
                                           fuzz.part_shape('rect', fuzz.RECT)],
                                    sensor_tolerance=1e-4)
@@ -112,11 +114,7 @@ def test_plan_recognition_answers_or_refuses_every_request(planner, request):
 @given(request=fuzz.check_catalogue_requests())
 def test_check_catalogue_answers_or_refuses_every_request(planner, request):
     from orienter_interfaces.srv import CheckCatalogue
-    response = planner('check_catalogue', request)
-    if response.success:
-        fuzz.check_catalogue_answer(request, response)
-    else:
-        fuzz.assert_clean_refusal(response.message, request)
+    answer_or_clean_refusal(planner, 'check_catalogue', request, fuzz.check_catalogue_answer)
     good = CheckCatalogue.Request(parts=[fuzz.part_shape('square', fuzz.SQUARE),
                                          fuzz.part_shape('rect', fuzz.RECT)])
     answer = planner('check_catalogue', good)
@@ -129,11 +127,7 @@ def test_check_catalogue_answers_or_refuses_every_request(planner, request):
 @given(request=fuzz.plan_registration_mark_requests())
 def test_plan_registration_mark_answers_or_refuses_every_request(planner, request):
     from orienter_interfaces.srv import PlanRegistrationMark
-    response = planner('plan_registration_mark', request)
-    if response.success:
-        fuzz.check_registration_mark(request, response)
-    else:
-        fuzz.assert_clean_refusal(response.message, request)
+    answer_or_clean_refusal(planner, 'plan_registration_mark', request, fuzz.check_registration_mark)
     good = PlanRegistrationMark.Request(part=fuzz.part_shape('l_shape', fuzz.L_SHAPE),
                                         gripper_angle=0.3, axis_angle=math.pi / 2)
     answer = planner('plan_registration_mark', good)
