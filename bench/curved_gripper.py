@@ -9,12 +9,18 @@ Sections (the cell's gripper parameters, ``config/gripper.yaml``; arcs as chords
   a boundary), executed from random initial orientations whose first action starts at least
   ``--clearance`` from every boundary between two pieces of its transfer function (Rao 1993,
   Secs. 3.3-3.4: an unstable equilibrium, or a step meeting a ramp); the rate that end within
-  1 degree of the plan's final orientation, and the worst error.  A random part for which no
-  plan absorbs the accuracy is replaced by another (counted).  Parts: the pie (Rao 1993,
+  1 degree of the plan's final orientation, and the worst error.  A push-grasp pushes the
+  plan's ``push_distance`` (Rao 1993, Sec. 3.4, after Peshkin 1986).  A random part for which
+  no plan absorbs the accuracy, or whose push distance is beyond the table, is replaced by
+  another (counted).  Parts: the pie (Rao 1993,
   Figs. 3.6, 3.19), the filleted plate of ``config/cell.yaml`` and random GP-parts (convex
   polygons with arcs, ``gp_shapes.rounded_polygon``, one per trial);
 * ``near boundaries``: single actions that start exactly a given angle from a piece boundary
-  (random part, action side and boundary): the rate that end as predicted, against that angle.
+  (random part, action side and boundary): the rate that end as predicted, against that angle;
+* ``hidden boundaries``: single push-grasps from starts at least ``--clearance`` from every
+  boundary of Gamma o p, binned by how close the push leaves the part to an unstable
+  equilibrium of d (a boundary of Gamma), or how close the squeeze's minimum lies to one (a
+  shallow minimum): Gamma o p hides both inside one action.
 
 Writes the tables to ``bench/results/curved_gripper.md``.
 """
@@ -32,7 +38,7 @@ from orienter_nodes.errors import InputError  # noqa: E402
 from orienter_nodes.geometry import gp_shapes  # noqa: E402
 from orienter_nodes.geometry.angles import wrap  # noqa: E402
 from orienter_nodes.planning.part_plan import plan_part  # noqa: E402
-from orienter_nodes.planning.push_grasp import push_grasp_function  # noqa: E402
+from orienter_nodes.planning.push_grasp import push_function, push_grasp_function  # noqa: E402
 from orienter_nodes.planning.step_ramp import squeeze_function  # noqa: E402
 from orienter_nodes.sim import GripperConfig, GripperSim  # noqa: E402
 
@@ -42,6 +48,7 @@ AGREEMENT = math.radians(1.0)
 SYMMETRY_TOL = 1e-5            # rad, the planner's symmetry_tolerance (config/planner.yaml)
 DISTANCES_DEG = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0)
 MARGIN_EDGES_DEG = (0.0, 1.0, 1.5, 2.0, 3.0, 5.0, 10.0, math.inf)
+HIDDEN_EDGES_DEG = (0.0, 0.1, 0.25, 0.5, 1.0, 2.0, math.inf)
 ACTIONS = ('squeeze', 'push_grasp')
 
 
@@ -64,7 +71,8 @@ def angular_error(a: float, b: float) -> float:
 def run_plan(sim, part, action, rng, clearance):
     """(error (rad), actions, margin (rad)) of one plan from a random start at least
     ``clearance`` from a boundary, the margin being the smallest of the later steps (infinite
-    for a one-step plan); None when no plan absorbs the gripper's angular accuracy."""
+    for a one-step plan); None when no plan absorbs the gripper's angular accuracy or its push
+    is longer than the table."""
     v = part.vertices
     try:
         plan, _ = plan_part(v[:, 0].tolist(), v[:, 1].tolist(), part.bulges.tolist(),
@@ -79,7 +87,11 @@ def run_plan(sim, part, action, rng, clearance):
         if boundary_distance(fn, float(wrap(psi - beta))) >= clearance:
             break
     sim.place_part(v, (0.0, 0.0, psi), part.bulges)
-    run = sim.execute_plan(list(plan.gripper_angles), action=action)
+    try:            # a push longer than the table (max_push_distance) is refused
+        run = sim.execute_plan(list(plan.gripper_angles), action=action,
+                               push_distance=plan.push_distance)
+    except InputError:
+        return None
     got = float(wrap(run.final_pose.psi - plan.gripper_angles[-1]))
     return (min(angular_error(got, f) for f in plan.final_orientations),
             len(plan.gripper_angles), min(plan.margins[1:], default=math.inf))
@@ -97,7 +109,13 @@ def by_margin(name: str, action: str, errors, margins) -> list[str]:
     return rows
 
 
-def plans(config, trials: int, seed: int, clearance: float) -> str:
+RANDOM_PARTS = 'random GP-parts (6-gons with arcs, 25-35 mm)'
+PART_KEYS = {'pie': 'pie (40 deg, r 40 mm)', 'plate': 'filleted plate 50 x 30 mm',
+             'random': RANDOM_PARTS}
+
+
+def plans(config, trials: int, seed: int, clearance: float,
+          parts=tuple(PART_KEYS.values()), actions=ACTIONS) -> str:
     rng = np.random.default_rng(seed)
     fixed = {'pie (40 deg, r 40 mm)': gp_shapes.pie(0.04, math.radians(20.0)),
              'filleted plate 50 x 30 mm': gp_shapes.filleted_rectangle(0.05, 0.03, 0.005)}
@@ -112,8 +130,8 @@ def plans(config, trials: int, seed: int, clearance: float) -> str:
                    'step lies inside the next step\'s interval; a one-step plan has none).', '',
                    '| part | action | margin (deg) | plans | within 1 deg |', '|---|---|---|---|---|']
     sim = GripperSim(config)
-    for name in list(fixed) + ['random GP-parts (6-gons with arcs, 25-35 mm)']:
-        for action in ACTIONS:
+    for name in parts:
+        for action in actions:
             errors, lengths, margins, replaced = [], [], [], 0
             while len(errors) < trials:
                 part = fixed.get(name) or gp_shapes.rounded_polygon(
@@ -145,8 +163,8 @@ def near_boundaries(config, trials: int, seed: int) -> str:
     for distance in DISTANCES_DEG:
         cells = []
         for action in ACTIONS:
-            good = 0
-            for _ in range(trials):
+            good = done = 0
+            while done < trials:
                 while True:
                     part = gp_shapes.rounded_polygon(6, rng, 0.015)
                     fn = transfer(part, action)
@@ -156,7 +174,11 @@ def near_boundaries(config, trials: int, seed: int) -> str:
                         break
                 beta = rng.uniform(0.0, 2 * math.pi)
                 sim.place_part(part.vertices, (0.0, 0.0, beta + phi), part.bulges)
-                run = sim.execute_plan([beta], action=action)
+                try:
+                    run = sim.execute_plan([beta], action=action)
+                except InputError:          # a push beyond the table: another part
+                    continue
+                done += 1
                 got = float(wrap(run.final_pose.psi - beta))
                 good += angular_error(got, float(fn(wrap(phi)))) < AGREEMENT
             cells.append(f'{good / trials:.1%}')
@@ -165,11 +187,61 @@ def near_boundaries(config, trials: int, seed: int) -> str:
     return '\n'.join(rows) + '\n'
 
 
+def hidden_boundaries(config, trials: int, seed: int, clearance: float) -> str:
+    rng = np.random.default_rng(seed + 2)
+    sim = GripperSim(config)
+    hidden, errors = [], []
+    while len(errors) < trials:
+        part = gp_shapes.rounded_polygon(6, rng, 0.015)
+        fn = transfer(part, 'push_grasp')
+        push, squeeze = push_function(part, symmetry_tol=SYMMETRY_TOL), transfer(part, 'squeeze')
+        while True:
+            phi = rng.uniform(0.0, 2 * math.pi)
+            if boundary_distance(fn, phi) >= clearance:
+                break
+        beta = rng.uniform(0.0, 2 * math.pi)
+        sim.place_part(part.vertices, (0.0, 0.0, beta + phi), part.bulges)
+        try:
+            run = sim.execute_plan([beta], action='push_grasp')
+        except InputError:                  # a push beyond the table: another part
+            continue
+        pushed = float(push(phi))
+        hidden.append(min(boundary_distance(squeeze, pushed),
+                          boundary_distance(squeeze, float(squeeze(pushed)))))
+        got = float(wrap(run.final_pose.psi - beta))
+        errors.append(angular_error(got, float(fn(phi))))
+    hidden, errors = np.array(hidden), np.array(errors)
+    rows = ['## Push-grasps near a hidden boundary', '',
+            f'{trials} single push-grasps of random 6-gons with arcs from starts at least '
+            f'{math.degrees(clearance):g} deg from a boundary of Gamma o p, by the distance of '
+            'the pushed orientation p(phi), or of the squeeze\'s minimum Gamma(p(phi)), to the '
+            'nearest boundary of Gamma (an unstable equilibrium of d), whichever is smaller.', '',
+            '| hidden distance (deg) | actions | within 1 deg |', '|---|---|---|']
+    edges = np.radians(HIDDEN_EDGES_DEG)
+    for low, high in zip(edges, edges[1:]):
+        chosen = (hidden >= low) & (hidden < high)
+        if chosen.any():
+            rows.append(f'| {math.degrees(low):g}-{math.degrees(high):g} | {chosen.sum()} | '
+                        f'{np.mean(errors[chosen] < AGREEMENT):.1%} |')
+    rows.append(f'| all | {trials} | {np.mean(errors < AGREEMENT):.1%} |')
+    print('\n'.join(rows[-len(edges):]), flush=True)
+    return '\n'.join(rows) + '\n'
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--trials', type=int, default=500, help='plans per row (default 500)')
     parser.add_argument('--near-trials', type=int, default=100,
                         help='actions per cell of the near-boundary table (default 100)')
+    parser.add_argument('--hidden-trials', type=int, default=1000,
+                        help='single push-grasps of the hidden-boundary table (default 1000)')
+    parser.add_argument('--sections', default='plans,near,hidden',
+                        help='comma-separated sections to run: plans, near, hidden (default all)')
+    parser.add_argument('--parts', default='pie,plate,random',
+                        help='comma-separated parts of the plans table: pie, plate, random '
+                             '(default all)')
+    parser.add_argument('--actions', default=','.join(ACTIONS),
+                        help='comma-separated actions of the plans table (default both)')
     parser.add_argument('--clearance-deg', type=float, default=1.0,
                         help='starts at least this far from a boundary (default 1 deg, the '
                              "gripper's angular_accuracy)")
@@ -179,12 +251,26 @@ def main() -> int:
     parser.add_argument('--output', type=Path, default=RESULTS,
                         help=f'Markdown file to write (default {RESULTS})')
     args = parser.parse_args()
-    if min(args.trials, args.near_trials) < 1:
-        parser.error('--trials and --near-trials must be at least 1')
+    if min(args.trials, args.near_trials, args.hidden_trials) < 1:
+        parser.error('--trials, --near-trials and --hidden-trials must be at least 1')
+    sections = set(args.sections.split(','))
+    if not sections <= {'plans', 'near', 'hidden'}:
+        parser.error('--sections takes plans, near and hidden')
     config = GripperConfig.from_params_file(args.params_file)
-    report = '\n'.join(['# Curved parts in the simulated gripper (bench/curved_gripper.py)', '',
-                        plans(config, args.trials, args.seed, math.radians(args.clearance_deg)),
-                        near_boundaries(config, args.near_trials, args.seed)])
+    clearance = math.radians(args.clearance_deg)
+    parts = ['# Curved parts in the simulated gripper (bench/curved_gripper.py)', '']
+    chosen = args.parts.split(',')
+    actions = args.actions.split(',')
+    if not set(chosen) <= set(PART_KEYS) or not set(actions) <= set(ACTIONS):
+        parser.error(f'--parts takes {", ".join(PART_KEYS)}; --actions {", ".join(ACTIONS)}')
+    if 'plans' in sections:
+        parts.append(plans(config, args.trials, args.seed, clearance,
+                           [PART_KEYS[k] for k in chosen], actions))
+    if 'near' in sections:
+        parts.append(near_boundaries(config, args.near_trials, args.seed))
+    if 'hidden' in sections:
+        parts.append(hidden_boundaries(config, args.hidden_trials, args.seed, clearance))
+    report = '\n'.join(parts)
     args.output.write_text(report)
     print(f'wrote {args.output}')
     return 0

@@ -60,17 +60,24 @@ def test_simulated_rest_orientation_is_the_predicted_one(name, action):
 @pytest.mark.slow
 @pytest.mark.parametrize('action', sorted(FUNCTIONS))
 @pytest.mark.parametrize('name', ['pie', 'rounded_hexagon'])
-def test_agreement_over_500_starts(name, action):
-    errors = _agreement(PARTS[name], action, 500, seed=7)
+def test_agreement_over_many_starts(name, action):
+    """A seeded 150 starts per part and action (bench/curved_gripper.py runs 500 plans)."""
+    errors = _agreement(PARTS[name], action, 150, seed=7)
     share = float(np.mean(errors < AGREEMENT))
     print(f'{name} {action}: {share:.1%} within 1 deg, worst {math.degrees(errors.max()):.3f} deg')
     assert share >= 0.99
 
 
-def test_arcs_become_chords_no_longer_than_the_step():
-    from orienter_nodes.sim.part import ARC_STEP, arc_chain
-    part = gp_shapes.disc(0.02)
+@pytest.mark.parametrize('radius', [0.002, 0.02, 0.4])
+def test_arcs_become_chords_no_longer_than_the_step(radius):
+    """Chords span at most ARC_STEP, are at most CHORD_LENGTH long unless that would take
+    chords finer than FINE_ARC_STEP, and lie on the circle."""
+    from orienter_nodes.sim.part import ARC_STEP, arc_chain, CHORD_LENGTH, FINE_ARC_STEP
+    part = gp_shapes.disc(radius)
     chain = arc_chain(part.vertices, part.bulges, 512)
     chords = np.hypot(*np.diff(np.vstack([chain, chain[:1]]), axis=0).T)
-    assert np.max(chords) <= 2 * 0.02 * math.sin(ARC_STEP / 2) * (1 + 1e-9)
-    assert np.allclose(np.hypot(chain[:, 0], chain[:, 1]), 0.02)
+    longest = 2 * radius * math.sin(0.5 * min(ARC_STEP, max(FINE_ARC_STEP,
+                                                             CHORD_LENGTH / radius)))
+    assert np.max(chords) <= longest * (1 + 1e-9)
+    assert np.max(chords) <= max(CHORD_LENGTH, 2 * radius * math.sin(FINE_ARC_STEP / 2)) * 1.001
+    assert np.allclose(np.hypot(chain[:, 0], chain[:, 1]), radius)

@@ -24,7 +24,7 @@ from orienter_nodes.cell.verification import CameraReading, MarkPlan
 from orienter_nodes.geometry.angles import wrap_signed
 from orienter_nodes.nodes.conversions import part_msg, pose_msgs, pose_tuple, poses_from_msgs
 
-STATION_PARAMETERS = ('centre_x', 'centre_y', 'angular_accuracy')
+STATION_PARAMETERS = ('centre_x', 'centre_y', 'angular_accuracy', 'contact_friction')
 """What the controller reads from each station's gripper node."""
 FRAME_POSITION_TOL = 5e-4
 """m: a frame rendered this close to the grasp's final pose shows the part after the grasp."""

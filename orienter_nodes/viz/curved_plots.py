@@ -25,7 +25,7 @@ import numpy as np
 
 from orienter_nodes.geometry.angles import TWO_PI
 from orienter_nodes.viz.orientation_plots import (draw_outline, draw_plan, MM, PHI_LABEL,
-                                                  PLAN_ROW, WIDTH_LABEL, within_turn)
+                                                  PLAN_ROW, save_png, WIDTH_LABEL, within_turn)
 
 _SAMPLES = 2000
 RAMP_COLOUR = '#f3e3b5'
@@ -43,10 +43,10 @@ def curved_plan_figure(name: str, diameter, squeeze, squeeze_plan=None, push_gra
     ax_d = fig.add_subplot(grid[0, 0])
     handles = _draw_width(ax_d, diameter, squeeze)
     ax_g = fig.add_subplot(grid[1, 0], sharex=ax_d)
-    handles += _draw_transfer(ax_g, squeeze, squeeze_plan, 'squeeze', 'Γ(φ)')
+    handles += draw_transfer(ax_g, squeeze, squeeze_plan, 'squeeze', 'Γ(φ)')
     if push_grasp is not None:
         ax_p = fig.add_subplot(grid[2, 0], sharex=ax_d)
-        handles += _draw_transfer(ax_p, push_grasp, push_plan, 'push-grasp', '(Γ∘p)(φ)')
+        handles += draw_transfer(ax_p, push_grasp, push_plan, 'push-grasp', '(Γ∘p)(φ)')
     final = next((plan for plan in (squeeze_plan, push_plan) if plan is not None), None)
     if outline is not None and final is not None:
         draw_outline(fig.add_subplot(grid[0, 1]), outline, final.final_orientations[0])
@@ -65,10 +65,7 @@ def curved_plan_figure(name: str, diameter, squeeze, squeeze_plan=None, push_gra
 
 def plot_curved_plans(path, *args, **kwargs) -> Path:
     """Write ``curved_plan_figure(*args, **kwargs)`` as a PNG; the path written."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    curved_plan_figure(*args, **kwargs).savefig(path, dpi=100)
-    return path
+    return save_png(curved_plan_figure(*args, **kwargs), path)
 
 
 def _shade_ramps(ax, fn) -> None:
@@ -90,7 +87,7 @@ def _draw_width(ax, diameter, squeeze) -> list:
             Patch(color=RAMP_COLOUR, label='ramps: the action leaves the part where it is')]
 
 
-def _draw_transfer(ax, fn, plan, action: str, symbol: str) -> list:
+def draw_transfer(ax, fn, plan, action: str, symbol: str) -> list:
     phi = np.linspace(0.0, TWO_PI, _SAMPLES, endpoint=False)
     _shade_ramps(ax, fn)
     value = fn(phi)
