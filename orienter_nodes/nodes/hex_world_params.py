@@ -4,7 +4,7 @@ timeouts (``swarm.gathering``), the stopping rule, the default heuristic and the
 from __future__ import annotations
 
 from orienter_nodes.nodes.common import Param
-from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC
+from orienter_nodes.swarm.heuristics import DEFAULT_HEURISTIC, heuristic_names
 from orienter_nodes.swarm.world import STALL_ROUNDS
 
 PARAMS = (
@@ -27,8 +27,7 @@ PARAMS = (
           'Consecutive rounds without an accepted move (while incomplete) that end a run as '
           'stalled.', 1, 10_000),
     Param('default_heuristic', DEFAULT_HEURISTIC,
-          'Substrate-path heuristic when a request leaves it empty (prefer_se, prefer_ne, '
-          'balance, straight).'),
+          f'Substrate-path heuristic when a request leaves it empty ({heuristic_names()}).'),
     Param('feedback_every', 1, 'Rounds between two action feedback messages.', 1, 100_000),
     Param('log_every', 50, 'Rounds between two progress lines in the log (0 = none).',
           0, 1_000_000),
