@@ -67,18 +67,19 @@ class CellHealth:
         """One line per node: level, requests served and refused, internal errors, and the
         status message when it is not OK."""
         out, modules = [], []
+        width = max([16] + [len(n) for n in self.latest if not MODULE.match(n)])
         for name, (status, _) in sorted(self.latest.items()):
             if MODULE.match(name):
                 modules.append(status)
                 continue
             level = _level(status)
-            line = (f'{name:<16} {LEVELS.get(level, level):<5} '
+            line = (f'{name:<{width}} {LEVELS.get(level, level):<5} '
                     f"{_count(status, 'requests served')} served, "
                     f"{_count(status, 'requests refused')} refused, "
                     f"{_count(status, 'internal errors')} internal error(s)")
             out.append(line + (f': {status.message}' if level else ''))
         if modules:
             bad = [s.name for s in modules if _level(s)]
-            out.append(f"{'/hex_module_*':<16} {len(modules)} module node(s), "
+            out.append(f"{'/hex_module_*':<{width}} {len(modules)} module node(s), "
                        + (f"not OK: {', '.join(bad)}" if bad else 'all OK'))
         return out

@@ -59,12 +59,14 @@ def run(ctx: ScenarioContext) -> ScenarioResult:
     sim = GripperSim(dataclasses.replace(config, contact_friction=mu))
     starts = ctx.rng.uniform(0.0, 2 * math.pi, int(cfg['trials']))
     rates = []
-    for label, answer in zip(('frictionless plan', 'plan under friction'), answers):
+    labels = ('frictionless plan', 'plan under friction')
+    promises = ('planned for mu = 0', f'planned for mu = {mu:g}, {answers[1].friction_case}')
+    for label, promise, answer in zip(labels, promises, answers):
         finals = plan_finals(sim, outline, answer.gripper_angles, starts)
         good = final_errors(finals, answer.final_orientations, answer.period)
         rates.append(float((good <= cfg['orientation_tolerance']).mean()))
-        lines.append(f'  {label:<20} {answer.plan_length} squeezes, '
-                     f'{answer.friction_case or "guaranteed"}: {rates[-1]:.0%} of '
+        lines.append(f'  {label:<20} {answer.plan_length} squeezes ({promise}): '
+                     f'{rates[-1]:.0%} of '
                      f'{len(starts)} simulated trials at mu = {mu:g} reached the predicted '
                      'orientation')
     lines.append(f'  {answers[1].message}')
