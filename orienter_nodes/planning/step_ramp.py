@@ -150,9 +150,37 @@ def squeeze_function(part: GPPart, length_tol: float = 0.0,
         squeeze = SqueezeFunction(convex_hull(part.vertices), length_tol=length_tol,
                                   symmetry_tol=symmetry_tol)
         return StepRampFunction.from_squeeze(squeeze), squeeze.diameter
-    diameter = gp_diameter_function(gp_convex_hull(part), length_tol)
-    return (StepRampFunction.from_runs(diameter.monotone_runs(), math.pi, symmetry_tol),
-            diameter)
+    hull = gp_convex_hull(part)
+    diameter = gp_diameter_function(hull, length_tol)
+    slack = symmetry_tol + boundary_angle_uncertainty(hull, length_tol)
+    return StepRampFunction.from_runs(diameter.monotone_runs(), math.pi, slack), diameter
+
+
+MAX_BOUNDARY_SLACK = 1e-2
+"""Largest angular slack (rad) the outline's length tolerance may add to the comparison of
+symmetric copies: the planner's default symmetry slack for measured outlines."""
+
+
+def boundary_angle_uncertainty(hull, length_tol: float) -> float:
+    """How far (rad) the angles of the hull's piece boundaries can move when every centre and
+    radius of its pieces is known only to ``length_tol`` (m); at most ``MAX_BOUNDARY_SLACK``.
+
+    Consecutive pieces (vertices and arcs) meet along the segment tangent to both, of length
+    L = sqrt(D^2 - (r2 - r1)^2) for centres D apart; its normal, a boundary of the support
+    function and so an end of the diameter function's pieces, turns by at most
+    3 length_tol / L when both centres and the radii' difference err by length_tol.  A polygon's
+    equivalent is the per-extremum tolerance of ``DiameterFunction``; without it a symmetric
+    curved part rounded to float32 far from the origin loses its period.
+    """
+    if length_tol <= 0.0 or len(hull.starts) < 2:
+        return 0.0
+    gaps = np.diff(np.vstack((hull.centres, hull.centres[:1])), axis=0)
+    spans = np.diff(np.append(hull.radii, hull.radii[0]))
+    lengths = np.sqrt(np.maximum(np.einsum('ij,ij->i', gaps, gaps) - spans ** 2, 0.0))
+    lengths = lengths[lengths > 3.0 * length_tol]
+    if len(lengths) == 0:
+        return 0.0
+    return min(3.0 * length_tol / float(lengths.min()), MAX_BOUNDARY_SLACK)
 
 
 def compose(outer: StepRampFunction, inner: StepRampFunction,
