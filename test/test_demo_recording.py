@@ -23,7 +23,9 @@ from orienter_nodes.swarm.goals import default_goal
 from orienter_nodes.swarm.lattice import cartesian
 from support import read_mcap, REPO_ROOT, spin_for
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+# The whole demo runs in the module's first test: about 90 s on an idle 2-core machine, several
+# times that on a busy one, so the test timeout is raised above the demo's own limit.
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timeout(960)]
 
 CONFIG = cell_config.load(REPO_ROOT / 'config' / 'cell.yaml')
 FEED = {mode['action'].rsplit('/feed', 1)[0] + '/part_reports': mode['parts']
@@ -41,7 +43,7 @@ def demo(tmp_path_factory):
         [sys.executable, '-m', 'orienter_nodes.orchestrator.main', '--config',
          str(REPO_ROOT / 'config' / 'cell.yaml'), '--output-dir', str(out / 'out'),
          '--domain-id', os.environ['ROS_DOMAIN_ID'], '--record', str(bag_dir)],
-        capture_output=True, text=True, timeout=900, env=dict(os.environ), cwd=REPO_ROOT)
+        capture_output=True, text=True, timeout=840, env=dict(os.environ), cwd=REPO_ROOT)
     assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-4000:]
     assert f'recorded the run to {bag_dir}' in result.stdout
     return result.stdout, out / 'out', bag_dir
