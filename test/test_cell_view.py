@@ -17,7 +17,6 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Pose2D, TransformStamped
 from orienter_interfaces.action import ExecutePlan
-from orienter_interfaces.msg import BeltEvent
 from orienter_interfaces.srv import NextPart, PlacePart
 import numpy as np
 import pytest
@@ -212,22 +211,33 @@ def test_transforms_give_the_gripper_and_part_frames(cell):
         pytest.approx(final.theta % (2 * math.pi), abs=1e-9)
 
 
+def subscribed(node, topic: str, node_name: str) -> bool:
+    return any(info.node_name == node_name for info in node.get_subscriptions_info_by_topic(topic))
+
+
 def test_an_arrival_on_the_belt_is_drawn_at_the_sensing_spot(cell):
     node, _ = cell
-    events = []
-    sub = node.create_subscription(BeltEvent, '/belt/arrivals', events.append, qos.BELT_EVENTS)
     latest = Latest(node, [('/cell/markers', MarkerArray, qos.SCENE)])
-    answer = call_service(node, service_client(node, NextPart, '/belt/next_part'),
-                          NextPart.Request(), 20.0)
-    assert answer.success, answer.message
-    part_id = answer.arrival.part_id
-
-    def drawn():
+    next_part = service_client(node, NextPart, '/belt/next_part')
+    spin_until(node, lambda: subscribed(node, '/belt/arrivals', 'cell_view'),
+               what='cell_view subscribed to /belt/arrivals')
+    # An arrival is a volatile event: one published before the belt's writer has matched
+    # cell_view's reader (discovery on a busy machine) is not delivered, by design. So the
+    # belt is asked for up to three parts; the view must draw one of them, and the one drawn
+    # must be the part that arrived.
+    def drawn(part_id):
         ns = markers_by_ns(latest.msgs.get('/cell/markers', MarkerArray()))
         return any(m.id == part_id for m in ns.get('belt_part', []))
 
-    spin_until(node, drawn, what=f'belt part {part_id} on /cell/markers')
-    node.destroy_subscription(sub)
+    asked = []
+    while len(asked) < 3 and not (asked and drawn(asked[-1])):
+        answer = call_service(node, next_part, NextPart.Request(), 20.0)
+        assert answer.success, answer.message
+        asked.append(answer.arrival.part_id)
+        deadline = time.monotonic() + 10.0
+        while not drawn(asked[-1]) and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+    assert drawn(asked[-1]), f'none of belt parts {asked} drawn on /cell/markers'
     ns = markers_by_ns(latest.msgs['/cell/markers'])
     (marker,) = ns['belt_part']
     pose, outline = answer.arrival.pose, np.array([(p.x, p.y)

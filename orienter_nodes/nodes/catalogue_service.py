@@ -19,14 +19,12 @@ from __future__ import annotations
 import math
 
 from orienter_interfaces.srv import CheckCatalogue
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
     check_finite, check_part_outline, fail, guarded, Param, ServiceHandler)
 from orienter_nodes.nodes.conversions import (
     catalogue_group_msgs, catalogue_parts_from_msgs, catalogue_verdict_msgs)
-from orienter_nodes.nodes.qos import SERVICE_QOS
 from orienter_nodes.planning.design.catalogue import (
     check_catalogue, CheckSettings, CHUNK_PARTS, process_pool)
 from orienter_nodes.planning.design.catalogue_report import report_markdown
@@ -56,17 +54,9 @@ PARAMS = (
 )
 
 
-def register(node, params):
-    """Create the service on ``node`` (its own callback group, ``SERVICE_QOS``); returns the
-    handler, whose ``service`` it is and whose ``close()`` stops the worker processes."""
-    handler = _CatalogueHandler(node, params)
-    handler.service = node.create_service(
-        CheckCatalogue, 'check_catalogue', handler.handle, qos_profile=SERVICE_QOS,
-        callback_group=MutuallyExclusiveCallbackGroup())
-    return handler
-
-
 class _CatalogueHandler(ServiceHandler):
+    srv_type, srv_name = CheckCatalogue, 'check_catalogue'
+
     def __init__(self, node, params) -> None:
         super().__init__(node, params)
         self.pool = None
@@ -109,3 +99,7 @@ class _CatalogueHandler(ServiceHandler):
         if self.pool is not None:
             self.pool.shutdown(wait=False, cancel_futures=True)
             self.pool = None
+
+
+register = _CatalogueHandler.register
+"""Create ``check_catalogue`` on a node; returns its handler."""

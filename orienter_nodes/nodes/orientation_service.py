@@ -28,7 +28,6 @@ import math
 
 import numpy as np
 from orienter_interfaces.srv import PlanOrientation
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
@@ -36,7 +35,6 @@ from orienter_nodes.nodes.common import (
     check_finite, check_part_outline, fail, guarded, Param, ServiceHandler)
 from orienter_nodes.nodes.conversions import fill_friction, part_bulges, polygon_coordinates
 from orienter_nodes.nodes.plan_cache import digest, PlanCache
-from orienter_nodes.nodes.qos import SERVICE_QOS
 from orienter_nodes.planning.friction import (MAX_FRICTION, MODELS, NON_DETERMINISTIC,
                                               NoGuaranteedPlan)
 from orienter_nodes.planning.part_plan import ACTIONS, plan_part_with_friction
@@ -72,18 +70,9 @@ PLAN_INPUTS = {p.name for p in PARAMS if p.name != 'log_summary_every'} | {'min_
 """The parameters a kept plan depends on (the cache's own size among them)."""
 
 
-def register(node, params):
-    """Create the service on ``node`` (``SERVICE_QOS``: no request lost under load; its own
-    callback group, so a long plan of another service never delays it); returns the handler,
-    whose ``service`` it is."""
-    handler = _OrientationHandler(node, params)
-    handler.service = node.create_service(
-        PlanOrientation, 'plan_orientation', handler.handle, qos_profile=SERVICE_QOS,
-        callback_group=MutuallyExclusiveCallbackGroup())
-    return handler
-
-
 class _OrientationHandler(ServiceHandler):
+    srv_type, srv_name = PlanOrientation, 'plan_orientation'
+
     def __init__(self, node, params) -> None:
         super().__init__(node, params)
         self.served = 0
@@ -175,3 +164,7 @@ class _OrientationHandler(ServiceHandler):
                 f'current cache\'s {info.hits + info.misses} lookups answered from it); '
                 f'last: {response.message}')
         return response
+
+
+register = _OrientationHandler.register
+"""Create ``plan_orientation`` on a node; returns its handler."""

@@ -19,14 +19,12 @@ should the child not answer ``WORKER_GRACE`` s after the budget, it is killed an
 from __future__ import annotations
 
 from orienter_interfaces.srv import PlanRecognition
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import recognition_params
 from orienter_nodes.nodes.common import fail, guarded, ServiceHandler
 from orienter_nodes.nodes.conversions import (
     groups_to_msgs, recognition_arguments, recognition_plan_summary, tree_to_msgs)
-from orienter_nodes.nodes.qos import SERVICE_QOS
 from orienter_nodes.planning.recognition import plan_recognition
 from orienter_nodes.planning.worker import PlanningTimeout, PlanningWorker
 
@@ -39,17 +37,9 @@ milliseconds of it; this covers sending the answer back on a busy machine) befor
 killed."""
 
 
-def register(node, params):
-    """Create the service on ``node`` (its own callback group, ``SERVICE_QOS``); returns the
-    handler, whose ``service`` it is and whose ``close()`` stops the planning process."""
-    handler = _RecognitionHandler(node, params)
-    handler.service = node.create_service(
-        PlanRecognition, 'plan_recognition', handler.handle, qos_profile=SERVICE_QOS,
-        callback_group=MutuallyExclusiveCallbackGroup())
-    return handler
-
-
 class _RecognitionHandler(ServiceHandler):
+    srv_type, srv_name = PlanRecognition, 'plan_recognition'
+
     def __init__(self, node, params) -> None:
         super().__init__(node, params)
         self.worker = PlanningWorker('recognition-planner')
@@ -79,3 +69,7 @@ class _RecognitionHandler(ServiceHandler):
 
     def close(self) -> None:
         self.worker.close()
+
+
+register = _RecognitionHandler.register
+"""Create ``plan_recognition`` on a node; returns its handler."""

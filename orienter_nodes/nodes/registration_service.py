@@ -21,7 +21,6 @@ import math
 from geometry_msgs.msg import Point
 import numpy as np
 from orienter_interfaces.srv import PlanRegistrationMark
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
@@ -30,7 +29,6 @@ from orienter_nodes.nodes.common import (
     Param, ServiceHandler)
 from orienter_nodes.nodes.conversions import (polygon_to_array, pose_msgs, poses_from_msgs,
                                              refuse_arcs)
-from orienter_nodes.nodes.qos import SERVICE_QOS
 from orienter_nodes.planning.registration import place_registration_mark, validate_outline
 from orienter_nodes.planning.two_axis import two_axis_poses
 
@@ -50,16 +48,6 @@ PARAMS = (
 )
 
 
-def register(node, params):
-    """Create the service on ``node`` (its own callback group, ``SERVICE_QOS``); returns the
-    handler, whose ``service`` it is."""
-    handler = _RegistrationHandler(node, params)
-    handler.service = node.create_service(
-        PlanRegistrationMark, 'plan_registration_mark', handler.handle,
-        qos_profile=SERVICE_QOS, callback_group=MutuallyExclusiveCallbackGroup())
-    return handler
-
-
 def check_poses(poses: np.ndarray, bound: float) -> np.ndarray:
     """Poses (k, 3) whose positions lie within ``bound`` m (``max_coordinate``) and whose
     angles within ``MAX_ANGLE`` rad, else InputError naming the first that does not."""
@@ -73,6 +61,8 @@ def check_poses(poses: np.ndarray, bound: float) -> np.ndarray:
 
 
 class _RegistrationHandler(ServiceHandler):
+    srv_type, srv_name = PlanRegistrationMark, 'plan_registration_mark'
+
     @guarded(fail)
     def handle(self, request, response):
         p = self.params
@@ -143,3 +133,7 @@ class _RegistrationHandler(ServiceHandler):
                f' (not above the sensor accuracy {accuracy:g} m)'))
         self.get_logger().info(response.message)
         return response
+
+
+register = _RegistrationHandler.register
+"""Create ``plan_registration_mark`` on a node; returns its handler."""
