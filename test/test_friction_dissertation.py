@@ -17,8 +17,9 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import TWO_PI, wrap_signed
 from orienter_nodes.geometry.gp_part import GPPart
 from orienter_nodes.planning.friction import (deterministic_function, DETERMINISTIC_ONLY,
-                                              friction_angle, GUARANTEED, lemma_23_part,
-                                              plan_with_friction, theorem_19_bounds)
+                                              friction_angle, GUARANTEED, plan_with_friction,
+                                              theorem_19_bounds)
+from orienter_nodes.planning.lemma_23 import lemma_23_part
 from orienter_nodes.planning.step_ramp import squeeze_function
 from orienter_nodes.sim import GripperConfig, GripperSim
 from orienter_nodes.sim.trials import final_errors, plan_finals

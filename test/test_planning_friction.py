@@ -17,11 +17,11 @@ from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.algorithm_a_prime import apply_plan, plan_step_ramp
 from orienter_nodes.planning.friction import (adversarial_bounds, DETERMINISTIC,
                                               DETERMINISTIC_ONLY, deterministic_function,
-                                              friction_angle, friction_orientations,
-                                              GUARANTEED, in_friction_orientation,
-                                              lemma_23_part, MAX_FRICTION,
+                                              friction_angle, friction_orientations, GUARANTEED,
+                                              in_friction_orientation, MAX_FRICTION,
                                               NON_DETERMINISTIC, plan_with_friction,
                                               theorem_19_bounds)
+from orienter_nodes.planning.lemma_23 import lemma_23_part
 from orienter_nodes.planning.step_ramp import squeeze_function, StepRampFunction
 
 RECTANGLE = np.array([[0.0, 0.0], [0.02, 0.0], [0.02, 0.01], [0.0, 0.01]])
@@ -239,35 +239,87 @@ def _same_function(f, g, tol=1e-7):
             and abs(f.period - g.period) < tol)
 
 
-@settings(max_examples=40, deadline=None)
-@given(sides=st.integers(3, 8), aspect=st.floats(1.0, 4.0), mu=st.floats(0.01, 0.5),
-       angle=st.floats(0.0, TWO_PI), scale=st.floats(0.1, 10.0))
-def test_theorem_17_polygon_under_friction_is_a_frictionless_gp_part(sides, aspect, mu, angle,
-                                                                      scale):
-    """Rao 1993, Thm 17 by Lemma 23's construction: Gamma_f of a polygon equals the
-    frictionless Gamma of a GP-part built from it.  The parts are those whose fan closes
-    (fixed points midway in their steps): rectangles of any aspect and regular polygons."""
-    if sides == 4:
-        points = np.array([[0.0, 0.0], [aspect, 0.0], [aspect, 1.0], [0.0, 1.0]])
-    else:
-        t = np.arange(sides) * TWO_PI / sides
-        points = np.stack((np.cos(t), np.sin(t)), axis=1)
-    fn, _ = _squeeze(points, angle, scale)
-    if math.atan(mu) >= theorem_19_bounds(fn).c2:
-        return
-    frictional = deterministic_function(fn, mu)
-    part = lemma_23_part(frictional, radius=scale)
+def _assert_lemma_23_part_has(frictional, radius):
+    """The part Lemma 23 builds for ``frictional`` has it as its frictionless squeeze function,
+    and Algorithm A' plans both alike."""
+    part = lemma_23_part(frictional, radius=radius)
     frictionless, _ = squeeze_function(part)
     assert _same_function(frictionless, frictional)
     ours, theirs = plan_step_ramp(frictionless), plan_step_ramp(frictional)
     assert ours.length == theirs.length
-    assert np.allclose(ours.gripper_angles, theirs.gripper_angles, atol=1e-6)
+    apart = np.subtract(ours.gripper_angles, theirs.gripper_angles)    # equal up to a period
+    assert np.allclose(np.abs(np.remainder(apart + 0.5 * frictional.period, frictional.period)
+                              - 0.5 * frictional.period), 0.0, atol=1e-6)
 
 
-def test_lemma_23_refuses_a_fan_that_does_not_close():
-    """The text's construction needs the scales cos(a - u) / cos(v - a) to multiply to 1 over
-    half a turn; steps [0, 90) -> 30 and [90, 180) -> 135 (deg) give sqrt(3)."""
+@settings(max_examples=200, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), share=st.floats(0.01, 0.99),
+       angle=st.floats(0.0, TWO_PI), scale=st.floats(0.1, 10.0), float32=st.booleans())
+def test_theorem_17_polygon_under_friction_is_a_frictionless_gp_part(seed, share, angle,
+                                                                      scale, float32):
+    """Rao 1993, Thm 17 by Lemma 23's construction, on random polygons at random poses and
+    friction angles share * c_2, its outline also rounded to float32 (as geometry_msgs/Point32
+    carries it): Gamma_f of the polygon is the frictionless Gamma of the
+    GP-part built from it.  Below c_1 the part always exists.  Above it a fixed point can
+    wedge at the end of its step (``deterministic_function``); when every step's does so at the
+    same end, the width would have to rise (or fall) all the way round, no part exists, and the
+    construction says so."""
+    c, s = math.cos(angle), math.sin(angle)
+    moved = scale * _polygon(seed) @ np.array([[c, s], [-s, c]])
+    if float32:
+        moved = moved.astype(np.float32).astype(np.float64)
+    fn, _ = squeeze_function(GPPart.from_bulges(moved))
+    bounds = theorem_19_bounds(fn)
+    alpha = share * bounds.c2
+    frictional = deterministic_function(fn, math.tan(alpha))
+    if not frictional.has_steps:
+        return
+    step = ~frictional.ramp
+    at_start = np.abs(frictional.values - frictional.starts)[step] <= 1e-9
+    at_end = np.abs(frictional.ends - frictional.values)[step] <= 1e-9
+    if at_start.all() or at_end.all():
+        assert alpha >= bounds.c1
+        with pytest.raises(InputError, match='no GP-part has this squeeze function'):
+            lemma_23_part(frictional, radius=scale)
+        return
+    _assert_lemma_23_part_has(frictional, scale)
+
+
+@pytest.mark.parametrize('sides', [3, 4, 5, 6, 8])
+@pytest.mark.parametrize('share', [0.2, 0.5, 0.8])
+def test_theorem_17_for_regular_polygons_and_rectangles_gives_the_texts_fan(sides, share):
+    """Where the fan closes as printed (fixed points midway in their steps: rectangles and
+    regular polygons) the built part is the text's: one straight edge per step, no arc but
+    the ramps' about the centre, at friction angles share * c_2."""
+    if sides == 4:
+        points = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0], [0.0, 1.0]])
+    else:
+        t = np.arange(sides) * TWO_PI / sides
+        points = np.stack((np.cos(t), np.sin(t)), axis=1)
+    fn, _ = _squeeze(points)
+    frictional = deterministic_function(fn, math.tan(share * theorem_19_bounds(fn).c2))
+    _assert_lemma_23_part_has(frictional, 1.0)
+    part = lemma_23_part(frictional)
+    steps, ramps = int(np.sum(~frictional.ramp)), int(np.sum(frictional.ramp))
+    assert len(part.vertices) == steps + ramps
+    assert np.sum(part.bulges != 0.0) == ramps
+    assert np.allclose(np.hypot(*part.vertices.T), 1.0)
+
+
+def test_lemma_23_builds_a_fan_that_does_not_close_as_printed():
+    """The text's fan needs the ratios cos(a - u) / cos(v - a) to multiply to 1 over half a
+    turn; steps [0, 90) -> 30 and [90, 180) -> 135 (deg) give sqrt(3).  The built part has the
+    function all the same."""
     fn = StepRampFunction(np.radians([0.0, 90.0, 180.0, 270.0]), [False] * 4,
                           np.radians([30.0, 135.0, 210.0, 315.0]))
-    with pytest.raises(InputError, match='does not close: .*1.732'):
+    _assert_lemma_23_part_has(fn, 1.0)
+
+
+def test_lemma_23_refuses_a_function_whose_width_would_rise_all_round():
+    """Every fixed point at the start of its step, after a ramp: the width must rise across
+    every step and stay on every ramp, so no part has this function."""
+    fn = StepRampFunction(np.radians([0.0, 10.0, 90.0, 100.0, 180.0, 190.0, 270.0, 280.0]),
+                          [True, False] * 4,
+                          np.radians([np.nan, 10.0, np.nan, 100.0, np.nan, 190.0, np.nan, 280.0]))
+    with pytest.raises(InputError, match='rise across every step'):
         lemma_23_part(fn)

@@ -22,9 +22,10 @@ from orienter_interfaces.srv import CheckCatalogue
 
 from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
-    check_finite, check_part_outline, fail, guarded, Param, ServiceHandler)
+    check_finite, check_part_outline, fail, guarded, Param)
 from orienter_nodes.nodes.conversions import (
     catalogue_group_msgs, catalogue_parts_from_msgs, catalogue_verdict_msgs)
+from orienter_nodes.nodes.service_handler import ServiceHandler
 from orienter_nodes.planning.design.catalogue import (
     check_catalogue, CheckSettings, CHUNK_PARTS, process_pool)
 from orienter_nodes.planning.design.catalogue_report import report_markdown

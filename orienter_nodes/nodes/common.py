@@ -14,7 +14,6 @@ import traceback
 from typing import Any, Callable
 
 import numpy as np
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
 from orienter_nodes.errors import InputError
@@ -22,46 +21,8 @@ from orienter_nodes.geometry.angles import wrap_float
 from orienter_nodes.geometry.hull import exceeds_size
 from orienter_nodes.geometry.tolerances import DEFAULT_LENGTH_TOL
 from orienter_nodes.nodes.diagnostics import health_of, interface_name, record_goal
-from orienter_nodes.nodes.qos import SERVICE_QOS
 from orienter_nodes.nodes.parameters import (  # noqa: F401 - the glue every node imports here
     declare_parameters, LiveParameters, Param, unknown_parameters)
-
-
-class ServiceHandler:
-    """Base of a service module's handler: the node (for logging), its parameter values and,
-    once created, its ``service``.
-
-    Subclasses name their service (``srv_type``, ``srv_name``), implement
-    ``handle(self, request, response)``, decorated with ``@guarded(fail)``, and ``close()`` when
-    they hold something to release when the node goes.
-    """
-
-    srv_type: Any = None
-    srv_name: str = ''
-
-    @classmethod
-    def register(cls, node: Node, params: dict[str, Any]) -> ServiceHandler:
-        """Create the service on ``node`` and return its handler (whose ``service`` it is).
-
-        ``SERVICE_QOS``: no request lost under load; its own callback group, so a long request
-        of another service on the node never delays this one.
-        """
-        handler = cls(node, params)
-        handler.service = node.create_service(
-            cls.srv_type, cls.srv_name, handler.handle, qos_profile=SERVICE_QOS,
-            callback_group=MutuallyExclusiveCallbackGroup())
-        return handler
-
-    def __init__(self, node: Node, params: dict[str, Any]) -> None:
-        self.node = node
-        self.params = params if isinstance(params, LiveParameters) else LiveParameters(params)
-        self.service = None
-
-    def get_logger(self):
-        return self.node.get_logger()
-
-    def close(self) -> None:
-        """Release what the handler holds (nothing here)."""
 
 
 def guarded(fill_failure: Callable[[Any, str], Any]):

@@ -32,9 +32,10 @@ from orienter_interfaces.srv import PlanOrientation
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
-    check_finite, check_part_outline, fail, guarded, Param, ServiceHandler)
+    check_finite, check_part_outline, fail, guarded, Param)
 from orienter_nodes.nodes.conversions import fill_friction, part_bulges, polygon_coordinates
 from orienter_nodes.nodes.plan_cache import digest, PlanCache
+from orienter_nodes.nodes.service_handler import ServiceHandler
 from orienter_nodes.planning.friction import (MAX_FRICTION, MODELS, NON_DETERMINISTIC,
                                               NoGuaranteedPlan)
 from orienter_nodes.planning.part_plan import ACTIONS, plan_part_with_friction

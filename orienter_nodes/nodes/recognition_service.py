@@ -22,9 +22,10 @@ from orienter_interfaces.srv import PlanRecognition
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import recognition_params
-from orienter_nodes.nodes.common import fail, guarded, ServiceHandler
+from orienter_nodes.nodes.common import fail, guarded
 from orienter_nodes.nodes.conversions import (
     groups_to_msgs, recognition_arguments, recognition_plan_summary, tree_to_msgs)
+from orienter_nodes.nodes.service_handler import ServiceHandler
 from orienter_nodes.planning.recognition import plan_recognition
 from orienter_nodes.planning.worker import PlanningTimeout, PlanningWorker
 

@@ -26,9 +26,10 @@ from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.tolerances import FLOAT32_RTOL
 from orienter_nodes.nodes.common import (
     check_angle, check_coordinates, check_finite, check_part_outline, fail, guarded, MAX_ANGLE,
-    Param, ServiceHandler)
+    Param)
 from orienter_nodes.nodes.conversions import (polygon_to_array, pose_msgs, poses_from_msgs,
                                              refuse_arcs)
+from orienter_nodes.nodes.service_handler import ServiceHandler
 from orienter_nodes.planning.registration import place_registration_mark, validate_outline
 from orienter_nodes.planning.two_axis import two_axis_poses
 

@@ -17,7 +17,10 @@ of the frictionless transfer function Gamma (Sec. 3.5.1).  Two models:
   ``adversarial_bounds``).  When alpha < c_1 it plans by the box method with friction as an
   adversary (``guaranteed_stages``).  When alpha > c_2 it refuses.
 * **Theorem 17 / Lemma 23**: under deterministic friction a polygon behaves like a
-  frictionless GP-part; ``lemma_23_part`` builds that part from Gamma_f.
+  frictionless GP-part; ``planning.lemma_23.lemma_23_part`` builds that part from Gamma_f.  Below c_1 it exists
+  for every polygon.  Above c_1, where this module's reading lets fixed points wedge at the
+  end of their steps, a Gamma_f whose every fixed point wedges at the same end belongs to no
+  GP-part, and the construction says so.
 
 How c_2 was read.  The text prints c_2 = max over steps of (y - x).  The proof of Theorem 19
 (2) says that alpha > c_2 makes *every* orientation a friction orientation.  That holds exactly
@@ -58,7 +61,6 @@ import numpy as np
 
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import TWO_PI
-from orienter_nodes.geometry.gp_part import GPPart
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.planning.algorithm_a_prime import (MAX_STAGES, plan_from_stages,
                                                        plan_step_ramp, Stage)
@@ -486,38 +488,3 @@ def _shortest_arc(los: np.ndarray, his: np.ndarray, period: float) -> tuple[floa
 def _mu_text(angle: float) -> str:
     """tan(angle) for a message; 'none' when the angle admits no friction at all."""
     return f'{math.tan(angle):.4g}' if 0.0 <= angle < math.pi / 2 else 'none'
-
-
-def lemma_23_part(fn: StepRampFunction, radius: float = 1.0, *,
-                  closure_tol: float = 1e-9) -> GPPart:
-    """A GP-part whose frictionless squeeze function is the step-ramp ``fn`` (Rao 1993, Lemma 23,
-    the construction behind Theorem 17).
-
-    Every ramp [u, v) becomes a step about its midpoint.  The parallelogram fan then sets one
-    vertex per step end u, at angle pi/2 - u from the centre O.  That vertex and its mirror
-    through O give the width at relative orientation u (docs/conventions.md); the outline
-    runs clockwise.  Each step [u, v) with value
-    a scales the next vertex by |OM| / |OL| = cos(a - u) / cos(v - a).  The edge between them
-    lies flush at a.  A ramp's scale is 1, so its edge becomes an arc about O.  The part is
-    centrally symmetric, so ``fn`` must have a period dividing pi.  The fan closes only if the
-    scales over half a turn multiply to 1 (a gap in the text's proof, which claims every step
-    function).  Otherwise this raises ``InputError``, as it does for a value outside its step.
-    """
-    if not fn.has_steps or round(math.pi / fn.period, 9) % 1 != 0:
-        raise InputError('Lemma 23 builds a centrally symmetric part: the function needs steps '
-                         'and a period that divides pi')
-    half = fn.starts < fn.starts[0] + math.pi - ANGLE_TOL
-    u, v, ramp = fn.starts[half], fn.ends[half], fn.ramp[half]
-    a = np.where(ramp, 0.5 * (u + v), fn.values[half])
-    if np.any((a < u) | (a >= v)):
-        raise InputError('Lemma 23 needs every step to hold its fixed point')
-    scale = np.cos(a - u) / np.cos(v - a)
-    radii = radius * np.concatenate(([1.0], np.cumprod(scale)))
-    if abs(radii[-1] / radius - 1.0) > closure_tol:
-        raise InputError(f'the parallelogram fan does not close: the scales multiply to '
-                         f'{radii[-1] / radius:.6g}, not 1')
-    angles = math.pi / 2 - u
-    vertices = radii[:-1, None] * np.stack((np.cos(angles), np.sin(angles)), axis=1)
-    bulges = np.where(ramp, -np.tan((v - u) / 4.0), 0.0)   # clockwise
-    return GPPart.from_bulges(np.concatenate((vertices, -vertices)),
-                              np.concatenate((bulges, bulges)))
