@@ -4,7 +4,8 @@ the planner and in the simulated gripper.
 
 Fig. 3.22 prints three parts without dimensions, so its Part 1 cannot be rebuilt; the test
 takes a 2:1 rectangle for it and builds Parts 2 and 3 by Lemma 23 (the construction behind
-Theorem 17) from its Gamma_f at mu = 0.1 and 0.5.
+Theorem 17) from its Gamma_f at mu = 0.1 and 0.5.  A random heptagon, whose steps do not close
+the printed fan, checks the general construction in the simulator too.
 """
 
 import math
@@ -16,6 +17,7 @@ import pytest
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import TWO_PI, wrap_signed
 from orienter_nodes.geometry.gp_part import GPPart
+from orienter_nodes.geometry.shapes import random_convex_polygon
 from orienter_nodes.planning.friction import (deterministic_function, DETERMINISTIC_ONLY,
                                               friction_angle, GUARANTEED, plan_with_friction,
                                               theorem_19_bounds)
@@ -105,3 +107,30 @@ def test_fig_3_22_at_infinite_friction_every_part_behaves_like_a_disc():
     for outline in (RECTANGLE, LONG_RECTANGLE):
         fn = squeeze_function(GPPart.from_bulges(outline))[0]
         assert not deterministic_function(fn, 1e3).has_steps
+
+
+def test_theorem_17_the_part_built_for_a_random_polygon_turns_in_the_gripper_as_gamma_f():
+    """A random polygon whose steps do not close the text's fan (the ratios cos(a - u) /
+    cos(v - a) multiply to other than 1): the GP-part Lemma 23 builds from its Gamma_f at
+    alpha = c_1 / 2, squeezed by frictionless jaws in the simulator, ends where Gamma_f says,
+    from starts more than 2 deg from every boundary."""
+    polygon = random_convex_polygon(7, np.random.default_rng(17), radius=0.015)
+    fn = squeeze_function(GPPart.from_bulges(polygon))[0]
+    frictional = deterministic_function(fn, math.tan(0.5 * theorem_19_bounds(fn).c1))
+    f = frictional
+    half = ~f.ramp & (f.starts < f.starts[0] + math.pi - 1e-9)
+    fan = np.prod(np.cos(f.values[half] - f.starts[half]) / np.cos(f.ends[half] - f.values[half]))
+    assert abs(fan - 1.0) > 0.05                # the printed construction would not close
+    part = lemma_23_part(frictional, radius=0.012)
+    assert len(part.vertices) > len(frictional.starts)     # arcs onto flush edges: not the fan
+    rng = np.random.default_rng(23)
+    beta, starts = 0.3, []
+    while len(starts) < 8:
+        x = rng.uniform(0.0, TWO_PI)
+        if np.abs(wrap_signed(frictional.starts - x)).min() > math.radians(2.0):
+            starts.append(x)
+    starts = beta + np.array(starts)
+    curved = plan_finals(_sim(0.0), part.vertices, [beta], starts, part.bulges)
+    expected = np.mod(frictional.lifted(starts - beta), TWO_PI)
+    assert np.all(np.abs(wrap_signed(curved - expected)) < math.radians(1.0)), \
+        np.degrees(wrap_signed(curved - expected))

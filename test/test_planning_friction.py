@@ -321,5 +321,5 @@ def test_lemma_23_refuses_a_function_whose_width_would_rise_all_round():
     fn = StepRampFunction(np.radians([0.0, 10.0, 90.0, 100.0, 180.0, 190.0, 270.0, 280.0]),
                           [True, False] * 4,
                           np.radians([np.nan, 10.0, np.nan, 100.0, np.nan, 190.0, np.nan, 280.0]))
-    with pytest.raises(InputError, match='rise across every step'):
+    with pytest.raises(InputError, match='width must rise across the steps'):
         lemma_23_part(fn)

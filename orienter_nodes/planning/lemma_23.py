@@ -14,10 +14,6 @@ from orienter_nodes.geometry.gp_part import GPPart
 from orienter_nodes.geometry.tolerances import ANGLE_TOL
 from orienter_nodes.planning.step_ramp import StepRampFunction
 
-_RATIO_ROOM = 0.9
-"""Share of a step's admissible range of log ratios that ``_step_ratios`` may use: the
-rest keeps every extremum of the built part's width a clear one."""
-
 _MIN_COS = 0.05
 """Bounds the admissible ratios of a step wider than 90 deg on one side of its fixed point
 (the formula's cosine would reach 0): the flush edge stays at least 5% of the way out."""
@@ -36,14 +32,14 @@ def lemma_23_part(fn: StepRampFunction, radius: float = 1.0) -> GPPart:
     fixes the ratio of the distances of the step's end vertices, cos(a - u) / cos(v - a), and
     the fan closes only when these ratios multiply to 1 over half a turn: a gap in the proof,
     which claims every step function.  The construction here closes for every function that has
-    a part at all.  It chooses the ratio of each step freely within what a step admits,
-    (cos(a - u), 1 / cos(v - a)), so that the ratios multiply to 1 (one for every step whose
-    fixed point lies inside it).  It keeps the flush edge at a at the larger of the two
+    a part at all.  It moves each step's ratio, within what a step admits,
+    (cos(a - u), 1 / cos(v - a)), from the text's value just far enough that the ratios
+    multiply to 1 (``_step_ratios``).  It keeps the flush edge at a at the larger of the two
     distances the step's ends allow, and turns from the farther end onto that edge along an arc
     about a point on the ray to that end.  The support function then falls strictly from each
     step end to a and rises strictly to the other end, so the squeeze function keeps exactly
     the steps, values and ends of ``fn``.  A ramp is an arc about O: constant width.  When the
-    fan closes as printed (a fixed point midway in every step) the part is the text's.
+    fan closes as printed the part is the text's.
 
     A fixed point at the start of its step (the deterministic model's wedged fixed point, see
     ``deterministic_function``) needs the width to rise across the step, one at its end to fall.
@@ -85,32 +81,27 @@ def _scatter(mask: np.ndarray, values: np.ndarray) -> np.ndarray:
 def _step_ratios(u: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
     """Log of the distance ratio (end / start) of each step [u, v) with fixed point a, summing
     to 0 over half a turn.  A fixed point inside its step admits (cos(a - u), 1 / cos(v - a))
-    and starts at 0; one at the start of its step must rise, (0, -log cos(v - u)], one at its
-    end must fall; these start half way.  The sum left over is taken up by the other steps in
-    proportion to the room they have, after the steps that push it that way are scaled down
-    if the others have too little.  ``InputError`` when no other step can take any of it."""
+    and starts at the text's cos(a - u) / cos(v - a), where both sides of the step are straight
+    and the width falls and rises as much as it can; one at the start of its step must rise,
+    (0, -log cos(v - u)], one at its end must fall; these start half way.  The sum left over
+    is taken up by every step in proportion to the room it has that way; ``InputError`` when
+    all the room there is cannot take it (it is open: a ratio at its bound would flatten the
+    step)."""
     left = np.log(np.maximum(np.cos(a - u), _MIN_COS))      # ratio >= cos(a - u)
     right = -np.log(np.maximum(np.cos(v - a), _MIN_COS))    # ratio <= 1 / cos(v - a)
     at_start, at_end = a - u <= ANGLE_TOL, v - a <= ANGLE_TOL
     lower, upper = np.where(at_start, 0.0, left), np.where(at_end, 0.0, right)
-    x = np.where(at_start, 0.5 * upper, np.where(at_end, 0.5 * lower, 0.0))
+    x = np.where(at_start, 0.5 * upper, np.where(at_end, 0.5 * lower, left + right))
     excess = float(np.sum(x))
-    if excess == 0.0:
-        return x
-    forced = at_start if excess > 0 else at_end
-    room = _RATIO_ROOM * np.where(forced, 0.0, x - lower if excess > 0 else upper - x)
+    room = x - lower if excess > 0 else upper - x       # how far each step can go the other way
     total = float(np.sum(room))
-    if total <= 0.0:
+    if total <= abs(excess):
         rise = excess > 0
-        raise InputError(f'no GP-part has this squeeze function: every fixed point lies at '
-                         f'the {"start" if rise else "end"} of its step, so the width must '
-                         f'{"rise" if rise else "fall"} across every step of half a turn and '
+        raise InputError(f'no GP-part has this squeeze function: the fixed points lie at the '
+                         f'{"start" if rise else "end"} of their steps, so the width must '
+                         f'{"rise" if rise else "fall"} across the steps of half a turn and '
                          f'cannot return to where it began')
-    if abs(excess) >= total:        # the steps that push it shrink until the others can take it
-        others = excess - float(np.sum(x[forced]))
-        x[forced] *= (math.copysign(0.5 * total, excess) - others) / float(np.sum(x[forced]))
-        excess = float(np.sum(x))
-    return x - excess * room / total
+    return x - excess * room / total                    # a share < 1 of each step's room
 
 
 def _piece_outline(u: float, v: float, a: float, is_ramp: bool, start: float,
