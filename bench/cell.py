@@ -8,7 +8,8 @@ the cell's own, not DDS's; the ROS cell adds the message round trips that ``make
 * Delivered rate as each kind of noise grows, both modes, 2 stations: hull-sensor pixel noise
   (grey levels, contrast 100), the gripper's angle error (uniform within +-, the plans absorb
   ``angular_tolerance`` = 0.03 rad), the jaw-width sensor noise (m, sigma) and the jaws'
-  Coulomb friction (the plans assume none); the others stay at the cell's defaults
+  Coulomb friction (the plans are made for it, as the cell controller makes them); the others
+  stay at the cell's defaults
   (config/hull_sensor.yaml, config/station.yaml: 3 grey levels, 1 deg, 10 um, mu = 0).
 * Throughput for 1 to 6 stations and both modes, at the default noise: delivered parts per
   minute of simulated time (the busiest station's simulated seconds bound the pipeline's cycle)

@@ -1,7 +1,8 @@
 """The whole cell in one process, without ROS: ``CellPorts`` on the core's own models.
 
 The belt (``belt.Belt``), the hull sensor (``hull_sensing.HullSensor``), the orienting planner
-(``planning.fast_plan.plan_outline``, Rao 1993, Sec. 3.1.1) and one simulated gripper per
+(``planning.part_plan.plan_part_with_friction``, Rao 1993, Sec. 3.1.1, planning for the grippers'
+``contact_friction`` by Sec. 3.5 as the cell controller does) and one simulated gripper per
 station (``sim.GripperSim``) stand in for the nodes, so the feeder's flow, its accounting and
 its delivered rate can be tested and benchmarked without a ROS graph.  Recognition walks a
 recognition tree of the catalogue on station 0's simulated gripper, one squeeze per grasp, as
@@ -29,7 +30,7 @@ from orienter_nodes.cell.hull_sensing import HullSensor
 from orienter_nodes.cell.verification import CameraReading, MarkPlan
 from orienter_nodes.errors import InputError
 from orienter_nodes.geometry.angles import wrap_float
-from orienter_nodes.planning.fast_plan import plan_outline
+from orienter_nodes.planning.part_plan import plan_part_with_friction
 from orienter_nodes.planning.recognition import OnlineRecognizer, plan_recognition
 from orienter_nodes.planning.registration import place_registration_mark
 from orienter_nodes.planning.two_axis import two_axis_poses
@@ -100,14 +101,21 @@ class SimulatedPorts:
                                'indistinguishable: ' + ', '.join(ident.parts))
         return ident.part, done.final_pose
 
+    def friction(self) -> float:
+        """The largest ``contact_friction`` of the stations' grippers, which the plans are made
+        for, as the cell controller does (``nodes.cell_ports``)."""
+        return max(g.config.contact_friction for g in self.grippers)
+
     def plan(self, outline: np.ndarray) -> Plan:
         pts = np.asarray(outline, dtype=float)
         try:
-            plan, _ = plan_outline(pts[:, 0], pts[:, 1], angle_tolerance=self.angular_tolerance,
-                                   symmetry_tol=self.symmetry_tolerance,
-                                   length_tol=self.length_tolerance)
+            answer, _ = plan_part_with_friction(
+                pts[:, 0], pts[:, 1], friction=self.friction(),
+                angle_tolerance=self.angular_tolerance, symmetry_tol=self.symmetry_tolerance,
+                length_tol=self.length_tolerance)
         except InputError as exc:
             raise StageFailure(Reason.UNPLANNABLE, str(exc)) from None
+        plan = answer.plan
         return Plan(pts, tuple(plan.gripper_angles), tuple(plan.final_orientations),
                     float(plan.period), float(plan.final_width))
 

@@ -302,8 +302,13 @@ def plan_with_friction(fn: StepRampFunction, mu, *, model: str = NON_DETERMINIST
                'plan is guaranteed')
     elif alpha < bounds.c1:
         why = 'a guaranteed plan exists under the non-deterministic model'
-    plan = plan_step_ramp(deterministic_function(fn, mu, zones), diameter=diameter,
-                          angle_tolerance=tol)
+    try:
+        plan = plan_step_ramp(deterministic_function(fn, mu, zones), diameter=diameter,
+                              angle_tolerance=tol)
+    except InputError as exc:
+        raise InputError(f'{exc} under jaw friction at {mu_text}, not even under the '
+                         f'deterministic friction model ({why}; {bounds.describe()}); a smaller '
+                         f'angular tolerance or less friction may allow one') from None
     return FrictionPlan(plan, DETERMINISTIC_ONLY, model, alpha, bounds,
                         f'holds under the deterministic friction model only at {mu_text}: '
                         f'the part ends in the predicted orientation if it wedges exactly in '
