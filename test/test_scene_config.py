@@ -64,3 +64,20 @@ def test_foxglove_gives_the_port_to_the_view_node_only():
         with_foxglove([s for s in cfg.nodes if s.name != 'cell_view'], 9100)
     with pytest.raises(InputError, match='not in 1..65535'):
         with_foxglove(cfg.nodes, 70000)
+
+
+def test_the_cells_camera_watches_the_last_station_where_the_part_is_verified():
+    """The feeder verifies at the last station (``cell.feeder``): the verifying camera's
+    inputs are remapped to that station's gripper and its field is centred on it."""
+    belt = params('belt.yaml', 'belt')
+    camera = params('cell_camera.yaml', 'camera')
+    cfg = cell_config.load(str(REPO_ROOT / 'config' / 'cell.yaml'))
+    specs = {spec.name: spec for spec in cfg.nodes}
+    last = belt['stations'][-1]
+    remaps = dict(arg.split(':=') for arg in specs['cell_camera'].ros_args if ':=' in arg)
+    assert remaps['/gripper/part_shape'] == f'{last}/gripper/part_shape'
+    assert remaps['/gripper/part_pose'] == f'{last}/gripper/part_pose'
+    station = specs[last.strip('/')]
+    file_params = params(station.params_file.split('/')[-1], 'gripper')
+    assert camera['centre_x'] == ros_arg(station, 'centre_x', file_params.get('centre_x', 0.0))
+    assert camera['centre_y'] == ros_arg(station, 'centre_y', file_params.get('centre_y', 0.0))
