@@ -41,6 +41,17 @@ def _sim(mu):
     return GripperSim(GripperConfig(**{**CONFIG.__dict__, 'contact_friction': mu}))
 
 
+def _clear_starts(fn, n: int, seed: int) -> np.ndarray:
+    """``n`` random relative orientations more than 2 deg from every boundary of ``fn``, where
+    the simulator's outcome does not hang on a fraction of a degree."""
+    rng, starts = np.random.default_rng(seed), []
+    while len(starts) < n:
+        x = rng.uniform(0.0, TWO_PI)
+        if np.abs(wrap_signed(fn.starts - x)).min() > math.radians(2.0):
+            starts.append(x)
+    return np.array(starts)
+
+
 @pytest.mark.parametrize('outline', [RECTANGLE, LONG_RECTANGLE], ids=['2to1', '3to1'])
 def test_theorem_19_just_below_c1_a_plan_is_guaranteed_and_the_gripper_confirms_it(outline):
     fn, d = squeeze_function(GPPart.from_bulges(outline))
@@ -89,13 +100,8 @@ def test_fig_3_22_a_gp_part_at_mu_0_turns_as_the_rectangle_at_mu(mu):
     gp_fn = squeeze_function(part)[0]
     assert np.allclose(gp_fn.starts, frictional.starts, atol=1e-7)
     assert np.array_equal(gp_fn.ramp, frictional.ramp)
-    rng = np.random.default_rng(22)
-    beta, starts = 0.3, []
-    while len(starts) < 6:
-        x = rng.uniform(0.0, TWO_PI)
-        if np.abs(wrap_signed(frictional.starts - x)).min() > math.radians(2.0):
-            starts.append(x)
-    starts = beta + np.array(starts)
+    beta = 0.3
+    starts = beta + _clear_starts(frictional, 6, seed=22)
     rectangle = plan_finals(_sim(mu), RECTANGLE, [beta], starts)
     curved = plan_finals(_sim(0.0), part.vertices, [beta], starts, part.bulges)
     expected = np.mod(frictional.lifted(starts - beta), TWO_PI)
@@ -123,13 +129,8 @@ def test_theorem_17_the_part_built_for_a_random_polygon_turns_in_the_gripper_as_
     assert abs(fan - 1.0) > 0.05                # the printed construction would not close
     part = lemma_23_part(frictional, radius=0.012)
     assert len(part.vertices) > len(frictional.starts)     # arcs onto flush edges: not the fan
-    rng = np.random.default_rng(23)
-    beta, starts = 0.3, []
-    while len(starts) < 8:
-        x = rng.uniform(0.0, TWO_PI)
-        if np.abs(wrap_signed(frictional.starts - x)).min() > math.radians(2.0):
-            starts.append(x)
-    starts = beta + np.array(starts)
+    beta = 0.3
+    starts = beta + _clear_starts(frictional, 8, seed=23)
     curved = plan_finals(_sim(0.0), part.vertices, [beta], starts, part.bulges)
     expected = np.mod(frictional.lifted(starts - beta), TWO_PI)
     assert np.all(np.abs(wrap_signed(curved - expected)) < math.radians(1.0)), \
