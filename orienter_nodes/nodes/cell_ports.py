@@ -1,6 +1,7 @@
 """The cell controller's ``CellPorts`` over ROS: each stage of ``cell.feeder`` as a ROS call.
 
-``draw`` -> ``belt/next_part``; ``sense`` waits for the part's ``hull_sensor/hulls`` reading;
+``draw`` -> ``belt/next_part`` (in POSE mode, once the hull sensor's readings can reach the
+node); ``sense`` waits for the part's ``hull_sensor/hulls`` reading;
 ``recognize`` -> ``<station 0>/recognize_part``; ``plan`` -> ``plan_orientation`` with an
 ``angular_tolerance`` that covers every station's ``angular_accuracy`` and the stations'
 largest ``contact_friction``; ``transfer`` ->
@@ -15,13 +16,14 @@ from __future__ import annotations
 from collections import OrderedDict
 import functools
 import threading
+import time
 
 from orienter_interfaces.action import ExecutePlan, RecognizePart
 from orienter_interfaces.msg import SensedHull
 from orienter_interfaces.srv import NextPart, PlanOrientation, TransferPart
 from rclpy.action import ActionClient
 
-from orienter_nodes.cell.feeder import Execution, Plan, StageFailure
+from orienter_nodes.cell.feeder import Execution, Plan, POSE, StageFailure
 from orienter_nodes.cell.flow import Reason
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.cell_camera_ports import CameraPorts
@@ -52,8 +54,10 @@ class RosPorts(CameraPorts):
         self.recognizer = action(RecognizePart, f"{params['stations'][0]}/recognize_part")
         self.hulls: OrderedDict[int, SensedHull] = OrderedDict()
         self.hulls_changed = threading.Condition()
-        node.create_subscription(SensedHull, params['hulls_topic'], self._on_hull,
-                                 qos.SENSED_HULLS, callback_group=group)
+        self.hull_readings = node.create_subscription(
+            SensedHull, params['hulls_topic'], self._on_hull, qos.SENSED_HULLS,
+            callback_group=group)
+        self.sensor_matched = params['mode'] != POSE     # only POSE senses hulls
 
     def client(self, srv_type, name: str):
         """A service client of the controller's node, on the ports' callback group."""
@@ -87,7 +91,20 @@ class RosPorts(CameraPorts):
                            ' (call_timeout)').result
 
     # ------------------------------------------------------------------ the ports
+    def _wait_for_sensor(self) -> None:
+        """Before the first part a hull is sensed for: up to ``server_timeout`` for the hull
+        sensor's publisher to match this node's subscription.  A reading is a volatile message:
+        one published before discovery has matched the two is not delivered, and the part would
+        time out at sensing.  If none appears the part goes on and ``sense`` says what is
+        missing."""
+        deadline = time.monotonic() + self.p['server_timeout']
+        while not self.hull_readings.get_publisher_count() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self.sensor_matched = self.hull_readings.get_publisher_count() > 0
+
     def draw(self):
+        if not self.sensor_matched:
+            self._wait_for_sensor()
         answer = self._call(self.next_part, NextPart.Request(), 'next part', Reason.BELT_FAILURE)
         if not answer.success:
             raise StageFailure(Reason.BELT_FAILURE, answer.message)
