@@ -15,7 +15,7 @@ import sys
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import Pose2D, TransformStamped
+from geometry_msgs.msg import PointStamped, Pose2D, TransformStamped
 from orienter_interfaces.action import ExecutePlan
 from orienter_interfaces.srv import NextPart, PlacePart
 import numpy as np
@@ -171,13 +171,20 @@ def test_markers_show_the_part_jaws_and_angle_the_gripper_reports(cell):
     assert f'{math.degrees(beta):.2f} deg' in arrow.text
     # Station grippers that are not running draw no jaws: one gripper, one pair.
     assert len(ns['jaws']) == 2
-    # The camera's field is drawn where camera.yaml puts it.
-    camera = yaml.safe_load((REPO_ROOT / 'config/camera.yaml').read_text())['camera'][
-        'ros__parameters']
-    (field,) = ns['camera_field']
-    span = points(field).max(axis=0) - points(field).min(axis=0)
-    assert span == pytest.approx([camera['field_of_view'],
-                                  camera['field_of_view'] * camera['height'] / camera['width']])
+    # Each camera's field is drawn where its parameter file puts it.
+    fields = {m.id: points(m) for m in ns['camera_field']}
+    assert sorted(fields) == [0, 1]
+    for ident, (name, key) in enumerate((('camera.yaml', 'camera'),
+                                         ('cell_camera.yaml', '/cell/camera'))):
+        camera = yaml.safe_load((REPO_ROOT / 'config' / name).read_text())[key][
+            'ros__parameters']
+        field = fields[ident]
+        assert (field.min(axis=0) + field.max(axis=0)) / 2 == \
+            pytest.approx([camera['centre_x'], camera['centre_y']])
+        span = field.max(axis=0) - field.min(axis=0)
+        assert span == pytest.approx([camera['field_of_view'],
+                                      camera['field_of_view'] * camera['height']
+                                      / camera['width']])
 
 
 def test_the_view_reports_its_marker_rate_on_diagnostics(cell):
@@ -199,7 +206,8 @@ def test_transforms_give_the_gripper_and_part_frames(cell):
     sub = node.create_subscription(TransformStamped, '/cell/transforms',
                                    lambda m: frames.update({m.child_frame_id: m}),
                                    qos.SCENE_TRANSFORMS)
-    spin_until(node, lambda: {'gripper', 'gripper/part', 'camera', 'belt'} <= set(frames))
+    spin_until(node, lambda: {'gripper', 'gripper/part', 'camera', 'cell/camera', 'belt'}
+               <= set(frames))
     node.destroy_subscription(sub)
     gripper, part = frames['gripper'], frames['gripper/part']
     assert gripper.header.frame_id == part.header.frame_id == 'cell'
@@ -247,6 +255,33 @@ def test_an_arrival_on_the_belt_is_drawn_at_the_sensing_spot(cell):
                        + (pose.x, pose.y), atol=1e-6)
     assert [m.text for m in sorted(ns['station_names'], key=lambda m: m.id)] == \
         ['sensing spot', 'station_0', 'station_1']
+
+
+def test_the_verifying_cameras_mark_is_drawn_in_its_field(cell):
+    """A mark the cell's camera reports on /cell/camera/mark (a PointStamped, as the camera
+    node publishes it) is drawn as that camera's mark."""
+    node, _ = cell
+    latest = Latest(node, [('/cell/markers', MarkerArray, qos.SCENE)])
+    mark = node.create_publisher(PointStamped, '/cell/camera/mark', qos.CAMERA_OUTPUT)
+    spin_until(node, lambda: subscribed(node, '/cell/camera/mark', 'cell_view'),
+               what='cell_view subscribed to /cell/camera/mark')
+    at = (0.4123, -0.0071)
+
+    def drawn():
+        ns = markers_by_ns(latest.msgs.get('/cell/markers', MarkerArray()))
+        return any(m.id == 1 and (m.pose.position.x, m.pose.position.y) == pytest.approx(at)
+                   for m in ns.get('camera_mark', []))
+
+    deadline = time.monotonic() + 30.0
+    while not drawn():          # volatile: published again until the view has matched it
+        assert time.monotonic() < deadline, 'timed out waiting for the cell camera\'s mark'
+        msg = PointStamped()
+        msg.header.frame_id = 'world'
+        msg.point.x, msg.point.y = at
+        mark.publish(msg)
+        for _ in range(4):
+            rclpy.spin_once(node, timeout_sec=0.05)
+    node.destroy_publisher(mark)
 
 
 def test_the_lattice_shows_the_goal_and_the_modules_of_a_swarm_run(cell):

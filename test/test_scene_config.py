@@ -28,7 +28,6 @@ def ros_arg(spec, name: str, default: float) -> float:
 
 def test_the_view_draws_the_grippers_camera_and_belt_where_the_cell_has_them():
     view = params('cell_view.yaml', 'cell_view')
-    camera = params('camera.yaml', 'camera')
     belt = params('belt.yaml', 'belt')
     cfg = cell_config.load(str(REPO_ROOT / 'config' / 'cell.yaml'))
     grippers = {('/' + spec.ros_args[spec.ros_args.index('-r') + 1].split(':=')[1].strip('/')
@@ -42,9 +41,18 @@ def test_the_view_draws_the_grippers_camera_and_belt_where_the_cell_has_them():
         assert y == ros_arg(spec, 'centre_y', file_params.get('centre_y', 0.0))
     assert (view['jaw_length'], view['jaw_thickness']) == (GripperConfig().jaw_length,
                                                            GripperConfig().jaw_thickness)
-    assert (view['camera_centre_x'], view['camera_centre_y'], view['camera_field_of_view']) == \
-        (camera['centre_x'], camera['centre_y'], camera['field_of_view'])
-    assert view['camera_aspect'] == pytest.approx(camera['height'] / camera['width'])
+    cameras = {'/camera': params('camera.yaml', 'camera'),
+               '/cell/camera': params('cell_camera.yaml', 'camera')}
+    camera_nodes = {('/' + spec.ros_args[spec.ros_args.index('-r') + 1].split(':=')[1].strip('/')
+                     if '-r' in spec.ros_args else '') + '/camera'
+                    for spec in cfg.nodes if spec.module.endswith('camera_node')}
+    assert sorted(view['cameras']) == sorted(cameras) == sorted(camera_nodes)
+    for k, name in enumerate(view['cameras']):
+        camera = cameras[name]
+        assert (view['camera_centres_x'][k], view['camera_centres_y'][k],
+                view['camera_fields_of_view'][k]) == \
+            (camera['centre_x'], camera['centre_y'], camera['field_of_view'])
+        assert view['camera_aspects'][k] == pytest.approx(camera['height'] / camera['width'])
     assert view['belt_stations'] == belt['stations']
     assert view['station_pitch'] == belt['station_pitch']
     assert 'cell_view' in {spec.name for spec in cfg.nodes}

@@ -102,13 +102,14 @@ def test_camera_field_mark_belt_and_stations():
     part = regular_polygon(5, 0.02)
     belt = sc.BeltView((0.0, 0.0), [(0.2, 0.0), (0.4, 0.0)], ['station_0', 'station_1'],
                        arrival=(7, part, (0.001, 0.002, 0.5)), last_report='part 6: delivered')
-    scene = sc.build_scene([], camera, belt)
+    scene = sc.build_scene([], [camera], belt)
     (field,) = scene.in_namespace('camera_field')
     corners = np.array(field.points)[:-1, :2]
     assert np.allclose(corners.min(axis=0), (0.01 - 0.16, -0.02 - 0.12))
     assert np.allclose(corners.max(axis=0), (0.01 + 0.16, -0.02 + 0.12))
     (mark,) = scene.in_namespace('camera_mark')
     assert mark.position[:2] == (0.015, -0.01)
+    assert 'camera' in {f.child for f in scene.frames}
     (strip,) = scene.in_namespace('belt')
     assert strip.position[0] - strip.size[0] / 2 < 0.0 and strip.position[0] + \
         strip.size[0] / 2 > 0.4
@@ -168,3 +169,23 @@ def test_the_foxglove_update_has_one_entity_per_namespace_and_deletes_the_rest()
                                        'goal_cells': 1}
     assert topics['/cell/last_report'] == {'text': 'part 4 (square): delivered'}
     assert set(sc.key_topics([sc.GripperView('g', (0.0, 0.0))])) == set()
+
+
+def test_each_camera_gets_its_field_mark_and_frame():
+    cameras = sc.camera_views(['/camera', '/cell/camera'], [0.0, 0.4], [0.0, 0.01], [0.32, 0.1],
+                              [0.75, 0.5])
+    cameras[1].mark = (0.41, 0.0)
+    scene = sc.build_scene([], cameras)
+    fields = {item.ident: np.array(item.points)[:-1, :2]
+              for item in scene.in_namespace('camera_field')}
+    assert sorted(fields) == [0, 1]
+    assert np.allclose(fields[1].min(axis=0), (0.4 - 0.05, 0.01 - 0.025))
+    assert np.allclose(fields[1].max(axis=0), (0.4 + 0.05, 0.01 + 0.025))
+    (mark,) = scene.in_namespace('camera_mark')
+    assert mark.ident == 1 and mark.position[:2] == (0.41, 0.0)
+    frames = {f.child: f for f in scene.frames}
+    assert (frames['cell/camera'].x, frames['cell/camera'].y) == (0.4, 0.01)
+    with pytest.raises(InputError, match='one of each per camera'):
+        sc.camera_views(['/camera'], [0.0, 0.4], [0.0], [0.32], [0.75])
+    with pytest.raises(InputError, match='positive'):
+        sc.camera_views(['/camera'], [0.0], [0.0], [0.0], [0.75])

@@ -1,7 +1,7 @@
 """Node ``cell_view``: the cell's scene for RViz and Foxglove, from what the cell publishes.
 
 Subscribes each gripper's ``joint_states`` (jaw width, gripper angle), ``part_shape`` and
-``part_pose``, the camera's ``camera/mark``, the belt's ``belt/arrivals`` and
+``part_pose``, each camera's ``<camera>/mark``, the belt's ``belt/arrivals`` and
 ``belt/handovers``, ``cell/part_reports`` and the swarm's ``hex/assignment``, ``hex/round`` and
 each module's ``hex/module_<id>/sensing``; at ``publish_rate`` it publishes the scene
 (``viz.scene``, frame ``cell``) as a ``visualization_msgs/MarkerArray`` on ``cell/markers``, its
@@ -25,7 +25,8 @@ from visualization_msgs.msg import MarkerArray
 from orienter_nodes.cell.belt import in_line
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
-from orienter_nodes.nodes.common import declare_parameters, Param
+from orienter_nodes.nodes.cell_view_params import PARAMS
+from orienter_nodes.nodes.common import declare_parameters
 from orienter_nodes.nodes.diagnostics import health_of
 from orienter_nodes.nodes.conversions import (
     arrival_from_msg, drawn_outline, gripper_joints, lattice_centre, marker_array, pose_tuple,
@@ -33,32 +34,6 @@ from orienter_nodes.nodes.conversions import (
 from orienter_nodes.nodes.executable import main_of
 from orienter_nodes.viz import scene as sc
 from orienter_nodes.viz.foxglove_view import FoxgloveStream
-
-PARAMS = (
-    Param('publish_rate', 5.0, 'Rate (Hz) of cell/markers and cell/transforms.', 0.1, 100.0),
-    Param('grippers', ['/gripper', '/station_0/gripper', '/station_1/gripper'],
-          'Namespace of each gripper whose joint_states, part_shape and part_pose are drawn.'),
-    Param('gripper_centres_x', [0.0, 0.2, 0.4], 'World x (m) of each gripper centre, in order '
-          '(the gripper nodes\' centre_x).'),
-    Param('gripper_centres_y', [0.0, 0.0, 0.0], 'World y (m) of each gripper centre.'),
-    Param('jaw_length', 0.2, 'Length of a jaw, m (the gripper nodes\' jaw_length).', 1e-3, 10.0),
-    Param('jaw_thickness', 0.005, 'Thickness of a jaw, m.', 1e-4, 1.0),
-    Param('camera_centre_x', 0.0, 'World x of the camera image centre, m (camera centre_x).'),
-    Param('camera_centre_y', 0.0, 'World y of the camera image centre, m.'),
-    Param('camera_field_of_view', 0.32, 'Width of the imaged strip, m (camera field_of_view).',
-          1e-4, 100.0),
-    Param('camera_aspect', 0.75, 'Image height over width (camera height / width).', 0.01, 100.),
-    Param('belt_stations', ['/station_0', '/station_1'], 'Station namespaces in belt order.'),
-    Param('station_pitch', 0.2, 'Distance (m) between the stations along x.', 0.0, 10.0),
-    Param('lattice_origin_x', 0.0, 'World x (m) where the hex lattice\'s cell (0, 0) is drawn.'),
-    Param('lattice_origin_y', -0.3, 'World y (m) of the hex lattice\'s cell (0, 0).'),
-    Param('hex_radius', 0.01, 'Circumradius (m) a lattice cell is drawn with.', 1e-4, 1.0),
-    Param('max_modules', 256, 'Most hex modules drawn (one subscription each).', 1, 4096),
-    Param('max_outline_points', 1000, 'Most outline points of a drawn part.', 3, 100_000),
-    Param('foxglove_port', 0, 'Port of the Foxglove WebSocket server (0: no server).', 0, 65535),
-    Param('foxglove_host', '127.0.0.1', 'Address the Foxglove server listens on.'),
-)
-
 
 class CellViewNode(Node):
     """Keeps the scene's state from the cell's topics and publishes it as markers."""
@@ -70,9 +45,9 @@ class CellViewNode(Node):
         self.lock = threading.Lock()
         self.grippers = sc.gripper_views(names, p['gripper_centres_x'], p['gripper_centres_y'],
                                          p['jaw_length'], p['jaw_thickness'])
-        self.camera = sc.CameraView((p['camera_centre_x'], p['camera_centre_y']),
-                                    (p['camera_field_of_view'],
-                                     p['camera_field_of_view'] * p['camera_aspect']))
+        self.cameras = sc.camera_views(p['cameras'], p['camera_centres_x'],
+                                       p['camera_centres_y'], p['camera_fields_of_view'],
+                                       p['camera_aspects'])
         layout = in_line(len(p['belt_stations']), p['station_pitch'])
         self.belt = sc.BeltView(layout.sensing_spot, layout.stations,
                                 [s.strip('/') for s in p['belt_stations']])
@@ -81,7 +56,10 @@ class CellViewNode(Node):
         self.run, self.module_subs = None, []
         for view, ns in zip(self.grippers, names):
             self._gripper_topics(view, ns.rstrip('/'))
-        self.create_subscription(PointStamped, 'camera/mark', self._on_mark, qos.CAMERA_OUTPUT)
+        for view, ns in zip(self.cameras, p['cameras']):
+            self.create_subscription(PointStamped, f"{ns.rstrip('/')}/mark",
+                                     lambda msg, view=view: self._on_mark(view, msg),
+                                     qos.CAMERA_OUTPUT)
         for topic in ('belt/arrivals', 'belt/handovers'):
             self.create_subscription(BeltEvent, topic, self._on_belt, qos.BELT_EVENTS)
         self.create_subscription(PartReport, 'cell/part_reports', self._on_report,
@@ -129,8 +107,8 @@ class CellViewNode(Node):
         self.create_subscription(PartShape, f'{ns}/part_shape', shape, qos.PART_SHAPE)
         self.create_subscription(Pose2D, f'{ns}/part_pose', pose, qos.PART_POSE)
 
-    def _on_mark(self, msg: PointStamped) -> None:
-        self.camera.mark = (msg.point.x, msg.point.y)       # one assignment: atomic
+    def _on_mark(self, view: sc.CameraView, msg: PointStamped) -> None:
+        view.mark = (msg.point.x, msg.point.y)              # one assignment: atomic
 
     def _on_belt(self, msg: BeltEvent) -> None:
         if msg.event != BeltEvent.ARRIVAL:
@@ -177,7 +155,7 @@ class CellViewNode(Node):
     def _publish(self) -> None:
         with self.lock:
             lattice = self.lattice if self.lattice.modules or self.lattice.goal else None
-            scene = sc.build_scene(self.grippers, self.camera, self.belt, lattice)
+            scene = sc.build_scene(self.grippers, self.cameras, self.belt, lattice)
         stamp = self.get_clock().now()
         self.markers.publish(marker_array(scene, stamp.to_msg()))
         for msg in transform_msgs(scene, stamp.to_msg()):

@@ -2,7 +2,7 @@
 
 What RViz (``visualization_msgs/MarkerArray`` on ``/cell/markers``) and Foxglove (a
 ``SceneUpdate``) draw is built here once, from what the cell publishes: each gripper's part
-outline at its pose, the two jaws at the measured width and the gripper angle beta, the camera's
+outline at its pose, the two jaws at the measured width and the gripper angle beta, each camera's
 field and the mark it found, the belt with its sensing spot and stations, and the hex lattice
 with its modules and goal cells.  The node converts the items to messages; the tests compare
 them with the simulator's own state.
@@ -10,7 +10,7 @@ them with the simulator's own state.
 Frames.  Every item is expressed in ``CELL_FRAME`` (``cell``), the world frame of the
 conventions (x right along the belt, y up, z out of the table, metres): a viewer needs no
 transform to draw the scene.  ``Scene.frames`` gives the frames a viewer may want besides
-(each gripper at its centre turned by beta, each part at its pose, the camera, the belt and
+(each gripper at its centre turned by beta, each part at its pose, each camera, the belt and
 the lattice), as parent -> child poses in the plane.
 """
 
@@ -126,11 +126,13 @@ class GripperView:
 
 @dataclass
 class CameraView:
-    """The overhead camera: its field (width x height, m) about ``centre``, the mark found."""
+    """An overhead camera: its field (width x height, m) about ``centre``, the mark found, and
+    the name of its frame (its namespace without the leading slash)."""
 
     centre: tuple[float, float]
     field: tuple[float, float]
     mark: tuple[float, float] | None = None
+    name: str = 'camera'
 
 
 @dataclass
@@ -217,14 +219,31 @@ def gripper_views(namespaces: Sequence[str], xs: Sequence[float], ys: Sequence[f
             for ns, x, y in zip(namespaces, xs, ys)]
 
 
-def camera_items(view: CameraView) -> list[SceneItem]:
-    """The camera's field as a rectangle and the mark it found as a disc."""
+def camera_views(namespaces, xs, ys, fields_of_view, aspects) -> list[CameraView]:
+    """One ``CameraView`` per camera namespace from parallel lists of centres (m), fields of
+    view (m across) and aspects (height / width); ``InputError`` if the lists differ in length."""
+    lists = (xs, ys, fields_of_view, aspects)
+    if any(len(values) != len(namespaces) for values in lists):
+        raise InputError(f'{len(namespaces)} camera(s) but {", ".join(str(len(v)) for v in lists)}'
+                         ' centre x, centre y, field and aspect value(s): give one of each per '
+                         'camera')
+    sizes = np.array([fields_of_view, aspects], dtype=float).reshape(2, -1)
+    if not np.all(np.isfinite(sizes) & (sizes > 0.0)):
+        raise InputError('every camera field of view and aspect must be a positive number')
+    return [CameraView((float(x), float(y)), (float(f), float(f) * float(a)),
+                       name=ns.strip('/'))
+            for ns, x, y, f, a in zip(namespaces, xs, ys, fields_of_view, aspects)]
+
+
+def camera_items(view: CameraView, ident: int = 0) -> list[SceneItem]:
+    """The camera's field as a rectangle and the mark it found as a disc (marker id ``ident``)."""
     w, h = view.field
     corners = np.array([(-w / 2, -h / 2), (w / 2, -h / 2), (w / 2, h / 2), (-w / 2, h / 2)])
-    items = [SceneItem('camera_field', 0, LINE_STRIP, CAMERA, _closed(corners + view.centre))]
+    items = [SceneItem('camera_field', ident, LINE_STRIP, CAMERA,
+                       _closed(corners + view.centre))]
     if view.mark is not None:
-        items.append(SceneItem('camera_mark', 0, CYLINDER, MARK, position=(*view.mark, 0.0),
-                               size=(0.004, 0.004, 0.002)))
+        items.append(SceneItem('camera_mark', ident, CYLINDER, MARK,
+                               position=(*view.mark, 0.0), size=(0.004, 0.004, 0.002)))
     return items
 
 
@@ -318,7 +337,7 @@ def key_topics(grippers: Sequence[GripperView], belt: BeltView | None = None,
     return topics
 
 
-def build_scene(grippers: Sequence[GripperView], camera: CameraView | None = None,
+def build_scene(grippers: Sequence[GripperView], cameras: Sequence[CameraView] = (),
                 belt: BeltView | None = None, lattice: LatticeView | None = None) -> Scene:
     """The scene of the whole cell: every item in ``CELL_FRAME`` and the frames beside it."""
     scene = Scene()
@@ -327,9 +346,9 @@ def build_scene(grippers: Sequence[GripperView], camera: CameraView | None = Non
         scene.frames.append(FramePose(CELL_FRAME, view.name, *pair_centre(view), view.angle))
         if view.pose is not None:
             scene.frames.append(FramePose(CELL_FRAME, f'{view.name}/part', *view.pose))
-    if camera is not None:
-        scene.items += camera_items(camera)
-        scene.frames.append(FramePose(CELL_FRAME, 'camera', *camera.centre))
+    for ident, camera in enumerate(cameras):
+        scene.items += camera_items(camera, ident)
+        scene.frames.append(FramePose(CELL_FRAME, camera.name, *camera.centre))
     if belt is not None:
         scene.items += belt_items(belt)
         scene.frames.append(FramePose(CELL_FRAME, 'belt', *belt.sensing_spot))
