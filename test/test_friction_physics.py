@@ -14,10 +14,11 @@ from orienter_nodes.geometry.angles import TWO_PI
 from orienter_nodes.geometry.gp_part import GPPart
 from orienter_nodes.geometry.hull import convex_hull
 from orienter_nodes.geometry.shapes import random_convex_polygon
-from orienter_nodes.planning.friction import (deterministic_function, friction_orientations,
-                                              in_friction_orientation)
+from orienter_nodes.planning.friction import (GUARANTEED, deterministic_function,
+                                              friction_orientations, in_friction_orientation)
+from orienter_nodes.planning.part_plan import plan_part_with_friction
 from orienter_nodes.planning.step_ramp import squeeze_function
-from orienter_nodes.planning.wedging import wedging_orientations
+from orienter_nodes.planning.wedging import periodic_orientations, wedging_orientations
 from orienter_nodes.sim import GripperConfig
 from orienter_nodes.sim.trials import plan_finals
 from support import bench_module
@@ -111,3 +112,24 @@ def test_a_rectangle_wedges_only_where_sec_3_5_1_says():
     for mu in (0.1, 0.24, 0.6):
         assert np.allclose(wedging_orientations(rectangle, math.atan(mu)),
                            friction_orientations(fn, mu), atol=1e-12)
+
+
+def test_symmetric_zones_stay_and_a_sensed_square_keeps_its_period_under_friction():
+    """The chord zones of an exactly symmetric hull are already periodic; a square whose
+    corners a sensor moved by a few micrometres is planned, as without friction, with the
+    square's period (90 deg): its zones are rounded to the symmetry the planner found, and
+    nearly every such square gets a guaranteed plan at mu = 0.1 and the cell's tolerance."""
+    hexagon = np.array([(math.cos(t), math.sin(t)) for t in np.arange(6) * math.pi / 3])
+    zones = wedging_orientations(hexagon, math.atan(0.2))
+    assert np.allclose(periodic_orientations(zones, math.pi / 3), zones, atol=1e-12)
+    rng = np.random.default_rng(11)
+    square = 0.02 * np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    cases = []
+    for _ in range(8):
+        sensed = square + rng.normal(scale=2e-5, size=square.shape)
+        answer, _ = plan_part_with_friction(sensed[:, 0], sensed[:, 1], friction=0.1,
+                                            angle_tolerance=0.03, symmetry_tol=0.01,
+                                            length_tol=2e-4)
+        assert answer.plan.period == pytest.approx(math.pi / 2)
+        cases.append(answer.case)
+    assert cases.count(GUARANTEED) >= 6, cases

@@ -31,7 +31,7 @@ from orienter_nodes.planning.friction import (BOUNDS_NOT_COMPUTED, friction_angl
 from orienter_nodes.planning.orient import OrientationPlan
 from orienter_nodes.planning.push_grasp import plan_push_grasp
 from orienter_nodes.planning.step_ramp import squeeze_function, StepRampFunction
-from orienter_nodes.planning.wedging import wedging_orientations
+from orienter_nodes.planning.wedging import periodic_orientations, wedging_orientations
 
 SQUEEZE = 'squeeze'
 PUSH_GRASP = 'push_grasp'
@@ -127,7 +127,8 @@ def plan_part_with_friction(xs, ys, bulges=(), *, friction: float = 0.0,
                          f'friction coefficient {float(friction):g}: the friction model (Rao '
                          f'1993, Sec. 3.5) covers the squeeze; ask for a squeeze plan')
     fn, diameter, features, hull = _friction_squeeze(xs, ys, bulges, **kwargs)
-    zones = None if hull is None else wedging_orientations(hull, alpha)
+    zones = None if hull is None else periodic_orientations(wedging_orientations(hull, alpha),
+                                                            fn.period)
     return (plan_with_friction(fn, friction, model=friction_model, diameter=diameter,
                                angle_tolerance=angle_tolerance, zones=zones), features)
 

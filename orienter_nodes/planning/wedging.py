@@ -54,6 +54,38 @@ def wedging_orientations(hull, alpha: float) -> np.ndarray:
     return merged_intervals(lo[inside], hi[inside])
 
 
+def periodic_orientations(zones, period: float) -> np.ndarray:
+    """``zones`` ((k, 2), as ``wedging_orientations`` gives them) made ``period``-periodic:
+    the orientations that every turn of them by a multiple of ``period`` (which divides 2 pi)
+    holds.
+
+    A hull that is symmetric only within the planner's tolerances, as a sensed outline is, gets
+    the period of its symmetry in its squeeze function: the planner rounds it to the symmetric
+    part.  The chord condition, read off the raw vertices, would break that symmetry by a hair,
+    leaving Gamma_f with a longer period, and a zone that reaches a fixed point by that hair
+    would hold it.  Keeping what all the copies agree on rounds the zones as the squeeze
+    function was rounded; they differ from the raw ones only within the tolerance that found
+    the symmetry.  Exactly symmetric zones come back unchanged.
+    """
+    zones = np.asarray(zones, dtype=np.float64).reshape(-1, 2)
+    turns = int(round(TWO_PI / period))
+    kept = zones
+    for turn in range(1, turns):
+        if len(kept) == 0:
+            break
+        kept = _intersection(kept, zones + turn * period)
+    return kept
+
+
+def _intersection(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The orientations both interval sets ((k, 2), on the circle) hold, merged."""
+    lifted = np.concatenate([b + TWO_PI * t for t in (-2, -1, 0, 1, 2)])
+    lo = np.maximum(a[:, None, 0], lifted[None, :, 0])
+    hi = np.minimum(a[:, None, 1], lifted[None, :, 1])
+    both = lo < hi
+    return merged_intervals(lo[both], hi[both])
+
+
 def merged_intervals(lo, hi) -> np.ndarray:
     """Intervals [lo, hi] on the circle, sorted by lo in [0, 2 pi), overlapping or touching
     ones (within ``ANGLE_TOL``) merged, across 2 pi too; the whole circle is [[0, 2 pi]]."""
