@@ -153,7 +153,7 @@ def main(argv=None) -> int:
     ap.add_argument('--watch', action='store_true', help='run at physical speed with a '
                     'progress line (the first --stations value; no tables)')
     ap.add_argument('--out', type=pathlib.Path, default=ROOT / 'bench' / 'results')
-    ap.add_argument('--plot', type=pathlib.Path, default=ROOT / 'out' / 'cell_throughput_stations.png',
+    ap.add_argument('--plot', default=str(ROOT / 'out' / 'cell_throughput_stations.png'),
                     help="the throughput plot ('' for none)")
     args = ap.parse_args(argv)
     parts = load_parts(ROOT / 'config' / 'cell.yaml')
@@ -177,9 +177,9 @@ def main(argv=None) -> int:
     print(text)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / 'cell.md').write_text(text)
-    if str(args.plot):
+    if args.plot:
         from orienter_nodes.viz.cell_plots import plot_throughput
-        print(f'plot: {plot_throughput(curves, args.plot)}')
+        print(f'plot: {plot_throughput(curves, pathlib.Path(args.plot))}')
     return 0
 
 

@@ -23,7 +23,8 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 
 from orienter_nodes.cell.catalogue import load_parts, select
-from orienter_nodes.cell.feeder import Feeder, FeedSettings, MODES, POSE
+from orienter_nodes.cell.feeder import (Feeder, FeedSettings, MODES, POSE, SHAPE_POSE,
+                                        StageFailure)
 from orienter_nodes.cell.totals import feed_totals, progress_line
 from orienter_nodes.errors import InputError
 from orienter_nodes.nodes import qos
@@ -93,7 +94,8 @@ class CellControllerNode(Node):
             shape_quantum=p['shape_quantum'], refeeds=p['refeeds'],
             orientation_tolerance=p['orientation_tolerance'], axis_angle=p['axis_angle'])
         group = ReentrantCallbackGroup()
-        self.feeder = Feeder(RosPorts(self, p, catalogue, group), self.settings)
+        self.ports = RosPorts(self, p, catalogue, group)
+        self.feeder = Feeder(self.ports, self.settings)
         self.busy = threading.Lock()
         self.reports = self.create_publisher(PartReport, 'cell/part_reports', qos.PART_REPORTS)
         self.server = ActionServer(
@@ -138,6 +140,7 @@ class CellControllerNode(Node):
             self.get_logger().info(progress_line(done, delivered, goal.parts, report))
 
         with self.busy:
+            self._warn_of_friction()
             start = self.get_clock().now()
             try:
                 reports = self.feeder.run(goal.parts, goal.duration, on_report,
@@ -152,6 +155,23 @@ class CellControllerNode(Node):
         settle_goal(goal_handle, ok and not goal_handle.is_cancel_requested, self, 'cell/feed',
                     message)
         return feed_result(totals, ok, message)
+
+    def _warn_of_friction(self) -> None:
+        """SHAPE+POSE recognizes and verifies as Rao 1993, Ch. 2 and Sec. 3.6 do, for
+        frictionless jaws; say so when the stations' jaws have friction (the orienting plans
+        are made for it)."""
+        if self.params['mode'] != SHAPE_POSE:
+            return
+        try:
+            mu = self.ports.friction()
+        except StageFailure:
+            return
+        if mu > 0.0:
+            self.get_logger().warning(
+                f'the stations\' jaws have friction (contact_friction up to {mu:g}): plans are '
+                'made for it, but recognition and the verifying two-axis grasp assume '
+                'frictionless jaws, so some parts may be rejected as unrecognized or '
+                'verification_mismatch')
 
 
 def main(args=None) -> int:
