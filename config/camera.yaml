@@ -13,7 +13,9 @@ camera:
     background_level: 40.0     # grey levels
     part_level: 140.0
     mark_level: 250.0
-    rate: 30.0                 # Hz while a part is present; 0 = only on camera/capture
+    rate: 5.0                  # Hz while a part is present; 0 = only on camera/capture.
+                               # A frame is 300 kB to every subscriber: 5 Hz is enough to
+                               # watch and keeps a recorded demo at about 40 MB (180 at 30 Hz)
     seed: 0                    # pixel-noise generator seed
     max_residual: 0.0005       # m, farthest an observed mark may be from an expected image
                                # (1 px: 4x the centroid's 0.25 px bound, test_vision_blob)
