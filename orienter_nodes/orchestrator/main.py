@@ -134,6 +134,15 @@ def _raise_keyboard_interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
+def _wait_for_recorder(rclpy, node, timeout: float) -> None:
+    """Until the recorder hears ``/rosout`` (at most ``timeout`` s), before any node starts:
+    a node's first log lines are kept for late subscribers only 10 s (the rosout QoS's
+    lifespan), which a recorder still starting on a busy machine could miss."""
+    deadline = time.monotonic() + timeout
+    while node.count_subscribers('/rosout') == 0 and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.1)
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     if args.list_scenarios:
@@ -179,6 +188,7 @@ def main(argv=None) -> int:
     try:
         if bag_dir is not None:
             print(f'  recording to {bag_dir} (pid {cell.start_recorder(bag_dir).pid})')
+            _wait_for_recorder(rclpy, node, cfg.ready_timeout)
         for spec in nodes:
             proc = cell.start(spec)
             print(f'  started {spec.name:<14} pid {proc.pid}')

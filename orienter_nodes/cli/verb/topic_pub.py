@@ -1,7 +1,9 @@
 """``orienter topic pub <topic> <type> [values]``: publish a message, as ``ros2 topic pub``.
 
 Publishes at ``--rate`` Hz until Ctrl-C, or ``--once`` / ``--times N`` and then exits; with
-those it first waits (at most ``--timeout`` s) for a subscriber, so the message is not lost.
+those it first waits (at most ``--timeout`` s) for a subscriber, and a reliable publisher waits
+(as long again at most) until its subscribers have acknowledged every message before it exits,
+so no message is lost to a subscriber whose side of discovery is still under way.
 """
 
 from __future__ import annotations
@@ -62,7 +64,18 @@ def main(args) -> int:
                     print(f'publishing #{sent}: {msg!r}\n', flush=True)
                 if count == 0 or sent < count:
                     time.sleep(1.0 / args.rate)
+            _wait_for_acknowledgements(publisher, args.timeout)
             time.sleep(args.keep_alive)
         except interrupted():
             pass
     return 0
+
+
+def _wait_for_acknowledgements(publisher, timeout: float) -> None:
+    """A reliable publisher's samples acknowledged by every matched subscription (at most
+    ``timeout`` s): the writer that discovered a reader first would otherwise exit before the
+    reader had matched it and asked for them again."""
+    from rclpy.duration import Duration
+    from rclpy.qos import ReliabilityPolicy
+    if publisher.qos_profile.reliability == ReliabilityPolicy.RELIABLE:
+        publisher.wait_for_all_acked(Duration(seconds=timeout))
