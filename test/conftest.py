@@ -8,7 +8,7 @@
   (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), so parallel runs never see each other's nodes.
   Both are set here, before anything imports rclpy, and inherited by every node process a test
   starts.
-* ``FIRST_MODULES`` run first (the recorded demo, see there).
+* ``FIRST_MODULES`` run first and ``LAST_MODULES`` last (see there).
 * Fixtures ``ros_node`` (this process's client node), ``start_nodes`` (node processes started
   and supervised by the orchestrator's own ``Cell``) and ``recognize_part_action`` (a client of
   ``/recognize_part``) serve the integration tests; ``planner`` and ``gripper`` are those two
@@ -107,11 +107,15 @@ def gripper(ros_node, start_nodes):
 
 
 FIRST_MODULES = ('test_demo_recording.py',)
-"""Run before the rest: the recorded demo, the acceptance run of ``make demo``.  After the
-modules that start and kill dozens of node processes on the run's domain, the same demo took
-8x as long (536 s instead of 70 s, seen on a 2-core machine), close to its time limit."""
+"""Run before the rest: the recorded demo, the acceptance run of ``make demo``."""
+LAST_MODULES = ('test_cell_faults.py',)
+"""Run after the rest: the module that kills node processes in the middle of a cell's run.  In
+the modules after it, discovery on the run's domain was slow for minutes (seen on a 2-core
+machine: the recorded demo took 536 s instead of 70 s, a hull sensor matched the belt only
+after 30 s), as if the killed participants' traces still had to be worked off."""
 
 
 def pytest_collection_modifyitems(items):
-    """Move the items of ``FIRST_MODULES`` to the front, in their order (a stable sort)."""
-    items.sort(key=lambda item: item.path.name not in FIRST_MODULES)
+    """``FIRST_MODULES`` to the front, ``LAST_MODULES`` to the back (a stable sort)."""
+    items.sort(key=lambda item: (item.path.name not in FIRST_MODULES)
+               + (item.path.name in LAST_MODULES))
