@@ -17,10 +17,10 @@ of the frictionless transfer function Gamma (Sec. 3.5.1).  Two models:
   ``adversarial_bounds``).  When alpha < c_1 it plans by the box method with friction as an
   adversary (``guaranteed_stages``).  When alpha > c_2 it refuses.
 * **Theorem 17 / Lemma 23**: under deterministic friction a polygon behaves like a
-  frictionless GP-part; ``planning.lemma_23.lemma_23_part`` builds that part from Gamma_f.  Below c_1 it exists
-  for every polygon.  Above c_1, where this module's reading lets fixed points wedge at the
-  end of their steps, a Gamma_f whose every fixed point wedges at the same end belongs to no
-  GP-part, and the construction says so.
+  frictionless GP-part; ``planning.lemma_23.lemma_23_part`` builds that part from Gamma_f.
+  Below c_1 it exists for every polygon.  Above c_1, where this module's reading lets fixed
+  points wedge at the end of their steps, a Gamma_f whose every fixed point wedges at the same
+  end belongs to no GP-part, and the construction says so.
 
 How c_2 was read.  The text prints c_2 = max over steps of (y - x).  The proof of Theorem 19
 (2) says that alpha > c_2 makes *every* orientation a friction orientation.  That holds exactly
