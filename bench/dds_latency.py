@@ -77,6 +77,8 @@ def _with_server(spec_args, domain_id, body):
     from orienter_nodes.orchestrator.supervisor import Cell, NodeSpec, wait_until_ready
     spec = NodeSpec(*spec_args, ros_args=('--log-level', 'warn'),
                     ready_services=('/plan_orientation',))
+    from orienter_nodes.nodes.dds_profile import use_project_profile
+    use_project_profile()       # as every process of the product does
     rclpy.init(args=[], domain_id=domain_id)
     node = rclpy.create_node('bench_dds_latency')
     cell = Cell(ROOT, domain_id, pathlib.Path(tempfile.mkdtemp()) / 'logs')

@@ -67,6 +67,8 @@ def _worker(index: int, timeout: float, seed: int, default_qos: bool) -> int:
     from orienter_nodes.orchestrator.ros_client import (
         call_service, CallTimeout, ServerGone, service_client)
 
+    from orienter_nodes.nodes.dds_profile import use_project_profile
+    use_project_profile()       # as every process of the product does
     rclpy.init(args=[])
     node = rclpy.create_node(f'load_client_{index}')
     client = node.create_client(PlanOrientation, SERVICE) if default_qos else \

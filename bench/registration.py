@@ -100,6 +100,8 @@ def ros_camera_rows(frames, seconds, seed):
     poses = poses_from_two_axis_grasp(part, 0.3, math.pi / 2)
     mark = place_registration_mark(part, poses).point
     domain = int(os.environ['ROS_DOMAIN_ID'])
+    from orienter_nodes.nodes.dds_profile import use_project_profile
+    use_project_profile()       # as every process of the product does
     rclpy.init(args=[], domain_id=domain)
     node = rclpy.create_node('bench_registration')
     shape_pub = node.create_publisher(PartShape, '/gripper/part_shape', qos.PART_SHAPE)

@@ -107,6 +107,8 @@ def ros_section(sizes: list[int], seed: int, per_process: int = MODULES_PER_PROC
     world = NodeSpec('hex_world', 'orienter_nodes.nodes.hex_world_node', 'config/hex_world.yaml',
                      ready_actions=('/hex/reconfigure',))
     root = Path(__file__).resolve().parents[1]
+    from orienter_nodes.nodes.dds_profile import use_project_profile
+    use_project_profile()       # as every process of the product does
     rclpy.init(args=[], domain_id=ROS_DOMAIN)
     node = rclpy.create_node('bench_swarm')
     rows, previous, rng = [], None, random.Random(seed)

@@ -136,6 +136,8 @@ def profile(n: int, seed: int, rounds: int, domain: int) -> None:
     print(f'where a round goes, n = {n} (mean over up to {rounds} rounds; one core each)')
     for part, seconds in profile_core(n, seed, rounds).items():
         print(f'  {part:<40} {_ms(seconds, 1)}')
+    from orienter_nodes.nodes.dds_profile import use_project_profile
+    use_project_profile()       # as every process of the product does
     rclpy.init(args=[], domain_id=domain)
     try:
         for part, seconds in profile_executor(n, rounds).items():
@@ -196,6 +198,8 @@ def run(sizes: list[int], per_process: int, seed: int, timeout: float, domain: i
     import rclpy
     os.environ['ROS_DOMAIN_ID'] = str(domain)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    from orienter_nodes.nodes.dds_profile import use_project_profile
+    use_project_profile()       # as every process of the product does
     rclpy.init(args=[], domain_id=domain)
     node = rclpy.create_node('bench_swarm_ros')
     print('| n | host processes | outcome | rounds | moves | violations | wall time (s) | '

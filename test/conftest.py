@@ -22,6 +22,8 @@ import pathlib
 from hypothesis import HealthCheck, settings
 import pytest
 
+from orienter_nodes.nodes.dds_profile import use_project_profile
+
 settings.register_profile(
     'ci', deadline=None, derandomize=True, print_blob=True,
     suppress_health_check=[HealthCheck.too_slow])
@@ -33,6 +35,7 @@ TEST_DOMAIN_ID = int(os.environ.get('ORIENTER_TEST_DOMAIN_ID')
 os.environ['ROS_DOMAIN_ID'] = str(TEST_DOMAIN_ID)
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_LOCALHOST_ONLY', None)
+use_project_profile()       # the DDS profile of the product (orienter_nodes/nodes/dds_profile.py)
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[1]
 

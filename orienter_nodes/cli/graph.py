@@ -12,6 +12,7 @@ import os
 import sys
 import time
 
+from orienter_nodes.nodes.dds_profile import use_project_profile
 from orienter_nodes.nodes.discovery import domain_hint
 
 STABLE_GRAPH_S = 1.0   # list verbs: the graph must stop growing for this long
@@ -26,6 +27,7 @@ def hidden_node(name: str, rclpy_signals: bool = True):
     context on SIGINT and SIGTERM."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
+    use_project_profile()
     rclpy.init(args=None, signal_handler_options=None if rclpy_signals
                else SignalHandlerOptions.NO)
     node = rclpy.create_node(f'_orienter_cli_{name}_{os.getpid()}',

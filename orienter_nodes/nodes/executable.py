@@ -18,6 +18,7 @@ from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.nodes.dds_profile import use_project_profile
 from orienter_nodes.nodes.parameters import Param, unknown_parameters
 from orienter_nodes.nodes.diagnostics import publish_diagnostics
 
@@ -92,6 +93,7 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
     """
     argv = args if args is not None else sys.argv
     parse_node_args(argv, pathlib.Path(argv[0]).name if argv else 'node', doc, params)
+    use_project_profile()
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = threading.Event()
     for signum in (signal.SIGINT, signal.SIGTERM):

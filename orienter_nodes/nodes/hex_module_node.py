@@ -36,6 +36,7 @@ from rclpy.utilities import remove_ros_args
 from orienter_interfaces.msg import ModuleIntent, ModuleSensing, SwarmAssignment
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.nodes.dds_profile import use_project_profile
 from orienter_nodes.nodes import qos
 from orienter_nodes.nodes.common import declare_parameters, Param, unknown_parameters
 from orienter_nodes.nodes.executable import parameters_help
@@ -133,6 +134,7 @@ def main(args=None) -> int:
     opts = parser.parse_args(remove_ros_args(argv)[1:])
     if opts.first_id < 0 or not 1 <= opts.count <= MAX_MODULES_PER_PROCESS:
         parser.error(f'need --first-id >= 0 and --count in 1..{MAX_MODULES_PER_PROCESS}')
+    use_project_profile()
     rclpy.init(args=argv)
     executor = EventsExecutor()
     nodes = []

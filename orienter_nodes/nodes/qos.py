@@ -96,8 +96,10 @@ BELT_EVENTS = reliable(100)
 SENSED_HULLS = reliable(100)
 """``hull_sensor/hulls``: one reading per arrival, each awaited by the controller."""
 
-PART_REPORTS = reliable(100)
-"""``cell/part_reports``: one report per part; no report may be dropped."""
+PART_REPORTS = reliable(100, latched=True)
+"""``cell/part_reports``: one report per part; no report may be dropped.  Latched: a recorder or
+monitor that matches the controller late (discovery on a busy machine can take seconds after
+the first parts are fed) still gets the last 100 reports."""
 
 SCENE = reliable(1, latched=True)
 """``cell/markers`` (visualization_msgs/MarkerArray): the whole scene each time, so the latest

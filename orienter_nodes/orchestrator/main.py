@@ -20,6 +20,7 @@ import zlib
 import numpy as np
 
 from orienter_nodes.errors import InputError
+from orienter_nodes.nodes.dds_profile import use_project_profile
 from orienter_nodes.orchestrator import config as cell_config
 from orienter_nodes.orchestrator import scenarios as scenario_registry
 from orienter_nodes.orchestrator.health import CellHealth
@@ -178,6 +179,7 @@ def main(argv=None) -> int:
     cell = Cell(REPO_ROOT, domain_id, log_dir, discovery_range=discovery)
     results = []
     code = 0
+    use_project_profile()
     rclpy.init(args=[], domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('orienter_cell')
     health = CellHealth(node)

@@ -19,6 +19,7 @@ import sys
 import threading
 import time
 
+from orienter_nodes.nodes.dds_profile import use_project_profile
 from orienter_nodes.orchestrator.process import ManagedProcess
 
 
@@ -129,6 +130,7 @@ class Cell:
                    PYTHONUNBUFFERED='1', RCUTILS_COLORIZED_OUTPUT='0')
         env.setdefault('RCUTILS_CONSOLE_OUTPUT_FORMAT', LOG_FORMAT)
         env.pop('ROS_LOCALHOST_ONLY', None)
+        use_project_profile(env)
         return env
 
     def start(self, spec: NodeSpec) -> ManagedProcess:
