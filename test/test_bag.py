@@ -217,4 +217,5 @@ def test_the_cell_records_its_whole_run(tmp_path):
     with open(path, 'rb') as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         logs = [msg for _, channel, _, msg in reader.iter_decoded_messages(topics=['/rosout'])]
-    assert any(log.name == 'planner' and 'planner ready' in log.msg for log in logs)
+    assert any(log.name == 'planner' and 'planner ready' in log.msg for log in logs), \
+        [(log.name, log.msg[:60]) for log in logs] + [result.stdout[-2000:]]

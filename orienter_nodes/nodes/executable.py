@@ -8,6 +8,7 @@ import signal
 import sys
 import threading
 import textwrap
+import time
 from typing import Callable, Iterable
 
 import rclpy
@@ -82,9 +83,9 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
     ``params`` make the executable's ``--help``.
 
     The executor spins in a thread of its own. SIGINT and SIGTERM are handled here, not by
-    rclpy's signal handler: they wake the main thread, which shuts the context down (the
-    executor's spin ends and running callbacks see it), waits for the executor's thread, then
-    shuts down the executor and destroys the node, in that order. With rclpy's handler, its own
+    rclpy's signal handler: the main thread sees them within ``SPIN_PERIOD``, shuts the context
+    down (the executor's spin ends and running callbacks see it), waits for the executor's
+    thread, then shuts down the executor and destroys the node, in that order. With rclpy's handler, its own
     thread shut the context down while the executor was tearing down, and the planner (a
     multi-threaded executor and a worker process) died of a segmentation fault in about one
     stop in twenty.
@@ -95,9 +96,13 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
     parse_node_args(argv, pathlib.Path(argv[0]).name if argv else 'node', doc, params)
     use_project_profile()
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = threading.Event()
+    # The handler only appends to a list. It runs in the main thread between two bytecodes,
+    # possibly while the main thread holds a lock: a threading.Event's set() there takes the
+    # event's lock, which the main thread holds inside Event.wait, and deadlocks the node for
+    # good (no later signal can stop it).
+    stops: list[int] = []
     for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, lambda *_: stop.set())
+        signal.signal(signum, lambda received, _frame: stops.append(received))
     node = spinner = None
     executor = executor_factory() if executor_factory is not None else \
         rclpy.executors.SingleThreadedExecutor()
@@ -114,8 +119,8 @@ def spin_node(node_factory: Callable[[], Node], args=None, executor_factory=None
         executor.add_node(node)
         spinner = threading.Thread(target=_spin, args=(executor,), name='executor', daemon=True)
         spinner.start()
-        while not stop.wait(SPIN_PERIOD) and spinner.is_alive():
-            pass
+        while not stops and spinner.is_alive():
+            time.sleep(SPIN_PERIOD)
     finally:
         rclpy.try_shutdown()            # the executor's spin ends, running callbacks see it
         if spinner is not None:

@@ -24,6 +24,7 @@ from orienter_nodes.nodes.dds_profile import use_project_profile
 from orienter_nodes.orchestrator import config as cell_config
 from orienter_nodes.orchestrator import scenarios as scenario_registry
 from orienter_nodes.orchestrator.health import CellHealth
+from orienter_nodes.orchestrator.recorder_watch import wait_for_recorder
 from orienter_nodes.orchestrator.supervisor import Cell, ChildDied, wait_until_ready
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -33,6 +34,9 @@ VIEW_NODE = 'cell_view'
 
 FOXGLOVE_PORT = 8765
 """Foxglove's usual WebSocket port, the default of ``--foxglove``."""
+
+RECORDER_CATCH_UP = 30.0
+"""s the recorder gets, once the nodes are ready, to subscribe to every topic they publish."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -135,15 +139,6 @@ def _raise_keyboard_interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-def _wait_for_recorder(rclpy, node, timeout: float) -> None:
-    """Until the recorder hears ``/rosout`` (at most ``timeout`` s), before any node starts:
-    a node's first log lines are kept for late subscribers only 10 s (the rosout QoS's
-    lifespan), which a recorder still starting on a busy machine could miss."""
-    deadline = time.monotonic() + timeout
-    while node.count_subscribers('/rosout') == 0 and time.monotonic() < deadline:
-        rclpy.spin_once(node, timeout_sec=0.1)
-
-
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     if args.list_scenarios:
@@ -189,13 +184,16 @@ def main(argv=None) -> int:
         bag_dir = pathlib.Path(args.record or out_dir / time.strftime('bag_%Y_%m_%d-%H_%M_%S'))
     try:
         if bag_dir is not None:
-            print(f'  recording to {bag_dir} (pid {cell.start_recorder(bag_dir).pid})')
-            _wait_for_recorder(rclpy, node, cfg.ready_timeout)
+            recorder_pid = cell.start_recorder(bag_dir).pid
+            print(f'  recording to {bag_dir} (pid {recorder_pid})')
+            wait_for_recorder(rclpy, node, recorder_pid, cfg.ready_timeout, topics=['/rosout'])
         for spec in nodes:
             proc = cell.start(spec)
             print(f'  started {spec.name:<14} pid {proc.pid}')
         wait_until_ready(node, cell, nodes, cfg.ready_timeout,
                          progress=lambda m: print(f'  {m} after {time.monotonic() - t0:.1f} s'))
+        if bag_dir is not None:
+            wait_for_recorder(rclpy, node, recorder_pid, RECORDER_CATCH_UP)
         ctx = scenario_registry.ScenarioContext(
             node=node, cell=cell, config=cfg, rng=np.random.default_rng(seed), out_dir=out_dir,
             log=lambda m: print(f'    {m}', flush=True), plots=not args.no_plots)

@@ -34,8 +34,16 @@ def add_arguments(parser) -> None:
                         help='stop after this many seconds (default: until Ctrl-C)')
 
 
+_STOPS: list[int] = []
+
+
 def _stop(signum, frame):
-    raise KeyboardInterrupt
+    """The first SIGINT or SIGTERM ends the recording; later ones are ignored, so that they
+    cannot interrupt the closing of the bag.  A recorder whose orchestrator dies gets a burst
+    of SIGTERMs (the parent-death signal, once per thread of the orchestrator)."""
+    if not _STOPS:
+        _STOPS.append(signum)
+        raise KeyboardInterrupt
 
 
 def main(args) -> int:
@@ -44,7 +52,8 @@ def main(args) -> int:
         print('error: name the topics to record, or give -a', file=sys.stderr)
         return EXIT_BAD_INPUT
     output = args.output or time.strftime('rosbag2_%Y_%m_%d-%H_%M_%S')
-    signal.signal(signal.SIGTERM, _stop)
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, _stop)
     try:
         bag = BagWriter(output)
     except InputError as exc:
