@@ -17,8 +17,11 @@ setup:  ## create .venv, install pinned dependencies, build the interfaces (idem
 demo: setup  ## run the whole cell on the default config (config/cell.yaml)
 	$(VENV)/bin/orienter_cell --config config/cell.yaml
 
-test: setup  ## run every test (unit, property, integration over DDS); what CI runs
-	$(PY) -m pytest
+# Two workers, a whole module each at a time (--dist loadfile), each on its own ROS domain.
+TEST_WORKERS ?= 2
+
+test: setup  ## run every test (unit, property, integration over DDS) in TEST_WORKERS processes; what CI runs
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile
 
 check: setup  ## the quick tests: all but those marked ros or slow (see pytest.ini)
 	$(PY) -m pytest -m "not ros and not slow"

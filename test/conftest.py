@@ -4,6 +4,7 @@
   printed.
 * Every test run gets its own ROS domain: ``ORIENTER_TEST_DOMAIN_ID`` if set, else an exported
   ``ROS_DOMAIN_ID``, else one chosen from the process id (10..99, so that parallel runs differ),
+  plus k in worker k of ``pytest -n`` (``make test`` runs two workers, a module each at a time),
   and discovery stays on this host
   (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), so parallel runs never see each other's nodes.
   Both are set here, before anything imports rclpy, and inherited by every node process a test
@@ -30,8 +31,13 @@ settings.register_profile(
 settings.register_profile('dev', deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get('HYPOTHESIS_PROFILE', 'ci'))
 
+XDIST_WORKER = os.environ.get('PYTEST_XDIST_WORKER', '')
+"""'gw0', 'gw1', ... in a worker of ``pytest -n N`` (``make test`` runs two), else ''."""
 TEST_DOMAIN_ID = int(os.environ.get('ORIENTER_TEST_DOMAIN_ID')
-                     or os.environ.get('ROS_DOMAIN_ID') or 10 + os.getpid() % 90)
+                     or os.environ.get('ROS_DOMAIN_ID') or 10 + os.getpid() % 90) \
+    + (int(XDIST_WORKER[2:]) if XDIST_WORKER.startswith('gw') else 0)
+"""The run's domain; worker k of ``pytest -n`` takes the next k-th one (the controller has
+exported the first), so the workers' nodes never meet."""
 os.environ['ROS_DOMAIN_ID'] = str(TEST_DOMAIN_ID)
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_LOCALHOST_ONLY', None)

@@ -392,7 +392,7 @@ def test_the_test_run_honours_an_exported_ros_domain_id():
     a domain from the process id otherwise (test/conftest.py)."""
     probe = ('import conftest; print(conftest.TEST_DOMAIN_ID)')
     env = {k: v for k, v in os.environ.items()
-           if k not in ('ORIENTER_TEST_DOMAIN_ID', 'ROS_DOMAIN_ID')}
+           if k not in ('ORIENTER_TEST_DOMAIN_ID', 'ROS_DOMAIN_ID', 'PYTEST_XDIST_WORKER')}
     exported = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
                               cwd=ROOT / 'test', env={**env, 'ROS_DOMAIN_ID': '77'}, timeout=60)
     assert exported.stdout.strip() == '77', exported.stderr
