@@ -2,7 +2,10 @@
 Sec. V-B): valid paths, the bound each one guarantees against its base heuristic, and clean
 reconfigurations."""
 
+import pickle
 import random
+import subprocess
+import sys
 
 import pytest
 
@@ -14,7 +17,7 @@ from orienter_nodes.swarm.goals import band_goal
 from orienter_nodes.swarm.heuristics import (HEURISTICS, LOOKAHEAD_BASE, get_heuristic,
                                              heuristic_names, list_sizes)
 
-from support import admissible_random_goals, bench_module
+from support import admissible_random_goals, bench_module, REPO_ROOT
 
 LOOKAHEAD = ('lookahead_balance', 'lookahead_shortest', 'lookahead_longest')
 
@@ -69,16 +72,32 @@ def test_runs_with_lookahead_heuristics_complete_without_violations(name):
         assert set(result.frames[-1]) == set(goal)
 
 
+POOLED_STUDY = '''
+import pickle, sys
+sys.path.insert(0, 'test')
+from support import bench_module
+results = bench_module('swarm_heuristics').study([9, 16], 30, 3, 100_000, workers=2,
+                                                 log=lambda text: None)
+sys.stdout.buffer.write(pickle.dumps([(r.size, r.drawn, [(g.goal, g.rounds, g.moves)
+                                                         for g in r.goals]) for r in results]))
+'''
+"""The study with its pool of two processes, run as the benchmark runs: in a process of its own.
+Forked from this test process (DDS threads of earlier modules, pytest-xdist's I/O thread), a
+pool worker can inherit a lock held at fork time and hang."""
+
+
 @pytest.mark.slow
 def test_the_study_is_paired_deterministic_and_simulates_each_distinct_path_once():
     bench = bench_module('swarm_heuristics')
     inline = bench.study([9, 16], 30, 3, 100_000, workers=1, log=lambda text: None)
-    pooled = bench.study([9, 16], 30, 3, 100_000, workers=2, log=lambda text: None)
-    assert [(r.size, r.drawn) for r in inline] == [(r.size, r.drawn) for r in pooled]
-    for a, b in zip(inline, pooled):
+    run = subprocess.run([sys.executable, '-c', POOLED_STUDY], cwd=REPO_ROOT,
+                         capture_output=True, timeout=300)
+    assert run.returncode == 0, run.stderr.decode()[-2000:]
+    pooled = pickle.loads(run.stdout)
+    assert [(r.size, r.drawn) for r in inline] == [(size, drawn) for size, drawn, _ in pooled]
+    for a, (_, _, b) in zip(inline, pooled):
         assert len(a.goals) == 30
-        assert [(g.goal, g.rounds, g.moves) for g in a.goals] == \
-            [(g.goal, g.rounds, g.moves) for g in b.goals]
+        assert [(g.goal, g.rounds, g.moves) for g in a.goals] == b
         for runs in a.goals[:10]:
             assert check_admissible(runs.goal, len(runs.goal)).admissible
             for name in HEURISTICS:
