@@ -45,18 +45,19 @@ def placed(cell):
 
 
 def listed(*args, needle):
-    """A list verb's output once it shows ``needle`` (discovery can take a few announcement
-    periods on a loaded machine; like ros2cli without its daemon, a verb shows what it has
-    found so far)."""
+    """A list verb's output once it shows ``needle``, a line or a tuple of lines (discovery
+    can take a few announcement periods on a loaded machine; like ros2cli without its daemon,
+    a verb shows what it has found so far)."""
+    needles = (needle,) if isinstance(needle, str) else needle
     for _ in range(3):
         result = run_cli(*args, '--wait', '3')
-        if needle in result.stdout:
+        if all(n in result.stdout for n in needles):
             break
     return result
 
 
 def test_node_list_and_info(cell):
-    nodes = listed('node', 'list', needle='/planner')
+    nodes = listed('node', 'list', needle=('/planner\n', '/gripper\n'))
     assert {'/gripper', '/planner'} <= set(nodes.stdout.split())
     assert not any(n.startswith('/_') for n in nodes.stdout.split())      # the CLI's own
     assert '/_orienter_cli_list' in run_cli('node', 'list', '-a', '--wait', '3').stdout
